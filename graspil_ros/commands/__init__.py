@@ -1,0 +1,1 @@
+"""Subcommands of the ``graspil`` CLI, one module each (see ``graspil_ros.cli``)."""

@@ -1,0 +1,1 @@
+"""Demonstrations: the learned vector of section V, loading bags into arrays, export."""

@@ -1,0 +1,1 @@
+"""The simulated Elumotion-like hand: joint and actuator names shared by every layer."""

@@ -1,0 +1,1 @@
+"""Shared rclpy helpers of the node layer: parameters, QoS profiles, process launching."""

@@ -1,0 +1,278 @@
+"""Run graspil nodes as separate OS processes and wait for them by graph discovery.
+
+This is what launch / launch_testing do on a full ROS install (neither is on PyPI): the
+tests, the benchmarks and ``graspil demo`` all start the node graph through it.
+
+* :func:`isolated_domain` picks a ROS_DOMAIN_ID no other graspil run on this machine
+  holds (a file lock per id), so parallel test runs never hear each other.
+* :class:`NodeProcess` is one node: its executable at ``lib/graspil_ros/<node>`` (the
+  ``ros2 run`` layout), its ``config/<node>.yaml``, its log file.
+* :class:`Graph` owns an rclpy context on that domain with a probe node, starts nodes and
+  waits until their topics and services appear in the graph (no fixed sleeps).
+"""
+
+import fcntl
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+
+PACKAGE = 'graspil_ros'
+_LOCK_DIR = Path(tempfile.gettempdir()) / 'graspil_ros_domains'
+
+
+def prefix():
+    """The install prefix (the venv with the PyPI wheels, or a colcon install space)."""
+    return Path(sys.prefix)
+
+
+def node_executable(name):
+    """Path of the ``ros2 run graspil_ros <name>`` executable."""
+    path = prefix() / 'lib' / PACKAGE / name
+    if not path.exists():
+        raise FileNotFoundError(f'no executable {path}; run `make setup` (unknown node {name!r}?)')
+    return path
+
+
+def config_file(name):
+    """Installed ``config/<name>.yaml``, falling back to the source tree's."""
+    for base in (prefix() / 'share' / PACKAGE / 'config',
+                 Path(__file__).resolve().parents[2] / 'config'):
+        path = base / f'{name}.yaml'
+        if path.exists():
+            return path
+    return None
+
+
+class DomainLease:
+    """A ROS_DOMAIN_ID held through an exclusive lock file until :meth:`release`."""
+
+    def __init__(self, domain_id, handle):
+        self.domain_id = domain_id
+        self._handle = handle
+
+    def release(self):
+        """Give the domain back."""
+        if self._handle is not None:
+            fcntl.flock(self._handle, fcntl.LOCK_UN)
+            self._handle.close()
+            self._handle = None
+
+
+def isolated_domain(first=30, last=120):
+    """Lease a domain id in [first, last] that no other process on this machine holds."""
+    _LOCK_DIR.mkdir(parents=True, exist_ok=True)
+    start = first + os.getpid() % (last - first + 1)
+    for i in range(last - first + 1):
+        domain = first + (start - first + i) % (last - first + 1)
+        handle = open(_LOCK_DIR / f'{domain}.lock', 'w')
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            handle.close()
+            continue
+        return DomainLease(domain, handle)
+    raise RuntimeError(f'every ROS_DOMAIN_ID in [{first}, {last}] is taken on this machine')
+
+
+def ros_environment(domain_id, base=None):
+    """Environment for a node process on ``domain_id``, discovery kept on loopback."""
+    env = dict(os.environ if base is None else base)
+    env.update({
+        'ROS_DOMAIN_ID': str(domain_id),
+        'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST',
+        'PYTHONUNBUFFERED': '1',
+        'RCUTILS_LOGGING_BUFFERED_STREAM': '0',
+        'RCUTILS_COLORIZED_OUTPUT': '0',
+    })
+    env.pop('ROS_LOCALHOST_ONLY', None)
+    return env
+
+
+class NodeProcess:
+    """One node in its own OS process, its stdout and stderr in a log file."""
+
+    def __init__(self, name, command, env, log_path):
+        self.name = name
+        self.command = [str(c) for c in command]
+        self.log_path = Path(log_path)
+        self._log = open(self.log_path, 'wb')
+        self.popen = subprocess.Popen(
+            self.command, env=env, stdout=self._log, stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL, start_new_session=True)
+
+    @property
+    def pid(self):
+        """OS process id."""
+        return self.popen.pid
+
+    def alive(self):
+        """True while the process runs."""
+        return self.popen.poll() is None
+
+    def log(self):
+        """Everything the process printed so far."""
+        self._log.flush()
+        return self.log_path.read_text(errors='replace')
+
+    def kill(self, sig=signal.SIGKILL):
+        """Send ``sig`` to the node's process group (no clean-up by the node)."""
+        if self.alive():
+            os.killpg(self.popen.pid, sig)
+            if sig in (signal.SIGKILL, signal.SIGTERM):
+                self.popen.wait(10)
+
+    def stop(self, timeout=5.0):
+        """SIGINT (as Ctrl-C), then SIGTERM, then SIGKILL; return the exit code."""
+        for sig, wait in ((signal.SIGINT, timeout), (signal.SIGTERM, 2.0),
+                          (signal.SIGKILL, 5.0)):
+            if not self.alive():
+                break
+            try:
+                os.killpg(self.popen.pid, sig)
+            except ProcessLookupError:
+                break
+            try:
+                self.popen.wait(wait)
+            except subprocess.TimeoutExpired:
+                continue
+        self._log.close()
+        return self.popen.returncode
+
+
+class Graph:
+    """Node processes on one isolated domain, and a probe node to wait on and talk to."""
+
+    def __init__(self, log_dir=None, domain_id=None, probe_name='graspil_probe'):
+        self._lease = None
+        if domain_id is None:
+            self._lease = isolated_domain()
+            domain_id = self._lease.domain_id
+        self.domain_id = domain_id
+        self.log_dir = Path(log_dir or tempfile.mkdtemp(prefix='graspil_logs_'))
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+        self.env = ros_environment(domain_id)
+        os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = rclpy.create_node(probe_name, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.processes = []
+
+    # -- processes --------------------------------------------------------------------
+    def start(self, node, *, name=None, params=None, params_file='default', ros_args=(),
+              args=(), wait_topics=(), wait_services=(), timeout=30.0):
+        """Start ``node`` (a graspil node name or a command list) and wait until it is up.
+
+        ``params_file='default'`` passes the node's ``config/<node>.yaml``; ``params`` are
+        ``-p name:=value`` overrides; ``name`` remaps the node name. Readiness is the
+        appearance of every name in ``wait_topics`` and ``wait_services``.
+        """
+        if isinstance(node, (list, tuple)):
+            command, label = list(node), name or Path(str(node[-1])).stem
+        else:
+            command, label = [node_executable(node)], name or node
+            if params_file == 'default':
+                params_file = config_file(node)
+        command += list(args)
+        rargs = []
+        if name:
+            rargs += ['-r', f'__node:={name}']
+        if params_file and params_file != 'default':
+            rargs += ['--params-file', str(params_file)]
+        for key, value in (params or {}).items():
+            rargs += ['-p', f'{key}:={_param_text(value)}']
+        rargs += list(ros_args)
+        if rargs:
+            command += ['--ros-args', *rargs]
+        log_path = self.log_dir / f'{label}-{len(self.processes)}.log'
+        proc = NodeProcess(label, command, self.env, log_path)
+        self.processes.append(proc)
+        self.wait_for(topics=wait_topics, services=wait_services, timeout=timeout,
+                      watch=[proc])
+        return proc
+
+    def wait_for(self, topics=(), services=(), timeout=30.0, watch=()):
+        """Spin until every topic and service name is in the graph; raise with a reason."""
+        deadline = time.monotonic() + timeout
+        missing = None
+        while True:
+            have_t = {n for n, _ in self.node.get_topic_names_and_types()}
+            have_s = {n for n, _ in self.node.get_service_names_and_types()}
+            missing = [t for t in topics if t not in have_t]
+            missing += [s for s in services if s not in have_s]
+            if not missing:
+                return
+            for proc in watch:
+                if not proc.alive():
+                    raise RuntimeError(
+                        f'{proc.name} exited with code {proc.popen.returncode} before '
+                        f'{missing} appeared; its log:\n{proc.log()}')
+            if time.monotonic() > deadline:
+                raise TimeoutError(f'{missing} did not appear within {timeout} s')
+            self.executor.spin_once(timeout_sec=0.05)
+
+    # -- talking to nodes -------------------------------------------------------------
+    def spin_until(self, predicate, timeout=10.0):
+        """Spin the probe node until ``predicate()`` is true; return whether it became so."""
+        deadline = time.monotonic() + timeout
+        while not predicate():
+            if time.monotonic() > deadline:
+                return False
+            self.executor.spin_once(timeout_sec=0.02)
+        return True
+
+    def call(self, srv_type, service, request, timeout=30.0):
+        """Call ``service`` and return its response (raise TimeoutError if none comes)."""
+        client = self.node.create_client(srv_type, service)
+        try:
+            if not self.spin_until(client.service_is_ready, timeout):
+                raise TimeoutError(f'service {service} is not available')
+            future = client.call_async(request)
+            if not self.spin_until(future.done, timeout):
+                raise TimeoutError(f'service {service} did not answer within {timeout} s')
+            return future.result()
+        finally:
+            self.node.destroy_client(client)
+
+    def logs(self):
+        """Every process's log, headed by its command line."""
+        parts = []
+        for proc in self.processes:
+            parts.append(f'----- {proc.name} (pid {proc.pid}): {" ".join(proc.command)}\n'
+                         f'{proc.log()}')
+        return '\n'.join(parts)
+
+    def shutdown(self):
+        """Stop every process, then the probe node, then release the domain."""
+        for proc in reversed(self.processes):
+            proc.stop()
+        self.executor.shutdown()
+        self.node.destroy_node()
+        if self.context.ok():
+            rclpy.shutdown(context=self.context)
+        if self._lease:
+            self._lease.release()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.shutdown()
+
+
+def _param_text(value):
+    if isinstance(value, bool):
+        return 'true' if value else 'false'
+    if isinstance(value, (list, tuple)):
+        return '[' + ','.join(_param_text(v) for v in value) + ']'
+    if isinstance(value, str):
+        return value if value else "''"
+    return repr(value)
