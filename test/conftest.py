@@ -1,7 +1,7 @@
 """Shared fixtures: ROS node graphs in separate processes on an isolated DDS domain."""
 
-import sys
 from pathlib import Path
+import sys
 
 import pytest
 

@@ -1,9 +1,10 @@
 """A custom message and a custom service cross between two processes over real DDS."""
 
-from graspil_interfaces.msg import GraspTension
-from graspil_interfaces.srv import Learn
 from geometry_msgs.msg import Vector3
 import pytest
+
+from graspil_interfaces.msg import GraspTension
+from graspil_interfaces.srv import Learn
 
 pytestmark = pytest.mark.ros
 

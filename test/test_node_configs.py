@@ -2,8 +2,8 @@
 
 from pathlib import Path
 
-from rcl_interfaces.srv import ListParameters
 import pytest
+from rcl_interfaces.srv import ListParameters
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -13,12 +13,12 @@ tests, the benchmarks and ``graspil demo`` all start the node graph through it.
 
 import fcntl
 import os
+from pathlib import Path
 import signal
 import subprocess
 import sys
 import tempfile
 import time
-from pathlib import Path
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -28,7 +28,7 @@ _LOCK_DIR = Path(tempfile.gettempdir()) / 'graspil_ros_domains'
 
 
 def prefix():
-    """The install prefix (the venv with the PyPI wheels, or a colcon install space)."""
+    """Return the install prefix (the venv with the PyPI wheels, or a colcon install space)."""
     return Path(sys.prefix)
 
 
@@ -113,7 +113,7 @@ class NodeProcess:
         return self.popen.pid
 
     def alive(self):
-        """True while the process runs."""
+        """Return True while the process runs."""
         return self.popen.poll() is None
 
     def log(self):

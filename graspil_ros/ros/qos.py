@@ -3,8 +3,8 @@
 from rclpy.qos import (
     DurabilityPolicy,
     HistoryPolicy,
-    QoSProfile,
     qos_profile_sensor_data,
+    QoSProfile,
     ReliabilityPolicy,
 )
 

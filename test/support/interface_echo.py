@@ -7,10 +7,11 @@ request's values folded into the response.
 
 import sys
 
-from graspil_interfaces.msg import GraspTension
-from graspil_interfaces.srv import Learn
 import rclpy
 from rclpy.node import Node
+
+from graspil_interfaces.msg import GraspTension
+from graspil_interfaces.srv import Learn
 
 
 class InterfaceEcho(Node):
