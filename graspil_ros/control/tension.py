@@ -1,0 +1,59 @@
+"""PI internal-tension control, equation (5).
+
+    tau_f* = J^T [ sigma_d e12 - f_int + k_i * integral(sigma_d e12 - f_int) dt ]
+
+for each finger of the two-finger precision grasp: the desired internal force of finger 1
+(thumb) is ``+sigma_d e12`` (pushing toward finger 2), of finger 2 ``-sigma_d e12``; the
+actual static internal forces ``f_int`` come from the virtual linkage (section IV). The
+integral part is switched on when the first finger touches the object (paper V-C) and is
+clamped (anti-windup). In ``fingertip_forces`` mode (the paper's Fig. 7 comparison) each
+finger instead tracks its own learned force magnitude along the line between the fingers.
+"""
+
+import numpy as np
+
+
+class TensionPI:
+    """PI controller on the internal forces of two fingertips."""
+
+    def __init__(self, ki, kp=1.0, integral_limit=20.0):
+        if ki < 0 or kp < 0 or integral_limit <= 0:
+            raise ValueError('tension gains must be >= 0 and the integral limit > 0')
+        self.kp = float(kp)
+        self.ki = float(ki)
+        self.integral_limit = float(integral_limit)
+        self.integral = np.zeros((2, 3))
+        self.active = False
+
+    def reset(self):
+        """Forget the integral and wait for the next first contact."""
+        self.integral[:] = 0.0
+        self.active = False
+
+    def desired_forces(self, sigma_d, e12):
+        """Return the desired internal force of each finger, shape (2, 3)."""
+        e12 = np.asarray(e12, dtype=float)
+        return np.stack([sigma_d * e12, -sigma_d * e12])
+
+    def finger_forces(self, f_desired, f_internal, touching, dt):
+        """Return the Cartesian force command per finger (2, 3) before J^T.
+
+        ``f_desired``/``f_internal`` are (2, 3); ``touching`` switches the integral on
+        at the first contact (it stays on until :meth:`reset`).
+        """
+        error = np.asarray(f_desired, dtype=float) - np.asarray(f_internal, dtype=float)
+        if touching:
+            self.active = True
+        if self.active and dt > 0:
+            self.integral += error * dt
+            np.clip(self.integral, -self.integral_limit, self.integral_limit,
+                    out=self.integral)
+        return self.kp * error + self.ki * self.integral
+
+    def torques(self, jacobians, forces):
+        """Return tau_f* = sum_i J_i^T F_i over the fingers (joint space)."""
+        tau = None
+        for J, F in zip(jacobians, forces):
+            t = np.asarray(J).T @ F
+            tau = t if tau is None else tau + t
+        return tau
