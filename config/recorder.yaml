@@ -1,0 +1,21 @@
+recorder:
+  ros__parameters:
+    output_dir: bags
+    topics:
+      - /cyberglove/joint_states
+      - /hand_sim/palm_pose
+      - /hand_sim/joint_states
+      - /hand_sim/contacts
+      - /hand_sim/tension
+      - /hand_sim/fingertip_forces
+      - /hand_sim/object_pose
+    storage: mcap
+    compression: none
+    flush_period: 0.5
+    fsync: false
+    qos_depth: 1000
+    discovery_period: 0.5
+    min_free_space: 50.0
+    recover_on_start: true
+    batch_take: true
+    diagnostics_period: 1.0

@@ -1,0 +1,356 @@
+"""Write rosbag2 bags (MCAP or sqlite3) from serialized CDR messages, crash-safely.
+
+:class:`BagWriter` wraps :class:`rosbags.rosbag2.Writer` (rosbag2 metadata version 9, the
+Jazzy format) for a recorder that hands it the raw bytes of ``raw=True`` subscriptions:
+
+* MCAP (rosbag2's default storage) or sqlite3; optional zstd compression (MCAP: chunk
+  compression, ``compression_mode: ''`` as rosbag2 writes it; sqlite3: per message).
+* Every topic carries its message definition (from :func:`graspil_ros.bags.typestore`) and
+  the QoS profiles its publishers offered, so ``ros2 bag info`` / ``ros2 bag play`` and
+  rosbags' AnyReader accept the bag.
+* :meth:`BagWriter.flush` makes everything written so far durable against a SIGKILL of
+  the process: the MCAP chunk being filled is closed and written to the file (sqlite3:
+  the transaction is committed). A recorder calls it at least once per second; a bag
+  left without its summary by a crash is then repaired by :mod:`graspil_ros.bags.recover`.
+* The demonstration's metadata and the software version travel with the bag twice: in
+  ``metadata.yaml`` ``custom_data`` (keys ``graspil.*``) and in the sidecar file
+  ``graspil.yaml`` beside it, which is written when the bag is opened (so it survives a
+  crash) and completed when it is closed.
+* Names are checked (:func:`check_bag_name`): no path separator, no ``..``; an existing
+  bag is never overwritten.
+"""
+
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from importlib.metadata import version as _dist_version
+import os
+from pathlib import Path
+import platform
+import re
+import socket
+
+from rosbags.interfaces import (
+    Qos,
+    QosDurability,
+    QosHistory,
+    QosLiveliness,
+    QosReliability,
+    QosTime,
+)
+from rosbags.rosbag2 import Writer
+from rosbags.rosbag2.enums import CompressionFormat, CompressionMode, StoragePlugin
+from rosbags.rosbag2.errors import WriterError
+import yaml
+
+from graspil_ros import __version__
+from graspil_ros.bags.typestore import typestore
+
+#: Storage plugins by their rosbag2 names (``ros2 bag record -s NAME``).
+STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
+#: Compression choices: none, or zstd (the only format rosbag2 ships).
+COMPRESSIONS = ('none', 'zstd')
+#: Sidecar file inside the bag directory with the demonstration's metadata.
+SIDECAR = 'graspil.yaml'
+#: ``custom_data`` key prefix in metadata.yaml.
+CUSTOM_PREFIX = 'graspil.'
+
+_NAME_RE = re.compile(r'^[A-Za-z0-9_][A-Za-z0-9_.\-]*$')
+#: rosbag2's spelling of an infinite duration in metadata version 9.
+_INFINITE = QosTime(2147483647, 4294967295)
+
+
+class BagError(Exception):
+    """A bag cannot be opened, written or closed; the text says what to change."""
+
+
+def check_bag_name(name):
+    """Return an error text if ``name`` is not a safe bag name, else None.
+
+    A bag name is one path component: letters, digits, ``_``, ``-`` and ``.``, not
+    starting with ``.`` or ``-``, no path separator and no ``..``, at most 200 characters.
+    """
+    if not isinstance(name, str) or not name:
+        return 'the bag name is empty; give a name such as "demo_01"'
+    if '/' in name or '\\' in name or os.sep in name:
+        return f'bag name {name!r} contains a path separator; give a plain name'
+    if '..' in name:
+        return f'bag name {name!r} contains ".."; give a plain name'
+    if len(name) > 200:
+        return f'bag name {name!r} is longer than 200 characters'
+    if not _NAME_RE.match(name):
+        return (f'bag name {name!r} may only contain letters, digits, "_", "-" and "." '
+                'and must not start with "." or "-"')
+    return None
+
+
+def check_storage(storage, compression='none'):
+    """Return an error text for an unknown storage plugin or compression, else None."""
+    if storage not in STORAGES:
+        return (f'unknown storage plugin {storage!r}; use one of {sorted(STORAGES)}')
+    if compression not in COMPRESSIONS:
+        return f'unknown compression {compression!r}; use one of {list(COMPRESSIONS)}'
+    return None
+
+
+def software_versions():
+    """Versions that travel with every bag (graspil_ros, rosbags, Python)."""
+    try:
+        rosbags_version = _dist_version('rosbags')
+    except Exception:  # noqa: BLE001 - a missing dist-info must not stop recording
+        rosbags_version = 'unknown'
+    return {'graspil_ros': __version__, 'rosbags': rosbags_version,
+            'python': platform.python_version()}
+
+
+def qos_from_dict(d):
+    """Build a rosbags :class:`Qos` from a plain dict (rosbag2 v9 spelling or enum names).
+
+    Keys: history, depth, reliability, durability, deadline, lifespan, liveliness,
+    liveliness_lease_duration (each ``{'sec', 'nsec'}`` or nanoseconds), and
+    avoid_ros_namespace_conventions. Missing keys take ROS defaults.
+    """
+    def enum(cls, key, default):
+        value = d.get(key, default)
+        if isinstance(value, cls):
+            return value
+        if isinstance(value, int):
+            return cls(value)
+        return cls.__members__.get(str(value).upper(), cls.UNKNOWN)
+
+    def duration(key):
+        value = d.get(key)
+        if value is None:
+            return _INFINITE
+        if isinstance(value, QosTime):
+            return value
+        if isinstance(value, dict):
+            return QosTime(int(value.get('sec', 0)), int(value.get('nsec', 0)))
+        ns = int(value)
+        if ns <= 0 or ns >= 2**62:
+            return _INFINITE
+        return QosTime(ns // 1_000_000_000, ns % 1_000_000_000)
+
+    return Qos(
+        history=enum(QosHistory, 'history', 'keep_last'),
+        depth=int(d.get('depth', 10)),
+        reliability=enum(QosReliability, 'reliability', 'reliable'),
+        durability=enum(QosDurability, 'durability', 'volatile'),
+        deadline=duration('deadline'),
+        lifespan=duration('lifespan'),
+        liveliness=enum(QosLiveliness, 'liveliness', 'automatic'),
+        liveliness_lease_duration=duration('liveliness_lease_duration'),
+        avoid_ros_namespace_conventions=bool(d.get('avoid_ros_namespace_conventions', False)),
+    )
+
+
+def _utc_now():
+    return datetime.now(timezone.utc).isoformat(timespec='milliseconds')
+
+
+def write_yaml_atomic(path, data):
+    """Write ``data`` as YAML to ``path`` through a temporary file and a rename."""
+    path = Path(path)
+    tmp = path.with_name(path.name + '.tmp')
+    tmp.write_text(yaml.safe_dump(data, sort_keys=False, default_flow_style=False))
+    os.replace(tmp, path)
+
+
+def read_sidecar(bag):
+    """Return the sidecar metadata dict of ``bag`` (empty dict if there is none)."""
+    path = Path(bag) / SIDECAR
+    if not path.exists():
+        return {}
+    data = yaml.safe_load(path.read_text()) or {}
+    return data if isinstance(data, dict) else {}
+
+
+def custom_data(demo):
+    """Flatten a demonstration metadata dict into ``custom_data`` string pairs."""
+    out = {}
+    for key, value in demo.items():
+        if isinstance(value, dict):
+            for k, v in value.items():
+                out[f'{CUSTOM_PREFIX}{key}.{k}'] = str(v)
+        else:
+            out[f'{CUSTOM_PREFIX}{key}'] = '' if value is None else str(value)
+    return out
+
+
+@dataclass
+class TopicStats:
+    """Per-topic bookkeeping of an open bag."""
+
+    msgtype: str
+    connection: object
+    count: int = 0
+
+
+@dataclass
+class BagWriter:
+    """One rosbag2 bag being written. Use :meth:`open`, then topics and messages, then close.
+
+    ``metadata`` is the demonstration's metadata (operator, object radius and mass, free
+    keys); it is stored in the sidecar at open and in metadata.yaml at close.
+    """
+
+    path: Path
+    storage: str = 'mcap'
+    compression: str = 'none'
+    metadata: dict = field(default_factory=dict)
+    fsync: bool = False
+
+    def __post_init__(self):
+        self.path = Path(self.path)
+        self._writer = None
+        self.topics = {}
+        self.message_count = 0
+        self.first_ns = None
+        self.last_ns = None
+        self.started = None
+        self.closed = False
+
+    # -- life cycle -------------------------------------------------------------------
+    def open(self):
+        """Create the bag directory and storage file; raise :class:`BagError` on failure."""
+        error = check_bag_name(self.path.name) or check_storage(self.storage, self.compression)
+        if error:
+            raise BagError(error)
+        if self.path.exists():
+            raise BagError(f'{self.path} exists already; it is never overwritten, '
+                           'choose another name')
+        parent = self.path.parent
+        try:
+            parent.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise BagError(f'cannot create the bag directory {parent}: {err.strerror or err}'
+                           '; set an existing writable output directory') from err
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise BagError(f'the bag directory {parent} is not writable; '
+                           'set a writable output directory')
+        writer = Writer(self.path, version=9, storage_plugin=STORAGES[self.storage])
+        if self.compression == 'zstd':
+            mode = (CompressionMode.STORAGE if self.storage == 'mcap'
+                    else CompressionMode.MESSAGE)
+            writer.set_compression(mode, CompressionFormat.ZSTD)
+        self.started = _utc_now()
+        try:
+            writer.open()
+            self._writer = writer
+            self._write_sidecar('recording')
+        except (OSError, WriterError) as err:
+            self._writer = None
+            raise BagError(f'cannot create bag {self.path}: {_reason(err)}') from err
+        return self
+
+    def add_topic(self, topic, msgtype, offered_qos=()):
+        """Register ``topic`` of type ``msgtype`` ('pkg/msg/Name') with offered QoS dicts.
+
+        The message definition comes from the shared typestore; a type it does not know
+        raises :class:`BagError` naming it.
+        """
+        if topic in self.topics:
+            return self.topics[topic]
+        store = typestore()
+        if msgtype not in store.fielddefs:
+            raise BagError(f'type {msgtype} of {topic} is unknown to the typestore; '
+                           'its definition cannot be stored')
+        qos = [q if isinstance(q, Qos) else qos_from_dict(q) for q in offered_qos]
+        try:
+            conn = self._writer.add_connection(topic, msgtype, typestore=store,
+                                               offered_qos_profiles=qos)
+        except (OSError, WriterError) as err:
+            raise BagError(f'cannot add {topic} to {self.path}: {_reason(err)}') from err
+        stats = TopicStats(msgtype, conn)
+        self.topics[topic] = stats
+        return stats
+
+    def write(self, topic, timestamp_ns, data):
+        """Append one serialized message (``bytes``) received at ``timestamp_ns``."""
+        stats = self.topics[topic]
+        try:
+            self._writer.write(stats.connection, timestamp_ns, data)
+        except OSError as err:
+            raise BagError(f'writing {self.path} failed: {_reason(err)}') from err
+        stats.count += 1
+        self.message_count += 1
+        if self.first_ns is None or timestamp_ns < self.first_ns:
+            self.first_ns = timestamp_ns
+        if self.last_ns is None or timestamp_ns > self.last_ns:
+            self.last_ns = timestamp_ns
+
+    def flush(self):
+        """Make everything written so far survive a SIGKILL (and, with fsync, power loss)."""
+        storage = getattr(self._writer, 'storage', None)
+        if storage is None:
+            return
+        try:
+            if self.storage == 'mcap':
+                if storage.chunk.bio.tell():
+                    storage.close_chunk()
+                storage.bio.flush()
+                if self.fsync:
+                    os.fsync(storage.bio.fileno())
+            else:
+                storage.conn.commit()
+        except OSError as err:
+            raise BagError(f'writing {self.path} failed: {_reason(err)}') from err
+
+    @property
+    def duration(self):
+        """Seconds between the first and the last message."""
+        if self.first_ns is None:
+            return 0.0
+        return (self.last_ns - self.first_ns) * 1e-9
+
+    def close(self):
+        """Write the index, metadata.yaml and the completed sidecar; idempotent."""
+        if self._writer is None or self.closed:
+            return
+        self.closed = True
+        for key, value in custom_data(self.demo_metadata('complete')).items():
+            self._writer.set_custom_data(key, value)
+        try:
+            self._writer.close()
+            self._write_sidecar('complete')
+        except (OSError, WriterError) as err:
+            raise BagError(f'closing {self.path} failed: {_reason(err)}') from err
+
+    # -- metadata ---------------------------------------------------------------------
+    def demo_metadata(self, status):
+        """Return the sidecar contents for ``status`` (recording | complete)."""
+        meta = dict(self.metadata)
+        demo = {
+            'name': self.path.name,
+            'status': status,
+            'graspil_ros_version': __version__,
+            'started': self.started,
+            'storage': self.storage,
+            'compression': self.compression,
+            'host': socket.gethostname(),
+            'software': software_versions(),
+        }
+        if status != 'recording':
+            demo['stopped'] = _utc_now()
+            demo['message_count'] = self.message_count
+            demo['duration'] = round(self.duration, 6)
+            demo['topics'] = {t: s.count for t, s in self.topics.items()}
+        demo['metadata'] = {str(k): v for k, v in meta.items()}
+        return demo
+
+    def _write_sidecar(self, status):
+        write_yaml_atomic(self.path / SIDECAR, self.demo_metadata(status))
+        if self.fsync:
+            fd = os.open(self.path, os.O_RDONLY)
+            try:
+                os.fsync(fd)
+            finally:
+                os.close(fd)
+
+
+def _reason(err):
+    if isinstance(err, OSError) and err.strerror:
+        text = err.strerror
+        if err.errno == 28:
+            text += ' (the disk is full; free space or choose another output directory)'
+        return text
+    return str(err)

@@ -1,0 +1,471 @@
+"""``recorder``: record demonstrations into rosbag2 bags, one bag per demonstration.
+
+Subscriptions are raw (serialized CDR goes straight into the bag, nothing is deserialised)
+and are made as soon as a configured topic appears in the graph, with the QoS its
+publishers offer (reliable only if every publisher is, as ``ros2 bag record`` does), so a
+recording starts without discovery delay. Services:
+
+* ``~/start`` (graspil_interfaces/StartRecording): open ``<output_dir>/<name>`` and record;
+  the metadata (operator, object radius and mass, free key/values) and the software
+  version travel with the bag. Metadata keys ``storage`` and ``compression`` override the
+  parameters for this bag.
+* ``~/stop`` (graspil_interfaces/StopRecording): close the bag; returns path, count,
+  duration.
+* ``~/split`` (std_srvs/Trigger): close the running bag and, without losing a message,
+  continue in a new bag ``<name>_<k>`` with the same metadata (next demonstration).
+
+Everything written is flushed every ``flush_period`` (<= 1 s), so a SIGKILL loses at most
+that much; bags left incomplete by a crash are recovered when the node starts
+(``recover_on_start``) or by ``graspil reindex``. Bad requests (start while recording,
+stop while idle, unsafe names, unknown storage, unwritable directory, full disk) answer
+``success=false`` with what to change, and the node keeps running. Health goes to
+``/diagnostics``.
+"""
+
+from datetime import datetime, timezone
+from functools import partial
+import importlib
+import os
+from pathlib import Path
+import shutil
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+)
+from std_srvs.srv import Trigger
+
+from graspil_interfaces.srv import StartRecording, StopRecording
+from graspil_ros.bags.recover import is_complete, recover, RecoverError
+from graspil_ros.bags.writer import (
+    BagError,
+    BagWriter,
+    check_bag_name,
+    check_storage,
+    COMPRESSIONS,
+    STORAGES,
+)
+from graspil_ros.ros.params import declare, Param
+from graspil_ros.ros.qos import RELIABLE
+from graspil_ros.ros.run import run_node
+
+#: The demonstration topics (the brief's list): glove, palm, sim state, contacts,
+#: tension, fingertip forces, sphere pose.
+DEFAULT_TOPICS = (
+    '/cyberglove/joint_states',
+    '/hand_sim/palm_pose',
+    '/hand_sim/joint_states',
+    '/hand_sim/contacts',
+    '/hand_sim/tension',
+    '/hand_sim/fingertip_forces',
+    '/hand_sim/object_pose',
+)
+
+PARAMS = [
+    Param('output_dir', 'bags', 'directory that receives one bag directory per '
+          'demonstration (created if missing; ~ is expanded)'),
+    Param('topics', list(DEFAULT_TOPICS), 'absolute names of the topics to record'),
+    Param('storage', 'mcap', 'rosbag2 storage plugin', choices=tuple(STORAGES)),
+    Param('compression', 'none', 'zstd: MCAP chunk compression (sqlite3: per message)',
+          choices=COMPRESSIONS),
+    Param('flush_period', 0.5, 's between flushes to disk; a SIGKILL loses at most this',
+          low=0.05, high=1.0),
+    Param('fsync', False, 'also fsync at every flush (survives power loss, slower)'),
+    Param('qos_depth', 1000, 'history depth of the recording subscriptions', low=1,
+          high=1000000),
+    Param('discovery_period', 0.5, 's between looks for configured topics that have not '
+          'appeared yet', low=0.05, high=10.0),
+    Param('min_free_space', 50.0, 'MB that must be free in output_dir for ~/start',
+          low=0.0),
+    Param('recover_on_start', True, 'recover incomplete bags in output_dir at start-up'),
+    Param('batch_take', True, 'take every waiting message of every topic in one callback '
+          '(false: one executor callback per message, as plain rclpy does)'),
+    Param('diagnostics_period', 1.0, 's between /diagnostics reports', low=0.1,
+          high=60.0),
+]
+
+
+def message_class(msgtype):
+    """Import the Python class of ``pkg/msg/Name``."""
+    pkg, kind, name = msgtype.split('/')
+    return getattr(importlib.import_module(f'{pkg}.{kind}'), name)
+
+
+def qos_dict(profile):
+    """Offered QoS of a publisher as the plain dict stored in the bag's metadata."""
+    def ns(duration):
+        return int(duration.nanoseconds)
+    return {
+        'history': profile.history.name.lower(),
+        'depth': int(profile.depth),
+        'reliability': profile.reliability.name.lower(),
+        'durability': profile.durability.name.lower(),
+        'deadline': ns(profile.deadline),
+        'lifespan': ns(profile.lifespan),
+        'liveliness': profile.liveliness.name.lower(),
+        'liveliness_lease_duration': ns(profile.liveliness_lease_duration),
+        'avoid_ros_namespace_conventions': bool(profile.avoid_ros_namespace_conventions),
+    }
+
+
+def adapted_qos(offered, depth):
+    """Subscription QoS that matches every offered profile (rosbag2's adaptive QoS)."""
+    reliable = bool(offered) and all(
+        q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
+    latched = bool(offered) and all(
+        q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=depth,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+class _Topic:
+    """A subscribed topic."""
+
+    def __init__(self, name, msgtype, sub, offered):
+        self.name = name
+        self.msgtype = msgtype
+        self.sub = sub
+        self.offered = offered
+        self.received = 0
+
+
+class Recorder(Node):
+    """Raw subscriptions into one rosbag2 bag per demonstration."""
+
+    def __init__(self):
+        super().__init__('recorder')
+        self.p = declare(self, PARAMS)
+        self._topics = {}
+        self._writer = None
+        self._failure = None          # text of a write failure of the running bag
+        self._failed_writer = None
+        self._base_name = None
+        self._request_meta = {}
+        self._split_index = 1
+        self._last_skipped = {}
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.create_service(StartRecording, '~/start', self._on_start)
+        self.create_service(StopRecording, '~/stop', self._on_stop)
+        self.create_service(Trigger, '~/split', self._on_split)
+        self._diag = self.create_publisher(DiagnosticArray, '/diagnostics', RELIABLE)
+        self.create_timer(self.p.flush_period, self._flush)
+        self.create_timer(self.p.discovery_period, self._discover)
+        self.create_timer(self.p.diagnostics_period, self._publish_diagnostics)
+        if self.p.recover_on_start:
+            self._recover_incomplete()
+        self._discover()
+        self.get_logger().info(
+            f'recording {len(self.p.topics)} topics into {self._output_dir()} '
+            f'({self.p.storage}, compression {self.p.compression}); call ~/start')
+
+    # -- parameters -------------------------------------------------------------------
+    def _on_set_parameters(self, params):
+        for param in params:
+            if param.name == 'storage' and param.value not in STORAGES:
+                return SetParametersResult(successful=False, reason=check_storage(param.value))
+            if param.name == 'compression' and param.value not in COMPRESSIONS:
+                return SetParametersResult(
+                    successful=False, reason=check_storage('mcap', param.value))
+        for param in params:
+            if param.name in ('storage', 'compression', 'output_dir', 'min_free_space',
+                              'fsync'):
+                setattr(self.p, param.name, param.value)
+        return SetParametersResult(successful=True)
+
+    def _output_dir(self):
+        return Path(os.path.expanduser(self.p.output_dir))
+
+    # -- discovery and subscriptions ------------------------------------------------------
+    def _discover(self):
+        wanted = [t for t in self.p.topics if t not in self._topics]
+        if not wanted:
+            return
+        available = dict(self.get_topic_names_and_types())
+        for topic in wanted:
+            types = available.get(topic)
+            if not types:
+                continue
+            msgtype = types[0]
+            infos = self.get_publishers_info_by_topic(topic)
+            if not infos:
+                continue
+            try:
+                cls = message_class(msgtype)
+            except (ImportError, AttributeError, ValueError):
+                if self._last_skipped.get(topic) != msgtype:
+                    self.get_logger().error(f'{topic}: type {msgtype} cannot be imported; '
+                                            'not recorded')
+                    self._last_skipped[topic] = msgtype
+                continue
+            offered = [i.qos_profile for i in infos]
+            qos = adapted_qos(offered, self.p.qos_depth)
+            sub = self.create_subscription(cls, topic, partial(self._on_message, topic), qos,
+                                           raw=True)
+            entry = _Topic(topic, msgtype, sub, [qos_dict(q) for q in offered])
+            self._topics[topic] = entry
+            self.get_logger().info(
+                f'subscribed to {topic} ({msgtype}, {qos.reliability.name.lower()})')
+            if self._writer is not None:
+                self._add_topic(entry)
+
+    def _add_topic(self, entry):
+        try:
+            self._writer.add_topic(entry.name, entry.msgtype, entry.offered)
+        except BagError as err:
+            self.get_logger().error(str(err))
+
+    # -- messages ---------------------------------------------------------------------
+    def _on_message(self, topic, raw, info):
+        self._store(self._topics[topic], raw, info)
+        if self.p.batch_take:
+            self._drain()
+
+    def _store(self, entry, raw, info):
+        entry.received += 1
+        writer = self._writer
+        if writer is None or entry.name not in writer.topics:
+            return
+        stamp = info.get('received_timestamp') or time.time_ns()
+        try:
+            writer.write(entry.name, stamp, raw)
+        except BagError as err:
+            self._fail(str(err))
+
+    def _drain(self):
+        """Take every message waiting on any subscription (one executor wake, many msgs)."""
+        for _ in range(64):
+            took = 0
+            for entry in list(self._topics.values()):
+                sub = entry.sub
+                with sub.handle:
+                    while True:
+                        got = sub.handle.take_message(sub.msg_type, True)
+                        if got is None:
+                            break
+                        self._store(entry, got[0], got[1])
+                        took += 1
+            if not took:
+                return
+
+    def _flush(self):
+        if self._writer is None:
+            return
+        try:
+            self._writer.flush()
+        except BagError as err:
+            self._fail(str(err))
+
+    def _fail(self, text):
+        """Stop writing after a failed write (disk full, ...); the node keeps running."""
+        writer, self._writer = self._writer, None
+        self._failure = (f'{text}; recording stopped, the bag {writer.path} keeps what was '
+                         'flushed (graspil reindex makes it readable)')
+        self.get_logger().error(self._failure)
+        try:
+            writer.close()
+        except Exception as err:  # noqa: BLE001 - the disk may refuse the close as well
+            self.get_logger().error(f'closing {writer.path} failed too: {err}')
+        self._failed_writer = writer
+
+    # -- services ---------------------------------------------------------------------
+    def _on_start(self, request, response):
+        response.success = False
+        if self._writer is not None:
+            response.message = (f'already recording {self._writer.path}; call ~/stop (or '
+                                '~/split) first')
+            response.bag_path = str(self._writer.path)
+            return response
+        meta = {kv.key: kv.value for kv in request.metadata}
+        name = request.name.strip() or datetime.now(timezone.utc).strftime(
+            'demo_%Y%m%d_%H%M%S')
+        storage = meta.get('storage', self.p.storage)
+        compression = meta.get('compression', self.p.compression)
+        error = check_bag_name(name) or check_storage(storage, compression)
+        if not error and (request.object_radius < 0 or request.object_mass < 0):
+            error = 'object_radius and object_mass must be >= 0 (0 = unknown)'
+        if error:
+            response.message = error
+            return response
+        metadata = {'operator': request.operator_name,
+                    'object_radius': float(request.object_radius),
+                    'object_mass': float(request.object_mass)}
+        metadata.update({k: v for k, v in meta.items() if k not in metadata})
+        ok, text = self._open(name, storage, compression, metadata)
+        response.success = ok
+        response.message = text
+        if ok:
+            response.bag_path = str(self._writer.path)
+            self._base_name = name
+            self._request_meta = (storage, compression, metadata)
+            self._split_index = 1
+        return response
+
+    def _open(self, name, storage, compression, metadata):
+        directory = self._output_dir()
+        path = directory / name
+        if path.exists():
+            return False, (f'{path} exists already; bags are never overwritten, choose '
+                           'another name')
+        try:
+            directory.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            return False, (f'cannot create the output directory {directory}: '
+                           f'{err.strerror or err}; set output_dir to a writable directory')
+        if not os.access(directory, os.W_OK | os.X_OK):
+            return False, (f'the output directory {directory} is not writable; set '
+                           'output_dir to a writable directory')
+        free = shutil.disk_usage(directory).free / 1e6
+        if free < self.p.min_free_space:
+            return False, (f'the disk of {directory} is full: {free:.1f} MB free, '
+                           f'min_free_space is {self.p.min_free_space:.1f} MB; free space '
+                           'or choose another output_dir')
+        writer = BagWriter(path, storage=storage, compression=compression,
+                           metadata=metadata, fsync=self.p.fsync)
+        try:
+            writer.open()
+            for entry in self._topics.values():
+                writer.add_topic(entry.name, entry.msgtype, self._offered(entry))
+        except BagError as err:
+            try:
+                writer.close()
+            except Exception:  # noqa: BLE001 - best effort after a failed open
+                pass
+            return False, str(err)
+        self._writer = writer
+        self._failure = None
+        missing = [t for t in self.p.topics if t not in self._topics]
+        text = f'recording {len(writer.topics)} topics into {path}'
+        if missing:
+            text += f'; not yet published (added when they appear): {missing}'
+        self.get_logger().info(text)
+        return True, text
+
+    def _offered(self, entry):
+        infos = self.get_publishers_info_by_topic(entry.name)
+        if infos:
+            entry.offered = [qos_dict(i.qos_profile) for i in infos]
+        return entry.offered
+
+    def _close_writer(self):
+        writer = self._writer
+        if self.p.batch_take:
+            self._drain()            # what already arrived belongs to this bag
+        self._writer = None
+        writer.close()
+        return writer
+
+    def _on_stop(self, request, response):
+        response.success = False
+        if self._writer is None:
+            if self._failure:
+                response.message = self._failure
+                response.bag_path = str(self._failed_writer.path)
+                response.message_count = self._failed_writer.message_count
+                self._failure = None
+            else:
+                response.message = 'not recording; call ~/start first'
+            return response
+        try:
+            writer = self._close_writer()
+        except BagError as err:
+            response.message = f'{err}; graspil reindex can still make it readable'
+            return response
+        response.success = True
+        response.bag_path = str(writer.path)
+        response.message_count = writer.message_count
+        response.duration = writer.duration
+        response.message = (f'{writer.message_count} messages in {writer.duration:.2f} s '
+                            f'written to {writer.path}')
+        self.get_logger().info(response.message)
+        return response
+
+    def _on_split(self, request, response):
+        response.success = False
+        if self._writer is None:
+            response.message = 'not recording; call ~/start first'
+            return response
+        storage, compression, metadata = self._request_meta
+        old = self._writer
+        names = (f'{self._base_name}_{k}' for k in range(self._split_index + 1, 100000))
+        name = next(n for n in names if not (old.path.parent / n).exists())
+        self._split_index = int(name.rsplit('_', 1)[1])
+        new = BagWriter(old.path.parent / name, storage=storage, compression=compression,
+                        metadata=dict(metadata, split_from=old.path.name),
+                        fsync=self.p.fsync)
+        try:
+            new.open()
+            for entry in self._topics.values():
+                new.add_topic(entry.name, entry.msgtype, self._offered(entry))
+        except BagError as err:
+            response.message = f'cannot split: {err}; still recording {old.path}'
+            return response
+        try:
+            self._close_writer()
+        except BagError as err:
+            self.get_logger().error(str(err))
+        self._writer = new
+        response.success = True
+        response.message = (f'closed {old.path} ({old.message_count} messages); now '
+                            f'recording {new.path}')
+        self.get_logger().info(response.message)
+        return response
+
+    # -- housekeeping -------------------------------------------------------------------
+    def _recover_incomplete(self):
+        directory = self._output_dir()
+        if not directory.is_dir():
+            return
+        for bag in sorted(p for p in directory.iterdir() if p.is_dir()):
+            if is_complete(bag) or not (list(bag.glob('*.mcap')) or list(bag.glob('*.db3'))):
+                continue
+            try:
+                result = recover(bag)
+                self.get_logger().warning(
+                    f'recovered the interrupted bag {bag}: {result.message_count} messages')
+            except (RecoverError, OSError) as err:
+                self.get_logger().error(f'cannot recover {bag}: {err}')
+
+    def _publish_diagnostics(self):
+        status = DiagnosticStatus(name=f'{self.get_name()}: recording',
+                                  hardware_id='graspil_recorder')
+        values = {'subscribed': ','.join(sorted(self._topics)),
+                  'waiting_for': ','.join(t for t in self.p.topics if t not in self._topics)}
+        if self._writer is not None:
+            status.level = DiagnosticStatus.OK
+            status.message = f'recording {self._writer.path.name}'
+            values.update(bag=str(self._writer.path),
+                          messages=str(self._writer.message_count),
+                          duration=f'{self._writer.duration:.3f}')
+        elif self._failure:
+            status.level = DiagnosticStatus.ERROR
+            status.message = self._failure
+        else:
+            status.level = DiagnosticStatus.OK
+            status.message = 'idle'
+        status.values = [KeyValue(key=k, value=v) for k, v in values.items()]
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self._diag.publish(msg)
+
+    def close(self):
+        """Close a running bag cleanly at shutdown (Ctrl-C gives a complete bag)."""
+        if self._writer is not None:
+            try:
+                writer = self._close_writer()
+                self.get_logger().info(f'closed {writer.path} at shutdown '
+                                       f'({writer.message_count} messages)')
+            except BagError as err:
+                self.get_logger().error(str(err))
+
+
+def main(args=None):
+    """Run the recorder node."""
+    return run_node(Recorder, args)

@@ -1,0 +1,68 @@
+"""SIGKILL the recorder mid-demonstration: the bag is readable and lost <= the last second."""
+
+import signal
+import time
+
+import pytest
+from rosbags.highlevel import AnyReader
+from test_recorder import Publishers, read_bag, start_recorder, start_request, TOPICS
+import yaml
+
+from graspil_interfaces.srv import StartRecording
+from graspil_ros.bags.recover import is_complete, recover
+
+pytestmark = pytest.mark.ros
+
+
+@pytest.mark.parametrize('storage,compression', [('mcap', 'zstd'), ('sqlite3', 'none')])
+def test_sigkill_leaves_a_readable_bag(ros_graph, tmp_path, storage, compression):
+    out = tmp_path / 'bags'
+    proc = start_recorder(ros_graph, out, storage=storage, compression=compression,
+                          flush_period=0.5)
+    pubs = Publishers(ros_graph)
+    pubs.wait_matched()
+    res = ros_graph.call(StartRecording, '/recorder/start',
+                         start_request('killed', operator='ana'))
+    assert res.success, res.message
+    pubs.run(2.5, hz=200.0)
+    proc.kill(signal.SIGKILL)          # mid-demonstration, publishers still running
+    killed_at = time.monotonic()
+    assert not proc.alive()
+    bag = out / 'killed'
+    assert not is_complete(bag), 'a killed recorder cannot have written metadata.yaml'
+
+    result = recover(bag)
+    assert result.recovered and result.message_count > 0
+    _, seqs = read_bag(bag)
+    for topic in TOPICS:
+        got = seqs[topic]
+        assert got == list(range(len(got))), f'{topic}: gap or disorder after recovery'
+        # everything published more than 1 s before the kill is in the bag
+        old_enough = sum(1 for t in pubs.times if t < killed_at - 1.0)
+        assert len(got) >= old_enough, (topic, len(got), old_enough)
+    with AnyReader([bag]) as reader:
+        assert reader.message_count == result.message_count
+    sidecar = yaml.safe_load((bag / 'graspil.yaml').read_text())
+    assert sidecar['status'] == 'recovered' and sidecar['metadata']['operator'] == 'ana'
+    info = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert info['custom_data']['graspil.metadata.operator'] == 'ana'
+    assert not recover(bag).recovered, 'a second recovery must change nothing'
+
+
+def test_restarted_recorder_recovers_and_refuses_the_name(ros_graph, tmp_path):
+    out = tmp_path / 'bags'
+    proc = start_recorder(ros_graph, out)
+    pubs = Publishers(ros_graph)
+    pubs.wait_matched()
+    assert ros_graph.call(StartRecording, '/recorder/start', start_request('k')).success
+    pubs.run(1.5)
+    proc.kill(signal.SIGKILL)
+    assert not is_complete(out / 'k')
+    # recover_on_start (the killed node's services may linger in the graph for a while,
+    # so wait for the new process's work rather than for its service names)
+    start_recorder(ros_graph, out)
+    assert ros_graph.spin_until(lambda: is_complete(out / 'k'), 20)
+    _, seqs = read_bag(out / 'k')
+    assert len(seqs[TOPICS[0]]) > 0
+    again = ros_graph.call(StartRecording, '/recorder/start', start_request('k'))
+    assert not again.success and 'never overwritten' in again.message
