@@ -1,0 +1,80 @@
+"""Gaussian Mixture Regression with the smoothing factor epsilon (paper section III-B).
+
+Each state k holds a joint Gaussian over time and space, mean ``[t_mu, s_mu]`` and
+covariance ``[[tt, ts], [st, ss]]``. Regression at time t:
+
+* per state, the linear function ``x_k(t) = s_mu + st (tt)^-1 (t - t_mu)``;
+* weights ``h_k(t) = N(t; t_mu_k, eps tt_k) / sum_j N(t; t_mu_j, eps tt_j)`` (the paper's
+  h_ik, with no state priors, eps the smoothing factor);
+* ``x(t) = sum_k h_k x_k(t)``.
+
+Beyond the paper, :func:`regress` also returns the covariance of x(t) under the mixture,
+``sum_k h_k (C_k + x_k x_k^T) - x x^T`` with ``C_k = ss - st tt^-1 ts`` the conditional
+covariance of state k (epsilon enters only the weights), and :func:`derivatives` gives
+the exact first and second time derivatives of the mean.
+"""
+
+import numpy as np
+
+
+def _parts(means, covars):
+    means = np.asarray(means, dtype=float)
+    covars = np.asarray(covars, dtype=float)
+    t_mu = means[:, 0]
+    tt = covars[:, 0, 0]
+    slope = covars[:, 1:, 0] / tt[:, None]          # (K, D) = st tt^-1
+    return t_mu, tt, means[:, 1:], slope
+
+
+def weights(t, means, covars, smoothing=1.0):
+    """Return the weights h_k(t), shape (len(t), K); every row sums to one."""
+    if not smoothing > 0:
+        raise ValueError(f'smoothing must be > 0, got {smoothing}')
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    t_mu, tt, _, _ = _parts(means, covars)
+    var = smoothing * tt
+    logn = -0.5 * (t[:, None] - t_mu) ** 2 / var - 0.5 * np.log(2.0 * np.pi * var)
+    logn -= logn.max(axis=1, keepdims=True)
+    h = np.exp(logn)
+    return h / h.sum(axis=1, keepdims=True)
+
+
+def regress(t, means, covars, smoothing=1.0, return_cov=False):
+    """Mean (len(t), D) of x given t, and its covariance (len(t), D, D) if asked."""
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    t_mu, _, s_mu, slope = _parts(means, covars)
+    h = weights(t, means, covars, smoothing)
+    dt = t[:, None] - t_mu                                    # (n, K)
+    xk = s_mu[None, :, :] + slope[None, :, :] * dt[:, :, None]  # (n, K, D)
+    x = np.einsum('nk,nkd->nd', h, xk)
+    if not return_cov:
+        return x
+    covars = np.asarray(covars, dtype=float)
+    ss = covars[:, 1:, 1:]
+    st = covars[:, 1:, 0]
+    cond = ss - st[:, :, None] * st[:, None, :] / covars[:, 0, 0][:, None, None]
+    D = x.shape[1]
+    cov = (h @ cond.reshape(len(cond), -1)).reshape(-1, D, D)
+    cov += np.einsum('nk,nkd,nke->nde', h, xk, xk)
+    cov -= x[:, :, None] * x[:, None, :]
+    return x, 0.5 * (cov + np.swapaxes(cov, 1, 2))
+
+
+def derivatives(t, means, covars, smoothing=1.0):
+    """Exact ``(x, dx/dt, d2x/dt2)`` of the regression mean, each (len(t), D)."""
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    t_mu, tt, s_mu, slope = _parts(means, covars)
+    h = weights(t, means, covars, smoothing)
+    var = smoothing * tt
+    dt = t[:, None] - t_mu
+    xk = s_mu[None] + slope[None] * dt[:, :, None]
+    d = -dt / var                                   # d/dt log N_k
+    dd = -1.0 / var                                 # d2/dt2 log N_k
+    dbar = (h * d).sum(axis=1, keepdims=True)
+    h1 = h * (d - dbar)
+    dbar1 = (h1 * d).sum(axis=1, keepdims=True) + (h * dd).sum(axis=1, keepdims=True)
+    h2 = h1 * (d - dbar) + h * (dd - dbar1)
+    x = np.einsum('nk,nkd->nd', h, xk)
+    x1 = np.einsum('nk,nkd->nd', h1, xk) + h @ slope
+    x2 = np.einsum('nk,nkd->nd', h2, xk) + 2.0 * (h1 @ slope)
+    return x, x1, x2

@@ -1,0 +1,339 @@
+"""Left-right Gaussian HMM: Baum-Welch over several demonstrations (paper section III-A-3).
+
+The model has K states, one full-covariance Gaussian per state over the D spatial
+dimensions, a start distribution and an upper bidiagonal transition matrix (state i stays
+with ``a_ii`` or moves on to i+1 with ``1 - a_ii``; the last state is absorbing). EM keeps
+that structure: transitions that start at zero stay zero.
+
+Numerics (scaled forward-backward, Rabiner's scaling):
+
+* Emission log-densities are computed once per iteration for every sample and state, from
+  one Cholesky factor per state (:func:`log_gaussian`).
+* Per sample, the largest log-density over the states is taken out before exponentiation
+  and added back into the log-likelihood, and every forward step is normalised by its sum
+  ``c_t``; ``log L = sum_t (log c_t + max_i log b_t(i))``.
+* All demonstrations advance together: arrays are time-major ``(T, E, K)``, shorter
+  demonstrations padded and masked, so the Python loop runs ``max T_e`` times per pass
+  and each step is a handful of numpy calls on an ``(E, K)`` block (the bidiagonal
+  transition matrix costs one small matrix product).
+* Emission log-densities of all K states come from one matrix product of the samples
+  with the stacked inverse Cholesky factors; the M-step's second moments from one
+  product of the responsibilities with the precomputed sample outer products (of the
+  centred data, against cancellation).
+* If a demonstration's forward sum underflows to zero (no reachable state explains a
+  sample within 1e-308 of the best one), that demonstration is redone in log space
+  (:func:`_forward_backward_log`), so the result stays finite.
+
+Covariance floor (documented, ``reg_covar``): after each M-step every covariance is
+expressed in units of the data's per-dimension standard deviation (a constant dimension
+uses a small fraction of the largest one) and eigenvalues below ``reg_covar`` are raised
+to it. Well-conditioned covariances are untouched (EM stays exact and monotone); a
+constant dimension or an exactly repeated demonstration fits instead of failing. A state
+that receives (almost) no responsibility keeps its previous parameters.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg import solve_triangular
+
+LOG_2PI = np.log(2.0 * np.pi)
+
+
+def log_gaussian(X, means, covars):
+    """Log-densities ``(N, K)`` of the rows of ``X`` (N, D) under K full Gaussians."""
+    X = np.asarray(X, dtype=float)
+    n, d = X.shape
+    K = len(means)
+    W = np.empty((d, K * d))
+    offset = np.empty(K * d)
+    const = np.empty(K)
+    for k, (mu, cov) in enumerate(zip(means, covars)):
+        L = np.linalg.cholesky(cov)
+        Linv = solve_triangular(L, np.eye(d), lower=True, check_finite=False)
+        W[:, k * d:(k + 1) * d] = Linv.T
+        offset[k * d:(k + 1) * d] = Linv @ mu
+        const[k] = -0.5 * d * LOG_2PI - np.log(np.diag(L)).sum()
+    y = X @ W                       # (N, K*D): L_k^-1 x for every state at once
+    y -= offset
+    y *= y
+    return const - 0.5 * y.reshape(n, K, d).sum(axis=2)
+
+
+def bidiagonal(stay):
+    """Return the K x K transition matrix with ``stay`` on the diagonal, ``1 - stay`` above."""
+    stay = np.asarray(stay, dtype=float)
+    A = np.diag(stay)
+    A[np.arange(len(stay) - 1), np.arange(1, len(stay))] = 1.0 - stay[:-1]
+    return A
+
+
+def check_left_right(transmat, atol=1e-12):
+    """Raise ValueError unless ``transmat`` is upper bidiagonal with rows summing to 1."""
+    A = np.asarray(transmat, dtype=float)
+    K = A.shape[0]
+    if A.shape != (K, K):
+        raise ValueError(f'transition matrix must be square, got {A.shape}')
+    band = np.eye(K, dtype=bool) | np.eye(K, k=1, dtype=bool)
+    if np.any(np.abs(A[~band]) > atol) or np.any(A < -atol):
+        raise ValueError('transition matrix is not left-right (upper bidiagonal, >= 0)')
+    if not np.allclose(A.sum(axis=1), 1.0, atol=1e-9):
+        raise ValueError('transition matrix rows must sum to one')
+
+
+@dataclass
+class Batch:
+    """Demonstrations stacked time-major: ``X`` (Tmax, E, D), ``mask`` (Tmax, E)."""
+
+    X: np.ndarray
+    lengths: np.ndarray
+    mask: np.ndarray = field(init=False)
+
+    def __post_init__(self):
+        self.mask = np.arange(self.X.shape[0])[:, None] < self.lengths[None, :]
+
+    @classmethod
+    def from_list(cls, sequences):
+        """Pad a list of (T_e, D) arrays with each one's last sample."""
+        seqs = [np.asarray(s, dtype=float) for s in sequences]
+        lengths = np.array([len(s) for s in seqs])
+        tmax = int(lengths.max())
+        X = np.empty((tmax, len(seqs), seqs[0].shape[1]))
+        for e, s in enumerate(seqs):
+            X[:len(s), e] = s
+            X[len(s):, e] = s[-1]
+        return cls(X, lengths)
+
+    @property
+    def flat(self):
+        """All samples (padding included) as one (Tmax * E, D) array, time-major."""
+        return self.X.reshape(-1, self.X.shape[2])
+
+
+@dataclass
+class EStep:
+    """Posteriors of one E-step."""
+
+    gamma: np.ndarray        # (Tmax, E, K), zero on padding
+    stay: np.ndarray         # (K,) expected i -> i transitions
+    move: np.ndarray         # (K-1,) expected i -> i+1 transitions
+    log_likelihood: float
+    per_demo: np.ndarray     # (E,) log-likelihood of each demonstration
+
+
+def forward_backward(logb, lengths, startprob, stay):
+    """Scaled forward-backward on a bidiagonal chain for all demonstrations at once.
+
+    ``logb`` (Tmax, E, K) emission log-densities, ``lengths`` (E,), ``startprob`` (K,),
+    ``stay`` (K,) the diagonal of the transition matrix. Returns an :class:`EStep`.
+    """
+    T, E, K = logb.shape
+    mask = np.arange(T)[:, None] < lengths[None, :]
+    peak = logb.max(axis=2)
+    b = np.exp(logb - peak[:, :, None])
+    A = bidiagonal(stay)
+    AT = np.ascontiguousarray(A.T)
+    ones = np.ones(K)
+    alpha = np.empty((T, E, K))
+    beta = np.empty((T, E, K))
+    scale = np.empty((T, E))
+    tmp = np.empty((E, K))
+    # A sum that underflows to zero gives nan from there on for that demonstration only
+    # (demonstrations are independent rows); those are redone in log space below.
+    with np.errstate(invalid='ignore', divide='ignore', over='ignore'):
+        np.multiply(startprob[None, :], b[0], out=tmp)
+        np.matmul(tmp, ones, out=scale[0])
+        np.divide(tmp, scale[0, :, None], out=alpha[0])
+        for t in range(1, T):
+            np.matmul(alpha[t - 1], A, out=tmp)
+            tmp *= b[t]
+            c = scale[t]
+            np.matmul(tmp, ones, out=c)
+            np.divide(tmp, c[:, None], out=alpha[t])
+        bad = ~np.all((scale > 0) | ~mask, axis=0) | ~np.all(np.isfinite(alpha), axis=(0, 2))
+        beta[T - 1] = 1.0
+        last = lengths - 1
+        tail = int(last.min())
+        for t in range(T - 2, -1, -1):
+            np.multiply(b[t + 1], beta[t + 1], out=tmp)
+            tmp /= scale[t + 1, :, None]
+            np.matmul(tmp, AT, out=beta[t])
+            if t >= tail:
+                beta[t, t >= last] = 1.0
+        gamma = alpha * beta
+        gamma *= mask[:, :, None]
+        gamma[:, bad] = 0.0
+        norm = gamma.sum(axis=2, keepdims=True)
+        norm[norm == 0] = 1.0
+        gamma /= norm
+        nxt = b[1:] * beta[1:]
+        nxt /= scale[1:, :, None]
+        nxt *= mask[1:, :, None]
+        stay_e = np.einsum('tek,tek->ek', alpha[:-1], nxt) * stay
+        move_e = np.einsum('tek,tek->ek', alpha[:-1, :, :-1], nxt[:, :, 1:]) * (1.0 - stay[:-1])
+        per_demo = np.where(mask, np.log(scale) + peak, 0.0).sum(axis=0)
+    for e in np.flatnonzero(bad):
+        g, stay_e[e], move_e[e], per_demo[e] = _forward_backward_log(
+            logb[:lengths[e], e], startprob, stay)
+        gamma[:, e] = 0.0
+        gamma[:lengths[e], e] = g
+    return EStep(gamma, stay_e.sum(axis=0), move_e.sum(axis=0), float(per_demo.sum()),
+                 per_demo)
+
+
+def _logsumexp2(x, y):
+    m = np.maximum(x, y)
+    with np.errstate(invalid='ignore'):
+        out = m + np.log(np.exp(x - m) + np.exp(y - m))
+    return np.where(np.isneginf(m), -np.inf, out)
+
+
+def _forward_backward_log(logb, startprob, stay):
+    """Log-space pass for one demonstration: ``(gamma, stay counts, move counts, ll)``."""
+    T, K = logb.shape
+    with np.errstate(divide='ignore'):
+        ls, lm, lpi = np.log(stay), np.log(1.0 - stay[:-1]), np.log(startprob)
+    la = np.empty((T, K))
+    la[0] = lpi + logb[0]
+    for t in range(1, T):
+        moved = np.full(K, -np.inf)
+        moved[1:] = la[t - 1, :-1] + lm
+        la[t] = _logsumexp2(la[t - 1] + ls, moved) + logb[t]
+    lb = np.zeros((T, K))
+    for t in range(T - 2, -1, -1):
+        nb = lb[t + 1] + logb[t + 1]
+        moved = np.full(K, -np.inf)
+        moved[:-1] = nb[1:] + lm
+        lb[t] = _logsumexp2(nb + ls, moved)
+    top = la[-1].max()
+    ll = top + np.log(np.exp(la[-1] - top).sum())
+    g = np.exp(la + lb - ll)
+    g /= g.sum(axis=1, keepdims=True)
+    nb = lb[1:] + logb[1:]
+    s_new = np.exp(la[:-1] + ls + nb - ll).sum(axis=0)
+    m_new = np.exp(la[:-1, :-1] + lm + nb[:, 1:] - ll).sum(axis=0)
+    return g, s_new, m_new, ll
+
+
+def covariance_scale(X):
+    """Per-dimension scale used by the covariance floor: std, constant dims get a floor."""
+    std = np.asarray(X, dtype=float).std(axis=0)
+    top = std.max() if std.size and std.max() > 0 else 1.0
+    return np.maximum(std, 1e-3 * top)
+
+
+def floor_covariance(cov, scale, reg_covar):
+    """Raise the eigenvalues of ``cov`` below ``reg_covar`` (in units of ``scale``)."""
+    if reg_covar <= 0:
+        return cov
+    s = np.outer(scale, scale)
+    w, V = np.linalg.eigh(cov / s)
+    if w.min() >= reg_covar:
+        return cov
+    w = np.maximum(w, reg_covar)
+    out = (V * w) @ V.T * s
+    return 0.5 * (out + out.T)
+
+
+@dataclass
+class FitResult:
+    """Parameters and diagnostics of :func:`baum_welch`."""
+
+    startprob: np.ndarray
+    transmat: np.ndarray
+    means: np.ndarray
+    covars: np.ndarray
+    history: list
+    n_iter: int
+    converged: bool
+    final: EStep
+
+
+def e_step(batch, startprob, stay, means, covars):
+    """Emission log-densities then forward-backward; return an :class:`EStep`."""
+    T, E, _ = batch.X.shape
+    logb = log_gaussian(batch.flat, means, covars).reshape(T, E, len(means))
+    return forward_backward(logb, batch.lengths, startprob, stay)
+
+
+class Moments:
+    """Centred samples and their outer products, computed once per fit for the M-step."""
+
+    def __init__(self, batch):
+        X = batch.flat
+        self.center = X[batch.mask.ravel()].mean(axis=0)
+        self.Xc = X - self.center
+        D = X.shape[1]
+        self.outer = (self.Xc[:, :, None] * self.Xc[:, None, :]).reshape(len(X), D * D)
+
+
+def m_step(batch, est, means, covars, scale, reg_covar, moments=None, min_weight=1e-8):
+    """Maximise the expected log-likelihood; return ``(startprob, stay, means, covars)``."""
+    T, E, K = est.gamma.shape
+    moments = moments or Moments(batch)
+    D = moments.Xc.shape[1]
+    G = est.gamma.reshape(T * E, K)
+    startprob = est.gamma[0].sum(axis=0)
+    startprob = startprob / startprob.sum()
+    weight = G.sum(axis=0)
+    total = est.stay + np.append(est.move, 0.0)
+    stay = np.ones(K)
+    ok = total[:-1] > 0
+    stay[:-1][ok] = est.stay[:-1][ok] / total[:-1][ok]
+    first = G.T @ moments.Xc                     # (K, D)
+    second = (G.T @ moments.outer).reshape(K, D, D)
+    new_means = means.copy()
+    new_covars = covars.copy()
+    for k in range(K):
+        if weight[k] <= min_weight:
+            continue
+        mu_c = first[k] / weight[k]
+        cov = second[k] / weight[k] - np.outer(mu_c, mu_c)
+        cov = 0.5 * (cov + cov.T)
+        new_means[k] = mu_c + moments.center
+        new_covars[k] = floor_covariance(cov, scale, reg_covar)
+    return startprob, stay, new_means, new_covars
+
+
+def baum_welch(sequences, startprob, transmat, means, covars, n_iter=100, tol=1e-4,
+               reg_covar=1e-6, callback=None):
+    """Fit a left-right HMM to ``sequences`` (list of (T_e, D)) from the given start.
+
+    Runs at most ``n_iter`` EM iterations; stops early when the log-likelihood improves by
+    less than ``tol`` nats per sample (``tol <= 0`` runs all iterations).
+    ``callback(iteration, log_likelihood)`` is called after every E-step. A last E-step
+    with the final parameters gives ``final`` (its log-likelihood is that of the returned
+    parameters). ``history[i]`` is the log-likelihood of the parameters before M-step i.
+    """
+    batch = sequences if isinstance(sequences, Batch) else Batch.from_list(sequences)
+    check_left_right(transmat)
+    startprob = np.asarray(startprob, dtype=float).copy()
+    stay = np.diag(np.asarray(transmat, dtype=float)).copy()
+    means = np.asarray(means, dtype=float).copy()
+    covars = np.asarray(covars, dtype=float).copy()
+    scale = covariance_scale(batch.X[batch.mask])
+    moments = Moments(batch)
+    n_samples = int(batch.lengths.sum())
+    history = []
+    converged = False
+    it = 0
+    est = None
+    for it in range(1, n_iter + 1):
+        est = e_step(batch, startprob, stay, means, covars)
+        history.append(est.log_likelihood)
+        if callback is not None:
+            callback(it, est.log_likelihood)
+        if (tol > 0 and len(history) >= 2
+                and history[-1] - history[-2] < tol * n_samples):
+            converged = True
+            break
+        startprob, stay, means, covars = m_step(batch, est, means, covars, scale,
+                                                reg_covar, moments)
+    else:
+        est = None
+    if est is None:
+        est = e_step(batch, startprob, stay, means, covars)
+    if not np.isfinite(est.log_likelihood):
+        raise ValueError('the HMM log-likelihood is not finite; check the data for outliers')
+    return FitResult(startprob, bidiagonal(stay), means, covars, history, it, converged,
+                     est)

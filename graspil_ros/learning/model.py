@@ -1,0 +1,407 @@
+"""SkillModel: the paper's HMM abstraction + GMR regression, in scikit-learn style.
+
+>>> model = SkillModel(n_states=11, align='dtw').fit(demos)      # doctest: +SKIP
+>>> x = model.predict(t, smoothing=1.0)                            # doctest: +SKIP
+>>> x, cov = model.predict(t, smoothing=2.0, return_cov=True)      # doctest: +SKIP
+>>> model.save('grasp.npz'); SkillModel.load('grasp.npz')          # doctest: +SKIP
+
+``demos`` is a list of arrays of shape ``(T_i, 1 + D)``: time (s, or any unit used
+consistently) in column 0. Fitting: alignment (:mod:`.alignment`), k-means
+initialisation (:mod:`.initialisation`), Baum-Welch (:mod:`.hmm`); then, from the
+responsibilities gamma of a last E-step, each state's joint Gaussian over (t, s): temporal
+mean, tt and ts blocks (and the spatial mean and ss block from the same gamma, so the
+regression is exactly consistent). ``n_states=0`` (or None) chooses the topology by
+``selection='bic'`` or ``'cv'`` (:mod:`.topology`).
+
+Files: ``save`` writes an ``.npz`` of plain float arrays plus a JSON header (format name,
+format version, hyper-parameters, dimension names and types, a SHA-256 of every array);
+``load`` reads it with ``allow_pickle=False`` and checks all of it, so a tampered file or
+one of another version fails with :class:`ModelFormatError` and nothing is executed.
+"""
+
+from dataclasses import dataclass
+import hashlib
+import json
+from pathlib import Path
+
+import numpy as np
+
+from graspil_ros.learning import alignment, gmr, hmm, initialisation, topology
+
+FORMAT = 'graspil_ros.skill_model'
+FORMAT_VERSION = 1
+SELECTIONS = ('bic', 'cv')
+_ARRAYS = ('startprob', 'transmat', 'means', 'covars', 'gmm_means', 'gmm_covars',
+           'history')
+
+
+class ModelFormatError(ValueError):
+    """A model file is not a valid graspil skill model of this format version."""
+
+
+@dataclass
+class _Fitted:
+    """Result of one fit at a fixed number of states (used by topology selection)."""
+
+    hmm: hmm.FitResult
+    gmm_means: np.ndarray
+    gmm_covars: np.ndarray
+    log_likelihood: float
+
+    def predict(self, t, smoothing=1.0):
+        return gmr.regress(t, self.gmm_means, self.gmm_covars, smoothing)
+
+
+def check_demonstrations(demos, names=None, types=None, min_demos=2):
+    """Validate ``demos``; return them as float arrays. ValueError says what to change."""
+    if demos is None or len(demos) == 0:
+        raise ValueError('no demonstrations given')
+    if len(demos) < min_demos:
+        raise ValueError(f'need at least {min_demos} demonstrations, got {len(demos)}; '
+                         'record more demonstrations')
+    out = []
+    width = None
+    for e, d in enumerate(demos):
+        d = np.asarray(d, dtype=float)
+        if d.ndim != 2 or d.shape[1] < 2:
+            raise ValueError(f'demonstration {e} has shape {d.shape}; expected (T, 1 + D) '
+                             'with time in column 0')
+        if width is None:
+            width = d.shape[1]
+        elif d.shape[1] != width:
+            raise ValueError(f'demonstration {e} has {d.shape[1] - 1} dimensions, '
+                             f'demonstration 0 has {width - 1}: all must match')
+        bad = ~np.isfinite(d)
+        if bad.any():
+            row, col = np.argwhere(bad)[0]
+            raise ValueError(f'demonstration {e} has a non-finite value (NaN or inf) at '
+                             f'sample {row}, column {col}; clean or drop it')
+        if len(d) < 2 or np.any(np.diff(d[:, 0]) <= 0):
+            raise ValueError(f'demonstration {e}: time (column 0) must strictly increase '
+                             'over at least 2 samples')
+        out.append(d)
+    D = width - 1
+    for label, seq in (('names', names), ('types', types)):
+        if seq is not None and len(seq) != D:
+            raise ValueError(f'{len(seq)} dimension {label} for {D} dimensions')
+    return out
+
+
+def _joint_gaussians(points, gamma, reg_covar):
+    """Per-state mean (K, 1+D) and covariance (K, 1+D, 1+D) of (t, s) under gamma.
+
+    The ts block is kept exactly; tt is floored relative to the time span and the
+    conditional spatial covariance ``ss - st tt^-1 ts`` by :func:`hmm.floor_covariance`.
+    """
+    K = gamma.shape[1]
+    n_dim = points.shape[1]
+    means = np.empty((K, n_dim))
+    covars = np.empty((K, n_dim, n_dim))
+    scale = hmm.covariance_scale(points[:, 1:])
+    span = np.ptp(points[:, 0])
+    weight = gamma.sum(axis=0)
+    for k in range(K):
+        g = gamma[:, k]
+        mu = g @ points / weight[k]
+        diff = points - mu
+        cov = (diff * g[:, None]).T @ diff / weight[k]
+        cov = 0.5 * (cov + cov.T)
+        tt = max(cov[0, 0], (1e-6 * span) ** 2)
+        st = cov[1:, 0]
+        cond = cov[1:, 1:] - np.outer(st, st) / tt
+        cond = hmm.floor_covariance(0.5 * (cond + cond.T), scale, max(reg_covar, 1e-12))
+        cov[0, 0] = tt
+        cov[1:, 1:] = cond + np.outer(st, st) / tt
+        means[k], covars[k] = mu, cov
+    return means, covars
+
+
+class SkillModel:
+    """Left-right HMM + GMR skill model (paper section III).
+
+    Parameters
+    ----------
+    n_states : int
+        Number of HMM states; 0 or None chooses it by ``selection``.
+    align : str
+        ``'none'``, ``'time_scale'`` or ``'dtw'`` (section III-A-1).
+    smoothing : float
+        Default GMR smoothing factor epsilon for :meth:`predict`.
+    n_iter, tol : int, float
+        EM iteration limit and stopping threshold (log-likelihood gain per sample, nats).
+    reg_covar : float
+        Covariance floor: smallest eigenvalue, in units of each dimension's std (see
+        :mod:`.hmm`).
+    selection : str
+        ``'bic'`` or ``'cv'`` (cross-validated reproduction error) when n_states is 0.
+    min_states, max_states : int
+        Candidate range of the automatic selection.
+    dtw_window : int or None
+        Optional Sakoe-Chiba band of the DTW, in samples.
+    """
+
+    def __init__(self, n_states=11, align='dtw', smoothing=1.0, n_iter=100, tol=1e-4,
+                 reg_covar=1e-6, selection='bic', min_states=2, max_states=12,
+                 dtw_window=None):
+        self.n_states = n_states
+        self.align = align
+        self.smoothing = smoothing
+        self.n_iter = n_iter
+        self.tol = tol
+        self.reg_covar = reg_covar
+        self.selection = selection
+        self.min_states = min_states
+        self.max_states = max_states
+        self.dtw_window = dtw_window
+
+    # -- fitting ----------------------------------------------------------------------
+    def _check_params(self):
+        if self.align not in alignment.ALIGNMENTS:
+            raise ValueError(f'unknown align {self.align!r}; use one of '
+                             f'{list(alignment.ALIGNMENTS)}')
+        if self.selection not in SELECTIONS:
+            raise ValueError(f'unknown selection {self.selection!r}; use one of '
+                             f'{list(SELECTIONS)}')
+        if self.n_states is not None and (int(self.n_states) != self.n_states
+                                          or self.n_states < 0):
+            raise ValueError(f'n_states must be a non-negative integer, got {self.n_states}')
+        if not self.smoothing > 0:
+            raise ValueError(f'smoothing must be > 0, got {self.smoothing}')
+        if int(self.n_iter) < 1:
+            raise ValueError(f'n_iter must be >= 1, got {self.n_iter}')
+        if self.reg_covar < 0:
+            raise ValueError(f'reg_covar must be >= 0, got {self.reg_covar}')
+
+    def _fit_fixed(self, demos, n_states, callback=None):
+        init = initialisation.initial_parameters(demos, n_states, self.reg_covar)
+        res = hmm.baum_welch([d[:, 1:] for d in demos], *init, n_iter=int(self.n_iter),
+                             tol=self.tol, reg_covar=self.reg_covar, callback=callback)
+        batch_t = hmm.Batch.from_list(demos)
+        mask = batch_t.mask.ravel()
+        points = batch_t.flat[mask]
+        gamma = res.final.gamma.reshape(-1, n_states)[mask]
+        means, covars = _joint_gaussians(points, gamma, self.reg_covar)
+        return _Fitted(res, means, covars, res.final.log_likelihood)
+
+    def fit(self, demos, names=None, types=None, callback=None, progress=None):
+        """Learn from ``demos`` (list of (T_i, 1 + D) arrays, time in column 0).
+
+        ``names``/``types`` name and group the D dimensions (types drive the DTW
+        projection). ``callback(iteration, log_likelihood)`` is called during EM;
+        ``progress(text)`` receives stage messages. Returns self.
+        """
+        self._check_params()
+        demos = check_demonstrations(demos, names, types)
+        D = demos[0].shape[1] - 1
+        names = list(names) if names is not None else [f'x{j}' for j in range(D)]
+        types = list(types) if types is not None else ['value'] * D
+        say = progress or (lambda text: None)
+        say(f'aligning {len(demos)} demonstrations ({self.align})')
+        aligned = alignment.align(demos, self.align, types, self.dtw_window)
+        limit = topology.max_states(aligned)
+        scores = {}
+        if not self.n_states:
+            states = topology.candidates(aligned, self.min_states, self.max_states)
+            say(f'choosing the number of states by {self.selection} among {states}')
+            fit = self._fit_fixed
+            if self.selection == 'bic':
+                n_states, scores = topology.select_bic(aligned, states, fit, say)
+            else:
+                n_states, scores = topology.select_cv(aligned, states, fit,
+                                                      self.smoothing, say)
+        else:
+            n_states = int(self.n_states)
+            if n_states > limit:
+                raise ValueError(
+                    f'n_states={n_states} is larger than the data allows: the shortest '
+                    f'aligned demonstration has {min(len(d) for d in aligned)} samples, '
+                    f'so use at most {limit} states (or 0 to choose automatically)')
+        say(f'fitting a left-right HMM with {n_states} states')
+        fitted = self._fit_fixed(aligned, n_states, callback)
+        res = fitted.hmm
+        self.n_states_ = n_states
+        self.startprob_ = res.startprob
+        self.transmat_ = res.transmat
+        self.means_ = res.means
+        self.covars_ = res.covars
+        self.gmm_means_ = fitted.gmm_means
+        self.gmm_covars_ = fitted.gmm_covars
+        self.log_likelihood_ = float(fitted.log_likelihood)
+        self.history_ = np.asarray(res.history + [fitted.log_likelihood], dtype=float)
+        self.n_iter_ = res.n_iter
+        self.converged_ = bool(res.converged)
+        self.n_features_in_ = D
+        self.n_demonstrations_ = len(demos)
+        self.dimension_names_ = names
+        self.dimension_types_ = types
+        self.duration_ = float(np.mean([d[-1, 0] - d[0, 0] for d in aligned]))
+        self.selection_scores_ = {int(k): float(v) for k, v in scores.items()}
+        self.aligned_ = aligned
+        say(f'fitted: log-likelihood {self.log_likelihood_:.3f} after {self.n_iter_} '
+            f'EM iterations ({"converged" if self.converged_ else "iteration limit"})')
+        return self
+
+    # -- using a model ----------------------------------------------------------------
+    def _check_fitted(self):
+        if not hasattr(self, 'gmm_means_'):
+            raise ValueError('this SkillModel is not fitted yet; call fit() or load()')
+
+    def predict(self, t, smoothing=None, return_cov=False):
+        """GMR at times ``t``: mean (len(t), D), and covariance (len(t), D, D) if asked."""
+        self._check_fitted()
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        if t.ndim != 1 or not np.all(np.isfinite(t)):
+            raise ValueError('t must be a 1-D array of finite times')
+        eps = self.smoothing if smoothing is None else smoothing
+        return gmr.regress(t, self.gmm_means_, self.gmm_covars_, eps, return_cov)
+
+    def derivatives(self, t, smoothing=None):
+        """Exact ``(x, dx/dt, d2x/dt2)`` of the regression at times ``t``."""
+        self._check_fitted()
+        eps = self.smoothing if smoothing is None else smoothing
+        return gmr.derivatives(t, self.gmm_means_, self.gmm_covars_, eps)
+
+    def trajectory(self, rate=100.0, smoothing=None):
+        """Sample the generalised trajectory over ``[0, duration_]``, ``rate`` per time unit.
+
+        Returns ``(t, mean, variances)``, variances the diagonal of the covariance.
+        """
+        self._check_fitted()
+        n = max(int(round(self.duration_ * rate)) + 1, 2)
+        t = np.linspace(0.0, self.duration_, n)
+        x, cov = self.predict(t, smoothing, return_cov=True)
+        return t, x, np.clip(np.diagonal(cov, axis1=1, axis2=2), 0.0, None)
+
+    def score(self, demos):
+        """HMM log-likelihood of ``demos`` (spatial columns; no alignment applied)."""
+        self._check_fitted()
+        demos = check_demonstrations(demos, min_demos=1)
+        if demos[0].shape[1] - 1 != self.n_features_in_:
+            raise ValueError(f'demonstrations have {demos[0].shape[1] - 1} dimensions, the '
+                             f'model {self.n_features_in_}')
+        batch = hmm.Batch.from_list([d[:, 1:] for d in demos])
+        est = hmm.e_step(batch, self.startprob_, np.diag(self.transmat_), self.means_,
+                         self.covars_)
+        return est.log_likelihood
+
+    def bic(self, demos):
+        """BIC of ``demos`` under this model (lower is better)."""
+        n = sum(len(d) for d in demos)
+        return topology.bic(self.score(demos), self.n_states_, self.n_features_in_, n)
+
+    # -- files ------------------------------------------------------------------------
+    def get_params(self):
+        """Hyper-parameters, as scikit-learn's ``get_params``."""
+        return {k: getattr(self, k) for k in (
+            'n_states', 'align', 'smoothing', 'n_iter', 'tol', 'reg_covar', 'selection',
+            'min_states', 'max_states', 'dtw_window')}
+
+    def save(self, path, metadata=None):
+        """Write the fitted model to ``path`` (.npz, no pickle); return the path."""
+        self._check_fitted()
+        path = Path(path)
+        arrays = {
+            'startprob': self.startprob_, 'transmat': self.transmat_,
+            'means': self.means_, 'covars': self.covars_, 'gmm_means': self.gmm_means_,
+            'gmm_covars': self.gmm_covars_, 'history': self.history_,
+        }
+        arrays = {k: np.ascontiguousarray(v, dtype='<f8') for k, v in arrays.items()}
+        header = {
+            'format': FORMAT, 'format_version': FORMAT_VERSION,
+            'params': self.get_params(),
+            'n_states': int(self.n_states_), 'n_features': int(self.n_features_in_),
+            'n_demonstrations': int(self.n_demonstrations_),
+            'dimension_names': list(self.dimension_names_),
+            'dimension_types': list(self.dimension_types_),
+            'duration': self.duration_, 'log_likelihood': self.log_likelihood_,
+            'n_iter': int(self.n_iter_), 'converged': self.converged_,
+            'selection_scores': {str(k): v for k, v in self.selection_scores_.items()},
+            'metadata': metadata or {},
+            'sha256': {k: _digest(v) for k, v in arrays.items()},
+        }
+        text = json.dumps(header, sort_keys=True)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with open(path, 'wb') as f:
+            np.savez(f, header=np.frombuffer(text.encode(), dtype=np.uint8), **arrays)
+        return path
+
+    @classmethod
+    def load(cls, path):
+        """Read a model written by :meth:`save`; ModelFormatError if it is not valid."""
+        path = Path(path)
+        try:
+            with np.load(path, allow_pickle=False) as npz:
+                data = {k: npz[k] for k in npz.files}
+        except FileNotFoundError:
+            raise
+        except Exception as error:  # zip/npy decoding errors of many kinds
+            raise ModelFormatError(f'{path}: not a readable model file ({error})') from None
+        if 'header' not in data:
+            raise ModelFormatError(f'{path}: no header; not a graspil skill model')
+        try:
+            header = json.loads(bytes(data.pop('header').astype(np.uint8)).decode())
+        except (ValueError, UnicodeDecodeError) as error:
+            raise ModelFormatError(f'{path}: the header is not valid JSON ({error})') from None
+        if not isinstance(header, dict) or header.get('format') != FORMAT:
+            found = header.get('format') if isinstance(header, dict) else None
+            raise ModelFormatError(f'{path}: not a graspil skill model (format {found!r})')
+        version = header.get('format_version')
+        if version != FORMAT_VERSION:
+            raise ModelFormatError(f'{path}: model format version {version!r}, this graspil_ros '
+                                   f'reads version {FORMAT_VERSION}; re-learn the model')
+        if set(data) != set(_ARRAYS):
+            raise ModelFormatError(f'{path}: arrays {sorted(data)}, expected {sorted(_ARRAYS)}')
+        sums = header.get('sha256', {})
+        for k, v in data.items():
+            if v.dtype != np.dtype('<f8') or sums.get(k) != _digest(v):
+                raise ModelFormatError(f'{path}: array {k!r} does not match its checksum; '
+                                       'the file was modified or damaged')
+        model = cls(**header['params'])
+        try:
+            model._restore(header, data)
+        except (KeyError, TypeError, ValueError, np.linalg.LinAlgError) as error:
+            raise ModelFormatError(f'{path}: inconsistent model ({error})') from None
+        return model
+
+    def _restore(self, header, data):
+        K, D = int(header['n_states']), int(header['n_features'])
+        shapes = {'startprob': (K,), 'transmat': (K, K), 'means': (K, D),
+                  'covars': (K, D, D), 'gmm_means': (K, D + 1),
+                  'gmm_covars': (K, D + 1, D + 1)}
+        for k, shape in shapes.items():
+            if data[k].shape != shape:
+                raise ValueError(f'{k} has shape {data[k].shape}, expected {shape}')
+            if not np.all(np.isfinite(data[k])):
+                raise ValueError(f'{k} has non-finite values')
+        hmm.check_left_right(data['transmat'])
+        for c in list(data['covars']) + list(data['gmm_covars']):
+            np.linalg.cholesky(c)
+        names, types = list(header['dimension_names']), list(header['dimension_types'])
+        if len(names) != D or len(types) != D:
+            raise ValueError('dimension names/types do not match the dimensions')
+        self.n_states_ = K
+        self.n_features_in_ = D
+        self.startprob_ = data['startprob']
+        self.transmat_ = data['transmat']
+        self.means_ = data['means']
+        self.covars_ = data['covars']
+        self.gmm_means_ = data['gmm_means']
+        self.gmm_covars_ = data['gmm_covars']
+        self.history_ = data['history']
+        self.log_likelihood_ = float(header['log_likelihood'])
+        self.n_iter_ = int(header['n_iter'])
+        self.converged_ = bool(header['converged'])
+        self.n_demonstrations_ = int(header['n_demonstrations'])
+        self.dimension_names_ = [str(n) for n in names]
+        self.dimension_types_ = [str(t) for t in types]
+        self.duration_ = float(header['duration'])
+        self.selection_scores_ = {int(k): float(v)
+                                  for k, v in header['selection_scores'].items()}
+        self.metadata_ = dict(header.get('metadata', {}))
+
+
+def _digest(array):
+    h = hashlib.sha256()
+    h.update(str(array.shape).encode())
+    h.update(np.ascontiguousarray(array, dtype='<f8').tobytes())
+    return h.hexdigest()

@@ -1,0 +1,89 @@
+"""Choice of the number of HMM states (the paper's topology, its stated future work).
+
+* :func:`select_bic`: the Bayesian Information Criterion ``-2 log L + p log N`` over the
+  aligned demonstrations (N samples, p free parameters of a left-right HMM with one
+  full-covariance Gaussian per state: K - 1 transition probabilities, K D means,
+  K D (D + 1) / 2 covariances). Trades likelihood against model size, blind to the
+  quality of the reproduction.
+* :func:`select_cv`: leave-one-demonstration-out reproduction error. For each candidate K
+  and each demonstration e, fit on the others, regress with GMR at the demonstration's
+  times and measure the RMS error, every dimension divided by its standard deviation over
+  all demonstrations (so radians and newtons weigh alike). The K with the smallest mean
+  error wins. Needs at least 3 demonstrations. The alignment is done once on all of
+  them (the held-out one is aligned together with the rest), which favours nothing but
+  is not a fully independent test.
+
+Both take ``fit(demos, n_states) -> fitted`` where ``fitted`` has ``log_likelihood``
+and ``predict(t, smoothing)``; both return ``(best, scores)`` with ``scores`` a dict
+``{K: score}`` (lower is better).
+"""
+
+import numpy as np
+
+
+def n_parameters(n_states, n_dims):
+    """Free parameters of a left-right HMM, one full Gaussian per state."""
+    K, D = int(n_states), int(n_dims)
+    return (K - 1) + K * D + K * D * (D + 1) // 2
+
+
+def bic(log_likelihood, n_states, n_dims, n_samples):
+    """``-2 log L + p log N``."""
+    return -2.0 * log_likelihood + n_parameters(n_states, n_dims) * np.log(n_samples)
+
+
+def max_states(demos):
+    """Largest K the data allows: half the samples of the shortest demonstration."""
+    return min(len(d) for d in demos) // 2
+
+
+def candidates(demos, low=2, high=12):
+    """Candidate state counts ``low..min(high, max_states)``; ValueError if empty."""
+    top = min(high, max_states(demos))
+    if top < low:
+        raise ValueError(f'the shortest demonstration has {min(len(d) for d in demos)} '
+                         f'samples: too few for {low} states; record longer demonstrations '
+                         'or raise the sample rate')
+    return list(range(low, top + 1))
+
+
+def select_bic(demos, states, fit, progress=None):
+    """Return ``(best K, {K: BIC})`` over ``states`` for the aligned ``demos``."""
+    n = sum(len(d) for d in demos)
+    D = demos[0].shape[1] - 1
+    scores = {}
+    for K in states:
+        fitted = fit(demos, K)
+        scores[K] = float(bic(fitted.log_likelihood, K, D, n))
+        if progress:
+            progress(f'BIC: {K} states -> {scores[K]:.1f}')
+    return min(scores, key=scores.get), scores
+
+
+def select_cv(demos, states, fit, smoothing=1.0, progress=None):
+    """Return ``(best K, {K: mean held-out RMS})`` by leave-one-demonstration-out."""
+    if len(demos) < 3:
+        raise ValueError('cross-validated topology selection needs at least 3 '
+                         f'demonstrations, got {len(demos)}; use BIC or give n_states')
+    scale = np.concatenate([d[:, 1:] for d in demos]).std(axis=0)
+    scale[scale <= 0] = 1.0
+    scores = {}
+    for K in states:
+        errors = []
+        for e, held in enumerate(demos):
+            rest = [d for i, d in enumerate(demos) if i != e]
+            if K > max_states(rest):
+                errors = None
+                break
+            fitted = fit(rest, K)
+            x = fitted.predict(held[:, 0], smoothing)
+            errors.append(np.sqrt(np.mean(((x - held[:, 1:]) / scale) ** 2)))
+        if errors is None:
+            continue
+        scores[K] = float(np.mean(errors))
+        if progress:
+            progress(f'cross-validation: {K} states -> RMS {scores[K]:.4f}')
+    if not scores:
+        raise ValueError('no candidate state count fits the held-out folds; record longer '
+                         'demonstrations')
+    return min(scores, key=scores.get), scores
