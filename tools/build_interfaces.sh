@@ -2,8 +2,8 @@
 # Builds the graspil_interfaces package (msg_defs/) with plain cmake into the venv, which
 # the PyPI Jazzy wheels use as their ROS prefix. Each step names itself when it fails.
 set -u
-venv="$(cd "${1:?usage: build_interfaces.sh VENV [BUILD_DIR]}" && pwd)"
-src="$(cd "$(dirname "$0")/../msg_defs" && pwd)"
+venv="$(cd "${1:?usage: build_interfaces.sh VENV [BUILD_DIR] [SOURCE_DIR]}" && pwd)"
+src="$(cd "${3:-$(dirname "$0")/../msg_defs}" && pwd)"
 build="${2:-$(dirname "$0")/../build/graspil_interfaces}"
 mkdir -p "$build"
 build="$(cd "$build" && pwd)"
@@ -15,8 +15,10 @@ step() {  # step NAME LOG COMMAND...
   shift 2
   echo "graspil_interfaces: $name"
   if ! "$@" >"$log" 2>&1; then
-    echo "graspil_interfaces: step '$name' failed; the last lines of $log:" >&2
-    tail -n 25 "$log" >&2
+    echo "graspil_interfaces: step '$name' failed; its errors and last lines ($log):" >&2
+    grep -m 8 -iE -A 2 '(error|failed)' "$log" >&2
+    echo "..." >&2
+    tail -n 12 "$log" >&2
     exit 1
   fi
 }
