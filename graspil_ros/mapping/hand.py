@@ -74,10 +74,13 @@ class HandMapping:
         q = np.asarray(angles, float)
         if names is not None:
             index = {n: k for k, n in enumerate(names)}
-            missing = [s for s in self.sensors if s not in index]
+            used = np.any(self.W != 0.0, axis=0)
+            missing = [s for s, u in zip(self.sensors, used) if u and s not in index]
             if missing:
                 raise ValueError(f'glove joint states lack {missing}')
-            q = q[[index[s] for s in self.sensors]]
+            if len(q) != len(names):
+                raise ValueError(f'{len(names)} names but {len(q)} positions')
+            q = np.array([q[index[s]] if s in index else 0.0 for s in self.sensors])
         q = np.where(np.isfinite(q), q, 0.0)
         return np.clip(self.W @ q + self.b, self.low, self.high)
 

@@ -1,0 +1,147 @@
+"""Run a device link in its own thread: connect, configure, read, reconnect (no rclpy).
+
+The ROS executor never touches the transport: :class:`DeviceRunner` owns the link in a reader
+thread, puts decoded records (with their arrival time) in a queue and calls ``notify()``
+(the node triggers a guard condition with it). When the device disappears (port closed, pty
+gone, bus down) it closes the link and retries every ``reconnect_period`` s, running
+``configure(link)`` again once it is back. ``periodic(link, now)`` is called every loop turn
+(the CyberGrasp driver sends its forces from there).
+"""
+
+from collections import deque
+from dataclasses import dataclass
+import threading
+import time
+
+from graspil_ros.devices.transports import EndOfReplay, TransportError
+
+
+@dataclass
+class RunnerState:
+    """What the diagnostics report besides the decoder counters."""
+
+    connected: bool = False
+    connects: int = 0
+    disconnects: int = 0
+    last_error: str = ''
+    last_data: float = 0.0          # monotonic time of the last record
+    finished: bool = False          # a replay ran to its end
+    stalls: int = 0                 # configure retried because data stopped
+
+
+class DeviceRunner:
+    """A reader thread around a :class:`~.link.DeviceLink`."""
+
+    def __init__(self, link, configure=None, notify=None, periodic=None,
+                 reconnect_period=1.0, data_timeout=1.0, read_timeout=0.02,
+                 expect_data=True, log=None):
+        self.link = link
+        self.configure = configure or (lambda link: None)
+        self.notify = notify or (lambda: None)
+        self.periodic = periodic
+        self.reconnect_period = reconnect_period
+        self.data_timeout = data_timeout
+        self.read_timeout = read_timeout
+        self.expect_data = expect_data
+        self._log = log or (lambda level, text: None)
+        self.state = RunnerState()
+        self.records = deque(maxlen=10000)
+        self._stop = threading.Event()
+        self._thread = None
+
+    def log(self, level, text):
+        """Log through the owner's logger; a failing logger never stops the thread."""
+        try:
+            self._log(level, text)
+        except Exception:  # noqa: BLE001
+            pass
+
+    def start(self):
+        """Start the reader thread."""
+        self._thread = threading.Thread(target=self._run, name=f'{self.link.device}-reader',
+                                        daemon=True)
+        self._thread.start()
+        return self
+
+    def stop(self, before_close=None):
+        """Stop the thread, run ``before_close(link)`` if connected, close the link."""
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(3.0)
+        if before_close and self.link.is_open:
+            try:
+                before_close(self.link)
+            except (TransportError, OSError):
+                pass
+        self.link.close()
+
+    def drain(self):
+        """Return and remove the queued ``(arrival_time, record)`` pairs."""
+        out = []
+        while self.records:
+            out.append(self.records.popleft())
+        return out
+
+    # -- thread -------------------------------------------------------------------------
+    def _connect(self):
+        st = self.state
+        try:
+            self.link.open()
+            self.configure(self.link)
+        except TransportError as error:
+            self.link.close()
+            if str(error) != st.last_error:
+                self.log('warn', f'{self.link.config.describe()}: {error}; retrying every '
+                         f'{self.reconnect_period} s')
+            st.last_error = str(error)
+            return False
+        st.connected = True
+        st.connects += 1
+        st.last_data = time.monotonic()
+        self.log('info', f'connected to {self.link.config.describe()}'
+                 + (f' (reconnect {st.connects - 1})' if st.connects > 1 else ''))
+        return True
+
+    def _lost(self, error):
+        st = self.state
+        self.link.close()
+        st.connected = False
+        st.disconnects += 1
+        st.last_error = str(error)
+        self.log('error', f'device lost: {error}')
+        self.notify()
+
+    def _run(self):
+        st = self.state
+        while not self._stop.is_set():
+            if not self.link.is_open:
+                if st.finished:
+                    self._stop.wait(0.2)
+                    continue
+                if not self._connect():
+                    self._stop.wait(self.reconnect_period)
+                    continue
+            try:
+                records = self.link.read(self.read_timeout)
+                now = time.monotonic()
+                if records:
+                    st.last_data = now
+                    wall = time.time()
+                    self.records.extend((wall, r) for r in records)
+                    self.notify()
+                elif (self.expect_data and now - st.last_data > self.data_timeout):
+                    st.stalls += 1
+                    st.last_data = now
+                    self.log('warn', f'no data for {self.data_timeout} s; configuring again')
+                    self.configure(self.link)
+                if self.periodic:
+                    self.periodic(self.link, now)
+            except EndOfReplay as error:
+                st.finished = True
+                self._lost(error)
+            except TransportError as error:
+                self._lost(error)
+            except Exception as error:  # noqa: BLE001 - the thread must survive anything
+                self.log('error', f'reader thread: {type(error).__name__}: {error}')
+                self._lost(error)
+                self._stop.wait(self.reconnect_period)

@@ -1,0 +1,139 @@
+"""CyberGlove driver: raw and calibrated JointState, /diagnostics, reconnects by itself.
+
+Publishes ``cyberglove/raw`` (normalised 0..1 sensor values) and ``cyberglove/joint_states``
+(calibrated joint angles, rad) with sensor-data QoS. On every (re)connect it stops any
+stream, sets the status byte and timestamp flags and the sample period, then starts 8-bit
+(``S``) or CyberGlove III 16-bit (``1eu``, ``1S``) streaming. The calibration file is reloaded
+when it changes (hand_mapper's ``~/calibrate`` writes it).
+"""
+
+import os
+from pathlib import Path
+
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from graspil_ros.devices import cyberglove
+from graspil_ros.devices.link import DeviceLink
+from graspil_ros.mapping.calibration import Calibration, default_calibration_path
+from graspil_ros.nodes._device_node import DeviceNodeMixin, transport_config, transport_params
+from graspil_ros.ros import qos
+from graspil_ros.ros.params import declare, Param
+from graspil_ros.ros.run import run_node
+
+USER_CALIBRATION = '~/.graspil/glove_calibration.yaml'
+
+PARAMS = transport_params('/dev/ttyUSB0', 115200) + [
+    Param('rate_hz', 100.0, 'glove sample rate to configure, Hz', low=1.0, high=1000.0),
+    Param('n_sensors', 22, 'sensors of the glove (18 or 22)', low=1, high=24),
+    Param('bits', 8, '8 (classic stream) or 16 (CyberGlove III 16-bit mode)', low=8, high=16),
+    Param('status_byte', False, 'ask for (and expect) the status byte before 0x00'),
+    Param('timestamp', False, 'ask for (and expect) the 5-byte timestamp'),
+    Param('ack_timeout', 0.3, 'seconds to wait for a command echo', low=0.01, high=5.0),
+    Param('calibration_file', USER_CALIBRATION, 'per-user calibration YAML (the installed '
+          'config/calibration_default.yaml is used while it does not exist)'),
+    Param('frame_id', 'cyberglove', 'header.frame_id of the JointState messages'),
+    Param('joint_prefix', '', 'prefix of the JointState names (sensor names follow it)'),
+]
+
+
+class CybergloveDriver(DeviceNodeMixin, Node):
+    """The CyberGlove node."""
+
+    def __init__(self):
+        super().__init__('cyberglove_driver')
+        self.p = p = declare(self, PARAMS)
+        if p.bits not in (8, 16):
+            raise ValueError(f'cyberglove_driver: bits is {p.bits}; use 8 or 16')
+        self.proto = cyberglove.DEFAULT.configured(
+            n_sensors=p.n_sensors, status_byte=p.status_byte, timestamp=p.timestamp)
+        self.sensors = cyberglove.sensor_names(p.n_sensors)
+        self.names = [p.joint_prefix + s for s in self.sensors]
+        self._cal_path = None
+        self._cal_mtime = None
+        self.calibration = None
+        self._load_calibration()
+        self.raw_pub = self.create_publisher(JointState, 'cyberglove/raw', qos.SENSOR)
+        self.cal_pub = self.create_publisher(JointState, 'cyberglove/joint_states', qos.SENSOR)
+        self.errors_reported = 0
+        config = transport_config(p)
+        link = DeviceLink('cyberglove', config, glove=self.proto, glove_bits=p.bits)
+        self.create_timer(1.0, self._load_calibration)
+        configure = self._configure if (p.configure_device and config.kind in
+                                        ('serial', 'can')) else None
+        self.start_device(link, 'CyberGlove', configure=configure)
+
+    # -- calibration --------------------------------------------------------------------
+    def _load_calibration(self):
+        path = Path(os.path.expanduser(self.p.calibration_file)) \
+            if self.p.calibration_file else None
+        if path is None or not path.exists():
+            path = default_calibration_path()
+        try:
+            mtime = path.stat().st_mtime
+        except OSError:
+            return
+        if path == self._cal_path and mtime == self._cal_mtime:
+            return
+        try:
+            cal = Calibration.load(path)
+            missing = [s for s in self.sensors if s not in cal.sensors]
+            if missing:
+                raise ValueError(f'{path} has no entry for sensors {missing}')
+            self.calibration = cal.subset(self.sensors)
+        except ValueError as error:
+            if self.calibration is None:
+                raise
+            self.get_logger().error(f'calibration not reloaded: {error}')
+            return
+        self._cal_path, self._cal_mtime = path, mtime
+        self.get_logger().info(f'calibration {path} (user {cal.user})')
+
+    # -- device -------------------------------------------------------------------------
+    def _configure(self, link):
+        """Stop, set flags and sample period, start streaming (runs in the reader thread)."""
+        p, proto = self.p, self.proto
+        link.command(bytes([proto.stop]))
+        link.flush_input(0.05)
+        commands = [cyberglove.encode_set('U', bytes([int(p.status_byte)]), proto),
+                    cyberglove.encode_set('D', bytes([int(p.timestamp)]), proto),
+                    cyberglove.sample_period_command(p.rate_hz, proto)]
+        if p.bits == 16:
+            commands.append(proto.enable16)
+        for command in commands:
+            reply, _ = link.request(command, timeout=p.ack_timeout)
+            if reply is None:
+                self.get_logger().warning(f'glove did not acknowledge {command!r}')
+        link.command(proto.stream16 if p.bits == 16 else bytes([proto.stream_lead]))
+
+    def handle_records(self, records):
+        """Publish each frame as raw and calibrated JointState."""
+        stamp = self.get_clock().now().to_msg()
+        for _, rec in records:
+            if isinstance(rec, cyberglove.GloveError):
+                self.get_logger().error(f'glove reports: {rec.meaning}',
+                                        throttle_duration_sec=5.0)
+                continue
+            raw = JointState()
+            raw.header.stamp = stamp
+            raw.header.frame_id = self.p.frame_id
+            raw.name = self.names
+            raw.position = [float(v) for v in rec.normalised]
+            self.raw_pub.publish(raw)
+            cal = JointState()
+            cal.header = raw.header
+            cal.name = self.names
+            cal.position = [float(v) for v in self.calibration.apply(rec.normalised)]
+            self.cal_pub.publish(cal)
+            if rec.status is not None:
+                self.extra_diagnostics['wrist_button'] = rec.wrist_button(self.proto)
+                self.extra_diagnostics['light'] = rec.light(self.proto)
+
+    def close(self):
+        """Stop streaming and release the port."""
+        self.runner.stop(before_close=lambda link: link.command(bytes([self.proto.stop])))
+
+
+def main(args=None):
+    """Run the node."""
+    return run_node(CybergloveDriver, args)

@@ -1,0 +1,140 @@
+"""Flock of Birds driver: the palm's PoseStamped in the world, /diagnostics, reconnects.
+
+On every (re)connect it selects the output format (POSITION/ANGLES, POSITION/QUATERNION or
+POSITION/MATRIX), the report rate, button and group mode, then starts STREAM (``@``) or polls
+with POINT (``B``) at ``rate_hz``. Publishes ``fob/sensor_pose`` (the receiver in the
+transmitter frame, as measured) and ``fob/pose`` (the palm in the world:
+``tracker_to_world * sensor pose * sensor_to_palm``), sensor-data QoS.
+"""
+
+import math
+
+from geometry_msgs.msg import PoseStamped
+import numpy as np
+from rclpy.node import Node
+from scipy.spatial.transform import Rotation
+
+from graspil_ros.devices import fob
+from graspil_ros.devices.link import DeviceLink
+from graspil_ros.mapping.palm import palm_pose, quaternion_from_fob_angles, Transform
+from graspil_ros.nodes._device_node import DeviceNodeMixin, transport_config, transport_params
+from graspil_ros.ros import qos
+from graspil_ros.ros.params import declare, Param
+from graspil_ros.ros.run import run_node
+
+POSE_FORMATS = ('position_angles', 'position_quaternion', 'position_matrix')
+
+PARAMS = transport_params('/dev/ttyUSB1', 38400, stopbits=2) + [
+    Param('format', 'position_angles', 'Flock output format', choices=POSE_FORMATS),
+    Param('rate_hz', 100.0, 'wanted report rate, Hz (nearest of measurement rate / 1, 2, 8, '
+          '32 when streaming; the POINT poll rate otherwise)', low=0.5, high=200.0),
+    Param('measurement_rate_hz', 100.0, "the bird's measurement rate, Hz", low=20.0,
+          high=200.0),
+    Param('stream', True, 'STREAM mode (true) or POINT polling (false)'),
+    Param('range_inches', 36.0, 'position range: 36 (standard) or 72 (extended transmitter)',
+          low=1.0, high=144.0),
+    Param('button_mode', False, 'records carry the button byte'),
+    Param('group_mode', False, 'records carry the bird address byte (Fast Bird Bus)'),
+    Param('address', 1, 'bird address to accept in group mode', low=0, high=14),
+    Param('frame_id', 'world', 'frame of fob/pose'),
+    Param('tracker_frame_id', 'fob_transmitter', 'frame of fob/sensor_pose'),
+    Param('tracker_to_world.translation', [0.0, 0.0, 0.0], 'transmitter origin in the world, m'),
+    Param('tracker_to_world.rotation', [1.0, 0.0, 0.0, 0.0], 'transmitter orientation in the '
+          'world, quaternion x y z w (default: z down to z up)'),
+    Param('sensor_to_palm.translation', [0.0, 0.0, 0.0], 'palm origin in the receiver frame, m'),
+    Param('sensor_to_palm.rotation', [0.0, 0.0, 0.0, 1.0], 'palm orientation in the receiver '
+          'frame, quaternion x y z w'),
+]
+
+
+class FobDriver(DeviceNodeMixin, Node):
+    """The Flock of Birds node."""
+
+    def __init__(self):
+        super().__init__('fob_driver')
+        self.p = p = declare(self, PARAMS)
+        self.tracker_to_world = Transform(p.tracker_to_world_translation,
+                                          p.tracker_to_world_rotation)
+        self.sensor_to_palm = Transform(p.sensor_to_palm_translation, p.sensor_to_palm_rotation)
+        self.proto = fob.DEFAULT.configured(range_inches=p.range_inches,
+                                            measurement_rate_hz=p.measurement_rate_hz)
+        self.layout = fob.RecordLayout(p.format, p.button_mode, p.group_mode)
+        self.pose_pub = self.create_publisher(PoseStamped, 'fob/pose', qos.SENSOR)
+        self.sensor_pub = self.create_publisher(PoseStamped, 'fob/sensor_pose', qos.SENSOR)
+        config = transport_config(p)
+        link = DeviceLink('fob', config, fob_layout=self.layout, fob_proto=self.proto)
+        self._next_poll = 0.0
+        live = config.kind in ('serial', 'can')
+        configure = self._configure if (p.configure_device and live) else None
+        periodic = self._poll if (live and not p.stream) else None
+        self.start_device(link, 'Flock of Birds', configure=configure, periodic=periodic)
+
+    def _configure(self, link):
+        """Format, report rate, button and group mode, then STREAM (reader thread)."""
+        p, proto = self.p, self.proto
+        link.command(bytes([proto.point]))           # leaves STREAM mode
+        link.flush_input(0.05)
+        cmds = fob.cmd_format(p.format) + fob.cmd_button_mode(p.button_mode, proto)
+        cmds += fob.cmd_change(proto.param_group_mode, bytes([int(p.group_mode)]), proto)
+        if p.stream:
+            cmds += fob.cmd_report_rate(fob.report_divisor_for(p.rate_hz, proto), proto)
+        link.command(cmds)
+        link.flush_input(0.02)
+        if p.stream:
+            link.command(bytes([proto.stream]))
+
+    def _poll(self, link, now):
+        if now >= self._next_poll:
+            link.command(bytes([self.proto.point]))
+            self._next_poll = max(self._next_poll + 1.0 / self.p.rate_hz, now)
+
+    def handle_records(self, records):
+        """Publish the sensor pose and the palm pose of each record."""
+        stamp = self.get_clock().now().to_msg()
+        for _, rec in records:
+            if self.layout.group and rec.address is not None and rec.address != self.p.address:
+                continue
+            if rec.position_m is None:
+                continue
+            if rec.angles_rad is not None:
+                q = quaternion_from_fob_angles(*rec.angles_rad)
+            elif rec.quaternion is not None:
+                w, x, y, z = rec.quaternion
+                q = np.array([x, y, z, w])
+                if not np.linalg.norm(q) > 1e-6:
+                    continue
+            else:
+                m = np.array(rec.matrix).reshape(3, 3)
+                try:
+                    q = Rotation.from_matrix(m).as_quat()
+                except ValueError:
+                    continue
+            self.sensor_pub.publish(_pose(stamp, self.p.tracker_frame_id, rec.position_m, q))
+            pos, quat = palm_pose(rec.position_m, q, self.tracker_to_world, self.sensor_to_palm)
+            self.pose_pub.publish(_pose(stamp, self.p.frame_id, pos, quat))
+            if rec.button is not None:
+                self.extra_diagnostics['button'] = rec.button
+
+    def close(self):
+        """Stop streaming (POINT mode) and release the port."""
+        self.runner.stop(before_close=lambda link: link.command(bytes([self.proto.point])))
+
+
+def _pose(stamp, frame_id, position, quaternion):
+    msg = PoseStamped()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = (float(v) for v in position)
+    q = np.asarray(quaternion, float)
+    q = q / (np.linalg.norm(q) or 1.0)
+    o = msg.pose.orientation
+    o.x, o.y, o.z, o.w = (float(v) for v in q)
+    if not all(math.isfinite(v) for v in (o.x, o.y, o.z, o.w)):
+        o.x = o.y = o.z = 0.0
+        o.w = 1.0
+    return msg
+
+
+def main(args=None):
+    """Run the node."""
+    return run_node(FobDriver, args)

@@ -1,0 +1,197 @@
+"""hand_mapper: the human hand (glove, tracker) -> joint and palm targets of the simulated hand.
+
+Subscribes ``/cyberglove/joint_states`` (calibrated glove angles), ``/cyberglove/raw`` (for
+calibration) and ``/fob/pose`` (the human palm in the world); publishes
+``hand_sim/joint_targets`` (JointState named by the 9 ACTUATORS, rad) and
+``hand_sim/palm_target`` (PoseStamped). Calibration services (std_srvs/Trigger):
+``~/calibrate/flat_hand``, ``~/calibrate/fist``, ``~/calibrate/thumb`` record the mean raw
+reading over the last ``calibration.window`` s while the user holds that pose;
+``~/calibrate`` fits gain and offset per sensor and writes ``calibration.file`` (the glove
+driver reloads it). ``~/calibrate/reset`` forgets the recorded poses.
+"""
+
+from collections import deque
+import os
+import time
+
+from geometry_msgs.msg import PoseStamped
+import numpy as np
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+
+from graspil_ros.devices.cyberglove import SENSORS_22
+from graspil_ros.hand.layout import ACTUATORS
+from graspil_ros.mapping.calibration import Calibration, CalibrationProcedure, POSES
+from graspil_ros.mapping.hand import ActuatorMap, DEFAULT_MAPPING, HandMapping
+from graspil_ros.mapping.palm import WorkspaceMap
+from graspil_ros.ros import qos
+from graspil_ros.ros.params import declare, Param
+from graspil_ros.ros.run import run_node
+
+
+def _params():
+    rows = [
+        Param('joint_prefix', '', 'prefix of the glove JointState names'),
+        Param('calibration.file', '~/.graspil/glove_calibration.yaml',
+              'where ~/calibrate writes the per-user calibration (the glove driver reads it)'),
+        Param('calibration.nominal', '', 'calibration whose poses and nominal gains the '
+              'procedure starts from ("" = the installed default)'),
+        Param('calibration.window', 1.0, 'seconds of raw readings averaged per pose',
+              low=0.05, high=30.0),
+        Param('calibration.min_samples', 5, 'fewest raw readings a pose needs', low=1,
+              high=100000),
+        Param('palm.frame_id', 'world', 'frame of hand_sim/palm_target'),
+        Param('palm.scale', 1.0, 'human-to-robot motion scale about palm.centre', low=0.01,
+              high=100.0),
+        Param('palm.centre', [0.0, 0.0, 0.0], 'centre of the scaling, m (world)'),
+        Param('palm.offset', [0.0, 0.0, 0.0], 'offset added to the robot palm position, m'),
+        Param('palm.rotation', [0.0, 0.0, 0.0, 1.0], 'rotation applied to the palm '
+              'orientation, quaternion x y z w'),
+    ]
+    for name in ACTUATORS:
+        row = DEFAULT_MAPPING[name]
+        rows += [
+            Param(f'mapping.{name}.sensors', list(row.sensors), f'glove sensors driving {name}'),
+            Param(f'mapping.{name}.weights', [float(w) for w in row.weights],
+                  f'weights of the sensors of {name}'),
+            Param(f'mapping.{name}.offset', float(row.offset), f'offset of {name}, rad'),
+            Param(f'mapping.{name}.low', float(row.low), f'lower limit of {name}, rad'),
+            Param(f'mapping.{name}.high', float(row.high), f'upper limit of {name}, rad'),
+        ]
+    return rows
+
+
+PARAMS = _params()
+
+
+class HandMapper(Node):
+    """Glove and tracker to simulated-hand targets."""
+
+    def __init__(self):
+        super().__init__('hand_mapper')
+        self.p = p = declare(self, PARAMS)
+        mapping = {}
+        for name in ACTUATORS:
+            g = getattr
+            mapping[name] = ActuatorMap(
+                tuple(g(p, f'mapping_{name}_sensors')), tuple(g(p, f'mapping_{name}_weights')),
+                g(p, f'mapping_{name}_offset'), g(p, f'mapping_{name}_low'),
+                g(p, f'mapping_{name}_high'))
+        self.mapping = HandMapping(SENSORS_22, mapping)
+        self.workspace = WorkspaceMap(p.palm_scale, tuple(p.palm_centre), tuple(p.palm_offset),
+                                      tuple(p.palm_rotation))
+        self.nominal = Calibration.load(p.calibration_nominal or None)
+        self.procedure = CalibrationProcedure(self.nominal)
+        self._raw = deque(maxlen=20000)
+        self._raw_names = None
+        self.targets_pub = self.create_publisher(JointState, 'hand_sim/joint_targets',
+                                                 qos.SENSOR)
+        self.palm_pub = self.create_publisher(PoseStamped, 'hand_sim/palm_target', qos.SENSOR)
+        self.create_subscription(JointState, 'cyberglove/joint_states', self._on_glove,
+                                 qos.SENSOR)
+        self.create_subscription(JointState, 'cyberglove/raw', self._on_raw, qos.SENSOR)
+        self.create_subscription(PoseStamped, 'fob/pose', self._on_pose, qos.SENSOR)
+        for pose in POSES:
+            self.create_service(Trigger, f'~/calibrate/{pose}',
+                                lambda req, res, pose=pose: self._record_pose(pose, res))
+        self.create_service(Trigger, '~/calibrate', self._calibrate)
+        self.create_service(Trigger, '~/calibrate/reset', self._reset)
+        self._warned = False
+
+    # -- streams ------------------------------------------------------------------------
+    def _strip(self, names):
+        n = len(self.p.joint_prefix)
+        return [s[n:] if s.startswith(self.p.joint_prefix) else s for s in names]
+
+    def _on_glove(self, msg):
+        try:
+            targets = self.mapping.targets(msg.position, self._strip(msg.name))
+        except (ValueError, IndexError) as error:
+            if not self._warned:
+                self.get_logger().error(f'glove joint states unusable: {error}')
+                self._warned = True
+            return
+        out = JointState()
+        out.header = msg.header
+        out.name = list(ACTUATORS)
+        out.position = [float(v) for v in targets]
+        self.targets_pub.publish(out)
+
+    def _on_raw(self, msg):
+        self._raw_names = self._strip(msg.name)
+        self._raw.append((time.monotonic(), np.asarray(msg.position, float)))
+
+    def _on_pose(self, msg):
+        p, o = msg.pose.position, msg.pose.orientation
+        pos, quat = self.workspace.map([p.x, p.y, p.z], [o.x, o.y, o.z, o.w])
+        out = PoseStamped()
+        out.header.stamp = msg.header.stamp
+        out.header.frame_id = self.p.palm_frame_id
+        out.pose.position.x, out.pose.position.y, out.pose.position.z = (float(v) for v in pos)
+        q = out.pose.orientation
+        q.x, q.y, q.z, q.w = (float(v) for v in quat)
+        self.palm_pub.publish(out)
+
+    # -- calibration services -----------------------------------------------------------
+    def _record_pose(self, pose, res):
+        cutoff = time.monotonic() - self.p.calibration_window
+        samples = [v for t, v in self._raw if t >= cutoff]
+        if len(samples) < self.p.calibration_min_samples:
+            res.success = False
+            res.message = (f'only {len(samples)} raw glove readings in the last '
+                           f'{self.p.calibration_window} s (need '
+                           f'{self.p.calibration_min_samples}); is cyberglove_driver running '
+                           f'and publishing /cyberglove/raw?')
+            return res
+        try:
+            readings = self._reorder(np.array(samples))
+            self.procedure.record(pose, readings)
+        except ValueError as error:
+            res.success, res.message = False, str(error)
+            return res
+        res.success = True
+        missing = self.procedure.missing()
+        res.message = (f'recorded {pose} from {len(samples)} readings; '
+                       + (f'still to record: {missing}' if missing else
+                          'all poses recorded: call ~/calibrate'))
+        return res
+
+    def _reorder(self, readings):
+        names = self._raw_names or []
+        index = {n: k for k, n in enumerate(names)}
+        missing = [s for s in self.nominal.sensors if s not in index]
+        if missing:
+            raise ValueError(f'/cyberglove/raw lacks sensors {missing}')
+        return readings[:, [index[s] for s in self.nominal.sensors]]
+
+    def _calibrate(self, req, res):
+        try:
+            cal, report = self.procedure.fit()
+        except ValueError as error:
+            res.success, res.message = False, str(error)
+            return res
+        path = os.path.expanduser(self.p.calibration_file)
+        try:
+            cal.save(path)
+        except OSError as error:
+            res.success = False
+            res.message = f'cannot write {path}: {error}; set calibration.file to a writable path'
+            return res
+        fitted = sum(v == 'gain+offset' for v in report.values())
+        offsets = sum(v == 'offset' for v in report.values())
+        res.success = True
+        res.message = (f'wrote {path}: gain and offset fitted for {fitted} sensors, offset '
+                       f'only for {offsets}, nominal for {len(report) - fitted - offsets}')
+        self.get_logger().info(res.message)
+        return res
+
+    def _reset(self, req, res):
+        self.procedure = CalibrationProcedure(self.nominal)
+        res.success, res.message = True, 'recorded calibration poses cleared'
+        return res
+
+
+def main(args=None):
+    """Run the node."""
+    return run_node(HandMapper, args)
