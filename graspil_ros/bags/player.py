@@ -1,0 +1,193 @@
+"""Replay a rosbag2 bag's serialized messages with their original timing (no ROS here).
+
+:class:`BagPlayer` opens a bag with rosbags (recovering it first if its recording was
+interrupted, see :mod:`graspil_ros.bags.recover`), lists its topics with their types and
+recorded offered QoS, and :meth:`BagPlayer.play` hands every message to a ``publish``
+callable at the moment it is due: the bag's inter-message timing divided by ``rate``,
+optionally looping, with topic remapping, pausing and a ``clock`` callable that receives
+the bag time at a fixed wall-clock period (what ``/clock`` publishing needs). The ROS
+node ``bag_player`` and ``graspil play`` wrap it.
+"""
+
+from dataclasses import dataclass, field
+from pathlib import Path
+import threading
+import time
+
+from rosbags.rosbag2 import Reader
+from rosbags.rosbag2.errors import ReaderError
+from rosbags.rosbag2.metadata import dump_qos_v9
+
+from graspil_ros.bags.recover import ensure_readable, RecoverError
+
+
+class PlayerError(Exception):
+    """The bag or an option cannot be played; the text says what to change."""
+
+
+def parse_remaps(items):
+    """Turn ``['from:=to', ...]`` into a dict; raise :class:`PlayerError` on a bad item."""
+    out = {}
+    for item in items or ():
+        if not item:
+            continue
+        if ':=' not in item:
+            raise PlayerError(f'remap {item!r} is not of the form FROM:=TO')
+        src, dst = (s.strip() for s in item.split(':=', 1))
+        if not src or not dst:
+            raise PlayerError(f'remap {item!r} has an empty side; write /from:=/to')
+        out[src] = dst
+    return out
+
+
+@dataclass
+class PlayTopic:
+    """One topic of the bag as it will be published."""
+
+    topic: str                   # name in the bag
+    out: str                     # name it is published on (after remapping)
+    msgtype: str                 # pkg/msg/Name
+    offered_qos: list = field(default_factory=list)   # rosbag2 v9 dicts
+    count: int = 0
+
+
+@dataclass
+class PlayStats:
+    """What one :meth:`BagPlayer.play` call did."""
+
+    published: int = 0
+    loops: int = 0
+    stopped: bool = False
+
+
+class BagPlayer:
+    """Play one bag: ``rate`` > 0 scales time, ``loop`` repeats, ``remap`` renames topics.
+
+    ``topics`` limits playback to those (bag) topic names; ``start_offset`` skips that many
+    seconds from the bag's start.
+    """
+
+    def __init__(self, bag, rate=1.0, loop=False, remap=None, topics=None, start_offset=0.0):
+        self.bag = Path(bag)
+        if not (rate > 0):
+            raise PlayerError(f'rate must be > 0 (got {rate})')
+        if start_offset < 0:
+            raise PlayerError(f'start_offset must be >= 0 (got {start_offset})')
+        self.rate = float(rate)
+        self.loop = bool(loop)
+        self.remap = parse_remaps(remap) if isinstance(remap, (list, tuple)) else dict(
+            remap or {})
+        self.start_offset = float(start_offset)
+        if not self.bag.exists():
+            raise PlayerError(f'bag {self.bag} does not exist')
+        try:
+            ensure_readable(self.bag)
+            with Reader(self.bag) as reader:
+                self.start_ns = reader.start_time
+                self.end_ns = reader.end_time
+                conns = list(reader.connections)
+                self.message_count = reader.message_count
+        except (ReaderError, RecoverError, OSError) as err:
+            raise PlayerError(f'cannot read bag {self.bag}: {err}') from err
+        known = {c.topic for c in conns}
+        wanted = set(topics) if topics else known
+        unknown = sorted(wanted - known)
+        if unknown:
+            raise PlayerError(f'topics {unknown} are not in {self.bag}; it has '
+                              f'{sorted(known)}')
+        self.topics = {}
+        for c in conns:
+            if c.topic not in wanted:
+                continue
+            entry = self.topics.setdefault(c.topic, PlayTopic(
+                c.topic, self.remap.get(c.topic, c.topic), c.msgtype,
+                dump_qos_v9(c.ext.offered_qos_profiles)))
+            entry.count += c.msgcount
+        self._ids = {c.id for c in conns if c.topic in wanted}
+
+    @property
+    def duration(self):
+        """Bag duration in seconds."""
+        return max(0, self.end_ns - self.start_ns) * 1e-9
+
+    def messages(self):
+        """Yield (bag time ns, published topic name, raw bytes) in time order, once."""
+        begin = self.start_ns + int(self.start_offset * 1e9)
+        with Reader(self.bag) as reader:
+            conns = [c for c in reader.connections if c.id in self._ids]
+            for conn, stamp, raw in reader.messages(connections=conns, start=begin):
+                yield stamp, self.topics[conn.topic].out, bytes(raw)
+
+    def play(self, publish, clock=None, clock_period=0.01, stop=None, paused=None,
+             now=time.monotonic, sleep=None):
+        """Publish every message when due; return :class:`PlayStats`.
+
+        ``publish(topic, raw)`` sends one message; ``clock(bag_ns)`` (optional) is called
+        every ``clock_period`` wall seconds with the current bag time, also while paused
+        or between messages. ``stop`` (threading.Event) ends playback early; ``paused``
+        (threading.Event, set = paused) freezes bag time. ``now`` and ``sleep`` are the
+        time source and the way to wait (defaults: the monotonic clock and ``stop.wait``);
+        tests pass a virtual clock.
+        """
+        stop = stop or threading.Event()
+        paused = paused or threading.Event()
+        sleep = sleep or stop.wait
+        stats = PlayStats()
+        begin = self.start_ns + int(self.start_offset * 1e9)
+        state = {'wall0': None, 'next_clock': now()}   # wall0: set at the first message
+
+        def bag_time():
+            if state['wall0'] is None:
+                return begin
+            return begin + int((now() - state['wall0']) * self.rate * 1e9)
+
+        def tick():
+            if clock is not None and now() >= state['next_clock']:
+                clock(bag_time())
+                state['next_clock'] += clock_period
+                if state['next_clock'] < now():
+                    state['next_clock'] = now() + clock_period
+
+        def wait_until(bag_ns):
+            """Sleep until ``bag_ns`` is due; return False if stopped."""
+            if state['wall0'] is None:
+                state['wall0'] = now()
+            while True:
+                if stop.is_set():
+                    return False
+                if paused.is_set():
+                    frozen = bag_time()
+                    since = now()
+                    while paused.is_set() and not stop.is_set():
+                        if clock is not None and now() >= state['next_clock']:
+                            clock(frozen)
+                            state['next_clock'] = now() + clock_period
+                        sleep(min(clock_period, 0.05))
+                    state['wall0'] += now() - since
+                    continue
+                due = state['wall0'] + (bag_ns - begin) / (self.rate * 1e9)
+                remaining = due - now()
+                tick()
+                if remaining <= 0:
+                    return True
+                step = remaining
+                if clock is not None:
+                    step = min(step, max(0.0, state['next_clock'] - now()))
+                sleep(min(step, 0.05) if step > 0 else 0)
+
+        while True:
+            for stamp, topic, raw in self.messages():
+                if not wait_until(stamp):
+                    stats.stopped = True
+                    return stats
+                publish(topic, raw)
+                stats.published += 1
+            stats.loops += 1
+            if not self.loop or stop.is_set():
+                if clock is not None:
+                    clock(self.end_ns)
+                return stats
+            if self.end_ns <= begin:
+                sleep(0.01)                   # a bag of one instant: do not spin
+            state['wall0'] = None
+            state['next_clock'] = now()

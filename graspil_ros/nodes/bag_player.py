@@ -1,0 +1,178 @@
+"""``bag_player``: replay a rosbag2 bag's topics, with ``/clock``, like ``ros2 bag play``.
+
+Messages are published as recorded (serialized CDR, no deserialisation) on publishers
+with the QoS the original publishers offered, at their original timing divided by
+``rate``; ``loop`` repeats, ``remap`` (``['/from:=/to', ...]``) renames topics, ``clock``
+publishes ``/clock`` (rosgraph_msgs/Clock) with the bag time at ``clock_frequency``.
+Services: ``~/pause`` (std_srvs/SetBool: true pauses, false resumes) and ``~/restart``
+(std_srvs/Trigger: play the ``bag`` parameter's bag again from its start). With
+``exit_on_end`` the node exits when a non-looping playback ends (``ros2 bag play``
+behaviour); with an empty ``bag`` it waits for ``~/restart``.
+"""
+
+import importlib
+import threading
+
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from std_srvs.srv import SetBool, Trigger
+
+from graspil_ros.bags.player import BagPlayer, parse_remaps, PlayerError
+from graspil_ros.ros.params import declare, Param
+from graspil_ros.ros.run import run_node
+
+PARAMS = [
+    Param('bag', '', 'bag directory to play ("" = wait for ~/restart after setting it)'),
+    Param('rate', 1.0, 'playback speed factor (2 = twice as fast)', low=1e-3, high=1e3),
+    Param('loop', False, 'start over at the end of the bag'),
+    Param('remap', [''], 'topic remappings "/from:=/to" ("" entries are ignored)'),
+    Param('topics', [''], 'bag topics to play (empty = all; "" entries are ignored)'),
+    Param('clock', False, 'publish /clock with the bag time'),
+    Param('clock_frequency', 100.0, 'Hz of /clock messages', low=1.0, high=10000.0),
+    Param('start_offset', 0.0, 's of the bag to skip at the start', low=0.0),
+    Param('start_paused', False, 'start paused (resume with ~/pause false)'),
+    Param('exit_on_end', True, 'exit when a non-looping playback ends'),
+]
+
+
+def message_class(msgtype):
+    """Import the Python class of ``pkg/msg/Name``."""
+    pkg, kind, name = msgtype.split('/')
+    return getattr(importlib.import_module(f'{pkg}.{kind}'), name)
+
+
+def playback_qos(offered):
+    """Return the publisher QoS for a topic's recorded offered profiles (rosbag2 v9 dicts)."""
+    reliable = bool(offered) and all(q.get('reliability') == 'reliable' for q in offered)
+    latched = bool(offered) and all(q.get('durability') == 'transient_local'
+                                    for q in offered)
+    depth = max([int(q.get('depth') or 0) for q in offered] + [10])
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=depth,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+class BagPlayerNode(Node):
+    """Play a bag on its own thread; services pause and restart it."""
+
+    def __init__(self):
+        super().__init__('bag_player')
+        self.p = declare(self, PARAMS)
+        self._stop = threading.Event()
+        self._paused = threading.Event()
+        if self.p.start_paused:
+            self._paused.set()
+        self._thread = None
+        self._pubs = {}
+        self._clock_pub = None
+        self.create_service(SetBool, '~/pause', self._on_pause)
+        self.create_service(Trigger, '~/restart', self._on_restart)
+        if self.p.bag:
+            player = self._make_player(self.get_parameter('bag').value)
+            self._start(player)
+        else:
+            self.get_logger().info('no bag given: set the bag parameter and call ~/restart')
+
+    def _make_player(self, bag):
+        try:
+            remap = parse_remaps([r for r in self.get_parameter('remap').value if r])
+            topics = [t for t in self.get_parameter('topics').value if t]
+            return BagPlayer(bag, rate=self.get_parameter('rate').value,
+                             loop=self.get_parameter('loop').value, remap=remap,
+                             topics=topics or None,
+                             start_offset=self.get_parameter('start_offset').value)
+        except PlayerError as err:
+            raise ValueError(str(err)) from err
+
+    def _start(self, player):
+        for entry in player.topics.values():
+            if entry.out in self._pubs:
+                continue
+            try:
+                cls = message_class(entry.msgtype)
+            except (ImportError, AttributeError, ValueError):
+                self.get_logger().error(f'type {entry.msgtype} of {entry.topic} cannot be '
+                                        'imported; not played')
+                continue
+            self._pubs[entry.out] = self.create_publisher(
+                cls, entry.out, playback_qos(entry.offered_qos))
+        if self.get_parameter('clock').value and self._clock_pub is None:
+            self._clock_pub = self.create_publisher(Clock, '/clock', QoSProfile(
+                depth=1, reliability=ReliabilityPolicy.RELIABLE))
+        self._stop.clear()
+        self._thread = threading.Thread(target=self._run, args=(player,), daemon=True)
+        self._thread.start()
+        self.get_logger().info(
+            f'playing {player.bag} ({player.message_count} messages, '
+            f'{player.duration:.2f} s) at rate {player.rate:g}'
+            f'{", looping" if player.loop else ""}')
+
+    def _run(self, player):
+        clock = None
+        if self._clock_pub is not None:
+            def clock(ns):
+                msg = Clock()
+                msg.clock.sec, msg.clock.nanosec = divmod(int(ns), 1_000_000_000)
+                self._clock_pub.publish(msg)
+
+        def publish(topic, raw):
+            pub = self._pubs.get(topic)
+            if pub is not None:
+                pub.publish(raw)
+
+        try:
+            stats = player.play(publish, clock=clock,
+                                clock_period=1.0 / self.p.clock_frequency,
+                                stop=self._stop, paused=self._paused)
+        except Exception as err:  # noqa: BLE001 - report, never die silently in a thread
+            self.get_logger().error(f'playback of {player.bag} failed: {err}')
+            return
+        self.get_logger().info(f'played {stats.published} messages of {player.bag}'
+                               f'{" (stopped)" if stats.stopped else ""}')
+        if not stats.stopped and self.p.exit_on_end and not player.loop:
+            self.get_logger().info('playback finished; exiting (exit_on_end)')
+            self.context.try_shutdown()
+
+    def _on_pause(self, request, response):
+        if request.data:
+            self._paused.set()
+        else:
+            self._paused.clear()
+        response.success = True
+        response.message = 'paused' if request.data else 'playing'
+        return response
+
+    def _on_restart(self, request, response):
+        bag = self.get_parameter('bag').value
+        if not bag:
+            response.success = False
+            response.message = 'the bag parameter is empty; set it to a bag directory first'
+            return response
+        try:
+            player = self._make_player(bag)
+        except ValueError as err:
+            response.success = False
+            response.message = str(err)
+            return response
+        self._halt()
+        self._start(player)
+        response.success = True
+        response.message = f'playing {bag} from its start'
+        return response
+
+    def _halt(self):
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(5.0)
+        self._thread = None
+
+    def close(self):
+        """Stop the playback thread."""
+        self._halt()
+
+
+def main(args=None):
+    """Run the bag player node."""
+    return run_node(BagPlayerNode, args)
