@@ -1,0 +1,16 @@
+"""``graspil emulate DEVICE --pty LINK``: run a device emulator (see devices/emulators.py)."""
+
+from graspil_ros.devices import emulators
+
+NAME = 'emulate'
+HELP = 'emulate a CyberGlove, Flock of Birds or CyberGrasp on a pseudo-terminal or CAN bus'
+
+
+def add_arguments(parser):
+    """Register the emulator options."""
+    emulators.add_arguments(parser)
+
+
+def run(args):
+    """Run until Ctrl-C."""
+    return emulators.run(args)
