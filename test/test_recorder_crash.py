@@ -66,3 +66,53 @@ def test_restarted_recorder_recovers_and_refuses_the_name(ros_graph, tmp_path):
     assert len(seqs[TOPICS[0]]) > 0
     again = ros_graph.call(StartRecording, '/recorder/start', start_request('k'))
     assert not again.success and 'never overwritten' in again.message
+
+
+WRITER_SCRIPT = """
+import os, sys
+import numpy as np
+from graspil_ros.bags.typestore import typestore
+from graspil_ros.bags.writer import BagWriter
+s = typestore()
+T = s.types
+w = BagWriter(sys.argv[1], storage=sys.argv[2], compression=sys.argv[3],
+              metadata={'operator': 'x'}).open()
+w.add_topic('/js', 'sensor_msgs/msg/JointState', [{'reliability': 'reliable'}])
+for i in range(3000):
+    m = T['sensor_msgs/msg/JointState'](
+        header=T['std_msgs/msg/Header'](stamp=T['builtin_interfaces/msg/Time'](sec=i, nanosec=0),
+                                        frame_id=''),
+        name=['a'], position=np.array([float(i)]), velocity=np.zeros(0), effort=np.zeros(0))
+    # receive times slightly out of order, as with several subscriptions
+    w.write('/js', 10**18 + i * 1000 + (500 if i % 2 else 0),
+            bytes(s.serialize_cdr(m, 'sensor_msgs/msg/JointState')))
+    if i % 1000 == 999:
+        w.flush()
+os._exit(9)          # no close(): what a SIGKILL leaves
+"""
+
+
+@pytest.mark.parametrize('storage,compression', [('mcap', 'none'), ('mcap', 'zstd'),
+                                                 ('sqlite3', 'zstd')])
+def test_reindex_cli_after_hard_exit_and_torn_tail(tmp_path, capsys, storage, compression):
+    import subprocess
+    import sys
+
+    from graspil_ros.cli import main
+    bag = tmp_path / 'b'
+    subprocess.run([sys.executable, '-c', WRITER_SCRIPT, str(bag), storage, compression],
+                   check=False)
+    assert not is_complete(bag)
+    if storage == 'mcap':
+        mcap = bag / 'b.mcap'
+        size = mcap.stat().st_size
+        with open(mcap, 'r+b') as f:      # tear the last chunk in the middle
+            f.truncate(size - 16015 - 200)   # its message index (16015 B) and more
+    assert main(['reindex', str(tmp_path)]) == 0
+    assert 'recovered' in capsys.readouterr().out
+    _, seqs = read_bag(bag)
+    got = seqs['/js']
+    expected = 2000 if storage == 'mcap' else 3000    # the torn third chunk is dropped
+    assert got == list(range(expected))
+    assert main(['reindex', str(bag)]) == 0
+    assert 'nothing to do' in capsys.readouterr().out

@@ -1,0 +1,41 @@
+"""``graspil reindex BAG...``: make bags readable whose recording was interrupted.
+
+The counterpart of ``ros2 bag reindex`` for bags the recorder left without metadata.yaml
+(SIGKILL, power loss): see :mod:`graspil_ros.bags.recover`. Complete bags are untouched.
+"""
+
+from pathlib import Path
+
+from graspil_ros.bags.recover import recover, RecoverError
+
+NAME = 'reindex'
+HELP = 'recover bags left incomplete by a killed recorder (rebuild index and metadata)'
+
+
+def add_arguments(parser):
+    """Register the options of ``graspil reindex``."""
+    parser.add_argument('bags', nargs='+', metavar='BAG',
+                        help='bag directories, or directories that hold bags')
+
+
+def run(args):
+    """Recover every bag named; print one line per bag."""
+    code = 0
+    for entry in args.bags:
+        path = Path(entry)
+        bags = [path] if any(path.glob('*.mcap')) or any(path.glob('*.db3')) else sorted(
+            p for p in path.iterdir() if p.is_dir()) if path.is_dir() else [path]
+        for bag in bags:
+            try:
+                result = recover(bag)
+            except (RecoverError, OSError) as err:
+                print(f'{bag}: {err}')
+                code = 2
+                continue
+            if result.recovered:
+                print(f'{bag}: recovered {result.message_count} messages'
+                      + (f' (dropped a torn tail of {result.truncated_bytes} bytes)'
+                         if result.truncated_bytes else ''))
+            else:
+                print(f'{bag}: complete, nothing to do ({result.message_count} messages)')
+    return code
