@@ -11,10 +11,10 @@ learned dimensions after it.
   the largest absolute value of that type in the demonstration) and divided by its
   dimensionality ``N_g``, so each type contributes at most 1.
 * :func:`dtw` is classical dynamic time warping of two 1-D sequences (steps (1, 0),
-  (0, 1), (1, 1), absolute difference cost), vectorised along anti-diagonals.
-* :func:`dtw_align` chooses the reference (the demonstration whose ``z`` has the largest
-  max - min range), warps every other demonstration onto it with the path built on the
-  projections, and applies the same path to every dimension (III-A-1-b).
+  (0, 1), (1, 1), absolute difference cost), vectorised row by row.
+* :func:`dtw_align` chooses the reference (the demonstration with the largest max - min
+  range, :func:`reference_index`), warps every other demonstration onto it with the path
+  built on the projections, and applies the same path to every dimension (III-A-1-b).
 * :func:`align` dispatches on the alignment name: ``none``, ``time_scale``, ``dtw``.
 """
 
@@ -75,9 +75,11 @@ def dtw(a, b, window=None):
 
     Returns ``(cost, path)``: the smallest cumulative absolute difference over monotone
     continuous paths from (0, 0) to (n-1, m-1), and that path as an (L, 2) integer array of
-    index pairs. ``window`` (samples) optionally restricts ``|i - j * n / m|`` (a
-    Sakoe-Chiba band). Computed one anti-diagonal at a time (each depends only on the
-    previous two), so the Python loop has n + m iterations.
+    index pairs. ``window`` (samples) optionally restricts ``|i - j (n-1)/(m-1)|`` (a
+    Sakoe-Chiba band). One row at a time: with ``u_j = c_ij + min(D_i-1,j-1, D_i-1,j)``
+    the in-row recurrence ``D_ij = min(u_j, c_ij + D_i,j-1)`` is
+    ``D_i = S + cummin(u - S)`` with ``S`` the running sum of the row's costs, so the
+    Python loop has n iterations of a few vector operations.
     """
     a = np.asarray(a, dtype=float).ravel()
     b = np.asarray(b, dtype=float).ravel()
@@ -85,25 +87,23 @@ def dtw(a, b, window=None):
     if n == 0 or m == 0:
         raise ValueError('dtw needs two non-empty sequences')
     cost = np.abs(a[:, None] - b[None, :])
+    big = None
     if window is not None:
         i = np.arange(n)[:, None]
         j = np.arange(m)[None, :]
-        band = np.abs(i - j * (n - 1) / max(m - 1, 1)) > max(window, 1)
-        cost = np.where(band, np.inf, cost)
-    acc = np.full((n, m), np.inf)
-    acc[0, 0] = cost[0, 0]
-    for s in range(1, n + m - 1):
-        i = np.arange(max(0, s - m + 1), min(n, s + 1))
-        j = s - i
-        best = np.full(len(i), np.inf)
-        up = i > 0  # predecessor (i-1, j)
-        best[up] = acc[i[up] - 1, j[up]]
-        left = j > 0  # predecessor (i, j-1)
-        best[left] = np.minimum(best[left], acc[i[left], j[left] - 1])
-        diag = up & left  # predecessor (i-1, j-1)
-        best[diag] = np.minimum(best[diag], acc[i[diag] - 1, j[diag] - 1])
-        acc[i, j] = cost[i, j] + best
-    if not np.isfinite(acc[-1, -1]):
+        outside = np.abs(i - j * (n - 1) / max(m - 1, 1)) > max(window, 1)
+        big = (cost.max() + 1.0) * (n + m) * 4.0
+        cost = np.where(outside, big, cost)
+    acc = np.empty((n, m))
+    acc[0] = np.cumsum(cost[0])
+    for i in range(1, n):
+        prev = acc[i - 1]
+        u = cost[i].copy()
+        u[0] += prev[0]
+        u[1:] += np.minimum(prev[:-1], prev[1:])
+        S = np.cumsum(cost[i])
+        acc[i] = S + np.minimum.accumulate(u - S)
+    if big is not None and acc[-1, -1] >= big:
         raise ValueError('dtw window too narrow: no warping path fits in the band')
     return float(acc[-1, -1]), _backtrack(acc)
 
@@ -124,9 +124,22 @@ def _backtrack(acc):
 
 
 def reference_index(demos, types=None):
-    """Index of the demonstration whose projection ``z`` has the largest max - min."""
-    ranges = [np.ptp(projection(np.asarray(d)[:, 1:], types)) for d in demos]
-    return int(np.argmax(ranges))
+    """Index of the demonstration with the largest max - min range (its reference).
+
+    With several dimensions the range is summed over the dimensions of each type g,
+    divided by ``N_g`` and by the largest absolute value of that type over all
+    demonstrations (so units do not matter), then summed over the types.
+    """
+    values = [np.asarray(d, dtype=float)[:, 1:] for d in demos]
+    D = values[0].shape[1]
+    types = np.asarray(types if types is not None else ['value'] * D)
+    score = np.zeros(len(values))
+    for g in dict.fromkeys(types.tolist()):
+        cols = types == g
+        peak = max(np.abs(v[:, cols]).max() for v in values)
+        if peak > 0:
+            score += [np.ptp(v[:, cols], axis=0).sum() / (peak * cols.sum()) for v in values]
+    return int(np.argmax(score))
 
 
 def warp_to(reference, demo, types=None, window=None):

@@ -129,6 +129,7 @@ def forward_backward(logb, lengths, startprob, stay):
     """
     T, E, K = logb.shape
     mask = np.arange(T)[:, None] < lengths[None, :]
+    logb = np.where(mask[:, :, None], logb, 0.0)
     peak = logb.max(axis=2)
     b = np.exp(logb - peak[:, :, None])
     A = bidiagonal(stay)

@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from graspil_ros.learning import alignment, gmr, hmm, initialisation, topology
+from graspil_ros.learning.threads import blas_threads
 
 FORMAT = 'graspil_ros.skill_model'
 FORMAT_VERSION = 1
@@ -188,8 +189,13 @@ class SkillModel:
 
         ``names``/``types`` name and group the D dimensions (types drive the DTW
         projection). ``callback(iteration, log_likelihood)`` is called during EM;
-        ``progress(text)`` receives stage messages. Returns self.
+        ``progress(text)`` receives stage messages. Returns self. BLAS runs single-threaded
+        meanwhile (see :mod:`.threads`).
         """
+        with blas_threads(1):
+            return self._fit(demos, names, types, callback, progress)
+
+    def _fit(self, demos, names, types, callback, progress):
         self._check_params()
         demos = check_demonstrations(demos, names, types)
         D = demos[0].shape[1] - 1

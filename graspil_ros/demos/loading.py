@@ -1,0 +1,341 @@
+"""Load demonstration bags into time-aligned arrays of the learned vector (section V).
+
+A demonstration bag (rosbag2, MCAP or sqlite3, as the recorder writes it) holds the
+simulator's topics at their own rates. :func:`load_demonstration` turns one bag into an
+array ``(T, 1 + D)``: time in s from the start of the demonstration in column 0, then
+the D dimensions of :func:`graspil_ros.demos.vector.dimensions` for the mode, resampled
+by linear interpolation onto one clock at ``rate_hz`` over the interval every needed
+topic covers.
+
+Sources (the node graph contract):
+
+* ``/hand_sim/joint_states`` (JointState): position of the master joint of each of the
+  five GRASP_ACTUATORS, looked up by name;
+* ``/hand_sim/tension`` (GraspTension, mode ``tension``): sigma of the thumb-index link
+  (the first link if no link names those two); no link yet means 0 N;
+* ``/hand_sim/contacts`` (ContactState, mode ``fingertip_forces``): normal force of the
+  thumb's and the index's contact, 0 N when not in contact;
+* ``/hand_sim/palm_pose`` (PoseStamped): position and orientation (x, y, z, w); the
+  quaternion is kept on one hemisphere (sign flips removed) and renormalised after
+  interpolation.
+
+Clock: header stamps (simulated time, what the controller runs on); if any needed topic
+has unset (zero) stamps, the bag's receive timestamps are used for all topics.
+
+Speed: stamps are read from the serialized header without deserialising; only the
+messages that bracket a sample of the output clock are deserialised (linear
+interpolation needs no others, so the result is identical). The skipped messages are
+still checked for NaN/inf values: the bytes of every 8-byte-aligned word are screened for
+the IEEE-754 all-ones exponent, and any message that might hold one is deserialised and
+checked like the others.
+
+Everything that can be wrong with a bag raises :class:`DemonstrationError` (a
+ValueError) whose message names the bag and says what to change.
+"""
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from graspil_ros.demos.vector import dimensions, MODES
+from graspil_ros.hand.layout import GRASP_ACTUATORS, GRASP_FINGERS, MASTER_JOINT
+
+JOINT_STATES = '/hand_sim/joint_states'
+TENSION = '/hand_sim/tension'
+CONTACTS = '/hand_sim/contacts'
+PALM_POSE = '/hand_sim/palm_pose'
+
+TYPES = {
+    JOINT_STATES: 'sensor_msgs/msg/JointState',
+    TENSION: 'graspil_interfaces/msg/GraspTension',
+    CONTACTS: 'graspil_interfaces/msg/ContactState',
+    PALM_POSE: 'geometry_msgs/msg/PoseStamped',
+}
+
+#: Topics each mode needs, in the order of the learned vector's blocks.
+NEEDED = {
+    'kinematic': (JOINT_STATES, PALM_POSE),
+    'tension': (JOINT_STATES, TENSION, PALM_POSE),
+    'fingertip_forces': (JOINT_STATES, CONTACTS, PALM_POSE),
+}
+
+_STORAGE_SUFFIXES = ('.mcap', '.db3')
+
+
+class DemonstrationError(ValueError):
+    """A bag cannot be used as a demonstration; the message says why and what to do."""
+
+
+@dataclass
+class Demonstration:
+    """One loaded demonstration."""
+
+    data: np.ndarray            # (T, 1 + D), time in s from the start in column 0
+    names: list
+    types: list
+    path: Path
+    mode: str
+    rate_hz: float
+    start_time: float           # s, clock time of the first sample
+    message_counts: dict = field(default_factory=dict)
+
+
+@dataclass
+class Demonstrations:
+    """Several loaded demonstrations of one mode."""
+
+    arrays: list
+    names: list
+    types: list
+    paths: list
+    mode: str
+    items: list = field(default_factory=list)
+
+    def __len__(self):
+        return len(self.arrays)
+
+
+# -- finding bags -------------------------------------------------------------------------
+def _is_bag_dir(path):
+    return path.is_dir() and (path / 'metadata.yaml').is_file()
+
+
+def bag_root(path):
+    """Return the rosbag2 directory of ``path`` (a bag directory or its storage file)."""
+    path = Path(path).expanduser()
+    if not path.exists():
+        raise DemonstrationError(f'{path}: no such bag file or directory; check the path')
+    if _is_bag_dir(path):
+        return path
+    if path.is_file() and path.suffix in _STORAGE_SUFFIXES and _is_bag_dir(path.parent):
+        return path.parent
+    if path.is_file():
+        raise DemonstrationError(f'{path}: not a rosbag2 bag (a bag is a directory with a '
+                                 'metadata.yaml, or its .mcap/.db3 file); give the bag '
+                                 'directory')
+    raise DemonstrationError(f'{path}: a directory without metadata.yaml, so not a bag')
+
+
+def find_bags(paths_or_dirs):
+    """Expand bag paths and directories of bags into a sorted-per-entry list of bags."""
+    if isinstance(paths_or_dirs, (str, Path)):
+        paths_or_dirs = [paths_or_dirs]
+    found = []
+    for entry in paths_or_dirs:
+        path = Path(entry).expanduser()
+        if not path.exists():
+            raise DemonstrationError(f'{path}: no such bag file or directory; check the path')
+        if path.is_dir() and not _is_bag_dir(path):
+            bags = sorted(p for p in path.iterdir() if _is_bag_dir(p))
+            if not bags:
+                raise DemonstrationError(f'{path}: no rosbag2 bags in this directory (no '
+                                         'subdirectory has a metadata.yaml); record '
+                                         'demonstrations into it or name the bags')
+            found += bags
+        else:
+            found.append(bag_root(path))
+    unique = list(dict.fromkeys(p.resolve() for p in found))
+    if not unique:
+        raise DemonstrationError('no bags given; name demonstration bags or a directory')
+    return unique
+
+
+# -- raw-message helpers -------------------------------------------------------------------
+def _stamp(raw):
+    """Header stamp (ns) of a serialized message whose first field is std_msgs/Header."""
+    order = '<' if raw[1] & 1 else '>'
+    sec = int.from_bytes(raw[4:8], 'little' if order == '<' else 'big', signed=True)
+    nsec = int.from_bytes(raw[8:12], 'little' if order == '<' else 'big')
+    return sec * 1_000_000_000 + nsec
+
+
+def _maybe_nonfinite(raw):
+    """Tell whether some 8-aligned word of the payload could be a NaN/inf float64."""
+    body = np.frombuffer(raw, dtype=np.uint8)[4:]
+    n = len(body) // 8 * 8
+    words = body[:n].reshape(-1, 8)
+    little = raw[1] & 1
+    hi, lo = (words[:, 7], words[:, 6]) if little else (words[:, 0], words[:, 1])
+    return bool(np.any(((hi & 0x7F) == 0x7F) & (lo >= 0xF0)))
+
+
+# -- extracting values ---------------------------------------------------------------------
+def _joint_values(msg, path):
+    names = list(msg.name)
+    out = []
+    for actuator in GRASP_ACTUATORS:
+        joint = MASTER_JOINT[actuator]
+        if joint not in names:
+            raise DemonstrationError(f'{path}: {JOINT_STATES} has no joint {joint!r} (the '
+                                     f"master joint of {actuator}); record the simulator's "
+                                     'joint states with all 20 joints')
+        i = names.index(joint)
+        if i >= len(msg.position):
+            raise DemonstrationError(f'{path}: {JOINT_STATES} names {len(names)} joints '
+                                     f'but carries {len(msg.position)} positions')
+        out.append(msg.position[i])
+    return out
+
+
+def _tension_values(msg, path):
+    pairs = list(zip(msg.link_a, msg.link_b))
+    k = 0
+    for i, pair in enumerate(pairs):
+        if set(pair) == set(GRASP_FINGERS):
+            k = i
+            break
+    return [float(msg.sigma[k]) if len(msg.sigma) > k else 0.0]
+
+
+def _contact_values(msg, path):
+    forces = dict.fromkeys(GRASP_FINGERS, 0.0)
+    for c in msg.contacts:
+        if c.finger in forces and c.in_contact:
+            forces[c.finger] = float(c.normal_force)
+    return [forces[f] for f in GRASP_FINGERS]
+
+
+def _pose_values(msg, path):
+    p, q = msg.pose.position, msg.pose.orientation
+    return [p.x, p.y, p.z, q.x, q.y, q.z, q.w]
+
+
+_EXTRACT = {JOINT_STATES: _joint_values, TENSION: _tension_values,
+            CONTACTS: _contact_values, PALM_POSE: _pose_values}
+
+
+# -- loading -------------------------------------------------------------------------------
+def _read_raw(path, topics):
+    """Return the reader's typestore and per topic ``(stamps_ns, bag_ns, raws)``."""
+    from rosbags.highlevel import AnyReader
+
+    from graspil_ros.bags.typestore import typestore
+
+    store = typestore()
+    try:
+        with AnyReader([path], default_typestore=store) as reader:
+            conns = {}
+            for c in reader.connections:
+                if c.topic in topics:
+                    if c.msgtype != TYPES[c.topic]:
+                        raise DemonstrationError(f'{path}: {c.topic} has type {c.msgtype}, '
+                                                 f'expected {TYPES[c.topic]}')
+                    conns.setdefault(c.topic, []).append(c)
+            counts = {t: sum(c.msgcount for c in conns.get(t, [])) for t in topics}
+            missing = [t for t in topics if counts[t] == 0]
+            if len(missing) == len(topics):
+                raise DemonstrationError(
+                    f'{path}: no demonstration in this bag: none of {list(topics)} has '
+                    'messages; record the simulator topics while demonstrating')
+            if missing:
+                raise DemonstrationError(
+                    f'{path}: the bag has no messages on {missing[0]} ({TYPES[missing[0]]}),'
+                    ' which this mode needs; record that topic or choose another mode')
+            data = {t: ([], [], []) for t in topics}
+            wanted = [c for cs in conns.values() for c in cs]
+            for conn, bag_ns, raw in reader.messages(connections=wanted):
+                raw = bytes(raw)
+                stamps, bags, raws = data[conn.topic]
+                stamps.append(_stamp(raw))
+                bags.append(bag_ns)
+                raws.append(raw)
+    except DemonstrationError:
+        raise
+    except Exception as error:  # rosbags raises many kinds for damaged files
+        raise DemonstrationError(f'{path}: cannot read this bag ({type(error).__name__}: '
+                                 f'{error}); re-record it or remove it from the request'
+                                 ) from None
+    return store, data, counts
+
+
+def load_demonstration(path, mode, rate_hz=100.0):
+    """Load one bag as a :class:`Demonstration` of ``mode`` sampled at ``rate_hz``."""
+    if mode not in MODES:
+        raise DemonstrationError(f'unknown mode {mode!r}; use one of {list(MODES)}')
+    if not rate_hz > 0:
+        raise DemonstrationError(f'rate_hz must be > 0, got {rate_hz}')
+    path = bag_root(path)
+    names, types = dimensions(mode)
+    topics = NEEDED[mode]
+    store, data, counts = _read_raw(path, topics)
+    use_bag_clock = any(not any(s != 0 for s in data[t][0]) for t in topics)
+    series = {}
+    for t in topics:
+        stamps, bag_ns, raws = data[t]
+        clock = np.asarray(bag_ns if use_bag_clock else stamps, dtype=np.int64)
+        order = np.argsort(clock, kind='stable')
+        clock = clock[order]
+        keep_last = np.append(clock[1:] != clock[:-1], True)  # duplicates: the last wins
+        order, clock = order[keep_last], clock[keep_last]
+        series[t] = (clock, order, raws)
+    start = max(s[0][0] for s in series.values())
+    stop = min(s[0][-1] for s in series.values())
+    step = 1e9 / rate_hz
+    if stop - start < step:
+        raise DemonstrationError(
+            f'{path}: the needed topics overlap for only {max(stop - start, 0) / 1e9:.3f} s;'
+            f' a demonstration needs at least two samples at {rate_hz} Hz')
+    grid = start + np.arange(int(np.floor((stop - start) / step)) + 1) * step
+    columns = []
+    for t in topics:
+        clock, order, raws = series[t]
+        hi = np.clip(np.searchsorted(clock, grid, side='left'), 0, len(clock) - 1)
+        lo = np.clip(hi - 1, 0, len(clock) - 1)
+        used = np.unique(np.concatenate([lo, hi]))
+        for i in np.setdiff1d(np.arange(len(clock)), used):
+            raw = raws[order[i]]
+            if _maybe_nonfinite(raw):
+                values = _EXTRACT[t](store.deserialize_cdr(raw, TYPES[t]), path)
+                _check_finite(values, t, (clock[i] - start) / 1e9, path)
+        values = []
+        for i in used:
+            v = _EXTRACT[t](store.deserialize_cdr(raws[order[i]], TYPES[t]), path)
+            _check_finite(v, t, (clock[i] - start) / 1e9, path)
+            values.append(v)
+        values = np.asarray(values, dtype=float)
+        if t == PALM_POSE:
+            values[:, 3:] = _continuous_quaternions(values[:, 3:], path)
+        x = clock[used].astype(float)
+        cols = np.column_stack([np.interp(grid, x, values[:, j])
+                                for j in range(values.shape[1])])
+        if t == PALM_POSE:
+            q = cols[:, 3:]
+            cols[:, 3:] = q / np.linalg.norm(q, axis=1, keepdims=True)
+        columns.append(cols)
+    out = np.column_stack([(grid - grid[0]) / 1e9] + columns)
+    if out.shape[1] != 1 + len(names):
+        raise AssertionError('learned vector layout mismatch')
+    return Demonstration(out, names, types, path, mode, float(rate_hz), float(start) / 1e9,
+                         counts)
+
+
+def _check_finite(values, topic, t, path):
+    if not np.all(np.isfinite(values)):
+        raise DemonstrationError(f'{path}: {topic} has a NaN or infinite value at '
+                                 f'{t:.3f} s into the demonstration; fix the recording or '
+                                 'drop this bag')
+
+
+def _continuous_quaternions(q, path):
+    norms = np.linalg.norm(q, axis=1)
+    if np.any(norms < 1e-9):
+        raise DemonstrationError(f'{path}: {PALM_POSE} has a zero quaternion; record a '
+                                 'valid palm orientation')
+    q = q / norms[:, None]
+    if q[0, 3] < 0:
+        q[0] = -q[0]
+    for i in range(1, len(q)):
+        if q[i] @ q[i - 1] < 0:
+            q[i] = -q[i]
+    return q
+
+
+def load_demonstrations(paths_or_dirs, mode, rate_hz=100.0):
+    """Load every bag named (or found in the directories named) as :class:`Demonstrations`."""
+    if mode not in MODES:
+        raise DemonstrationError(f'unknown mode {mode!r}; use one of {list(MODES)}')
+    items = [load_demonstration(p, mode, rate_hz) for p in find_bags(paths_or_dirs)]
+    names, types = dimensions(mode)
+    return Demonstrations([d.data for d in items], names, types, [d.path for d in items],
+                          mode, items)
