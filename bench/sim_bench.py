@@ -1,0 +1,89 @@
+"""Real-time factor of the simulator: a full scripted grasp vs bare stepSimulation.
+
+A full grasp (close, squeeze to sigma = 3.2 N, lift 10 cm, hold 2 s) of the 0.40 kg,
+4 cm sphere at 1 ms steps, with the haptic rendering and the scripted PD + PI tension
+controller in the loop, timed against PyBullet's bare ``stepSimulation`` on the same
+scene (the floor) for the same number of steps, in the same run. Each is repeated and the
+best repetition counts (the machine is shared). Prints progress; ``--json PATH`` writes
+``{"rtf": ..., "floor_rtf": ..., "ratio": ...}`` plus details.
+
+Usage: ``.venv/bin/python bench/sim_bench.py [--repeats 3] [--json PATH]``
+"""
+
+import argparse
+import json
+import sys
+import time
+
+import pybullet as pb
+
+from graspil_ros.sim import ObjectParams, World
+from graspil_ros.sim.scripted import plan_grasp, ScriptedGrasp
+
+
+def full_grasp(world, plan):
+    """Run one scripted grasp; return (steps, wall s, cpu s, held)."""
+    world.reset(palm_position=plan.palm_position, q_act=plan.q_open)
+    ctl = ScriptedGrasp(plan)
+    t0, c0 = time.perf_counter(), time.process_time()
+    step = world.step
+    while not ctl.done:
+        step(ctl(world))
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    held = world.in_contact('thumb') and world.in_contact('index') and \
+        world.object_pose()[0][2] > 0.12
+    return world.steps, wall, cpu, held
+
+
+def bare_steps(world, plan, n):
+    """Step the same scene ``n`` times with nothing but stepSimulation."""
+    world.reset(palm_position=plan.palm_position, q_act=plan.q_inside)
+    c = world.client
+    t0, c0 = time.perf_counter(), time.process_time()
+    for _ in range(n):
+        pb.stepSimulation(physicsClientId=c)
+    return time.perf_counter() - t0, time.process_time() - c0
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--repeats', type=int, default=3)
+    parser.add_argument('--json', metavar='PATH')
+    args = parser.parse_args(argv)
+    world = World(ObjectParams(radius=0.04, mass=0.40, friction=1.0))
+    plan = plan_grasp(world.kin, 0.04)
+    full, floor = [], []
+    for rep in range(args.repeats):
+        steps, wall, cpu, held = full_grasp(world, plan)
+        full.append((wall, cpu))
+        print(f'[{rep + 1}/{args.repeats}] full grasp: {steps} steps in {wall:.2f} s '
+              f'(rtf {steps * world.dt / wall:.1f}, held={held})', flush=True)
+        if not held:
+            print('error: the scripted grasp did not hold the sphere', file=sys.stderr)
+            return 1
+        bw, bc = bare_steps(world, plan, steps)
+        floor.append((bw, bc))
+        print(f'[{rep + 1}/{args.repeats}] bare stepSimulation: {steps} steps in {bw:.2f} s '
+              f'(rtf {steps * world.dt / bw:.1f})', flush=True)
+    sim_time = steps * world.dt
+    rtf = sim_time / min(w for w, _ in full)
+    floor_rtf = sim_time / min(w for w, _ in floor)
+    result = {
+        'rtf': round(rtf, 2), 'floor_rtf': round(floor_rtf, 2),
+        'ratio': round(rtf / floor_rtf, 3),
+        'rtf_cpu': round(sim_time / min(c for _, c in full), 2),
+        'floor_rtf_cpu': round(sim_time / min(c for _, c in floor), 2),
+        'us_per_step': round(1e6 * min(w for w, _ in full) / steps, 1),
+        'floor_us_per_step': round(1e6 * min(w for w, _ in floor) / steps, 1),
+        'steps': steps, 'dt': world.dt, 'repeats': args.repeats,
+    }
+    print(json.dumps(result))
+    if args.json:
+        with open(args.json, 'w') as fh:
+            json.dump(result, fh, indent=2)
+    world.close()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,12 @@
+"""Grasp mechanics (paper section IV): external force, internal tension, internal forces."""
+
+from graspil_ros.grasp.linkage import (
+    decompose,
+    Decomposition,
+    grasp_description_matrix,
+    links_of,
+    virtual_linkage,
+)
+
+__all__ = ['Decomposition', 'decompose', 'grasp_description_matrix', 'links_of',
+           'virtual_linkage']

@@ -1,0 +1,101 @@
+"""Virtual linkage and grasp description matrix (paper section IV).
+
+After Yoshikawa and Nagai (two contacts) and Williams and Khatib (n contacts).
+
+Forces ``f_i`` are the forces the fingers apply *to the object* at the contact points
+``p_i``. For two contacts (:func:`virtual_linkage`)::
+
+    f_ext   = f_1 + f_2
+    sigma   = min(|f_1 . e12|, |f_2 . e12|)        e12 = (p_2 - p_1) / |p_2 - p_1|
+    f_int,1 = +sigma e12,   f_int,2 = -sigma e12
+
+with sigma positive when the fingers squeeze (f_1 points towards contact 2 and f_2 towards
+contact 1) and negative when both pull apart; 0 when one pushes and the other pulls.
+For n contacts (:func:`decompose`) there are L = n (n - 1) / 2 virtual links; the grasp
+description matrix E (3n x L) has for link k = (a, b) the column ``+e_ab`` in the rows of
+contact a and ``-e_ab`` in the rows of contact b, so ``E sigma`` are the internal forces
+that squeeze by ``sigma``; ``sigma = pinv(E) f`` and ``f_int = E sigma``. The columns of E
+have zero resultant, so the external force is untouched by the internal part.
+"""
+
+from dataclasses import dataclass
+from itertools import combinations
+
+import numpy as np
+
+
+@dataclass
+class Decomposition:
+    """Result of a decomposition: arrays in contact order."""
+
+    links: list              # (a, b) index pairs, one per virtual link
+    e12: np.ndarray          # (L, 3) unit vectors from contact a to contact b
+    sigma: np.ndarray        # (L,) N, positive = squeezing
+    external_force: np.ndarray    # (3,) N, resultant on the object
+    internal_forces: np.ndarray   # (n, 3) N, internal (squeezing) force per contact
+
+
+def _check(points, forces):
+    P = np.asarray(points, float)
+    F = np.asarray(forces, float)
+    if P.ndim != 2 or P.shape[1] != 3 or F.shape != P.shape:
+        raise ValueError(f'points and forces must both be (n, 3); got {P.shape} and {F.shape}')
+    if not (np.all(np.isfinite(P)) and np.all(np.isfinite(F))):
+        raise ValueError('points and forces must be finite')
+    return P, F
+
+
+def _unit(v, what):
+    n = float(np.linalg.norm(v))
+    if n < 1e-12:
+        raise ValueError(f'{what}: the two contact points coincide, e12 is undefined')
+    return v / n
+
+
+def virtual_linkage(p1, p2, f1, f2):
+    """Two-contact decomposition of section IV; return a :class:`Decomposition`."""
+    P, F = _check([p1, p2], [f1, f2])
+    e = _unit(P[1] - P[0], 'virtual_linkage')
+    a, b = float(F[0] @ e), float(-(F[1] @ e))
+    mag = min(abs(a), abs(b))
+    sign = 1.0 if (a > 0 and b > 0) else -1.0 if (a < 0 and b < 0) else 0.0
+    sigma = sign * mag
+    return Decomposition(links=[(0, 1)], e12=e[None, :], sigma=np.array([sigma]),
+                         external_force=F.sum(axis=0),
+                         internal_forces=np.array([sigma * e, -sigma * e]))
+
+
+def links_of(n):
+    """Return the virtual links of ``n`` contacts: all pairs (a, b), a < b, in order."""
+    return list(combinations(range(n), 2))
+
+
+def grasp_description_matrix(points):
+    """E (3n x L) and the links and unit vectors it was built from."""
+    P = np.asarray(points, float)
+    n = len(P)
+    links = links_of(n)
+    E = np.zeros((3 * n, len(links)))
+    e12 = np.zeros((len(links), 3))
+    for k, (a, b) in enumerate(links):
+        e = _unit(P[b] - P[a], f'contacts {a} and {b}')
+        e12[k] = e
+        E[3 * a:3 * a + 3, k] = e
+        E[3 * b:3 * b + 3, k] = -e
+    return E, links, e12
+
+
+def decompose(points, forces):
+    """n-contact decomposition with E and its pseudoinverse; return a :class:`Decomposition`.
+
+    One contact has no virtual link (sigma is empty, the internal force zero).
+    """
+    P, F = _check(points, forces)
+    n = len(P)
+    if n < 2:
+        return Decomposition(links=[], e12=np.zeros((0, 3)), sigma=np.zeros(0),
+                             external_force=F.sum(axis=0), internal_forces=np.zeros_like(F))
+    E, links, e12 = grasp_description_matrix(P)
+    sigma = np.linalg.pinv(E) @ F.reshape(-1)
+    return Decomposition(links=links, e12=e12, sigma=sigma, external_force=F.sum(axis=0),
+                         internal_forces=(E @ sigma).reshape(n, 3))

@@ -1,0 +1,182 @@
+"""Kinematic parameters of the hand, loaded from ``config/hand_kinematics.yaml``.
+
+:func:`load` returns a :class:`HandKinematics`: per joint its finger, origin, axis and limits
+(in :data:`~graspil_ros.hand.layout.JOINTS` order), the fingertip offsets, the coupling of the
+11 passive joints to the 9 actuators, the actuator torque limits and the masses. It also does
+forward kinematics in numpy (:meth:`HandKinematics.fingertips`) so the generated URDF can be
+checked against an independent implementation.
+
+Coupling: ``q = C @ q_act`` with the 20 x 9 matrix :attr:`HandKinematics.coupling` (every
+master joint has a 1 in its actuator's column, every slave its ratio). Torques of the 20
+joints sum to actuator torques as ``tau_act = C.T @ tau`` (paper section V-C: "summing up
+related torques"); Jacobians w.r.t. the actuators are ``J @ C``.
+"""
+
+from dataclasses import dataclass
+from pathlib import Path
+import sys
+
+import numpy as np
+import yaml
+
+from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
+
+CONFIG_NAME = 'hand_kinematics.yaml'
+
+
+def config_path(name=CONFIG_NAME):
+    """Path of a config file: the source tree's next to this package, else the installed one."""
+    candidates = (Path(__file__).resolve().parents[2] / 'config' / name,
+                  Path(sys.prefix) / 'share' / 'graspil_ros' / 'config' / name)
+    for path in candidates:
+        if path.exists():
+            return path
+    raise FileNotFoundError(f'{name} not found in {[str(c) for c in candidates]}; '
+                            'run `make setup`')
+
+
+@dataclass(frozen=True)
+class Joint:
+    """One revolute joint: its frame relative to the parent link frame and its limits."""
+
+    name: str
+    finger: str
+    index_in_finger: int
+    xyz: tuple
+    rpy: tuple
+    axis: tuple
+    lower: float
+    upper: float
+    segment: float          # length of the link this joint moves (to the next joint / tip)
+    master: str             # the master joint it follows (itself for a master)
+    ratio: float            # q = ratio * q_master (1 for a master)
+
+
+@dataclass(frozen=True)
+class HandKinematics:
+    """The hand's parameters; build it with :func:`load`."""
+
+    joints: tuple                 # Joint per name of layout.JOINTS, same order
+    palm_size: tuple
+    palm_mass: float
+    fingertip_radius: float
+    link_radius: float
+    link_density: float
+    min_link_mass: float
+    max_torque: np.ndarray        # (9,) N m, layout.ACTUATORS order
+    joint_damping: float
+    armature: float               # kg m^2 added about every joint axis
+    coupling: np.ndarray          # (20, 9): q = coupling @ q_act
+
+    def finger_joints(self, finger):
+        """Return the indices (into JOINTS) of a finger's four joints, proximal to distal."""
+        return [i for i, j in enumerate(self.joints) if j.finger == finger]
+
+    def link_mass(self, joint):
+        """Mass of the link moved by ``joint`` (a cylinder of the segment's length)."""
+        volume = np.pi * self.link_radius ** 2 * joint.segment
+        return max(self.min_link_mass, self.link_density * volume)
+
+    def coupled(self, q_act):
+        """All 20 joint positions for actuator positions ``q_act`` (9,)."""
+        return self.coupling @ np.asarray(q_act, float)
+
+    def fingertips(self, q, palm_position=(0, 0, 0), palm_rotation=None):
+        """Fingertip points (5, 3) in the world for joint positions ``q`` (20,), by numpy FK.
+
+        ``palm_rotation`` is a 3 x 3 matrix (identity if omitted). Rows follow
+        layout.FINGERS.
+        """
+        R0 = np.eye(3) if palm_rotation is None else np.asarray(palm_rotation, float)
+        p0 = np.asarray(palm_position, float)
+        out = np.zeros((len(FINGERS), 3))
+        for f, finger in enumerate(FINGERS):
+            R, p = R0, p0
+            seg = 0.0
+            for i in self.finger_joints(finger):
+                j = self.joints[i]
+                p = p + R @ (np.asarray(j.xyz) if j.index_in_finger == 0
+                             else np.array([seg, 0.0, 0.0]))
+                R = R @ rpy_matrix(j.rpy) @ axis_angle(j.axis, q[i])
+                seg = j.segment
+            out[f] = p + R @ np.array([seg, 0.0, 0.0])
+        return out
+
+
+def rpy_matrix(rpy):
+    """Rotation matrix of URDF roll-pitch-yaw angles (fixed axes x, y, z)."""
+    r, p, y = rpy
+    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def axis_angle(axis, angle):
+    """Rotation matrix of ``angle`` about the unit ``axis`` (Rodrigues)."""
+    k = np.asarray(axis, float)
+    k = k / np.linalg.norm(k)
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+
+
+def load(path=None):
+    """Read and validate the hand's kinematics; raise ValueError saying what is wrong."""
+    path = Path(path) if path else config_path()
+    data = yaml.safe_load(path.read_text())
+    return from_dict(data, source=str(path))
+
+
+def from_dict(data, source='<dict>'):
+    """Build :class:`HandKinematics` from the parsed YAML tree."""
+    def fail(msg):
+        raise ValueError(f'{source}: {msg}')
+
+    coupling_cfg = data.get('coupling', {})
+    masters = set(MASTER_JOINT.values())
+    by_name = {}
+    for finger in FINGERS:
+        spec = data['fingers'].get(finger)
+        if spec is None:
+            fail(f'finger {finger!r} missing')
+        joints, segments = spec['joints'], spec['segments']
+        if len(joints) != 4 or len(segments) != 4:
+            fail(f'finger {finger!r} needs 4 joints and 4 segments')
+        for k, (jd, seg) in enumerate(zip(joints, segments)):
+            name = jd['name']
+            if name in masters:
+                master, ratio = name, 1.0
+            elif name in coupling_cfg:
+                master, ratio = coupling_cfg[name]['master'], float(coupling_cfg[name]['ratio'])
+                if master not in masters:
+                    fail(f'{name} is coupled to {master!r}, which is not an actuated joint')
+            else:
+                fail(f'joint {name!r} is neither actuated nor coupled')
+            if float(jd['lower']) >= float(jd['upper']):
+                fail(f'joint {name!r}: lower limit must be below upper')
+            if float(seg) < 0:
+                fail(f'joint {name!r}: negative segment length')
+            by_name[name] = Joint(
+                name=name, finger=finger, index_in_finger=k,
+                xyz=tuple(float(v) for v in spec['base_xyz']) if k == 0 else (0.0, 0.0, 0.0),
+                rpy=tuple(float(v) for v in spec['base_rpy']) if k == 0 else (0.0, 0.0, 0.0),
+                axis=tuple(float(v) for v in jd['axis']), lower=float(jd['lower']),
+                upper=float(jd['upper']), segment=float(seg), master=master, ratio=ratio)
+    if set(by_name) != set(JOINTS):
+        fail(f'joints differ from layout.JOINTS: {sorted(set(by_name) ^ set(JOINTS))}')
+    joints = tuple(by_name[n] for n in JOINTS)
+    act_of_master = {m: a for a, m in MASTER_JOINT.items()}
+    C = np.zeros((len(JOINTS), len(ACTUATORS)))
+    for i, j in enumerate(joints):
+        C[i, ACTUATORS.index(act_of_master[j.master])] = j.ratio
+    torque = np.array([float(data['actuators'][a]['max_torque']) for a in ACTUATORS])
+    if np.any(torque <= 0):
+        fail('every actuator max_torque must be > 0')
+    return HandKinematics(
+        joints=joints, palm_size=tuple(float(v) for v in data['palm']['size']),
+        palm_mass=float(data['palm']['mass']),
+        fingertip_radius=float(data['fingertip_radius']),
+        link_radius=float(data['link_radius']), link_density=float(data['link_density']),
+        min_link_mass=float(data['min_link_mass']), max_torque=torque,
+        joint_damping=float(data.get('joint_damping', 0.0)),
+        armature=float(data.get('armature', 0.0)), coupling=C)
