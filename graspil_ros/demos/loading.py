@@ -281,19 +281,19 @@ def load_demonstration(path, mode, rate_hz=100.0):
     for t in topics:
         clock, order, raws = series[t]
         hi = np.clip(np.searchsorted(clock, grid, side='left'), 0, len(clock) - 1)
-        lo = np.clip(hi - 1, 0, len(clock) - 1)
+        exact = clock[hi] == grid  # a sample right on the clock needs no neighbour
+        lo = np.clip(hi[~exact] - 1, 0, len(clock) - 1)
         used = np.unique(np.concatenate([lo, hi]))
         for i in np.setdiff1d(np.arange(len(clock)), used):
             raw = raws[order[i]]
             if _maybe_nonfinite(raw):
                 values = _EXTRACT[t](store.deserialize_cdr(raw, TYPES[t]), path)
                 _check_finite(values, t, (clock[i] - start) / 1e9, path)
-        values = []
-        for i in used:
-            v = _EXTRACT[t](store.deserialize_cdr(raws[order[i]], TYPES[t]), path)
-            _check_finite(v, t, (clock[i] - start) / 1e9, path)
-            values.append(v)
-        values = np.asarray(values, dtype=float)
+        values = np.asarray([_EXTRACT[t](store.deserialize_cdr(raws[order[i]], TYPES[t]), path)
+                             for i in used], dtype=float)
+        bad = ~np.isfinite(values).all(axis=1)
+        if bad.any():
+            _check_finite(values[bad][0], t, (clock[used[bad][0]] - start) / 1e9, path)
         if t == PALM_POSE:
             values[:, 3:] = _continuous_quaternions(values[:, 3:], path)
         x = clock[used].astype(float)

@@ -1,0 +1,146 @@
+"""From demonstration bags to a saved skill model and its generalised trajectory.
+
+The learner node's work without ROS: :func:`learn` checks a request, loads the bags
+(:mod:`graspil_ros.demos.loading`), fits a :class:`SkillModel`, saves it into the model
+directory and samples the generalised trajectory. Every problem a user can fix raises
+:class:`LearnError` (a ValueError) with a message saying what to change.
+"""
+
+from dataclasses import dataclass
+from datetime import datetime, timezone
+import math
+import os
+from pathlib import Path
+import re
+import time
+
+import numpy as np
+
+from graspil_ros.demos.loading import DemonstrationError, load_demonstrations
+from graspil_ros.demos.vector import MODES
+from graspil_ros.learning.model import SELECTIONS, SkillModel
+
+_NAME_RE = re.compile(r'^[A-Za-z0-9_][A-Za-z0-9_.\-]{0,127}$')
+
+
+class LearnError(ValueError):
+    """A learn request that cannot be served; the message says what to change."""
+
+
+@dataclass
+class Settings:
+    """Learner configuration (the node's parameters)."""
+
+    model_directory: str = 'models'
+    default_smoothing: float = 1.0
+    alignment: str = 'dtw'
+    sample_rate: float = 100.0
+    max_iterations: int = 100
+    tolerance: float = 1e-4
+    covariance_floor: float = 1e-6
+    auto_selection: str = 'bic'
+    auto_min_states: int = 2
+    auto_max_states: int = 12
+    trajectory_rate: float = 100.0
+
+
+@dataclass
+class Learned:
+    """What one successful learn produced."""
+
+    model: SkillModel
+    path: Path
+    name: str
+    mode: str
+    smoothing: float
+    bags: list
+    times: np.ndarray
+    means: np.ndarray
+    variances: np.ndarray
+    seconds: float
+
+
+def model_name(mode, requested=''):
+    """``requested`` if it is a safe file name, else ``<mode>_<UTC time>``."""
+    if requested:
+        if not _NAME_RE.match(requested) or '..' in requested:
+            raise LearnError(f'model_name {requested!r} is not a plain file name; use '
+                             'letters, digits, _ . - (no path separators)')
+        return requested[:-4] if requested.endswith('.npz') else requested
+    return f'{mode}_{datetime.now(timezone.utc).strftime("%Y%m%dT%H%M%S_%fZ")}'
+
+
+def learn(bags, mode, n_states=0, smoothing=0.0, name='', settings=None, log=None):
+    """Serve one learn request; return :class:`Learned` or raise :class:`LearnError`."""
+    s = settings or Settings()
+    say = log or (lambda text: None)
+    started = time.monotonic()
+    if mode not in MODES:
+        raise LearnError(f'unknown mode {mode!r}; use one of {list(MODES)}')
+    bags = [b for b in (bags or []) if str(b).strip()]
+    if not bags:
+        raise LearnError('no bags given; name demonstration bags or a directory of bags')
+    if not math.isfinite(smoothing) or smoothing < 0:
+        raise LearnError(f'smoothing {smoothing} must be a finite number > 0 (0 = the '
+                         f'node default {s.default_smoothing})')
+    eps = smoothing if smoothing > 0 else s.default_smoothing
+    if s.auto_selection not in SELECTIONS:
+        raise LearnError(f'auto_selection {s.auto_selection!r}: use one of {list(SELECTIONS)}')
+    name = model_name(mode, name)
+    directory = Path(os.path.expanduser(s.model_directory))
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise LearnError(f'cannot create the model directory {directory}: '
+                         f'{error.strerror or error}; set model_directory') from None
+    if not os.access(directory, os.W_OK):
+        raise LearnError(f'the model directory {directory} is not writable; set '
+                         'model_directory to a writable directory')
+    path = directory / f'{name}.npz'
+    if path.exists():
+        raise LearnError(f'a model named {name!r} exists already in {directory}; choose '
+                         'another model_name (or leave it empty for a new one)')
+    try:
+        demos = load_demonstrations(bags, mode, s.sample_rate)
+    except DemonstrationError as error:
+        raise LearnError(str(error)) from None
+    say(f'loaded {len(demos)} demonstration(s) of {demos.arrays[0].shape[1] - 1} '
+        f'dimensions ({mode}) from {[str(p) for p in demos.paths]}')
+    if len(demos) < 2:
+        raise LearnError(f'only one demonstration ({demos.paths[0]}); learning needs at '
+                         'least 2: record more demonstrations or name more bags')
+    shortest = min(len(a) for a in demos.arrays)
+    limit = shortest // 2
+    if n_states and n_states > limit:
+        raise LearnError(f'n_states={n_states} is larger than the data allows: the shortest '
+                         f'demonstration has {shortest} samples at {s.sample_rate} Hz, so use '
+                         f'at most {limit} states (or 0 to choose automatically)')
+    model = SkillModel(n_states=int(n_states), align=s.alignment, smoothing=eps,
+                       n_iter=int(s.max_iterations), tol=s.tolerance,
+                       reg_covar=s.covariance_floor, selection=s.auto_selection,
+                       min_states=int(s.auto_min_states), max_states=int(s.auto_max_states))
+
+    def progress(iteration, ll):
+        if iteration == 1 or iteration % 10 == 0:
+            say(f'EM iteration {iteration}: log-likelihood {ll:.3f}')
+
+    try:
+        model.fit(demos.arrays, demos.names, demos.types, callback=progress, progress=say)
+    except ValueError as error:
+        raise LearnError(str(error)) from None
+    metadata = {
+        'mode': mode, 'bags': [str(p) for p in demos.paths], 'sample_rate': s.sample_rate,
+        'created': datetime.now(timezone.utc).isoformat(), 'name': name,
+    }
+    tmp = directory / f'.{name}.{os.getpid()}.tmp.npz'
+    try:
+        model.save(tmp, metadata)
+        os.replace(tmp, path)
+    except OSError as error:
+        tmp.unlink(missing_ok=True)
+        raise LearnError(f'saving {path} failed: {error.strerror or error}') from None
+    t, means, variances = model.trajectory(s.trajectory_rate, eps)
+    say(f'saved {path} ({model.n_states_} states, log-likelihood '
+        f'{model.log_likelihood_:.3f})')
+    return Learned(model, path, name, mode, eps, demos.paths, t, means, variances,
+                   time.monotonic() - started)

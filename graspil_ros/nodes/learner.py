@@ -1,0 +1,123 @@
+"""learner: learn grasping skills from demonstration bags (paper section III).
+
+Service ``~/learn`` (graspil_interfaces/srv/Learn): the request names bags or
+directories of bags, the mode (``kinematic``, ``tension``, ``fingertip_forces``), the
+number of states (0 = automatic, by ``auto_selection``) and the smoothing factor (0 = the
+``default_smoothing`` parameter). The node loads the bags, fits a left-right HMM + GMR
+model (:mod:`graspil_ros.learning`), saves it as ``<model_directory>/<name>.npz``,
+publishes the generalised trajectory on ``~/trajectory`` (SkillTrajectory, transient
+local, so a controller started later still gets it) and answers with the model path,
+log-likelihood, states and demonstrations used. EM progress goes to the log. A request
+that cannot be served answers success=false with a message saying what to change; the
+node keeps serving.
+"""
+
+import traceback
+
+from graspil_interfaces.msg import SkillTrajectory
+from graspil_interfaces.srv import Learn
+
+from rclpy.node import Node
+
+from graspil_ros.learning.model import SELECTIONS
+from graspil_ros.learning.pipeline import learn, LearnError, Settings
+from graspil_ros.ros.params import declare, Param
+from graspil_ros.ros.qos import LATCHED
+from graspil_ros.ros.run import run_node
+
+PARAMS = [
+    Param('model_directory', 'models', 'directory the learned models (.npz) are saved in '
+          '(created if missing; ~ is expanded)'),
+    Param('default_smoothing', 1.0, 'GMR smoothing factor epsilon when a request gives 0',
+          low=1e-3, high=100.0),
+    Param('alignment', 'dtw', 'alignment of the demonstrations before learning',
+          choices=('none', 'time_scale', 'dtw')),
+    Param('sample_rate', 100.0, 'Hz: clock the bags are resampled onto', low=1.0,
+          high=2000.0),
+    Param('max_iterations', 100, 'EM iteration limit', low=1, high=10000),
+    Param('tolerance', 1e-4, 'EM stops when the log-likelihood gains less than this per '
+          'sample (nats)', low=0.0),
+    Param('covariance_floor', 1e-6, 'smallest covariance eigenvalue in units of each '
+          "dimension's standard deviation", low=0.0, high=1.0),
+    Param('auto_selection', 'bic', 'how n_states=0 chooses the number of states: bic or '
+          'cv (leave-one-demonstration-out reproduction error)', choices=SELECTIONS),
+    Param('auto_min_states', 2, 'smallest number of states tried when n_states=0', low=1,
+          high=100),
+    Param('auto_max_states', 12, 'largest number of states tried when n_states=0', low=1,
+          high=100),
+    Param('trajectory_rate', 100.0, 'Hz: sampling of the published generalised trajectory',
+          low=1.0, high=2000.0),
+    Param('frame_id', 'world', 'header frame of the published trajectory'),
+]
+
+
+class Learner(Node):
+    """The learner node: a thin shell over :func:`graspil_ros.learning.pipeline.learn`."""
+
+    def __init__(self):
+        super().__init__('learner')
+        self.p = declare(self, PARAMS)
+        if self.p.auto_min_states > self.p.auto_max_states:
+            raise ValueError(f'auto_min_states {self.p.auto_min_states} > auto_max_states '
+                             f'{self.p.auto_max_states}')
+        self.publisher = self.create_publisher(SkillTrajectory, '~/trajectory', LATCHED)
+        self.create_service(Learn, '~/learn', self._on_learn)
+        self.get_logger().info(f'ready: models go to {self.p.model_directory}; call ~/learn')
+
+    def _settings(self):
+        keys = Settings.__dataclass_fields__
+        return Settings(**{k: getattr(self.p, k) for k in keys})
+
+    def _on_learn(self, request, response):
+        log = self.get_logger()
+        log.info(f'learn {request.mode!r} from {list(request.bags)} (n_states '
+                 f'{request.n_states}, smoothing {request.smoothing})')
+        try:
+            result = learn(list(request.bags), request.mode, int(request.n_states),
+                           float(request.smoothing), request.model_name, self._settings(),
+                           log=log.info)
+        except LearnError as error:
+            log.warn(f'learn failed: {error}')
+            response.success = False
+            response.message = str(error)
+            return response
+        except Exception as error:  # a bug must not take the service down
+            log.error(f'learn failed unexpectedly: {traceback.format_exc()}')
+            response.success = False
+            response.message = f'internal error ({type(error).__name__}: {error}); see the log'
+            return response
+        self.publisher.publish(self._trajectory(result))
+        model = result.model
+        response.success = True
+        response.message = (f'learned {model.n_states_} states from '
+                            f'{model.n_demonstrations_} demonstrations in '
+                            f'{result.seconds:.2f} s; saved {result.path}')
+        response.model_path = str(result.path)
+        response.log_likelihood = float(model.log_likelihood_)
+        response.n_states = int(model.n_states_)
+        response.n_demonstrations = int(model.n_demonstrations_)
+        log.info(response.message)
+        return response
+
+    def _trajectory(self, result):
+        msg = SkillTrajectory()
+        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.header.frame_id = self.p.frame_id
+        msg.model_id = result.name
+        msg.mode = result.mode
+        msg.smoothing = float(result.smoothing)
+        msg.dimension_names = list(result.model.dimension_names_)
+        msg.dimension_types = list(result.model.dimension_types_)
+        msg.times = result.times.astype(float).tolist()
+        msg.means = result.means.astype(float).ravel().tolist()
+        msg.variances = result.variances.astype(float).ravel().tolist()
+        return msg
+
+
+def main(args=None):
+    """Run the learner node."""
+    return run_node(Learner, args)
+
+
+if __name__ == '__main__':
+    main()
