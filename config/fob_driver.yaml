@@ -7,7 +7,7 @@ fob_driver:
     baudrate: 38400
     stopbits: 2
     can: {interface: socketcan, channel: graspil, bitrate: 1000000}
-    replay: {file: '', speed: 1.0, loop: false}
+    replay: {file: '', speed: 1.0, loop: false, delay: 0.0}
     reconnect_period: 1.0
     data_timeout: 1.0
     diagnostics_period: 1.0

@@ -1,6 +1,7 @@
 """CyberGlove codec: every frame kind both ways, commands, and corrupt streams."""
 
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import pytest
 
 from graspil_ros.devices import cyberglove as g

@@ -9,10 +9,20 @@ import pytest
 from graspil_ros.devices import canmap, cyberglove, cybergrasp, fob
 from graspil_ros.devices.capture import CaptureWriter, read_capture, write_capture
 from graspil_ros.devices.emulators import (
-    CanEndpoint, FobEmulator, GloveEmulator, GraspEmulator, PtyEndpoint)
+    CanEndpoint,
+    FobEmulator,
+    GloveEmulator,
+    GraspEmulator,
+    PtyEndpoint,
+)
 from graspil_ros.devices.link import DeviceLink
 from graspil_ros.devices.transports import (
-    EndOfReplay, make_transport, ReplayTransport, TransportConfig, TransportError)
+    EndOfReplay,
+    make_transport,
+    ReplayTransport,
+    TransportConfig,
+    TransportError,
+)
 
 
 def _read_until(link, predicate, timeout=5.0):

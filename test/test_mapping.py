@@ -9,7 +9,12 @@ from graspil_ros.hand.layout import ACTUATORS, JOINTS
 from graspil_ros.mapping.calibration import Calibration, CalibrationProcedure
 from graspil_ros.mapping.hand import ActuatorMap, coupled_targets, DEFAULT_MAPPING, HandMapping
 from graspil_ros.mapping.palm import (
-    fob_angles_from_quaternion, palm_pose, quaternion_from_fob_angles, Transform, WorkspaceMap)
+    fob_angles_from_quaternion,
+    palm_pose,
+    quaternion_from_fob_angles,
+    Transform,
+    WorkspaceMap,
+)
 
 
 def test_default_calibration_loads_and_round_trips(tmp_path):
@@ -26,7 +31,7 @@ def test_default_calibration_loads_and_round_trips(tmp_path):
 def test_bad_calibration_files_say_what_to_fix(tmp_path):
     bad = tmp_path / 'bad.yaml'
     bad.write_text(yaml.safe_dump({'sensors': {'thumb_mcp': {'gain': 'x', 'offset': 0}}}))
-    with pytest.raises(ValueError, match="thumb_mcp.*numeric gain"):
+    with pytest.raises(ValueError, match='thumb_mcp.*numeric gain'):
         Calibration.load(bad)
     bad.write_text('sensors: [1, 2]')
     with pytest.raises(ValueError, match='sensors'):

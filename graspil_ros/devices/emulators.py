@@ -459,6 +459,54 @@ class GraspEmulator(Emulator):
             self.faults |= 0x02
 
 
+# -- as a child process (tests, demo) --------------------------------------------------------
+class EmulatorProcess:
+    """An emulator in a child process on a pty symlink; :meth:`kill` and :meth:`start` again.
+
+    ``EmulatorProcess('cyberglove', '/tmp/glove.tty', '--garbage-rate', 0.1)`` returns once
+    the emulator printed ``READY``. Killing it makes the device vanish for the driver;
+    starting it again re-points the same symlink at a new pseudo-terminal.
+    """
+
+    def __init__(self, device, link, *args, start=True):
+        self.device, self.link, self.args = device, str(link), [str(a) for a in args]
+        self.proc = None
+        if start:
+            self.start()
+
+    def start(self, timeout=20.0):
+        """Start the emulator and wait for its READY line."""
+        import subprocess
+        self.proc = subprocess.Popen(
+            [sys.executable, '-m', 'graspil_ros.devices.emulators', self.device, '--pty',
+             self.link, *self.args], stdout=subprocess.PIPE, text=True)
+        ready, _, _ = select.select([self.proc.stdout], [], [], timeout)
+        line = self.proc.stdout.readline() if ready else ''
+        if not line.startswith('READY'):
+            self.kill()
+            raise RuntimeError(f'{self.device} emulator did not start (said {line!r})')
+        return self
+
+    def alive(self):
+        """Return True while the process runs."""
+        return self.proc is not None and self.proc.poll() is None
+
+    def kill(self):
+        """SIGKILL: the device vanishes mid-stream."""
+        if self.alive():
+            self.proc.kill()
+            self.proc.wait(10)
+
+    def stop(self):
+        """SIGTERM, then SIGKILL."""
+        if self.alive():
+            self.proc.terminate()
+            try:
+                self.proc.wait(5)
+            except Exception:  # noqa: BLE001 - TimeoutExpired
+                self.kill()
+
+
 # -- process entry point --------------------------------------------------------------------
 def build(device, endpoint, args):
     """Build the emulator ``device`` on ``endpoint`` from parsed arguments."""

@@ -49,6 +49,7 @@ class TransportConfig:
     replay_file: str = ''
     replay_speed: float = 1.0
     replay_loop: bool = False
+    replay_delay: float = 0.0         # seconds between opening a replay and its first byte
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -247,6 +248,8 @@ class ReplayTransport:
         except (OSError, ValueError) as error:
             raise TransportError(f'cannot replay {self.config.replay_file}: {error}') from None
         self._index = 0
+        if self.config.replay_delay > 0:
+            self._sleep(self.config.replay_delay)
         self._t0 = self._clock()
 
     def close(self):
@@ -309,6 +312,8 @@ class CanLogTransport:
             self._reader = can.LogReader(self.config.replay_file)
         except (OSError, ValueError) as error:
             raise TransportError(f'cannot replay {self.config.replay_file}: {error}') from None
+        if self.config.replay_delay > 0:
+            time.sleep(self.config.replay_delay)
         self._iter = iter(can.MessageSync(self._reader, timestamps=True, skip=1.0))
 
     def close(self):

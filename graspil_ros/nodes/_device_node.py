@@ -29,6 +29,8 @@ def transport_params(port, baudrate, stopbits=1, can_channel='graspil'):
         Param('replay.file', '', 'capture (.grcap) or python-can log to replay'),
         Param('replay.speed', 1.0, 'replay speed factor (raw captures)', low=0.01, high=100.0),
         Param('replay.loop', False, 'start the replay again at its end'),
+        Param('replay.delay', 0.0, 'seconds to wait before a replay starts (let subscribers '
+              'connect)', low=0.0, high=600.0),
         Param('reconnect_period', 1.0, 'seconds between attempts to reach a lost device',
               low=0.05, high=60.0),
         Param('data_timeout', 1.0, 'seconds without data before the device is configured '
@@ -44,7 +46,8 @@ def transport_config(p):
     return TransportConfig(
         kind=p.transport, port=p.port, baudrate=p.baudrate, stopbits=p.stopbits,
         can_interface=p.can_interface, can_channel=p.can_channel, can_bitrate=p.can_bitrate,
-        replay_file=p.replay_file, replay_speed=p.replay_speed, replay_loop=p.replay_loop)
+        replay_file=p.replay_file, replay_speed=p.replay_speed, replay_loop=p.replay_loop,
+        replay_delay=p.replay_delay)
 
 
 class DeviceNodeMixin:
