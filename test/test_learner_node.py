@@ -7,7 +7,6 @@ import pytest
 
 from graspil_interfaces.msg import SkillTrajectory
 from graspil_interfaces.srv import Learn
-
 from graspil_ros.demos import synthetic
 from graspil_ros.demos.vector import dimensions
 from graspil_ros.learning import SkillModel
@@ -77,22 +76,22 @@ def test_learn_service_good_and_bad_requests(ros_graph, bags, tmp_path):
     assert 2.5 < means[-1, names.index('sigma')] < 3.8
 
     bad_requests = [
-        (dict(bags=[bags / 'nowhere'], mode='tension'), 'no such bag'),
-        (dict(bags=[], mode='tension'), 'no bags given'),
-        (dict(bags=[good], mode='telepathy'), 'unknown mode'),
-        (dict(bags=[good / 'demo_00'], mode='tension'), 'at least 2'),
-        (dict(bags=[good / 'demo_00', bags / 'bad' / 'no_tension'], mode='tension'),
+        ({'bags': [bags / 'nowhere'], 'mode': 'tension'}, 'no such bag'),
+        ({'bags': [], 'mode': 'tension'}, 'no bags given'),
+        ({'bags': [good], 'mode': 'telepathy'}, 'unknown mode'),
+        ({'bags': [good / 'demo_00'], 'mode': 'tension'}, 'at least 2'),
+        ({'bags': [good / 'demo_00', bags / 'bad' / 'no_tension'], 'mode': 'tension'},
          '/hand_sim/tension'),
-        (dict(bags=[good / 'demo_00', bags / 'bad' / 'nan'], mode='tension'), 'NaN'),
-        (dict(bags=[bags / 'bad' / 'not_a_bag'], mode='tension'), 'no rosbag2 bags'),
-        (dict(bags=[good / 'demo_00', bags / 'bad' / 'corrupt'], mode='tension'),
+        ({'bags': [good / 'demo_00', bags / 'bad' / 'nan'], 'mode': 'tension'}, 'NaN'),
+        ({'bags': [bags / 'bad' / 'not_a_bag'], 'mode': 'tension'}, 'no rosbag2 bags'),
+        ({'bags': [good / 'demo_00', bags / 'bad' / 'corrupt'], 'mode': 'tension'},
          'cannot read'),
-        (dict(bags=[good], mode='tension', n_states=5000), 'larger than the data allows'),
-        (dict(bags=[bags / 'bad' / 'short'], mode='tension', n_states=3),
+        ({'bags': [good], 'mode': 'tension', 'n_states': 5000}, 'larger than the data allows'),
+        ({'bags': [bags / 'bad' / 'short'], 'mode': 'tension', 'n_states': 3},
          'larger than the data allows'),
-        (dict(bags=[good], mode='tension', smoothing=-1.0), 'smoothing'),
-        (dict(bags=[good], mode='tension', name='../escape'), 'plain file name'),
-        (dict(bags=[good], mode='tension', name='grasp_a'), 'exists already'),
+        ({'bags': [good], 'mode': 'tension', 'smoothing': -1.0}, 'smoothing'),
+        ({'bags': [good], 'mode': 'tension', 'name': '../escape'}, 'plain file name'),
+        ({'bags': [good], 'mode': 'tension', 'name': 'grasp_a'}, 'exists already'),
     ]
     for kwargs, expected in bad_requests:
         res = _learn(ros_graph, **kwargs)

@@ -61,7 +61,7 @@ class Learned:
 
 
 def model_name(mode, requested=''):
-    """``requested`` if it is a safe file name, else ``<mode>_<UTC time>``."""
+    """Return ``requested`` if it is a safe file name, else ``<mode>_<UTC time>``."""
     if requested:
         if not _NAME_RE.match(requested) or '..' in requested:
             raise LearnError(f'model_name {requested!r} is not a plain file name; use '

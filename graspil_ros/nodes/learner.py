@@ -14,11 +14,10 @@ node keeps serving.
 
 import traceback
 
-from graspil_interfaces.msg import SkillTrajectory
-from graspil_interfaces.srv import Learn
-
 from rclpy.node import Node
 
+from graspil_interfaces.msg import SkillTrajectory
+from graspil_interfaces.srv import Learn
 from graspil_ros.learning.model import SELECTIONS
 from graspil_ros.learning.pipeline import learn, LearnError, Settings
 from graspil_ros.ros.params import declare, Param
