@@ -67,7 +67,7 @@ def demo_bag(path, seconds=2.0, hz=100, squeeze=1.5):
 def test_parquet_roundtrip_and_bad_input(tmp_path):
     cols = {'observation.state': np.arange(30, dtype=np.float32).reshape(10, 3),
             'frame_index': np.arange(10), 'x': np.linspace(0, 1, 10), 'done': np.arange(10) > 8}
-    path = write_table(tmp_path / 'a.parquet', cols, {'k': 'v'}, engine='python')
+    path = write_table(tmp_path / 'a.parquet', cols, {'k': 'v'})
     back, meta = read_table(path)
     assert meta == {'k': 'v'}
     for k, v in cols.items():
@@ -76,7 +76,7 @@ def test_parquet_roundtrip_and_bad_input(tmp_path):
     with pytest.raises(Exception, match='different lengths'):
         write_table(tmp_path / 'b.parquet', {'a': np.zeros(3), 'b': np.zeros(4)})
     with pytest.raises(Exception, match='unsupported column dtype'):
-        write_table(tmp_path / 'c.parquet', {'a': np.array(['x'])}, engine='python')
+        write_table(tmp_path / 'c.parquet', {'a': np.array(['x'])})
 
 
 def test_lerobot_layout(tmp_path, capsys):

@@ -21,7 +21,7 @@ Frames are the learned vector of the mode at ``fps`` (``observation.state``); ``
 is the next frame's state (the demonstrations are teleoperated position control, so the
 next desired state is the action a policy must output); the last frame repeats its state
 and has ``next.done`` true. Parquet files come from :mod:`graspil_ros.bags.parquet`
-(pyarrow when it is installed).
+(no pyarrow needed).
 """
 
 import csv

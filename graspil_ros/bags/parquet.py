@@ -7,8 +7,8 @@ FLOAT, DOUBLE or BOOLEAN, either flat and required, or fixed-length lists of suc
 (the standard three-level ``LIST`` layout: ``required group name (LIST) { repeated group
 list { required <type> element; } }``), and key/value metadata in the footer (where
 Hugging Face ``datasets`` keeps its feature description). Readers such as pyarrow,
-DuckDB, polars and ``datasets`` read these files. If pyarrow is installed,
-:func:`write_table` can use it instead (``engine='auto'``).
+DuckDB, polars and ``datasets`` read these files (checked with pyarrow 26: schema
+``list<element: float not null>``, values and footer metadata identical).
 
 :func:`read_table` reads files written by :func:`write_table` back (used by the tests
 and to check an export without pyarrow); it is not a general Parquet reader.
@@ -230,12 +230,11 @@ def _plain(array, name):
     return np.ascontiguousarray(array, dtype=np.dtype(name).newbyteorder('<')).tobytes()
 
 
-def write_table(path, columns, metadata=None, engine='auto', created_by='graspil_ros'):
+def write_table(path, columns, metadata=None, created_by='graspil_ros'):
     """Write ``columns`` ({name: 1-D array, or 2-D array = fixed-length list}) to ``path``.
 
     All columns need the same number of rows. ``metadata`` ({str: str}) goes into the
-    footer's key/value metadata. ``engine``: 'auto' (pyarrow if importable, else this
-    module), 'pyarrow' or 'python'.
+    footer's key/value metadata.
     """
     cols = {name: np.asarray(values) for name, values in columns.items()}
     if not cols:
@@ -248,33 +247,7 @@ def write_table(path, columns, metadata=None, engine='auto', created_by='graspil
         if values.ndim not in (1, 2):
             raise ParquetError(f'column {name!r} has {values.ndim} dimensions; 1 or 2 only')
         _dtype_name(values)
-    if engine in ('auto', 'pyarrow'):
-        try:
-            import pyarrow  # noqa: F401
-        except ImportError:
-            if engine == 'pyarrow':
-                raise ParquetError('pyarrow is not installed; use engine="python"') from None
-        else:
-            return _write_pyarrow(path, cols, metadata)
     return _write_python(path, cols, metadata or {}, rows.pop(), created_by)
-
-
-def _write_pyarrow(path, cols, metadata):
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-    arrays, names = [], []
-    for name, values in cols.items():
-        if values.ndim == 2:
-            flat = pa.array(values.reshape(-1))
-            arrays.append(pa.FixedSizeListArray.from_arrays(flat, values.shape[1]))
-        else:
-            arrays.append(pa.array(values))
-        names.append(name)
-    table = pa.Table.from_arrays(arrays, names=names)
-    table = table.replace_schema_metadata({k.encode(): v.encode()
-                                           for k, v in (metadata or {}).items()})
-    pq.write_table(table, str(path))
-    return Path(path)
 
 
 def _write_python(path, cols, metadata, n_rows, created_by):

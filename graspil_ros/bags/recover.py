@@ -25,20 +25,17 @@ A complete bag is left untouched. Recovery never deletes a readable message.
 """
 
 from dataclasses import dataclass
-from io import BytesIO
 import os
 from pathlib import Path
 import shutil
 import sqlite3
 import struct
 
-from backports import zstd
-from lz4.frame import decompress as lz4_decompress
 from rosbags.rosbag2 import Writer
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode, StoragePlugin
 from rosbags.rosbag2.metadata import dump_qos_v9, parse_qos
-from rosbags.rosbag2.storage_mcap import get_qos, McapReader
-from ruamel.yaml import YAML
+from rosbags.rosbag2.storage_mcap import decompress, get_qos, McapReader
+import yaml
 
 from graspil_ros.bags.typestore import typestore
 from graspil_ros.bags.writer import custom_data, read_sidecar, SIDECAR, write_yaml_atomic
@@ -142,15 +139,7 @@ def _chunk_records(f, offset, length):
         data = rec[40 + clen:40 + clen + size]
         if len(data) != size:
             return None
-        if compression == 'zstd':
-            out = zstd.decompress(data)
-        elif compression == 'lz4':
-            out = lz4_decompress(data)
-        elif compression == '':
-            out = data
-        else:
-            return None
-        return (out, compression) if len(out) == uncompressed else None
+        return decompress(data, compression, uncompressed, _crc), compression
     except Exception:  # noqa: BLE001 - any parse failure means a torn chunk
         return None
 
@@ -316,8 +305,7 @@ def _sqlite_contents(path):
 
 # -- metadata.yaml -----------------------------------------------------------------------
 def _metadata_count(bag):
-    yaml = YAML(typ='safe')
-    info = yaml.load((Path(bag) / 'metadata.yaml').read_text())
+    info = yaml.safe_load((Path(bag) / 'metadata.yaml').read_text())
     return int(info['rosbag2_bagfile_information'].get('message_count', 0))
 
 
@@ -346,10 +334,7 @@ def _write_metadata(bag, storage, path, topics, start, end, sidecar):
         'custom_data': custom or None,
         'ros_distro': 'rosbags',
     }
-    yaml = YAML(typ='safe')
-    yaml.default_flow_style = False
-    out = BytesIO()
-    yaml.dump({'rosbag2_bagfile_information': info}, out)
     tmp = Path(bag) / 'metadata.yaml.tmp'
-    tmp.write_bytes(out.getvalue())
+    tmp.write_text(yaml.safe_dump({'rosbag2_bagfile_information': info},
+                                  default_flow_style=False))
     os.replace(tmp, Path(bag) / 'metadata.yaml')
