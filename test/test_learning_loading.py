@@ -1,0 +1,138 @@
+"""Demonstration bags (real rosbag2/MCAP written with rosbags) into learned-vector arrays."""
+
+import shutil
+
+import numpy as np
+import pytest
+
+from graspil_ros.demos import synthetic
+from graspil_ros.demos.loading import (
+    DemonstrationError,
+    find_bags,
+    load_demonstration,
+    load_demonstrations,
+)
+from graspil_ros.demos.vector import dimensions
+
+
+@pytest.fixture(scope='module')
+def clean_bag(tmp_path_factory):
+    v = synthetic.nominal(speed=1.1)
+    return synthetic.write_bag(tmp_path_factory.mktemp('b') / 'clean', v), v
+
+
+def test_a_clean_bag_loads_to_the_ground_truth(clean_bag):
+    path, v = clean_bag
+    demo = load_demonstration(path, 'tension', rate_hz=100.0)
+    names, types = dimensions('tension')
+    assert demo.names == names and demo.types == types
+    assert demo.data.shape[1] == 14
+    t = demo.data[:, 0]
+    assert t[0] == 0.0 and np.allclose(np.diff(t), 0.01)
+    assert t[-1] == pytest.approx(v.duration, abs=0.011)
+    truth = synthetic.learned_vector(t, v, 'tension')
+    assert np.allclose(demo.data, truth, atol=1e-9)
+    assert demo.start_time == pytest.approx(100.0)
+    assert demo.message_counts['/hand_sim/joint_states'] > demo.message_counts[
+        '/hand_sim/palm_pose']
+
+
+@pytest.mark.parametrize('mode, width', [('kinematic', 12), ('fingertip_forces', 14)])
+def test_every_mode_has_its_layout(clean_bag, mode, width):
+    path, v = clean_bag
+    demo = load_demonstration(path, mode, rate_hz=50.0)
+    assert demo.data.shape[1] == 1 + width
+    assert np.allclose(demo.data, synthetic.learned_vector(demo.data[:, 0], v, mode),
+                       atol=1e-9)
+
+
+def test_topics_of_different_rates_are_resampled_onto_one_clock(tmp_path):
+    v = synthetic.nominal()
+    rates = {'/hand_sim/joint_states': 333.0, '/hand_sim/tension': 77.0,
+             '/hand_sim/contacts': 50.0, '/hand_sim/palm_pose': 61.0,
+             '/hand_sim/object_pose': 10.0}
+    path = synthetic.write_bag(tmp_path / 'rates', v, synthetic.BagOptions(rates=rates))
+    demo = load_demonstration(path, 'tension', rate_hz=100.0)
+    assert np.allclose(np.diff(demo.data[:, 0]), 0.01)
+    truth = synthetic.learned_vector(demo.data[:, 0], v, 'tension')
+    err = np.abs(demo.data - truth).max(axis=0)
+    assert err[1:6].max() < 2e-3      # joints at 333 Hz
+    assert err[6] < 0.05              # sigma (N) at 77 Hz
+    assert err[7:].max() < 2e-3       # palm pose at 61 Hz
+    q = demo.data[:, -4:]
+    assert np.allclose(np.linalg.norm(q, axis=1), 1.0)
+
+
+def test_a_bag_missing_a_needed_topic_is_rejected_naming_it(tmp_path):
+    path = synthetic.write_bag(tmp_path / 'no_palm', synthetic.nominal(),
+                               synthetic.BagOptions(omit=('/hand_sim/palm_pose',)))
+    with pytest.raises(DemonstrationError, match='/hand_sim/palm_pose'):
+        load_demonstration(path, 'kinematic')
+    path = synthetic.write_bag(tmp_path / 'no_contacts', synthetic.nominal(),
+                               synthetic.BagOptions(omit=('/hand_sim/contacts',)))
+    assert load_demonstration(path, 'tension').data.shape[1] == 14
+    with pytest.raises(DemonstrationError, match='/hand_sim/contacts'):
+        load_demonstration(path, 'fingertip_forces')
+
+
+def test_nan_is_found_even_in_messages_the_resampling_skips(tmp_path):
+    # joint states at 1 kHz onto a 20 Hz clock: the NaN message is not deserialised for
+    # interpolation, the screening of the raw bytes still finds it
+    rates = dict(synthetic.BagOptions().rates)
+    rates['/hand_sim/joint_states'] = 1000.0
+    path = synthetic.write_bag(tmp_path / 'nan', synthetic.nominal(),
+                               synthetic.BagOptions(rates=rates, nan_at=1.0033))
+    with pytest.raises(DemonstrationError, match='NaN.*1.003'):
+        load_demonstration(path, 'tension', rate_hz=20.0)
+
+
+def test_bag_discovery_and_path_errors(tmp_path, clean_bag):
+    path, _ = clean_bag
+    root = tmp_path / 'set'
+    synthetic.write_bags(root, n=2, seed=3)
+    (root / 'readme.txt').write_text('not a bag')
+    assert [p.name for p in find_bags([root])] == ['demo_00', 'demo_01']
+    storage_file = next(path.glob('*.mcap'))
+    assert find_bags([storage_file, path]) == [path.resolve()]  # duplicates removed
+    demos = load_demonstrations([root, path], 'tension')
+    assert len(demos) == 3 and len(demos.paths) == 3
+    assert all(a.shape[1] == 14 for a in demos.arrays)
+    with pytest.raises(DemonstrationError, match='no such bag'):
+        load_demonstrations([tmp_path / 'missing'], 'tension')
+    (tmp_path / 'empty').mkdir()
+    with pytest.raises(DemonstrationError, match='no rosbag2 bags'):
+        load_demonstrations([tmp_path / 'empty'], 'tension')
+    with pytest.raises(DemonstrationError, match='not a rosbag2 bag'):
+        load_demonstrations([root / 'readme.txt'], 'tension')
+    with pytest.raises(DemonstrationError, match='unknown mode'):
+        load_demonstrations([root], 'psychic')
+    with pytest.raises(DemonstrationError, match='no bags given'):
+        load_demonstrations([], 'tension')
+
+
+def test_damaged_and_empty_bags_are_rejected(tmp_path, clean_bag):
+    path, _ = clean_bag
+    broken = tmp_path / 'broken'
+    shutil.copytree(path, broken)
+    (broken / 'metadata.yaml').write_text('rosbag2_bagfile_information: [unclosed')
+    with pytest.raises(DemonstrationError, match='cannot read'):
+        load_demonstration(broken, 'tension')
+    only_objects = synthetic.write_bag(
+        tmp_path / 'objects', synthetic.nominal(),
+        synthetic.BagOptions(omit=('/hand_sim/joint_states', '/hand_sim/tension',
+                                   '/hand_sim/contacts', '/hand_sim/palm_pose')))
+    with pytest.raises(DemonstrationError, match='no demonstration in this bag'):
+        load_demonstration(only_objects, 'tension')
+
+
+def test_loaded_bags_learn_a_skill(tmp_path):
+    from graspil_ros.learning import SkillModel
+    demos = load_demonstrations(synthetic.write_bags(tmp_path / 'four', n=4, seed=11),
+                                'tension', rate_hz=50.0)
+    model = SkillModel(n_states=5).fit(demos.arrays, demos.names, demos.types)
+    t = np.linspace(0, model.duration_, 50)
+    x = model.predict(t)
+    sigma = x[:, demos.names.index('sigma')]
+    assert abs(sigma[0]) < 0.3 and 2.5 < sigma[-1] < 3.8
+    z = x[:, demos.names.index('palm_z')]
+    assert z[-1] > z.min() + 0.05   # the lift is learned
