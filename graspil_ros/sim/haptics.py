@@ -134,22 +134,26 @@ class Proxy:
         limit = (mu_k if self.sliding else mu_s) * dn
         if tn > limit:
             # slide: move the proxy over the surface until the tangential spring part lies
-            # on the sliding cone, then project it back onto the surface
-            s = mu_k * dn / tn
-            gx = dx + dn * u[0] + s * tx
-            gy = dy + dn * u[1] + s * ty
-            gz = dz + dn * u[2] + s * tz
-            g = math.sqrt(gx * gx + gy * gy + gz * gz)
-            u = (gx / g, gy / g, gz / g)
-            self.u_local = quat_rotate_inverse(orn, u)
+            # on the sliding cone (a few fixed-point passes: the surface is curved)
             self.sliding = True
-            ex = centre[0] + rho * u[0] - tip[0]
-            ey = centre[1] + rho * u[1] - tip[1]
-            ez = centre[2] + rho * u[2] - tip[2]
-            dn = ex * u[0] + ey * u[1] + ez * u[2]
-            if dn <= 0.0:
-                return self.release(tip)
-            tx, ty, tz = ex - dn * u[0], ey - dn * u[1], ez - dn * u[2]
+            for _ in range(6):
+                s = mu_k * dn / tn
+                gx = dx + dn * u[0] + s * tx
+                gy = dy + dn * u[1] + s * ty
+                gz = dz + dn * u[2] + s * tz
+                g = math.sqrt(gx * gx + gy * gy + gz * gz)
+                u = (gx / g, gy / g, gz / g)
+                ex = centre[0] + rho * u[0] - tip[0]
+                ey = centre[1] + rho * u[1] - tip[1]
+                ez = centre[2] + rho * u[2] - tip[2]
+                dn = ex * u[0] + ey * u[1] + ez * u[2]
+                if dn <= 0.0:
+                    return self.release(tip)
+                tx, ty, tz = ex - dn * u[0], ey - dn * u[1], ez - dn * u[2]
+                tn = math.sqrt(tx * tx + ty * ty + tz * tz)
+                if tn <= mu_k * dn * 1.0001:
+                    break
+            self.u_local = quat_rotate_inverse(orn, u)
         else:
             self.sliding = False
         c = p.c_f

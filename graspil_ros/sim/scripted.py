@@ -4,7 +4,7 @@ Used by the tests, the benchmark and as a reference controller for the simulator
 
 * :func:`plan_grasp` solves the hand's inverse kinematics (numpy forward kinematics,
   scipy least squares) for a palm pose above the sphere and a thumb-index posture with the
-  fingertips on opposite sides of it, along the palm's x axis.
+  fingertips on opposite sides of it, along the palm's x axis (tilted if it must be).
 * :class:`ScriptedGrasp` is a per-step controller ``controller(world) -> 9 torques``:
   PD position control (paper equation (4)) towards the closing posture; once both
   fingertips touch, a PI tension term ``J_thumb^T (sigma_c e12) - J_index^T (sigma_c e12)``
@@ -56,11 +56,12 @@ def _solve(kin, rho, x0):
         qa[_GRASP] = x[:5]
         tips = kin.fingertips(kin.coupled(qa))
         c = np.array([x[5], y, x[6]])
-        e = np.array([1.0, 0.0, 0.0])
+        e = np.array([np.cos(x[7]), 0.0, np.sin(x[7])])
         return np.concatenate([tips[0] - (c - rho * e), tips[1] - (c + rho * e),
+                               [0.02 * x[7]],
                                0.003 * (x[:5] - np.array([0.5, 0.5, 1.2, 0.5, 0.5]))])
 
-    bounds = (lo + [-0.1, palm_face + rho], hi + [0.3, 0.3])
+    bounds = (lo + [-0.1, palm_face + rho, -0.6], hi + [0.3, 0.3, 0.6])
     x0 = np.clip(x0, np.array(bounds[0]) + 1e-6, np.array(bounds[1]) - 1e-6)
     sol = least_squares(residual, x0, bounds=bounds)
     return sol
@@ -74,9 +75,9 @@ def plan_grasp(kin, radius, object_position=(0.0, 0.0, None), clearance=0.025, d
     r_tip = kin.fingertip_radius
     rho = radius + r_tip
     best = None
-    for x0 in ([0.5, 0.4, 1.3, 0.4, 0.4, 0.12, rho + 0.02],
-               [0.0, 1.0, 1.4, 0.6, 0.2, 0.11, rho + 0.03],
-               [-0.5, 1.6, 1.3, 0.7, 0.2, 0.09, rho + 0.04]):
+    for x0 in ([0.5, 0.4, 1.3, 0.4, 0.4, 0.12, rho + 0.02, 0.0],
+               [0.0, 1.0, 1.4, 0.6, 0.2, 0.11, rho + 0.03, 0.0],
+               [-0.5, 1.6, 1.3, 0.7, 0.2, 0.09, rho + 0.04, -0.05]):
         sol = _solve(kin, rho, np.array(x0))
         if best is None or sol.cost < best.cost:
             best = sol
@@ -89,8 +90,9 @@ def plan_grasp(kin, radius, object_position=(0.0, 0.0, None), clearance=0.025, d
 
     q_touch = np.zeros(len(ACTUATORS))
     q_touch[_GRASP] = x[:5]
-    q_open = _posture_at(kin, rho + clearance, centre_palm, q_touch)
-    q_inside = _posture_at(kin, rho - depth, centre_palm, q_touch)
+    e12 = np.array([np.cos(x[7]), 0.0, np.sin(x[7])])
+    q_open = _posture_at(kin, rho + clearance, centre_palm, e12, q_touch)
+    q_inside = _posture_at(kin, rho - depth, centre_palm, e12, q_touch)
     z = radius if object_position[2] is None else object_position[2]
     centre_world = np.array([object_position[0], object_position[1], z])
     palm = centre_world - _PALM_R @ centre_palm
@@ -98,13 +100,12 @@ def plan_grasp(kin, radius, object_position=(0.0, 0.0, None), clearance=0.025, d
                      centre_palm=centre_palm)
 
 
-def _posture_at(kin, rho, centre, q0):
-    """Posture with the two tips at -+rho e_x around a fixed centre (palm frame)."""
+def _posture_at(kin, rho, centre, e, q0):
+    """Posture with the two tips at -+rho e around a fixed centre (palm frame)."""
     def residual(x):
         qa = q0.copy()
         qa[_GRASP] = x
         tips = kin.fingertips(kin.coupled(qa))
-        e = np.array([1.0, 0.0, 0.0])
         return np.concatenate([tips[0] - (centre - rho * e), tips[1] - (centre + rho * e),
                                0.003 * (x - q0[_GRASP])])
 

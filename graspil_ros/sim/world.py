@@ -34,7 +34,7 @@ from graspil_ros.grasp import decompose, virtual_linkage
 from graspil_ros.hand import kinematics
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.hand.urdf import finger_urdf
-from graspil_ros.sim.haptics import ContactParams, ground_contact, Proxy
+from graspil_ros.sim.haptics import ContactParams, ground_contact, Proxy, quat_rotate_inverse
 
 #: Palm facing the ground, fingers along world +x (180 degrees about x).
 PALM_DOWN = (1.0, 0.0, 0.0, 0.0)
@@ -91,6 +91,7 @@ class WorldParams:
     solver_iterations: int = 10
     palm_max_force: float = 400.0    # N, of the palm constraint
     gear_max_force: float = 50.0     # N m, of each coupling constraint
+    gear_erp: float = 0.5            # drift correction of the coupling constraints
     limit_max_torque: float = 5.0    # N m, of the motor that holds a joint at its limit
     max_object_speed: float = 5.0    # m/s, faster = diverged
     max_joint_speed: float = 80.0    # rad/s, faster = diverged
@@ -211,6 +212,7 @@ class World:
                                         [0, 0, 0], [0, 0, 0], physicsClientId=c)
                 # PyBullet's gear rule is q_a + gearRatio * q_b = 0
                 pb.changeConstraint(g, gearRatio=-j.ratio, maxForce=self.params.gear_max_force,
+                                    erp=self.params.gear_erp,
                                     physicsClientId=c)
                 self._gears.append(g)
         if start != len(ACTUATORS):
@@ -578,8 +580,10 @@ class World:
         zeros = [0.0, 0.0, 0.0, 0.0]
         lin, _ = pb.calculateJacobian(self._fingers[f], 3, [self._tip_len[f], 0.0, 0.0], q,
                                       zeros, zeros, physicsClientId=self._cid)
+        # PyBullet gives a fixed-base body's Jacobian in its base frame: rotate to world
+        R = np.array(pb.getMatrixFromQuaternion(self._palm_state[1])).reshape(3, 3)
         J = np.zeros((3, len(JOINTS)))
-        J[:, 4 * f:4 * f + 4] = lin
+        J[:, 4 * f:4 * f + 4] = R @ np.asarray(lin)
         return J @ self._coupling if actuated else J
 
     def jacobian_transpose(self, finger, force):
@@ -592,7 +596,8 @@ class World:
         lin, _ = pb.calculateJacobian(self._fingers[f], 3, [self._tip_len[f], 0.0, 0.0],
                                       self._q[4 * f:4 * f + 4], _ZEROS4, _ZEROS4,
                                       physicsClientId=self._cid)
-        fx, fy, fz = force
+        # the Jacobian is in the finger's base (= palm) frame: bring the force there
+        fx, fy, fz = quat_rotate_inverse(self._palm_state[1], force)
         jx, jy, jz = lin
         tj = [jx[k] * fx + jy[k] * fy + jz[k] * fz for k in range(4)]
         out = [0.0] * 9
