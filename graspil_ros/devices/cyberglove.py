@@ -19,6 +19,7 @@ Commands (host -> glove)
 """
 
 from dataclasses import dataclass, field, replace
+import struct
 from typing import Optional
 
 from graspil_ros.devices.base import DecoderStats, ResyncTracker
@@ -222,9 +223,8 @@ def _time16_text(t, n):
 
 def _time16_value(data):
     try:
-        h, m, s = data.decode('ascii').split(':')
-        return int(h) * 3600 + int(m) * 60 + float(s)
-    except (UnicodeDecodeError, ValueError):
+        return int(data[0:2]) * 3600 + int(data[3:5]) * 60 + float(data[6:])
+    except ValueError:
         return None
 
 
@@ -333,6 +333,7 @@ class StreamDecoder:
         self._buf = b''
         self._leads = bytes([proto.stream_lead, proto.poll_lead, proto.error_lead])
         self._max_keep = 4 * max(proto.frame_len, proto.frame16_len)
+        self._unpack16 = struct.Struct(f'>{proto.n_sensors}H').unpack_from
 
     def reset(self):
         """Forget partial input (after a reconnect); counters are kept."""
@@ -411,8 +412,9 @@ class StreamDecoder:
 
     def _feed16(self, buf, out):
         p = self.proto
-        header, length, n = p.header16, p.frame16_len, p.n_sensors
+        header, length = p.header16, p.frame16_len
         tl = p.time16_len
+        unpack16 = self._unpack16
         i, end = 0, len(buf)
         while i < end:
             j = buf.find(header, i)
@@ -430,8 +432,7 @@ class StreamDecoder:
             ok = buf[start + tl] == p.stream_lead
             raw = None
             if ok:
-                data = buf[start + tl + 1:i + length]
-                raw = tuple(int.from_bytes(data[k:k + 2], 'big') for k in range(0, 2 * n, 2))
+                raw = unpack16(buf, start + tl + 1)
                 ok = min(raw) >= p.min_value16 and max(raw) <= p.max_value16
             if not ok:
                 self._drop(1)

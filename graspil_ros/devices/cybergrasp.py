@@ -15,6 +15,7 @@ STATUS request (empty), ``0x04`` CLEAR FAULTS (empty); device -> host ``0x81`` S
 (5 x uint16 applied forces in mN, enabled byte, fault bits byte).
 """
 
+import binascii
 from dataclasses import dataclass, replace
 import struct
 
@@ -65,26 +66,9 @@ def crc16(data, crc=0xFFFF):
     return crc
 
 
-def _make_table():
-    table = []
-    for b in range(256):
-        crc = b << 8
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1021) if crc & 0x8000 else crc << 1
-            crc &= 0xFFFF
-        table.append(crc)
-    return table
-
-
-_CRC_TABLE = _make_table()
-
-
 def crc16_fast(data, crc=0xFFFF):
-    """Table-driven :func:`crc16`."""
-    t = _CRC_TABLE
-    for b in data:
-        crc = ((crc << 8) & 0xFFFF) ^ t[((crc >> 8) ^ b) & 0xFF]
-    return crc
+    """:func:`crc16` in C (``binascii.crc_hqx`` is the same polynomial, no reflection)."""
+    return binascii.crc_hqx(bytes(data), crc)
 
 
 @dataclass
@@ -204,42 +188,46 @@ class StreamDecoder:
         buf = self._buf + bytes(data) if self._buf else bytes(data)
         p = self.proto
         sync = p.sync
+        s0, s1 = sync[0], sync[1]
+        max_payload = p.max_payload
+        crc = binascii.crc_hqx
+        sync_tracker, seq_tracker, stats = self._sync, self._seq, self.stats
         out = []
         i, end = 0, len(buf)
         while i < end:
-            j = buf.find(sync, i)
-            if j < 0:
-                keep = end - 1 if buf[-1:] == sync[:1] else end
-                self._sync.drop(keep - i)
-                i = keep
-                break
-            if j > i:
-                self._sync.drop(j - i)
+            if not (buf[i] == s0 and i + 1 < end and buf[i + 1] == s1):
+                j = buf.find(sync, i)
+                if j < 0:
+                    keep = end - 1 if buf[-1] == s0 else end
+                    sync_tracker.drop(keep - i)
+                    i = keep
+                    break
+                sync_tracker.drop(j - i)
                 i = j
             if end - i < 5:
                 break
             n = buf[i + 4]
-            if n > p.max_payload:
-                self._sync.drop(1)
+            if n > max_payload:
+                sync_tracker.drop(1)
                 i += 1
                 continue
             total = 7 + n
             if end - i < total:
                 break
             body = buf[i + 2:i + 5 + n]
-            if crc16_fast(body) != int.from_bytes(buf[i + 5 + n:i + total], 'big'):
-                self._sync.drop(1)
+            if crc(body, 0xFFFF) != (buf[i + 5 + n] << 8 | buf[i + 6 + n]):
+                sync_tracker.drop(1)
                 i += 1
                 continue
             ftype, seq = body[0], body[1]
-            self._sync.good()
+            sync_tracker.good()
             i += total
             if _PAYLOAD_LEN.get(ftype) != n:
-                self.stats.errors += 1
+                stats.errors += 1
                 continue
-            self._seq.see(seq)
+            seq_tracker.see(seq)
             out.append(GraspFrame(ftype, seq, body[3:]))
-            self.stats.records += 1
+            stats.records += 1
         self._buf = buf[i:]
         return out
 

@@ -159,11 +159,10 @@ def pack_words(words, proto=DEFAULT):
 
 def unpack_words(data, proto=DEFAULT):
     """Unpack byte pairs into signed 16-bit words (the phasing bit is ignored)."""
-    out = []
     mask = ~proto.phase_bit & 0xFF
+    out = []
     for k in range(0, len(data) - 1, 2):
-        lsb, msb = data[k] & mask, data[k + 1] & mask
-        w = (((msb << 8) | (lsb << 1)) << 1) & 0xFFFF
+        w = ((((data[k + 1] & mask) << 8) | ((data[k] & mask) << 1)) << 1) & 0xFFFF
         out.append(w - 0x10000 if w & 0x8000 else w)
     return tuple(out)
 
@@ -305,8 +304,8 @@ class StreamDecoder:
             if end - i < length:
                 break
             rec = buf[i:i + length]
-            bad = next((k for k in range(1, length) if rec[k] & bit), None)
-            if bad is not None:
+            if length > 1 and max(rec[1:]) & bit:
+                bad = next(k for k in range(1, length) if rec[k] & bit)
                 self._sync.drop(bad)
                 i += bad
                 continue
