@@ -1,0 +1,111 @@
+"""Demonstrations -> SkillModel -> generalised trajectory, for the experiments and the demo.
+
+Sources of demonstrations (:func:`demonstration_vectors`):
+
+* ``bags``: rosbag2 demonstrations in a directory (``bags/`` by default), read with
+  :mod:`graspil_ros.demos.loading` - the recording pipeline's real output;
+* ``simulated``: scripted position-controlled demonstrations recorded in the simulator
+  (:mod:`.demonstrate`), physically consistent with the World the skill is reproduced in;
+* ``synthetic``: the analytic profiles of :mod:`graspil_ros.demos.synthetic` (their palm
+  poses and finger angles are not those of this simulator's hand, so they are only good
+  for exercising the learner, not for grasping);
+* ``auto``: ``bags`` if the directory holds any bag, else ``simulated``.
+"""
+
+from pathlib import Path
+
+import numpy as np
+
+from graspil_ros.demos.vector import dimensions
+from graspil_ros.learning.model import SkillModel
+from graspil_ros.reproduction import demonstrate
+from graspil_ros.reproduction.skill import SkillTrajectory
+
+SOURCES = ('auto', 'bags', 'simulated', 'synthetic')
+
+
+def find_bags(directory):
+    """Bag directories (holding metadata.yaml) or .mcap/.db3 files under ``directory``."""
+    root = Path(directory)
+    if not root.is_dir():
+        return []
+    bags = sorted({p.parent for p in root.rglob('metadata.yaml')})
+    loose = [p for p in sorted(root.rglob('*')) if p.suffix in ('.mcap', '.db3')
+             and not any(b in p.parents for b in bags)]
+    return bags + loose
+
+
+class Demonstrations:
+    """The same demonstrations as learning arrays for every mode, and where they came from."""
+
+    def __init__(self, source, detail, vectors, records=None):
+        self.source = source          # bags | simulated | synthetic
+        self.detail = detail          # e.g. the bag paths, or the seed
+        self._vectors = vectors       # mode -> list of (T, 1 + D) arrays (or a callable)
+        self.records = records or []
+
+    def vectors(self, mode):
+        """List of ``(T, 1 + D)`` arrays of ``mode``."""
+        v = self._vectors(mode) if callable(self._vectors) else self._vectors[mode]
+        return [np.asarray(x, float) for x in v]
+
+    def describe(self):
+        """One line for reports."""
+        return f'{self.source} demonstrations ({self.detail})'
+
+
+def demonstration_vectors(source='auto', bags_dir='bags', n=4, seed=0, progress=None):
+    """Return :class:`Demonstrations` from ``source`` (see the module docstring)."""
+    if source not in SOURCES:
+        raise ValueError(f'unknown demonstration source {source!r}; use one of {list(SOURCES)}')
+    say = progress or (lambda text: None)
+    bags = find_bags(bags_dir) if source in ('auto', 'bags') else []
+    if source == 'bags' and not bags:
+        raise FileNotFoundError(f'no demonstration bags in {bags_dir}')
+    if bags:
+        from graspil_ros.demos import loading  # the demonstration-loading engineer's module
+        say(f'loading {len(bags)} demonstration bags from {bags_dir}')
+
+        def load(mode):
+            return _load_bags(loading, bags, mode)
+        return Demonstrations('bags', f'{len(bags)} bags in {bags_dir}', load)
+    if source == 'synthetic':
+        from graspil_ros.demos import synthetic
+        rng = np.random.default_rng(seed)
+        variations = [synthetic.Variation.random(rng) for _ in range(n)]
+
+        def synth(mode):
+            return [synthetic.learned_vector(np.arange(0.0, v.duration, 0.01), v, mode)
+                    for v in variations]
+        return Demonstrations('synthetic', f'{n} analytic profiles, seed {seed}', synth)
+    say(f'recording {n} scripted demonstrations in the simulator')
+    records = demonstrate.demonstrations(n=n, seed=seed, progress=say)
+    vectors = {m: [demonstrate.learned_vector(r, m) for r in records]
+               for m in ('kinematic', 'tension', 'fingertip_forces')}
+    return Demonstrations('simulated', f'{n} scripted demonstrations in the simulator, '
+                          f'seed {seed}', vectors, records)
+
+
+def _load_bags(loading, bags, mode):
+    """Read ``bags`` into arrays of ``mode`` with whatever loader API loading.py offers."""
+    for name in ('load_demonstrations', 'load_bags', 'demonstrations_from_bags'):
+        fn = getattr(loading, name, None)
+        if fn is not None:
+            out = fn([str(b) for b in bags], mode)
+            out = getattr(out, 'arrays', out)
+            return list(out)
+    fn = getattr(loading, 'load_bag', None) or loading.load_demonstration
+    return [getattr(a, 'array', a) for a in (fn(str(b), mode) for b in bags)]
+
+
+def learn(demos, mode, n_states=4, smoothing=1.0, align='dtw'):
+    """Fit a :class:`SkillModel` on ``demos`` (a :class:`Demonstrations`) for ``mode``."""
+    names, types = dimensions(mode)
+    model = SkillModel(n_states=n_states, align=align, smoothing=smoothing)
+    return model.fit(demos.vectors(mode), names=names, types=types)
+
+
+def trajectory(model, smoothing=None, rate=200.0, model_id=''):
+    """Return the generalised :class:`SkillTrajectory` of a fitted model."""
+    return SkillTrajectory.from_model(model, smoothing=smoothing, rate=rate,
+                                      model_id=model_id)

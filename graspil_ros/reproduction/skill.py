@@ -1,0 +1,84 @@
+"""A generalised trajectory to reproduce: GMR means over time, named columns.
+
+:class:`SkillTrajectory` wraps the regression of a fitted
+:class:`~graspil_ros.learning.model.SkillModel` (or the arrays of a
+``graspil_interfaces/SkillTrajectory`` message) and tells the controller where the joint
+angles, the force dimensions (``sigma`` or ``force_thumb``/``force_index``) and the palm
+pose are. The mode follows from the dimension names (:mod:`graspil_ros.demos.vector`).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from graspil_ros.control.trajectory import TrajectorySampler
+from graspil_ros.demos.vector import dimensions, MODES
+from graspil_ros.hand.layout import GRASP_ACTUATORS
+
+PALM_POSITION = ('palm_x', 'palm_y', 'palm_z')
+PALM_ORIENTATION = ('palm_qx', 'palm_qy', 'palm_qz', 'palm_qw')
+
+
+def mode_of(names):
+    """Return the learning mode whose dimension names are exactly ``names``."""
+    for mode in MODES:
+        if list(dimensions(mode)[0]) == list(names):
+            return mode
+    raise ValueError(f'dimensions {list(names)} match no learning mode {list(MODES)}')
+
+
+@dataclass
+class SkillTrajectory:
+    """Times (s from the start) and means (len(times), D) of a generalised trajectory."""
+
+    times: np.ndarray
+    means: np.ndarray
+    names: list
+    smoothing: float = 1.0
+    model_id: str = ''
+
+    def __post_init__(self):
+        self.times = np.asarray(self.times, float)
+        self.means = np.asarray(self.means, float)
+        self.names = list(self.names)
+        self.mode = mode_of(self.names)
+        self.sampler = TrajectorySampler(self.times - self.times[0], self.means, self.names)
+        self.joint_columns = [self.names.index(a) for a in GRASP_ACTUATORS]
+        self.palm_position_columns = [self.names.index(n) for n in PALM_POSITION]
+        self.palm_orientation_columns = [self.names.index(n) for n in PALM_ORIENTATION]
+        self.sigma_column = self.names.index('sigma') if 'sigma' in self.names else None
+        self.force_columns = ([self.names.index('force_thumb'), self.names.index('force_index')]
+                              if self.mode == 'fingertip_forces' else None)
+
+    @property
+    def duration(self):
+        """Length of the trajectory, s."""
+        return self.sampler.duration
+
+    @classmethod
+    def from_model(cls, model, smoothing=None, rate=200.0, model_id=''):
+        """Sample ``model`` (a fitted SkillModel) over its duration at ``rate`` Hz."""
+        eps = model.smoothing if not smoothing else float(smoothing)
+        t, x, _ = model.trajectory(rate=rate, smoothing=eps)
+        return cls(t, x, list(model.dimension_names_), eps, model_id)
+
+    def palm_pose(self, value):
+        """Palm position (3,) and unit quaternion (4,) of a sampled row."""
+        q = value[self.palm_orientation_columns]
+        n = float(np.linalg.norm(q))
+        q = q / n if n > 1e-9 else np.array([0.0, 0.0, 0.0, 1.0])
+        return value[self.palm_position_columns], q
+
+    def start(self):
+        """Return the first row: GRASP_ACTUATORS angles (5,), palm position, quaternion."""
+        row = self.means[0]
+        return (row[self.joint_columns],) + self.palm_pose(row)
+
+    def final_sigma(self):
+        """Return the learned tension (or mean per-finger force) at the end, N."""
+        row = self.means[-1]
+        if self.sigma_column is not None:
+            return float(row[self.sigma_column])
+        if self.force_columns is not None:
+            return float(np.mean(row[self.force_columns]))
+        return float('nan')
