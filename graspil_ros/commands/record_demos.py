@@ -1,0 +1,466 @@
+"""``graspil record-demos``: record the demonstration set through the real pipeline.
+
+The node graph of paper Fig. 1 runs as separate processes on an isolated DDS domain
+(:class:`graspil_ros.ros.launch.Graph`): emulated CyberGlove, Flock of Birds and
+CyberGrasp on pseudo-terminals -> ``cyberglove_driver``, ``fob_driver`` ->
+``hand_mapper`` -> ``hand_sim`` in teleoperation mode (position control only) ->
+``~/fingertip_forces`` -> ``cybergrasp_driver`` -> the emulated CyberGrasp; the
+``recorder`` writes one bag per demonstration through its services.
+
+The operator is a **scripted model of a person, not a person** (every bag says
+``synthetic: true`` and ``operator: scripted-operator-<seed>`` in its metadata). One
+process wears all three emulated devices, as one person wears glove, tracker and
+exoskeleton; per demonstration it draws, from a seeded generator:
+
+* timing: reach, grasp, lift and hold durations (normal around 2.0 / 1.5 / 1.5 / 2.0 s);
+* amplitude: start position of the arm (+-3 cm), lift height (8-12 cm), how far the
+  fingers close before contact (0.9-1.1 of the nominal precision grasp), a few mm of
+  aim error above the sphere;
+* squeeze force: a target grip force (1.8-3.2 N) the operator regulates by feel: after
+  contact the closure follows ``dc/dt = k (F_target - F_felt)``, where ``F_felt`` is what
+  the emulated CyberGrasp applies to thumb and index (the haptic forces the simulator
+  rendered), delayed by a human reaction time (0.12-0.25 s);
+* tremor: physiological tremor, 8-12 Hz, 0.002-0.006 rad at the fingers and 0.5-1.5 mm
+  at the palm, plus sensor noise.
+
+The sets: ``bags/paper/demo_01..04`` (four demonstrations, as in paper section VI) and
+``bags/set10/demo_01..10``. ``--max-mb`` (default 5) is checked at the end.
+"""
+
+from dataclasses import asdict, dataclass
+import json
+import math
+from pathlib import Path
+import select
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+import numpy as np
+
+NAME = 'record-demos'
+HELP = ('record the demonstration set (scripted synthetic operator -> emulated devices -> '
+        'drivers -> mapper -> simulator -> recorder)')
+
+SETS = (('paper', 4), ('set10', 10))
+OBJECT_RADIUS = 0.04
+OBJECT_MASS = 0.2
+
+
+# -- the operator model (no ROS) ---------------------------------------------------------------
+@dataclass
+class OperatorPlan:
+    """One demonstration as the scripted operator will perform it."""
+
+    seed: int
+    reach_s: float
+    grasp_s: float
+    lift_s: float
+    hold_s: float
+    start_position: tuple
+    aim_offset: tuple
+    lift_height: float
+    closure: float           # how far the fingers close before contact (1 = nominal)
+    squeeze_n: float         # target grip force the operator regulates by feel
+    reaction_s: float
+    tremor_rad: float
+    tremor_hz: float
+    palm_tremor_m: float
+
+    @property
+    def duration(self):
+        """Seconds from the start of the reach to the end of the hold."""
+        return self.reach_s + self.grasp_s + self.lift_s + self.hold_s
+
+
+def sample_plan(rng, seed):
+    """Draw one demonstration's variability from ``rng`` (numpy Generator)."""
+    def normal(mean, sd, low, high):
+        return float(np.clip(rng.normal(mean, sd), low, high))
+    return OperatorPlan(
+        seed=int(seed),
+        reach_s=normal(2.0, 0.25, 1.5, 2.6), grasp_s=normal(1.5, 0.2, 1.1, 2.0),
+        lift_s=normal(1.5, 0.2, 1.1, 2.0), hold_s=normal(2.0, 0.25, 1.5, 2.6),
+        start_position=(float(-0.25 + rng.uniform(-0.03, 0.03)),
+                        float(rng.uniform(-0.03, 0.03)), float(0.30 + rng.uniform(-0.02, 0.02))),
+        aim_offset=(float(rng.uniform(-0.003, 0.003)), float(rng.uniform(-0.003, 0.003)),
+                    float(rng.uniform(-0.002, 0.002))),
+        lift_height=float(rng.uniform(0.08, 0.12)),
+        closure=float(rng.uniform(0.9, 1.1)),
+        squeeze_n=float(rng.uniform(1.8, 3.2)),
+        reaction_s=float(rng.uniform(0.12, 0.25)),
+        tremor_rad=float(rng.uniform(0.002, 0.006)),
+        tremor_hz=float(rng.uniform(8.0, 12.0)),
+        palm_tremor_m=float(rng.uniform(0.0005, 0.0015)),
+    )
+
+
+class ScriptedOperator:
+    """The motion source of the three emulators: glove angles and palm pose by wall time.
+
+    Between demonstrations (no plan, or before its start) the hand rests open at the
+    start position. ``felt`` is a callable returning the forces (N) the exoskeleton
+    applies to thumb and index now.
+    """
+
+    def __init__(self, felt=None, base=None):
+        from graspil_ros.devices.motion import HumanMotion
+        self._base = base or HumanMotion(loop=False)
+        self.felt = felt or (lambda: (0.0, 0.0))
+        self._lock = threading.Lock()
+        self.plan = None
+        self.t0 = None
+        self._closure = 0.0
+        self._last = None
+        self._felt_log = []          # (wall time, mean felt force) for the reaction delay
+        self._rng = np.random.default_rng(0)
+        self._phase = np.zeros(22)
+
+    def set_plan(self, plan, t0):
+        """Perform ``plan`` starting at wall time ``t0`` (time.time())."""
+        with self._lock:
+            self.plan, self.t0 = plan, float(t0)
+            self._closure, self._last = 0.0, None
+            self._felt_log.clear()
+            self._rng = np.random.default_rng(plan.seed)
+            self._phase = self._rng.uniform(0, 2 * math.pi, 22)
+
+    def _progress(self, now):
+        from graspil_ros.devices.motion import min_jerk
+        p = self.plan
+        if p is None or now < self.t0:
+            return 'rest', 0.0, 0.0
+        t = now - self.t0
+        for name, length in (('reach', p.reach_s), ('grasp', p.grasp_s),
+                             ('lift', p.lift_s), ('hold', p.hold_s)):
+            if t < length:
+                return name, min_jerk(t / length), t
+            t -= length
+        return 'hold', 1.0, t
+
+    def _felt_delayed(self, now):
+        force = float(np.mean(self.felt()))
+        self._felt_log.append((now, force))
+        while len(self._felt_log) > 2 and self._felt_log[1][0] <= now - self.plan.reaction_s:
+            self._felt_log.pop(0)
+        return self._felt_log[0][1]
+
+    def glove_angles(self, _t=None):
+        """22 glove joint angles (rad) now."""
+        now = time.time()
+        base = self._base
+        with self._lock:
+            phase, s, t = self._progress(now)
+            if phase == 'rest':
+                return base._open.copy()
+            p = self.plan
+            dt = 0.0 if self._last is None else min(0.05, now - self._last)
+            self._last = now
+            felt = self._felt_delayed(now)
+            if phase == 'reach':
+                target = 0.0
+            elif phase == 'grasp':
+                target = p.closure * s
+            else:
+                target = max(self._closure, p.closure)
+            if felt > 0.2:                     # in contact: regulate the grip by feel
+                self._closure += 0.08 * (p.squeeze_n - felt) * dt
+                self._closure = max(self._closure, 0.5 * p.closure)
+            else:
+                self._closure = max(self._closure, target) if phase != 'reach' else 0.0
+            self._closure = float(np.clip(self._closure, 0.0, 1.4))
+            q = base._open + self._closure * (base._closed - base._open)
+            tremor = p.tremor_rad * np.sin(2 * math.pi * p.tremor_hz * t + self._phase)
+            return q + tremor + self._rng.normal(0.0, 0.3 * p.tremor_rad, q.shape)
+
+    def palm_pose(self, _t=None):
+        """(position m, quaternion x y z w) of the palm in the world now."""
+        now = time.time()
+        base = self._base
+        with self._lock:
+            p = self.plan
+            orientation = np.array(base.orientation, float)
+            if p is None:
+                return np.array(base.start_position, float), orientation
+            start = np.array(p.start_position, float)
+            grasp = np.array(base.grasp_position, float) + np.array(p.aim_offset)
+            lifted = grasp + np.array([0.0, 0.0, p.lift_height])
+            phase, s, t = self._progress(now)
+            if phase in ('rest',):
+                pos = start
+            elif phase == 'reach':
+                pos = start + s * (grasp - start)
+            elif phase == 'grasp':
+                pos = grasp
+            elif phase == 'lift':
+                pos = grasp + s * (lifted - grasp)
+            else:
+                pos = lifted
+            if phase != 'rest':
+                w = 2 * math.pi * p.tremor_hz * t
+                pos = pos + p.palm_tremor_m * np.array([math.sin(w), math.sin(w + 2.1),
+                                                        math.sin(w + 4.2)])
+            return pos, orientation
+
+
+def operator_main(argv):
+    """Operator process: the three emulated devices on pty links, plans from stdin."""
+    from graspil_ros.devices.emulators import (
+        FobEmulator,
+        GloveEmulator,
+        GraspEmulator,
+        PtyEndpoint,
+    )
+    from graspil_ros.mapping.calibration import Calibration
+    glove_link, fob_link, grasp_link = argv
+    grasp = GraspEmulator(PtyEndpoint(grasp_link), rate_hz=50.0)
+    operator = ScriptedOperator(felt=lambda: grasp.applied[:2])
+    glove = GloveEmulator(PtyEndpoint(glove_link), operator, Calibration.load(), rate_hz=100.0)
+    fob = FobEmulator(PtyEndpoint(fob_link), operator, rate_hz=100.0)
+    for emulator in (grasp, glove, fob):
+        emulator.start_thread()
+    print('READY', flush=True)
+    try:
+        for line in sys.stdin:
+            msg = json.loads(line)
+            if msg.get('quit'):
+                break
+            plan = OperatorPlan(**{k: tuple(v) if isinstance(v, list) else v
+                                   for k, v in msg['plan'].items()})
+            operator.set_plan(plan, msg['t0'])
+            print(f'PLAN {plan.seed}', flush=True)
+    finally:
+        for emulator in (glove, fob, grasp):
+            emulator.stop()
+    return 0
+
+
+# -- the command -----------------------------------------------------------------------------
+def add_arguments(parser):
+    """Register the options of ``graspil record-demos``."""
+    parser.add_argument('--out', default='bags', help='output directory (default bags/)')
+    parser.add_argument('--seed', type=int, default=2026, help='operator model seed')
+    parser.add_argument('--sets', default='paper:4,set10:10',
+                        help='NAME:COUNT list of sets (default paper:4,set10:10)')
+    parser.add_argument('--storage', default='mcap', choices=('mcap', 'sqlite3'))
+    parser.add_argument('--compression', default='zstd', choices=('none', 'zstd'))
+    parser.add_argument('--max-mb', type=float, default=5.0,
+                        help='fail if all bags together exceed this (default 5)')
+    parser.add_argument('--sim-param', action='append', default=[], metavar='K:=V',
+                        help='extra hand_sim parameter (repeatable)')
+    parser.add_argument('--logs', default='', help='keep node logs in this directory')
+
+
+def _parse_sets(text):
+    sets = []
+    for item in text.split(','):
+        name, _, count = item.partition(':')
+        if not name or not count.isdigit() or int(count) < 1:
+            raise ValueError(f'bad set {item!r}; write NAME:COUNT, e.g. paper:4')
+        sets.append((name, int(count)))
+    return sets
+
+
+def _sim_params(items):
+    out = {}
+    for item in items:
+        key, sep, value = item.partition(':=')
+        if not sep:
+            raise ValueError(f'bad --sim-param {item!r}; write key:=value')
+        try:
+            out[key] = json.loads(value)
+        except json.JSONDecodeError:
+            out[key] = value
+    return out
+
+
+def run(args):
+    """Record every set; return 0 when all bags were written and fit the size limit."""
+    try:
+        sets = _parse_sets(args.sets)
+        sim_params = _sim_params(args.sim_param)
+    except ValueError as err:
+        print(f'graspil record-demos: {err}')
+        return 2
+    out = Path(args.out)
+    clash = [out / name for name, _ in sets if (out / name).exists()]
+    if clash:
+        print(f'graspil record-demos: {clash[0]} exists; bags are never overwritten '
+              '(remove it or choose --out)')
+        return 2
+    logs = Path(args.logs) if args.logs else Path(tempfile.mkdtemp(prefix='graspil_demos_'))
+    rng = np.random.default_rng(args.seed)
+    plans = {name: [sample_plan(rng, args.seed * 1000 + 100 * k + i)
+                    for i in range(count)] for k, (name, count) in enumerate(sets)}
+    try:
+        results = record_sets(out, plans, logs, storage=args.storage,
+                              compression=args.compression, sim_params=sim_params,
+                              operator_command=[sys.executable, '-m', __name__, '--operator'],
+                              object_radius=OBJECT_RADIUS, object_mass=OBJECT_MASS)
+    except RuntimeError as err:
+        print(f'graspil record-demos: {err}\n(node logs in {logs})')
+        return 1
+    total = sum(f.stat().st_size for f in out.rglob('*') if f.is_file()) / 1e6
+    for bags in results.values():
+        for bag, count, duration in bags:
+            print(f'{bag}: {count} messages, {duration:.2f} s')
+    print(f'{sum(len(b) for b in results.values())} bags, {total:.2f} MB in {out}')
+    if not args.logs:
+        shutil.rmtree(logs, ignore_errors=True)
+    if total > args.max_mb:
+        print(f'graspil record-demos: the bags take {total:.2f} MB > --max-mb {args.max_mb}')
+        return 1
+    return 0
+
+
+# -- the node graph ---------------------------------------------------------------------------
+RECORDED = ('/cyberglove/joint_states', '/hand_sim/palm_pose', '/hand_sim/joint_states',
+            '/hand_sim/contacts', '/hand_sim/tension', '/hand_sim/fingertip_forces',
+            '/hand_sim/object_pose')
+LEAD_S = 2.5          # s of rest in the start pose before each reach (the sim settles)
+
+
+class _Operator:
+    """The operator process (three emulated devices) and its plan pipe."""
+
+    def __init__(self, command, links):
+        self.proc = subprocess.Popen(command + [str(x) for x in links], stdin=subprocess.PIPE,
+                                     stdout=subprocess.PIPE, text=True)
+        self._expect('READY', 30.0)
+
+    def _expect(self, word, timeout):
+        ready, _, _ = select.select([self.proc.stdout], [], [], timeout)
+        line = self.proc.stdout.readline() if ready else ''
+        if not line.startswith(word):
+            self.stop()
+            raise RuntimeError(f'the operator process did not say {word} (said {line!r})')
+
+    def perform(self, plan, t0):
+        self.proc.stdin.write(json.dumps({'plan': asdict(plan), 't0': t0}) + '\n')
+        self.proc.stdin.flush()
+        self._expect('PLAN', 10.0)
+
+    def stop(self):
+        if self.proc.poll() is None:
+            try:
+                self.proc.stdin.write(json.dumps({'quit': True}) + '\n')
+                self.proc.stdin.flush()
+                self.proc.wait(5)
+            except (OSError, subprocess.TimeoutExpired):
+                self.proc.kill()
+                self.proc.wait(5)
+
+
+def _set_parameter(graph, node, name, value):
+    from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+    param = Parameter(name=name, value=ParameterValue(type=ParameterType.PARAMETER_STRING,
+                                                      string_value=value))
+    res = graph.call(SetParameters, f'/{node}/set_parameters',
+                     SetParameters.Request(parameters=[param]))
+    if not res.results[0].successful:
+        raise RuntimeError(f'{node}: cannot set {name}: {res.results[0].reason}')
+
+
+def _recorder_ready(graph):
+    for topic in RECORDED:
+        infos = graph.node.get_subscriptions_info_by_topic(topic)
+        if not any(i.node_name == 'recorder' for i in infos):
+            return False
+    return True
+
+
+def start_pipeline(graph, links, out, storage, compression, sim_params, sim=True):
+    """Start drivers, mapper, simulator (teleoperation) and recorder on ``graph``."""
+    glove, fob, grasp = (str(x) for x in links)
+    cal = str(Path(graph.log_dir) / 'no_user_calibration.yaml')   # nominal calibration
+    graph.start('cyberglove_driver', params={'port': glove, 'calibration_file': cal},
+                wait_topics=['/cyberglove/joint_states'])
+    graph.start('fob_driver', params={'port': fob, 'format': 'position_quaternion'},
+                wait_topics=['/fob/pose'])
+    graph.start('hand_mapper', params={'calibration.file': cal},
+                wait_topics=['/hand_sim/joint_targets', '/hand_sim/palm_target'])
+    if sim:
+        graph.start('hand_sim', params=dict(sim_params),
+                    wait_topics=['/hand_sim/joint_states', '/hand_sim/fingertip_forces'],
+                    wait_services=['/hand_sim/reset', '/hand_sim/set_object'], timeout=90)
+    graph.start('cybergrasp_driver', params={'port': grasp},
+                ros_args=['-r', '/cybergrasp/command:=/hand_sim/fingertip_forces'])
+    graph.start('recorder', params={'output_dir': str(out), 'storage': storage,
+                                    'compression': compression, 'recover_on_start': False},
+                wait_services=['/recorder/start', '/recorder/stop'])
+
+
+def record_one(graph, operator, plan, name, set_name, radius, mass, sim=True):
+    """Reset the world, let the operator perform ``plan``, record it as bag ``name``."""
+    from diagnostic_msgs.msg import KeyValue
+    from std_srvs.srv import Trigger
+
+    from graspil_interfaces.srv import SetObject, StartRecording, StopRecording
+    if sim:
+        res = graph.call(SetObject, '/hand_sim/set_object', SetObject.Request(
+            radius=radius, mass=mass, stiffness=0.0, friction=-1.0))
+        if not res.success:
+            raise RuntimeError(f'hand_sim refused the sphere: {res.message}')
+        res = graph.call(Trigger, '/hand_sim/reset', Trigger.Request())
+        if not res.success:
+            raise RuntimeError(f'hand_sim did not reset: {res.message}')
+    t0 = time.time() + LEAD_S
+    operator.perform(plan, t0)
+    graph.spin_until(lambda: time.time() >= t0 - 0.5, LEAD_S + 5)
+    meta = {'synthetic': 'true', 'set': set_name,
+            'operator_model': 'graspil_ros.commands.record_demos.ScriptedOperator'}
+    meta.update({f'plan.{k}': json.dumps(v) for k, v in asdict(plan).items()})
+    res = graph.call(StartRecording, '/recorder/start', StartRecording.Request(
+        name=name, operator_name=f'scripted-operator-{plan.seed}', object_radius=radius,
+        object_mass=mass, metadata=[KeyValue(key=k, value=str(v)) for k, v in meta.items()]))
+    if not res.success:
+        raise RuntimeError(f'recorder: {res.message}')
+    end = t0 + plan.duration + 0.3
+    graph.spin_until(lambda: time.time() >= end, plan.duration + 10)
+    stop = graph.call(StopRecording, '/recorder/stop', StopRecording.Request())
+    if not stop.success:
+        raise RuntimeError(f'recorder: {stop.message}')
+    return stop.bag_path, int(stop.message_count), float(stop.duration)
+
+
+def record_sets(out, plans, logs, storage='mcap', compression='zstd', sim_params=None,
+                operator_command=None, object_radius=OBJECT_RADIUS, object_mass=OBJECT_MASS,
+                sim=True, progress=print):
+    """Run the whole pipeline once and record every plan of every set; return the bags."""
+    from graspil_ros.ros.launch import Graph
+    out = Path(out)
+    links_dir = Path(tempfile.mkdtemp(prefix='graspil_ptys_'))
+    links = [links_dir / 'glove.tty', links_dir / 'fob.tty', links_dir / 'grasp.tty']
+    operator = _Operator(operator_command or [sys.executable, '-m', __name__, '--operator'],
+                         links)
+    results = {}
+    try:
+        with Graph(log_dir=logs) as graph:
+            start_pipeline(graph, links, out, storage, compression, sim_params or {}, sim)
+            if not graph.spin_until(lambda: _recorder_ready(graph) or not sim, 30):
+                raise RuntimeError('the recorder did not subscribe to every demonstration '
+                                   f'topic {list(RECORDED)}')
+            for set_name, set_plans in plans.items():
+                (out / set_name).mkdir(parents=True, exist_ok=True)
+                _set_parameter(graph, 'recorder', 'output_dir', str((out / set_name).resolve()))
+                for i, plan in enumerate(set_plans):
+                    name = f'demo_{i + 1:02d}'
+                    progress(f'{set_name}/{name}: {plan.duration:.1f} s, squeeze '
+                             f'{plan.squeeze_n:.2f} N, closure {plan.closure:.2f}, tremor '
+                             f'{plan.tremor_rad * 1000:.1f} mrad')
+                    results.setdefault(set_name, []).append(record_one(
+                        graph, operator, plan, name, set_name, object_radius, object_mass,
+                        sim))
+    finally:
+        operator.stop()
+        shutil.rmtree(links_dir, ignore_errors=True)
+    return results
+
+
+if __name__ == '__main__':
+    if len(sys.argv) > 1 and sys.argv[1] == '--operator':
+        sys.exit(operator_main(sys.argv[2:]))
