@@ -12,6 +12,7 @@ cyberglove_driver:
     data_timeout: 1.0
     diagnostics_period: 1.0
     configure_device: true
+    publish_in_reader_thread: true
     rate_hz: 100.0
     n_sensors: 22
     bits: 8

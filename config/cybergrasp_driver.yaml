@@ -12,6 +12,7 @@ cybergrasp_driver:
     data_timeout: 1.0
     diagnostics_period: 1.0
     configure_device: true
+    publish_in_reader_thread: true
     max_force_n: 12.0
     watchdog_timeout: 0.1
     send_rate_hz: 200.0

@@ -12,6 +12,7 @@ fob_driver:
     data_timeout: 1.0
     diagnostics_period: 1.0
     configure_device: true
+    publish_in_reader_thread: true
     format: position_angles
     rate_hz: 100.0
     measurement_rate_hz: 100.0

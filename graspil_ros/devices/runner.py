@@ -2,10 +2,11 @@
 
 The ROS executor never touches the transport: :class:`DeviceRunner` owns the link in a reader
 thread, puts decoded records (with their arrival time) in a queue and calls ``notify()``
-(the node triggers a guard condition with it). When the device disappears (port closed, pty
-gone, bus down) it closes the link and retries every ``reconnect_period`` s, running
-``configure(link)`` again once it is back. ``periodic(link, now)`` is called every loop turn
-(the CyberGrasp driver sends its forces from there).
+(the node triggers a guard condition with it), or hands them to ``on_records`` right in the
+reader thread (lowest latency: the node publishes from there). When the device disappears
+(port closed, pty gone, bus down) it closes the link and retries every ``reconnect_period``
+s, running ``configure(link)`` again once it is back. ``periodic(link, now)`` is called every
+loop turn (the CyberGrasp driver sends its forces from there).
 """
 
 from collections import deque
@@ -34,7 +35,7 @@ class DeviceRunner:
 
     def __init__(self, link, configure=None, notify=None, periodic=None,
                  reconnect_period=1.0, data_timeout=1.0, read_timeout=0.02,
-                 expect_data=True, log=None):
+                 expect_data=True, log=None, on_records=None):
         self.link = link
         self.configure = configure or (lambda link: None)
         self.notify = notify or (lambda: None)
@@ -44,6 +45,7 @@ class DeviceRunner:
         self.read_timeout = read_timeout
         self.expect_data = expect_data
         self._log = log or (lambda level, text: None)
+        self.on_records = on_records        # called in the reader thread, bypassing the queue
         self.state = RunnerState()
         self.records = deque(maxlen=10000)
         self._stop = threading.Event()
@@ -127,8 +129,11 @@ class DeviceRunner:
                 if records:
                     st.last_data = now
                     wall = time.time()
-                    self.records.extend((wall, r) for r in records)
-                    self.notify()
+                    if self.on_records is not None:
+                        self.on_records([(wall, r) for r in records])
+                    else:
+                        self.records.extend((wall, r) for r in records)
+                        self.notify()
                 elif (self.expect_data and now - st.last_data > self.data_timeout):
                     st.stalls += 1
                     st.last_data = now

@@ -38,6 +38,8 @@ def transport_params(port, baudrate, stopbits=1, can_channel='graspil'):
         Param('diagnostics_period', 1.0, 'seconds between /diagnostics reports',
               low=0.05, high=60.0),
         Param('configure_device', True, 'send the configuration commands on (re)connect'),
+        Param('publish_in_reader_thread', True, 'publish decoded records from the reader '
+              'thread (lowest latency) instead of handing them to the executor'),
     ]
 
 
@@ -63,7 +65,8 @@ class DeviceNodeMixin:
         self.runner = DeviceRunner(
             link, configure=configure, notify=self._guard.trigger, periodic=periodic,
             reconnect_period=p.reconnect_period, data_timeout=p.data_timeout,
-            read_timeout=read_timeout, expect_data=expect_data, log=self._log_from_thread)
+            read_timeout=read_timeout, expect_data=expect_data, log=self._log_from_thread,
+            on_records=self._publish_guarded if p.publish_in_reader_thread else None)
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', qos.RELIABLE)
         self._diag_last = (time.monotonic(), link.stats())
         self.extra_diagnostics = {}
@@ -79,6 +82,12 @@ class DeviceNodeMixin:
             logger.warning(text)
         else:
             logger.error(text)
+
+    def _publish_guarded(self, records):
+        try:
+            self.handle_records(records)
+        except Exception as error:  # noqa: BLE001 - shutdown races: the context is gone
+            self._log_from_thread('error', f'publishing failed: {error}')
 
     def _on_records(self):
         records = self.runner.drain()
