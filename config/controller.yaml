@@ -1,0 +1,26 @@
+controller:
+  ros__parameters:
+    rate: 1000.0                # Hz of effort commands (read-only)
+    sim_namespace: /hand_sim    # simulator topics and services
+    model_directory: models     # <dir>/<name>.npz, as the learner writes them
+    bag_directory: reproductions
+    record: true                # a bag of every reproduction
+    kp: 4.0                     # N m/rad, thumb and index joints (equation (4))
+    kd: 0.04                    # N m s/rad
+    kp_rest: 2.0                # N m/rad, the other fingers' rest posture
+    kd_rest: 0.03
+    force_gain: 1.0             # proportional gain on the internal-force error (equation (5))
+    ki: 40.0                    # 1/s, integral gain of equation (5)
+    integral_limit: 0.5         # N s, anti-windup
+    torque_limits: [0.0]        # N m x 9 (ACTUATORS order); [0.0] = the hand model's limits
+    watchdog_timeout: 0.05      # s: older joint state = hold / zero the hand
+    watchdog_action: hold       # hold | zero
+    abort_after: 1.0            # s of stale state before the reproduction fails
+    approach_time: 0.5          # s from the reset posture to the skill's start
+    hold_time: 1.5              # s of hold after the learned trajectory
+    object_friction: 1.5        # fingertip-sphere mu set with the object (< 0 = keep)
+    lift_height: 0.02           # m, success threshold
+    hold_window: 0.5            # s, both fingers must hold the sphere at the end
+    steady_window: 1.0          # s, mean sigma window
+    service_timeout: 5.0        # s to wait for a simulator service
+    diagnostics_period: 1.0     # s

@@ -1,0 +1,104 @@
+"""Shared parts of the reproduction experiments (fig7, table2): learning and reporting."""
+
+import json
+import math
+from pathlib import Path
+import sys
+import time
+
+from graspil_ros.reproduction import pipeline
+from graspil_ros.reproduction.skill import SkillTrajectory
+from graspil_ros.sim.world import ObjectParams
+
+#: Fingertip-sphere friction of the experiments' spheres (see docs/control.md: at mu = 1
+#: a 3.2 N squeeze holds a 0.40 kg sphere only with perfectly opposed contacts).
+FRICTION = 1.5
+
+
+def add_learning_arguments(parser):
+    """Register the options every reproduction experiment shares."""
+    parser.add_argument('--demos', choices=pipeline.SOURCES, default='auto',
+                        help='demonstration source: auto = bags/ if it holds bags, else '
+                             'scripted demonstrations in the simulator')
+    parser.add_argument('--bags', default='bags', metavar='DIR',
+                        help='directory of demonstration bags (default: bags)')
+    parser.add_argument('--n-demos', type=int, default=4,
+                        help='simulated demonstrations to record (default: 4, as the paper)')
+    parser.add_argument('--n-states', type=int, default=5,
+                        help='HMM states (default: 5)')
+    parser.add_argument('--smoothing', type=float, default=1.0,
+                        help='GMR smoothing factor epsilon (default: 1.0)')
+    parser.add_argument('--seed', type=int, default=0, help='seed of the demonstrations')
+    parser.add_argument('--friction', type=float, default=FRICTION,
+                        help=f'fingertip-sphere friction coefficient (default: {FRICTION})')
+    parser.add_argument('--hold', type=float, default=1.5,
+                        help='s of hold after the learned trajectory (default: 1.5)')
+
+
+def say(text):
+    """Print a progress line at once."""
+    print(text, flush=True)
+
+
+def learn_trajectories(args, modes):
+    """Record/load the demonstrations once, learn one model per mode; return both."""
+    start = time.monotonic()
+    demos = pipeline.demonstration_vectors(args.demos, args.bags, args.n_demos, args.seed,
+                                           progress=lambda t: say(f'  {t}'))
+    say(f'demonstrations: {demos.describe()}')
+    out = {}
+    for mode in modes:
+        model = pipeline.learn(demos, mode, n_states=args.n_states, smoothing=args.smoothing)
+        out[mode] = pipeline.trajectory(model, model_id=f'{mode}-{args.seed}')
+        say(f'learned {mode}: {model.n_states_} states, log-likelihood '
+            f'{model.log_likelihood_:.1f}, duration {model.duration_:.2f} s')
+    say(f'learning took {time.monotonic() - start:.1f} s')
+    return demos, out
+
+
+def trajectory_payload(traj):
+    """Plain arrays of a trajectory, to send to a worker process."""
+    return {'times': traj.times.tolist(), 'means': traj.means.tolist(),
+            'names': traj.names, 'smoothing': traj.smoothing, 'model_id': traj.model_id}
+
+
+def trajectory_from_payload(payload):
+    """Inverse of :func:`trajectory_payload`."""
+    return SkillTrajectory(**payload)
+
+
+def sphere(radius, mass, friction):
+    """Return the ObjectParams of an experiment's sphere."""
+    return ObjectParams(radius=radius, mass=mass, friction=friction)
+
+
+def clean(value):
+    """JSON-ready value: NaN and inf become null."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [clean(v) for v in value]
+    return value
+
+
+def write_json(path, data):
+    """Write ``data`` as JSON (NaN as null) to ``path``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(clean(data), indent=2) + '\n')
+    say(f'wrote {path}')
+
+
+def fmt(value, digits=2, scale=1.0):
+    """Format a number for a table ('-' for NaN/None)."""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return '-'
+    return f'{value * scale:.{digits}f}'
+
+
+def fail(text):
+    """Print an error to stderr; return exit code 2."""
+    print(f'error: {text}', file=sys.stderr)
+    return 2

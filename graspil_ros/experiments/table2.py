@@ -1,0 +1,201 @@
+"""Table II: internal tension and fingertip synchrony with and without force control.
+
+One skill is learned from the demonstrations with the internal tension (13-D) and one
+from motion only (12-D, the same demonstrations without sigma). Each is reproduced on
+spheres of mass 0.24 ... 0.56 kg at radius 4.0 cm and radius 3.6 ... 6.0 cm at 0.40 kg:
+force control ON = the tension skill with PD + PI tension control, OFF = the motion-only
+skill with PD position control. The 20 attempts run in parallel worker processes (one
+simulator per process; PyBullet holds the GIL).
+"""
+
+import multiprocessing as mp
+import os
+import time
+
+from graspil_ros.experiments import _common as common
+
+NAME = 'table2'
+HELP = 'Table II: tension and Delta T with force control ON/OFF over masses and radii'
+
+MASSES = (0.24, 0.32, 0.40, 0.48, 0.56)
+RADII = (0.036, 0.040, 0.048, 0.056, 0.060)
+MASS_RADIUS = 0.040
+RADIUS_MASS = 0.40
+
+#: The paper's Table II: (max sigma, mean sigma, dT ms) for ON and OFF; None = failed.
+PAPER_MASS = {0.24: ((3.43, 3.20, 1), (5.34, 4.36, 163)),
+              0.32: ((3.21, 3.20, 11), (5.44, 4.47, 200)),
+              0.40: ((3.21, 3.20, 11), (5.41, 5.10, 209)),
+              0.48: ((3.21, 3.20, 11), (5.35, 5.06, 212)),
+              0.56: ((3.21, 3.20, 11), (5.30, 5.01, 215))}
+PAPER_RADIUS = {0.036: ((3.21, 3.20, 28), None),
+                0.040: ((3.21, 3.20, 11), (5.41, 5.10, 209)),
+                0.048: ((3.21, 3.20, 39), (7.12, 7.04, 371)),
+                0.056: ((3.21, 3.20, 88), (12.92, 12.84, 531)),
+                0.060: ((3.21, 3.20, 106), None)}
+
+
+def add_arguments(parser):
+    """Register table2's options."""
+    common.add_learning_arguments(parser)
+    parser.add_argument('--jobs', type=int, default=min(2, os.cpu_count() or 1),
+                        help='worker processes (default: 2)')
+
+
+def attempts():
+    """Return the 20 (mass, radius, force_control) attempts of Table II, in table order."""
+    rows = []
+    for m in MASSES:
+        for fc in (True, False):
+            rows.append((m, MASS_RADIUS, fc))
+    for r in RADII:
+        for fc in (True, False):
+            rows.append((RADIUS_MASS, r, fc))
+    return rows
+
+
+_WORLD = None
+
+
+def _attempt(job):
+    """Worker: one reproduction in this process's World; return a row dict."""
+    global _WORLD
+    from graspil_ros.reproduction.runner import reproduce
+    from graspil_ros.sim.world import World
+
+    mass, radius, fc, payload, friction, hold = job
+    obj = common.sphere(radius, mass, friction)
+    if _WORLD is None:
+        _WORLD = World(obj)
+    traj = common.trajectory_from_payload(payload)
+    res = reproduce(traj, obj, mode='tension' if fc else 'position', hold=hold, world=_WORLD)
+    m = res.metrics
+    return {'mass_kg': mass, 'radius_m': radius, 'force_control': fc,
+            'max_sigma': m.max_sigma, 'mean_sigma': m.mean_sigma,
+            'dt_ms': m.contact_dt * 1e3, 'success': bool(m.success),
+            '_reason': m.reason, '_wall': res.wall_time, '_saturated': m.saturated_steps}
+
+
+def run_attempts(trajs, friction, hold, jobs, progress=common.say):
+    """Run every attempt of :func:`attempts` on ``jobs`` processes; return the rows."""
+    payload = {True: common.trajectory_payload(trajs['tension']),
+               False: common.trajectory_payload(trajs['kinematic'])}
+    work = [(m, r, fc, payload[fc], friction, hold) for m, r, fc in attempts()]
+    rows = [None] * len(work)
+    ctx = mp.get_context('spawn')
+    start = time.monotonic()
+    with ctx.Pool(processes=max(1, jobs)) as pool:
+        for done, (i, row) in enumerate(pool.imap_unordered(_indexed, enumerate(work)), 1):
+            rows[i] = row
+            progress(f'  [{done:2d}/{len(work)}] m = {row["mass_kg"]:.2f} kg, '
+                     f'r = {row["radius_m"] * 100:.1f} cm, force control '
+                     f'{"ON " if row["force_control"] else "OFF"}: '
+                     f'{"success" if row["success"] else "failed"}, max sigma '
+                     f'{common.fmt(row["max_sigma"])} N ({row["_wall"]:.1f} s; '
+                     f'{time.monotonic() - start:.0f} s elapsed)')
+    return rows
+
+
+def _indexed(item):
+    i, job = item
+    return i, _attempt(job)
+
+
+def _cell(row, key, digits=2, scale=1.0):
+    if row is None:
+        return '-'
+    if not row['success']:
+        return '-*'
+    return common.fmt(row[key], digits, scale)
+
+
+def _paper(entry, k, digits):
+    if entry is None:
+        return '-*'
+    return f'{entry[k]:.{digits}f}'
+
+
+def print_table(rows, demos):
+    """Print both halves of Table II beside the paper's values."""
+    by = {(r['mass_kg'], r['radius_m'], r['force_control']): r for r in rows}
+    say = common.say
+    say('')
+    say(f'Table II (this run: {demos}; paper values in brackets; -* = unsuccessful)')
+    head = (f'{"":>8} | {"max sigma ON":>15} {"OFF":>15} | {"mean sigma ON":>15} '
+            f'{"OFF":>15} | {"dT ms ON":>11} {"OFF":>11} | success ON/OFF')
+    for title, keys, paper, label in (
+            ('Varying object mass (r = 4.0 cm)', [(m, MASS_RADIUS) for m in MASSES],
+             PAPER_MASS, lambda m, r: f'{m:.2f} kg'),
+            ('Varying object radius (m = 0.40 kg)', [(RADIUS_MASS, r) for r in RADII],
+             PAPER_RADIUS, lambda m, r: f'{r * 100:.1f} cm')):
+        say('')
+        say(title)
+        say(head)
+        for m, r in keys:
+            on, off = by.get((m, r, True)), by.get((m, r, False))
+            p_on, p_off = paper[m if paper is PAPER_MASS else r]
+            cells = []
+            for key, k, digits, scale in (('max_sigma', 0, 2, 1.0), ('mean_sigma', 1, 2, 1.0),
+                                          ('dt_ms', 2, 0, 1.0)):
+                w = 11 if key == 'dt_ms' else 15
+                a = f'{_cell(on, key, digits, scale)} [{_paper(p_on, k, digits)}]'
+                b = f'{_cell(off, key, digits, scale)} [{_paper(p_off, k, digits)}]'
+                cells.append(f'{a:>{w}} {b:>{w}}')
+            ok = f'{on["success"] if on else "-"}/{off["success"] if off else "-"}'
+            say(f'{label(m, r):>8} | ' + ' | '.join(cells) + f' | {ok}')
+    for r in rows:
+        if not r['success']:
+            say(f'  failed: m = {r["mass_kg"]:.2f} kg, r = {r["radius_m"] * 100:.1f} cm, '
+                f'force control {"ON" if r["force_control"] else "OFF"}: {r["_reason"]}')
+
+
+def run(args):
+    """Learn, run the 20 attempts in parallel, print beside the paper, write JSON/PNG."""
+    common.say('table2: learning with tension (ON) and motion only (OFF)')
+    demos, trajs = common.learn_trajectories(args, ('tension', 'kinematic'))
+    common.say(f'running {len(attempts())} attempts on {args.jobs} processes')
+    rows = run_attempts(trajs, args.friction, args.hold, args.jobs)
+    print_table(rows, demos.describe())
+    public = [{k: v for k, v in r.items() if not k.startswith('_')} for r in rows]
+    if args.json:
+        common.write_json(args.json, {'rows': public})
+    if args.plot:
+        plot(public, args.plot)
+    return 0
+
+
+def plot(rows, path):
+    """Write Table II as a figure: sigma and Delta T over mass and radius, ON vs OFF."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7))
+    for col, (key, xlabel, scale) in enumerate((
+            ('mass_kg', 'mass [kg]', 1.0), ('radius_m', 'radius [cm]', 100.0))):
+        for fc, style in ((True, '-o'), (False, '--s')):
+            sel = [r for r in rows if r['force_control'] == fc and (
+                (key == 'mass_kg' and r['radius_m'] == MASS_RADIUS)
+                or (key == 'radius_m' and r['mass_kg'] == RADIUS_MASS))]
+            sel.sort(key=lambda r: r[key])
+            x = [r[key] * scale for r in sel]
+            label = 'force control ON' if fc else 'OFF'
+            ms = [r['max_sigma'] if r['success'] else float('nan') for r in sel]
+            mean = [r['mean_sigma'] if r['success'] else float('nan') for r in sel]
+            axes[0, col].plot(x, ms, style, label=f'max sigma, {label}')
+            axes[0, col].plot(x, mean, style, alpha=0.5, label=f'mean sigma, {label}')
+            axes[1, col].plot(x, [r['dt_ms'] for r in sel], style, label=label)
+            for xi, r in zip(x, sel):
+                if not r['success']:
+                    axes[0, col].plot(xi, 0, 'rx')
+        axes[0, col].set_ylabel('sigma [N] (x = failed)')
+        axes[1, col].set_ylabel('Delta T [ms]')
+        for ax in axes[:, col]:
+            ax.set_xlabel(xlabel)
+            ax.legend(fontsize=7)
+            ax.grid(alpha=0.3)
+    fig.suptitle('Table II: internal tension and synchronisation, force control ON vs OFF')
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    common.say(f'wrote {path}')

@@ -1,0 +1,440 @@
+"""``controller``: reproduce a learned grasping skill on the simulator, over DDS.
+
+The control law is :class:`graspil_ros.reproduction.controller.GraspController` (PD of
+equation (4) + PI internal tension of equation (5), summed into the 9 motor torques,
+equation (6)); this file wires it to topics, services and a 1 kHz timer.
+
+Subscribes: ``/hand_sim/joint_states`` (JointState, 20 JOINTS), ``/hand_sim/palm_pose``,
+``/hand_sim/object_pose`` (PoseStamped), ``/hand_sim/contacts`` (ContactState),
+``/hand_sim/tension`` (GraspTension). Publishes: ``/hand_sim/commands`` (Float64MultiArray,
+9 efforts in ACTUATORS order, COMMANDS QoS) at ``rate``, ``/hand_sim/palm_target``
+(PoseStamped), ``/diagnostics``.
+Service ``~/reproduce`` (graspil_interfaces/Reproduce): load the model, set the sphere and
+reset the simulator through its services, approach the skill's start posture, follow the
+generalised trajectory and hold, then return success, max sigma, steady-state mean sigma,
+Delta T and the path of a bag of the reproduction.
+
+Timing: rcl timers skip missed periods instead of catching up, so every tick measures its
+period. The trajectory clock and the integral of equation (5) advance by the simulation
+time that passed between ticks (the joint_states stamps; with a wall-locked simulator this
+equals the measured wall period), never by the nominal 1 ms. Watchdog: when the newest
+joint state is older than ``watchdog_timeout`` (50 ms) the trajectory clock stops and the
+hand is held (the last command is repeated) or zeroed (``watchdog_action``); after
+``abort_after`` the reproduction fails with a message.
+"""
+
+import math
+from pathlib import Path
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseStamped
+import numpy as np
+from rclpy.node import Node
+from rclpy.serialization import serialize_message
+from rclpy.task import Future
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import Trigger
+
+from graspil_interfaces.msg import ContactState, GraspTension
+from graspil_interfaces.srv import Reproduce, SetObject
+from graspil_ros.hand import kinematics
+from graspil_ros.hand.layout import ACTUATORS, JOINTS
+from graspil_ros.reproduction.controller import ControllerParams, GraspController, HandState
+from graspil_ros.reproduction.metrics import MetricParams
+from graspil_ros.reproduction.session import ReproductionSession, resolve_model
+from graspil_ros.ros import qos
+from graspil_ros.ros.params import declare, Param
+from graspil_ros.ros.run import run_node
+
+PARAMS = [
+    Param('rate', 1000.0, 'control rate, Hz (effort commands on /hand_sim/commands)',
+          low=10.0, high=5000.0, read_only=True),
+    Param('sim_namespace', '/hand_sim', 'prefix of the simulator topics and services'),
+    Param('model_directory', 'models', 'where model names are looked up (<dir>/<name>.npz)'),
+    Param('bag_directory', 'reproductions', 'where the bag of every reproduction is written'),
+    Param('record', True, 'write a bag of every reproduction'),
+    Param('kp', 4.0, 'PD K_p of the thumb and index joints, N m/rad', low=0.0, high=100.0),
+    Param('kd', 0.04, 'PD K_d of the thumb and index joints, N m s/rad', low=0.0, high=10.0),
+    Param('kp_rest', 2.0, 'PD K_p of the other fingers (rest posture), N m/rad', low=0.0,
+          high=100.0),
+    Param('kd_rest', 0.03, 'PD K_d of the other fingers, N m s/rad', low=0.0, high=10.0),
+    Param('force_gain', 1.0, 'proportional gain on the internal-force error', low=0.0,
+          high=100.0),
+    Param('ki', 40.0, 'integral gain of equation (5), 1/s', low=0.0, high=10000.0),
+    Param('integral_limit', 0.5, 'anti-windup clamp of the force integral, N s', low=1e-6,
+          high=100.0),
+    Param('torque_limits', [0.0], 'motor torque limits (9, ACTUATORS order), N m; [0.0] = '
+          "the hand model's limits"),
+    Param('watchdog_timeout', 0.05, 'a joint state older than this (s) trips the watchdog',
+          low=0.001, high=10.0),
+    Param('watchdog_action', 'hold', 'hold: repeat the last command; zero: command 0 N m',
+          choices=('hold', 'zero')),
+    Param('abort_after', 1.0, 's of stale state after which the reproduction fails',
+          low=0.01, high=60.0),
+    Param('approach_time', 0.5, 's to move from the reset posture to the skill start',
+          low=0.0, high=10.0),
+    Param('hold_time', 1.5, 's of hold after the learned trajectory ended', low=0.0,
+          high=60.0),
+    Param('object_friction', 1.5, 'fingertip-sphere friction set with the object (< 0 = '
+          "keep the simulator's)", low=-1.0, high=10.0),
+    Param('lift_height', 0.02, 'success: the sphere ends at least this high above its rest, m',
+          low=0.0, high=1.0),
+    Param('hold_window', 0.5, 'success: s at the end in which both fingers must hold it',
+          low=0.0, high=60.0),
+    Param('steady_window', 1.0, 'mean sigma: s at the end averaged over', low=0.01,
+          high=60.0),
+    Param('service_timeout', 5.0, 's to wait for a simulator service', low=0.1, high=120.0),
+    Param('diagnostics_period', 1.0, 's between /diagnostics reports', low=0.05, high=60.0),
+]
+
+_BAG_TOPICS = {
+    'joint_states': 'sensor_msgs/msg/JointState',
+    'palm_pose': 'geometry_msgs/msg/PoseStamped',
+    'object_pose': 'geometry_msgs/msg/PoseStamped',
+    'contacts': 'graspil_interfaces/msg/ContactState',
+    'tension': 'graspil_interfaces/msg/GraspTension',
+    'commands': 'std_msgs/msg/Float64MultiArray',
+}
+
+
+def _stamp(msg):
+    s = msg.header.stamp
+    return s.sec + s.nanosec * 1e-9
+
+
+class Controller(Node):
+    """The reproduction controller node; see the module docstring."""
+
+    def __init__(self):
+        super().__init__('controller')
+        self.p = p = declare(self, PARAMS)
+        limits = None if list(p.torque_limits) == [0.0] else tuple(p.torque_limits)
+        self.gains = ControllerParams(kp=p.kp, kd=p.kd, kp_rest=p.kp_rest, kd_rest=p.kd_rest,
+                                      force_gain=p.force_gain, ki=p.ki,
+                                      integral_limit=p.integral_limit, torque_limits=limits)
+        err = self.gains.check()
+        if err:
+            raise ValueError(err)
+        self.metric_params = MetricParams(p.lift_height, p.hold_window, p.steady_window)
+        self.kin = kinematics.load()
+        ns = p.sim_namespace.rstrip('/')
+        self.ns = ns
+        self.pub_cmd = self.create_publisher(Float64MultiArray, f'{ns}/commands', qos.COMMANDS)
+        self.pub_palm = self.create_publisher(PoseStamped, f'{ns}/palm_target', qos.SENSOR)
+        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', qos.RELIABLE)
+        self.create_subscription(JointState, f'{ns}/joint_states', self._on_joints, qos.SENSOR)
+        self.create_subscription(PoseStamped, f'{ns}/palm_pose', self._on_palm, qos.SENSOR)
+        self.create_subscription(PoseStamped, f'{ns}/object_pose', self._on_object, qos.SENSOR)
+        self.create_subscription(ContactState, f'{ns}/contacts', self._on_contacts,
+                                 qos.RELIABLE)
+        self.create_subscription(GraspTension, f'{ns}/tension', self._on_tension, qos.RELIABLE)
+        self.cli_reset = self.create_client(Trigger, f'{ns}/reset')
+        self.cli_object = self.create_client(SetObject, f'{ns}/set_object')
+        self.create_service(Reproduce, '~/reproduce', self._srv_reproduce)
+        self.create_timer(1.0 / p.rate, self._tick)
+        self.create_timer(p.diagnostics_period, self._publish_diagnostics)
+        self._index = None
+        self.q = self.qd = None
+        self.joint_wall = None
+        self.joint_stamp = None
+        self.palm = None
+        self.object_position = None
+        self.contacts = None
+        self.tension = None
+        self.session = None
+        self.busy = False
+        self._last_tick = None
+        self.periods = []           # measured wall periods of the current reproduction
+        self.ticks = 0
+        self.watchdog_trips = 0
+        self.get_logger().info(f'ready: {p.rate:g} Hz on {ns}/commands; call ~/reproduce')
+
+    # -- inputs -----------------------------------------------------------------------
+    def _record(self, topic, msg, stamp=None):
+        s = self.session
+        if s is not None and s.bag is not None:
+            s.write_bag(topic, msg if isinstance(msg, bytes) else serialize_message(msg),
+                        stamp)
+
+    def _on_joints(self, msg):
+        if self._index is None or len(msg.name) != len(self._index or ()):
+            try:
+                self._index = [list(msg.name).index(j) for j in JOINTS]
+            except ValueError:
+                self.get_logger().warning('joint_states without all 20 JOINTS; ignored',
+                                          throttle_duration_sec=2.0)
+                self._index = None
+                return
+        pos = np.asarray(msg.position, float)
+        vel = np.asarray(msg.velocity, float) if len(msg.velocity) else np.zeros(len(pos))
+        if pos.size != len(self._index) or not np.all(np.isfinite(pos)):
+            return
+        self.q, self.qd = pos[self._index], vel[self._index]
+        self.joint_wall = time.monotonic()
+        self.joint_stamp = _stamp(msg)
+        self._record('joint_states', msg)
+        if self.session is not None:
+            self.session.on_state(self._state(), self.joint_stamp)
+
+    def _on_palm(self, msg):
+        p, o = msg.pose.position, msg.pose.orientation
+        self.palm = (np.array([p.x, p.y, p.z]), np.array([o.x, o.y, o.z, o.w]))
+        self._record('palm_pose', msg)
+
+    def _on_object(self, msg):
+        p = msg.pose.position
+        self.object_position = np.array([p.x, p.y, p.z])
+        self._record('object_pose', msg)
+
+    def _on_contacts(self, msg):
+        self.contacts = {c.finger: c for c in msg.contacts}
+        self._record('contacts', msg)
+
+    def _on_tension(self, msg):
+        self.tension = msg
+        self._record('tension', msg)
+
+    def _state(self):
+        """Build the controller's HandState from the newest messages (None if incomplete)."""
+        if self.q is None or self.palm is None:
+            return None
+        touching = [False, False]
+        forces = np.zeros((2, 3))
+        for k, finger in enumerate(('thumb', 'index')):
+            c = (self.contacts or {}).get(finger)
+            if c is not None and c.in_contact:
+                touching[k] = True
+                # the message has the force on the fingertip; the object gets its negative
+                forces[k] = [-c.force.x, -c.force.y, -c.force.z]
+        f_int, sigma, e12 = None, 0.0, None
+        t = self.tension
+        if t is not None and len(t.sigma) and touching[0] and touching[1]:
+            sigma = float(t.sigma[0])
+            if len(t.e12):
+                e12 = np.array([t.e12[0].x, t.e12[0].y, t.e12[0].z])
+            names = list(t.finger_names)
+            if 'thumb' in names and 'index' in names and len(t.internal_forces) == len(names):
+                f = [t.internal_forces[names.index(n)] for n in ('thumb', 'index')]
+                f_int = np.array([[v.x, v.y, v.z] for v in f])
+        return HandState(q=self.q, qd=self.qd, palm_position=self.palm[0],
+                         palm_orientation=self.palm[1], touching=tuple(touching),
+                         contact_forces=forces, internal_forces=f_int, sigma=sigma, e12=e12)
+
+    # -- the 1 kHz loop ---------------------------------------------------------------
+    def _tick(self):
+        now = time.monotonic()
+        period = None if self._last_tick is None else now - self._last_tick
+        self._last_tick = now
+        self.ticks += 1
+        s = self.session
+        if s is None:
+            return
+        if period is not None:
+            self.periods.append(period)
+        age = math.inf if self.joint_wall is None else now - self.joint_wall
+        stale = age > self.p.watchdog_timeout
+        if stale:
+            if not s.watchdog:
+                self.watchdog_trips += 1
+                self.get_logger().warning(f'watchdog: joint state {age * 1e3:.0f} ms old; '
+                                          f'{self.p.watchdog_action} the hand')
+            s.watchdog = True
+            s.stale_time += period or 0.0
+            u = s.last_u if self.p.watchdog_action == 'hold' else np.zeros(len(ACTUATORS))
+            self._publish(u, None)
+            if s.stale_time > self.p.abort_after:
+                s.abort(f'the simulator state was older than {self.p.watchdog_timeout * 1e3:.0f}'
+                        f' ms for {s.stale_time:.2f} s (is hand_sim running?)')
+                self._finish()
+            return
+        s.watchdog = False
+        s.stale_time = 0.0
+        state = self._state()
+        if state is None:
+            return
+        cmd = s.tick(state, self.joint_stamp, self.object_position)
+        if cmd is not None:
+            self._publish(cmd.u, cmd)
+        if s.done:
+            self._finish()
+
+    def _publish(self, u, cmd):
+        msg = Float64MultiArray()
+        msg.data = [float(v) for v in u]
+        self.pub_cmd.publish(msg)
+        self._record('commands', msg, self.joint_stamp)
+        if cmd is not None:
+            pose = PoseStamped()
+            pose.header.stamp = self.get_clock().now().to_msg()
+            pose.header.frame_id = 'world'
+            pos, quat = cmd.palm_position, cmd.palm_orientation
+            pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (
+                float(v) for v in pos)
+            o = pose.pose.orientation
+            o.x, o.y, o.z, o.w = (float(v) for v in quat)
+            self.pub_palm.publish(pose)
+
+    def _finish(self):
+        s = self.session
+        self.session = None
+        s.close(self.periods)
+        self.periods = []
+        if s.future is not None and not s.future.done():
+            s.future.set_result(True)
+
+    # -- the service ------------------------------------------------------------------
+    async def _srv_reproduce(self, request, response):
+        response.success = False
+        response.max_sigma = response.mean_sigma = response.contact_dt = math.nan
+        response.bag_path = ''
+        if self.busy:
+            response.message = ('another reproduction is running; wait for it to finish '
+                                'and call again')
+            return response
+        for name in ('object_radius', 'object_mass'):
+            v = getattr(request, name)
+            if not (math.isfinite(v) and v > 0):
+                response.message = f'{name} must be a finite number > 0, got {v}'
+                return response
+        if not (math.isfinite(request.smoothing) and request.smoothing >= 0):
+            response.message = f'smoothing must be >= 0 (0 = model default), got ' \
+                               f'{request.smoothing}'
+            return response
+        self.busy = True
+        try:
+            try:
+                model, path = resolve_model(request.model, self.p.model_directory)
+            except (FileNotFoundError, ValueError) as error:
+                response.message = str(error)
+                return response
+            mode = 'position'
+            if request.force_control:
+                names = list(model.dimension_names_)
+                mode = ('tension' if 'sigma' in names else
+                        'fingertip_forces' if 'force_thumb' in names else None)
+                if mode is None:
+                    response.message = (f'model {request.model!r} learned motion only '
+                                        '(kinematic); it cannot run with force_control=true')
+                    return response
+            ok, text = await self._prepare_sim(request)
+            if not ok:
+                response.message = text
+                return response
+            self.joint_wall = None
+            self._last_tick = None
+            t_wait = time.monotonic()
+            while self.joint_wall is None and time.monotonic() - t_wait < self.p.service_timeout:
+                await self._sleep(0.01)
+            if self.joint_wall is None:
+                response.message = f'no joint state from {self.ns} after the reset'
+                return response
+            session = ReproductionSession(
+                model, path, request, mode, GraspController, self.kin, self.gains,
+                self.metric_params, approach_time=self.p.approach_time,
+                hold_time=self.p.hold_time, start_state=self._state(),
+                start_stamp=self.joint_stamp, object_friction=self.p.object_friction)
+            if self.p.record:
+                error = session.open_bag(Path(self.p.bag_directory), self.ns, _BAG_TOPICS)
+                if error:
+                    self.get_logger().warning(f'no bag of this reproduction: {error}')
+            session.future = Future()
+            self.periods = []
+            self.session = session
+            self.get_logger().info(
+                f'reproducing {path.name} ({mode}) on r = {request.object_radius} m, '
+                f'm = {request.object_mass} kg')
+            await session.future
+            result = session.result
+            response.success = bool(result['success'])
+            response.message = result['message']
+            response.max_sigma = float(result['max_sigma'])
+            response.mean_sigma = float(result['mean_sigma'])
+            response.contact_dt = float(result['contact_dt'])
+            response.bag_path = result['bag_path']
+            self.get_logger().info(f'reproduction done: {response.message}')
+            return response
+        finally:
+            self.busy = False
+
+    async def _prepare_sim(self, request):
+        """Set the object and reset the simulator; return (ok, message)."""
+        for client in (self.cli_object, self.cli_reset):
+            if not client.wait_for_service(timeout_sec=0.0):
+                t0 = time.monotonic()
+                while not client.service_is_ready():
+                    if time.monotonic() - t0 > self.p.service_timeout:
+                        return False, (f'simulator service {client.srv_name} is not available;'
+                                       ' start hand_sim')
+                    await self._sleep(0.05)
+        req = SetObject.Request()
+        req.radius = float(request.object_radius)
+        req.mass = float(request.object_mass)
+        req.stiffness = 0.0
+        req.friction = float(self.p.object_friction)
+        res = await self._call(self.cli_object, req)
+        if res is None:
+            return False, f'{self.cli_object.srv_name} did not answer'
+        if not res.success:
+            return False, f'the simulator refused the object: {res.message}'
+        res = await self._call(self.cli_reset, Trigger.Request())
+        if res is None or not res.success:
+            return False, f'{self.cli_reset.srv_name} failed'
+        return True, ''
+
+    async def _call(self, client, request):
+        future = client.call_async(request)
+        t0 = time.monotonic()
+        while not future.done():
+            if time.monotonic() - t0 > self.p.service_timeout:
+                client.remove_pending_request(future)
+                return None
+            await self._sleep(0.01)
+        return future.result()
+
+    async def _sleep(self, seconds):
+        """Yield to the executor for about ``seconds`` (a one-shot timer future)."""
+        future = Future()
+        timer = None
+
+        def fire():
+            timer.cancel()
+            if not future.done():
+                future.set_result(True)
+        timer = self.create_timer(seconds, fire)
+        try:
+            await future
+        finally:
+            self.destroy_timer(timer)
+
+    # -- diagnostics ------------------------------------------------------------------
+    def _publish_diagnostics(self):
+        st = DiagnosticStatus(name='controller', hardware_id='graspil_ros')
+        s = self.session
+        running = s is not None
+        st.level = DiagnosticStatus.WARN if (running and s.watchdog) else DiagnosticStatus.OK
+        st.message = ('watchdog: state stale' if running and s.watchdog else
+                      'reproducing' if running else 'idle')
+        values = {'ticks': self.ticks, 'watchdog_trips': self.watchdog_trips}
+        if running:
+            values.update(t=f'{s.t:.3f}', phase=s.phase, saturated_periods=s.saturated_periods)
+        st.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
+        msg = DiagnosticArray()
+        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.status = [st]
+        self.pub_diag.publish(msg)
+
+    def close(self):
+        """Stop commanding (zero torques once) at shutdown."""
+        if self.session is not None:
+            self._publish(np.zeros(len(ACTUATORS)), None)
+
+
+def main(args=None):
+    """Run the controller node."""
+    return run_node(Controller, args)
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,253 @@
+"""One reproduction driven tick by tick from outside (the controller node), no ROS in here.
+
+:class:`ReproductionSession` holds what a reproduction over DDS needs between timer ticks:
+the :class:`~.controller.GraspController` of the learned skill, an *approach* phase (PD
+only) that moves the hand from the simulator's reset posture to the skill's start posture
+in ``approach_time``, the trajectory clock (advanced by the measured simulation time
+between ticks), the time series the metrics are computed from, the bag being written and
+the final result. :func:`resolve_model` finds and loads a model by name or path.
+"""
+
+from datetime import datetime, timezone
+import math
+from pathlib import Path
+import re
+import time
+
+import numpy as np
+
+from graspil_ros.demos.vector import dimensions
+from graspil_ros.hand.layout import ACTUATORS
+from graspil_ros.learning.model import ModelFormatError, SkillModel
+from graspil_ros.reproduction.metrics import evaluate
+from graspil_ros.reproduction.runner import RunLog
+from graspil_ros.reproduction.skill import SkillTrajectory
+
+
+def resolve_model(name, directory):
+    """Load the model ``name`` (a path, or ``<directory>/<name>[.npz]``); return (model, path).
+
+    Raises FileNotFoundError / ValueError with a message saying what to change.
+    """
+    if not name or not str(name).strip():
+        raise ValueError('no model given; pass a model name from the learner or a .npz path')
+    name = str(name).strip()
+    candidates = [Path(name), Path(directory) / name, Path(directory) / f'{name}.npz']
+    for path in candidates:
+        if path.is_file():
+            try:
+                return SkillModel.load(path), path
+            except ModelFormatError as error:
+                raise ValueError(f'model {name!r} cannot be used: {error}') from None
+    known = sorted(p.stem for p in Path(directory).glob('*.npz')) if Path(directory).is_dir() \
+        else []
+    hint = f'known models in {directory}: {", ".join(known)}' if known else \
+        f"no models in {directory}; call the learner's ~/learn first"
+    raise FileNotFoundError(f'unknown model {name!r}; {hint}')
+
+
+def approach_trajectory(a_from, palm_from, trajectory, duration, rate=100.0):
+    """Kinematic-mode trajectory from a measured posture to ``trajectory``'s start."""
+    a5, p_to, q_to = trajectory.start()
+    p_from, q_from = palm_from
+    q_from = np.asarray(q_from, float)
+    if float(np.dot(q_from, q_to)) < 0:
+        q_from = -q_from
+    n = max(int(duration * rate), 1) + 1
+    t = np.linspace(0.0, max(duration, 1e-3), n)
+    s = np.clip(t / max(duration, 1e-3), 0.0, 1.0)
+    s = s ** 3 * (10 - 15 * s + 6 * s * s)
+    a = a_from[None, :] + s[:, None] * (a5 - a_from)[None, :]
+    pos = np.asarray(p_from)[None, :] + s[:, None] * (p_to - np.asarray(p_from))[None, :]
+    quat = q_from[None, :] + s[:, None] * (q_to - q_from)[None, :]
+    quat /= np.linalg.norm(quat, axis=1, keepdims=True)
+    return SkillTrajectory(t, np.column_stack([a, pos, quat]), dimensions('kinematic')[0])
+
+
+class ReproductionSession:
+    """State of one reproduction between ticks; see the module docstring."""
+
+    def __init__(self, model, model_path, request, mode, controller_cls, kin, gains,
+                 metric_params, approach_time, hold_time, start_state, start_stamp,
+                 object_friction=-1.0):
+        smoothing = request.smoothing if request.smoothing > 0 else None
+        self.model_path = Path(model_path)
+        self.trajectory = SkillTrajectory.from_model(model, smoothing=smoothing,
+                                                     model_id=self.model_path.stem)
+        self.mode = mode
+        self.radius = float(request.object_radius)
+        self.mass = float(request.object_mass)
+        self.object_friction = object_friction
+        self.ctl = controller_cls(self.trajectory, kin, mode, gains)
+        self.metric_params = metric_params
+        self.grasp_idx = self.ctl.grasp_idx
+        a_now = np.zeros(len(ACTUATORS))
+        if start_state is not None:
+            a_now = _actuators(kin, start_state.q)
+            palm = (start_state.palm_position, start_state.palm_orientation)
+        else:
+            _, p0, q0 = self.trajectory.start()
+            palm = (p0, q0)
+        self.approach_time = float(approach_time)
+        self.approach = None
+        if self.approach_time > 0:
+            traj = approach_trajectory(a_now[self.grasp_idx], palm, self.trajectory,
+                                       self.approach_time)
+            self.approach = controller_cls(traj, kin, 'position', gains)
+        self.hold_time = float(hold_time)
+        self.end_time = self.trajectory.duration + self.hold_time
+        self.start_stamp = start_stamp
+        self.prev_t = 0.0
+        self.t = -self.approach_time
+        self.phase = 'approach' if self.approach else 'skill'
+        self.log = RunLog()
+        self.object_rest = None
+        self.last_u = np.zeros(len(ACTUATORS))
+        self.saturated_periods = 0
+        self.watchdog = False
+        self.stale_time = 0.0
+        self.done = False
+        self.aborted = ''
+        self.bag = None
+        self.bag_error = ''
+        self.future = None
+        self.result = None
+        self._last_logged = None
+        self._object = None
+        self.started_wall = time.monotonic()
+
+    # -- bag ----------------------------------------------------------------------------
+    def open_bag(self, directory, namespace, topics):
+        """Open the bag of this reproduction; return an error text or ''."""
+        from graspil_ros.bags.writer import BagError, BagWriter
+
+        stamp = datetime.now(timezone.utc).strftime('%Y%m%dT%H%M%S_%f')
+        model = re.sub(r'[^A-Za-z0-9_.-]', '_', self.model_path.stem) or 'model'
+        path = Path(directory) / f'reproduction_{model}_{stamp}'
+        meta = {'kind': 'reproduction', 'model': str(self.model_path), 'mode': self.mode,
+                'object_radius': self.radius, 'object_mass': self.mass,
+                'object_friction': self.object_friction}
+        try:
+            bag = BagWriter(path, metadata=meta).open()
+            self._topics = {}
+            for key, msgtype in topics.items():
+                topic = f'{namespace}/{key}'
+                bag.add_topic(topic, msgtype)
+                self._topics[key] = topic
+        except BagError as error:
+            self.bag_error = str(error)
+            return self.bag_error
+        self.bag = bag
+        return ''
+
+    def write_bag(self, key, data, stamp=None):
+        """Append one serialized message of topic ``key`` (received now)."""
+        if self.bag is None:
+            return
+        try:
+            self.bag.write(self._topics[key], time.time_ns(), data)
+        except Exception as error:  # noqa: BLE001 - keep controlling, report at the end
+            self.bag_error = str(error)
+            self.bag = None
+
+    # -- control --------------------------------------------------------------------------
+    def on_state(self, state, stamp):
+        """Note a new joint state (nothing to do; the tick reads the newest state)."""
+        return None
+
+    def set_object_position(self, position):
+        """Note the newest sphere position."""
+        self._object = np.asarray(position, float)
+
+    def tick(self, state, stamp, object_position=None):
+        """One control period: return the Command to publish (or None)."""
+        if object_position is not None:
+            self._object = np.asarray(object_position, float)
+        t_sim = float(stamp - self.start_stamp) if stamp is not None else self.prev_t
+        dt = max(t_sim - self.prev_t, 0.0)
+        self.prev_t = t_sim
+        self.t = t_sim - self.approach_time
+        if self.t < 0 and self.approach is not None:
+            self.phase = 'approach'
+            cmd = self.approach.step(t_sim, dt, state)
+        else:
+            if self.phase != 'skill':
+                self.phase = 'skill'
+            cmd = self.ctl.step(self.t, dt, state)
+            if cmd.saturated:
+                self.saturated_periods += 1
+            if stamp != self._last_logged:
+                self._last_logged = stamp
+                self._log(state, cmd)
+            if self.t >= self.end_time:
+                self.done = True
+        self.last_u = cmd.u
+        return cmd
+
+    def _log(self, state, cmd):
+        log = self.log
+        obj = self._object if self._object is not None else np.full(3, np.nan)
+        if self.object_rest is None:
+            self.object_rest = obj.copy()
+            log.object_rest = self.object_rest
+        tips, _ = self.ctl.tips_and_jacobians(state)
+        log.t.append(self.t)
+        log.sigma.append(state.sigma)
+        log.sigma_desired.append(cmd.force_desired.copy())
+        log.object_position.append(obj.copy())
+        log.palm_position.append(np.asarray(state.palm_position, float))
+        log.tips.append(tips)
+        log.touching.append(tuple(state.touching))
+        log.normal_force.append((0.0, 0.0))
+        log.u.append(cmd.u)
+        log.saturated.append(cmd.saturated)
+
+    def abort(self, reason):
+        """End the reproduction as failed with ``reason``."""
+        self.aborted = reason
+        self.done = True
+
+    def close(self, periods=()):
+        """Close the bag and compute the result dict (``self.result``)."""
+        bag_path = ''
+        if self.bag is not None:
+            try:
+                self.bag.close()
+                bag_path = str(self.bag.path.resolve())
+            except Exception as error:  # noqa: BLE001
+                self.bag_error = str(error)
+        periods = np.asarray(list(periods), float)
+        timing = ''
+        if periods.size > 10:
+            timing = (f'; control rate {1.0 / periods.mean():.0f} Hz, period p50 '
+                      f'{np.percentile(periods, 50) * 1e3:.2f} ms, p99 '
+                      f'{np.percentile(periods, 99) * 1e3:.2f} ms')
+        m = evaluate(self.log, self.radius, self.metric_params) if self.log.t else None
+        if m is None or self.aborted:
+            text = self.aborted or 'no state was received during the reproduction'
+            self.result = {'success': False, 'message': f'failed: {text}{timing}',
+                           'max_sigma': math.nan, 'mean_sigma': math.nan,
+                           'contact_dt': math.nan, 'bag_path': bag_path, 'metrics': m}
+            return self.result
+        sat = ''
+        if self.saturated_periods:
+            counts = self.ctl.saturated_counts
+            which = ', '.join(f'{a} {c}' for a, c in zip(ACTUATORS, counts) if c)
+            sat = (f'; torque limits: {self.saturated_periods} control periods saturated '
+                   f'({which})')
+        head = 'success: the sphere was lifted and held' if m.success else f'failed: {m.reason}'
+        text = (f'{head}; mode {self.mode}, lifted {m.lifted * 100:.1f} cm, max sigma '
+                f'{m.max_sigma:.2f} N, mean sigma {m.mean_sigma:.2f} N, Delta T '
+                f'{m.contact_dt * 1e3:.0f} ms{sat}{timing}')
+        if self.bag_error:
+            text += f'; bag: {self.bag_error}'
+        self.result = {'success': bool(m.success), 'message': text,
+                       'max_sigma': m.max_sigma, 'mean_sigma': m.mean_sigma,
+                       'contact_dt': m.contact_dt, 'bag_path': bag_path, 'metrics': m}
+        return self.result
+
+
+def _actuators(kin, q):
+    """Actuator positions (9,) from 20 joint positions: the master joints."""
+    from graspil_ros.hand.layout import JOINTS, MASTER_JOINT
+    return np.array([q[JOINTS.index(MASTER_JOINT[a])] for a in ACTUATORS])
