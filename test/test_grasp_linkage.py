@@ -1,6 +1,7 @@
 """Grasp mechanics on analytic cases: virtual linkage (2 contacts) and E^+ (n contacts)."""
 
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import numpy as np
 import pytest
 

@@ -1,0 +1,33 @@
+hand_sim:
+  ros__parameters:
+    physics_rate: 1000.0        # Hz of sim time (read-only)
+    realtime: true              # false: as fast as possible (reproduction experiments)
+    tick_period: 0.002          # s, stepping timer (realtime)
+    max_catch_up: 50            # steps per tick before the sim falls behind
+    fast_batch: 20              # steps per tick when not realtime
+    state_rate: 250.0           # Hz of sim time for the state topics and /clock
+    marker_rate: 20.0           # Hz of sim time for ~/markers (0 = off)
+    diagnostics_period: 1.0     # s
+    command_timeout: 0.5        # s an effort command stays valid
+    step_count: 1               # steps per ~/step call
+    start_paused: false
+    frame_id: world
+    feedback_gain: 1.0          # CyberGrasp force = gain * |rendered fingertip force|
+    object:
+      radius: 0.04              # m (paper: 0.036-0.060)
+      mass: 0.40                # kg (paper: 0.24-0.56)
+      stiffness: 20000.0        # N/m, sphere-ground c_s
+      damping: 40.0             # N s/m, sphere-ground d_s
+      friction: 1.0             # fingertip-sphere mu_s
+    haptics:
+      c_f: 2000.0               # N/m fingertip-proxy spring
+      d_f: 3.0                  # N s/m fingertip-sphere damper
+      sliding_ratio: 0.8        # mu_k / mu_s
+      ground_damping: 40.0      # N s/m tangential sphere-ground
+      mu_ground: 0.6
+      max_penetration: 0.02     # m, deeper = blow-up (reported and reset)
+    position:                   # PD of equation (4) for ~/joint_targets, ACTUATORS order
+      kp: [1.5, 2.0, 1.5, 1.5, 0.6, 1.5, 0.6, 1.5, 1.0]
+      kd: [0.015, 0.03, 0.02, 0.025, 0.01, 0.025, 0.01, 0.03, 0.02]
+    palm_start: [0.0]           # [x, y, z] m, or [0.0] = hover over the sphere
+    posture_start: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]   # rad, ACTUATORS order

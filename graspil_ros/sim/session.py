@@ -1,0 +1,192 @@
+"""A running simulation as the ``hand_sim`` node drives it (no ROS in here).
+
+:class:`SimSession` wraps a :class:`~graspil_ros.sim.world.World` with what a node needs
+around the physics: the two command modes (effort commands, or joint-position targets
+tracked by the PD position controller of the paper's equation (4)), validation and counting
+of bad commands, a simulation clock that never runs backwards across resets, scheduling
+locked to the wall clock or as fast as possible, pause / single steps, and recovery from a
+blown-up simulation (reported, counted and reset, never silently continued).
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from graspil_ros.hand.layout import ACTUATORS
+from graspil_ros.sim.world import SimulationDivergedError
+
+
+@dataclass
+class SessionParams:
+    """Scheduling and command handling."""
+
+    realtime: bool = True          # lock to the wall clock; False: as fast as possible
+    max_catch_up: int = 50         # steps per tick at most (realtime); beyond: overrun
+    fast_batch: int = 20           # steps per tick when not realtime
+    command_timeout: float = 0.5   # s (wall) an effort command stays valid
+    kp: tuple = (1.5, 2.0, 1.5, 1.5, 0.6, 1.5, 0.6, 1.5, 1.0)
+    kd: tuple = (0.015, 0.03, 0.02, 0.025, 0.01, 0.025, 0.01, 0.03, 0.02)
+
+
+class SimSession:
+    """Commands, clock and scheduling around one world; see the module docstring."""
+
+    def __init__(self, world, params=None, reset_kwargs=None):
+        self.world = world
+        self.p = params or SessionParams()
+        if len(self.p.kp) != 9 or len(self.p.kd) != 9:
+            raise ValueError('kp and kd need 9 gains each (ACTUATORS order)')
+        self.reset_kwargs = dict(reset_kwargs or {})
+        self.rejected = 0
+        self.rejected_reason = ''
+        self.blowups = 0
+        self.last_blowup = ''
+        self.overruns = 0
+        self.timeouts = 0
+        self.paused = False
+        self._clock_offset = 0.0
+        self._wall0 = None
+        self._steps0 = 0
+        self.reset()
+
+    # -- episode ----------------------------------------------------------------------
+    def reset(self, **overrides):
+        """Reset the world (start pose) and hold the start posture in position mode."""
+        self._clock_offset += self.world.time
+        kwargs = dict(self.reset_kwargs, **overrides)
+        self.world.reset(**kwargs)
+        self.mode = 'position'
+        self.targets = self.world.actuator_positions().tolist()
+        self.target_velocities = [0.0] * 9
+        self.efforts = [0.0] * 9
+        self._effort_wall = None
+        self.rebase()
+
+    def set_object(self, obj):
+        """Replace the sphere (and reset); return (ok, message). Refuses bad parameters."""
+        error = obj.check()
+        if error:
+            return False, f'object refused: {error}'
+        self._clock_offset += self.world.time
+        self.world.set_object(obj)
+        self.reset()
+        note = ''
+        if not (0.036 <= obj.radius <= 0.060 and 0.24 <= obj.mass <= 0.56):
+            note = " (outside the paper's range: radius 3.6-6.0 cm, mass 0.24-0.56 kg)"
+        return True, (f'sphere radius {obj.radius:.4f} m, mass {obj.mass:.3f} kg, stiffness '
+                      f'{obj.stiffness:g} N/m, friction {obj.friction:g}{note}')
+
+    @property
+    def clock(self):
+        """Simulation time in s, monotonic over resets."""
+        return self._clock_offset + self.world.time
+
+    def rebase(self, wall=None):
+        """Restart the wall-clock lock (after a pause, a reset or an overrun)."""
+        self._wall0 = wall
+        self._steps0 = self.world.steps
+
+    # -- commands ---------------------------------------------------------------------
+    def _reject(self, reason):
+        self.rejected += 1
+        self.rejected_reason = reason
+        return False, reason
+
+    def command_efforts(self, values, wall):
+        """Take 9 effort commands (N m, ACTUATORS order); return (ok, reason)."""
+        values = list(values)
+        if len(values) != len(ACTUATORS):
+            return self._reject(f'effort command has {len(values)} values; send '
+                                f'{len(ACTUATORS)} in ACTUATORS order {list(ACTUATORS)}')
+        if not all(math.isfinite(v) for v in values):
+            return self._reject('effort command holds NaN or inf')
+        self.efforts = [float(v) for v in values]
+        self._effort_wall = wall
+        self.mode = 'effort'
+        return True, ''
+
+    def command_targets(self, names, positions, velocities=()):
+        """Take joint-position targets by actuator name; return (ok, reason).
+
+        Names not given keep their previous target; velocities are optional (0).
+        """
+        names, positions = list(names), list(positions)
+        velocities = list(velocities)
+        if len(names) != len(positions) or (velocities and len(velocities) != len(names)):
+            return self._reject('joint targets: name, position and velocity lengths differ')
+        unknown = [n for n in names if n not in ACTUATORS]
+        if unknown:
+            return self._reject(f'joint targets: unknown actuator names {unknown}; use '
+                                f'{list(ACTUATORS)}')
+        if not all(math.isfinite(v) for v in positions + velocities):
+            return self._reject('joint targets hold NaN or inf')
+        for k, name in enumerate(names):
+            i = ACTUATORS.index(name)
+            self.targets[i] = float(positions[k])
+            self.target_velocities[i] = float(velocities[k]) if velocities else 0.0
+        self.mode = 'position'
+        return True, ''
+
+    def command_palm(self, position, orientation):
+        """Move the palm target (tracker pose); return (ok, reason)."""
+        values = list(position) + list(orientation)
+        if len(values) != 7 or not all(math.isfinite(v) for v in values):
+            return self._reject('palm target must be a finite position and quaternion')
+        q = np.asarray(orientation, float)
+        n = float(np.linalg.norm(q))
+        if n < 1e-6:
+            return self._reject('palm target quaternion has zero length')
+        self.world.set_palm_target(tuple(position), tuple((q / n).tolist()))
+        return True, ''
+
+    def command_age(self, wall):
+        """Seconds since the last effort command (inf if none)."""
+        return math.inf if self._effort_wall is None else wall - self._effort_wall
+
+    def torques(self, wall):
+        """Actuator torques for the next step: the efforts, or the PD of equation (4)."""
+        if self.mode == 'effort':
+            if self.command_age(wall) > self.p.command_timeout:
+                self.timeouts += 1
+                self.mode = 'position'      # stale efforts: hold where the hand is
+                self.targets = self.world.actuator_positions().tolist()
+                self.target_velocities = [0.0] * 9
+            else:
+                return self.efforts
+        q, qd = self.world.actuator_state_lists()
+        kp, kd, qt, vt = self.p.kp, self.p.kd, self.targets, self.target_velocities
+        return [kp[k] * (qt[k] - q[k]) + kd[k] * (vt[k] - qd[k]) for k in range(9)]
+
+    # -- stepping ---------------------------------------------------------------------
+    def steps_due(self, wall):
+        """How many steps to run now to keep up with the wall clock (or a fast batch)."""
+        if self.paused:
+            return 0
+        if not self.p.realtime:
+            return self.p.fast_batch
+        if self._wall0 is None:
+            self.rebase(wall)
+            return 0
+        due = int((wall - self._wall0) / self.world.dt) - (self.world.steps - self._steps0)
+        if due > self.p.max_catch_up:
+            self.overruns += 1
+            self.rebase(wall - self.p.max_catch_up * self.world.dt)
+            due = self.p.max_catch_up
+        return max(due, 0)
+
+    def step(self, wall):
+        """Run one physics step; on a blow-up report it, reset and return the reason."""
+        try:
+            self.world.step(self.torques(wall))
+        except SimulationDivergedError as error:
+            self.blowups += 1
+            self.last_blowup = str(error)
+            self.reset()
+            return str(error)
+        return None
+
+    def set_paused(self, paused):
+        """Pause or resume; resuming re-locks to the wall clock."""
+        self.paused = bool(paused)
+        self.rebase()

@@ -1,0 +1,145 @@
+"""hand_sim over real DDS, driven from another process (the test's probe node)."""
+
+import math
+
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped
+import pytest
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import SetBool, Trigger
+
+from graspil_interfaces.msg import ContactState, FingertipForceCommand, GraspTension
+from graspil_interfaces.srv import SetObject
+from graspil_ros.hand import kinematics
+from graspil_ros.hand.layout import ACTUATORS, JOINTS
+from graspil_ros.ros import qos
+from graspil_ros.sim.scripted import plan_grasp
+
+pytestmark = pytest.mark.ros
+
+TOPICS = ['/hand_sim/joint_states', '/hand_sim/tension', '/hand_sim/contacts',
+          '/hand_sim/object_pose', '/hand_sim/palm_pose', '/hand_sim/fingertip_forces',
+          '/clock']
+SERVICES = ['/hand_sim/reset', '/hand_sim/set_object', '/hand_sim/pause', '/hand_sim/step']
+
+
+def _latest(graph, kind, topic, profile):
+    box = []
+    graph.node.create_subscription(kind, topic, box.append, profile)
+    return box
+
+
+def test_commands_in_joint_states_and_tension_out(ros_graph):
+    kin = kinematics.load()
+    plan = plan_grasp(kin, 0.04)
+    ros_graph.start('hand_sim', params={'palm_start': [float(v) for v in plan.palm_position],
+                                        'posture_start': [float(v) for v in plan.q_open]},
+                    wait_topics=TOPICS, wait_services=SERVICES, timeout=60)
+    joints = _latest(ros_graph, JointState, '/hand_sim/joint_states', qos.SENSOR)
+    tension = _latest(ros_graph, GraspTension, '/hand_sim/tension', qos.RELIABLE)
+    contacts = _latest(ros_graph, ContactState, '/hand_sim/contacts', qos.RELIABLE)
+    forces = _latest(ros_graph, FingertipForceCommand, '/hand_sim/fingertip_forces',
+                     qos.SENSOR)
+    clock = _latest(ros_graph, Clock, '/clock', 10)
+    assert ros_graph.spin_until(lambda: joints and tension and clock and forces, 20)
+    js = joints[-1]
+    assert list(js.name) == list(JOINTS)
+    assert len(js.position) == len(js.velocity) == len(js.effort) == 20
+
+    # teleoperation: joint-position targets close thumb and index on the sphere
+    targets = ros_graph.node.create_publisher(JointState, '/hand_sim/joint_targets',
+                                              qos.SENSOR)
+    start = ros_graph.node.get_clock().now().nanoseconds * 1e-9
+
+    def squeezing():
+        # open posture for 1 s, then close smoothly onto the sphere within 1 s
+        now = ros_graph.node.get_clock().now().nanoseconds * 1e-9
+        s = min(max(now - start - 1.0, 0.0), 1.0)
+        q = plan.q_open + s * (plan.q_inside - plan.q_open)
+        targets.publish(JointState(name=list(ACTUATORS), position=[float(v) for v in q]))
+        return bool(tension) and tension[-1].sigma[0] > 0.5
+
+    assert ros_graph.spin_until(squeezing, 30), 'no tension built up'
+    t = tension[-1]
+    assert list(t.link_a) == ['thumb'] and list(t.link_b) == ['index']
+    assert abs(math.hypot(t.e12[0].x, t.e12[0].y, t.e12[0].z) - 1.0) < 1e-9
+    assert ros_graph.spin_until(lambda: contacts and contacts[-1].contacts[0].in_contact, 5)
+    assert forces[-1].forces[0] > 0.5 and forces[-1].forces[1] > 0.5
+    stamps = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in joints[-20:]]
+    assert stamps == sorted(stamps) and stamps[-1] > stamps[0]
+
+    # effort commands: open the index finger with a negative index_mcp torque
+    commands = ros_graph.node.create_publisher(Float64MultiArray, '/hand_sim/commands',
+                                               qos.COMMANDS)
+    mcp = JOINTS.index('index_mcp')
+    before = joints[-1].position[mcp]
+    effort = [0.0] * 9
+    effort[ACTUATORS.index('index_mcp')] = -0.3
+
+    def opened():
+        commands.publish(Float64MultiArray(data=effort))
+        return joints[-1].position[mcp] < before - 0.2
+
+    assert ros_graph.spin_until(opened, 20), 'effort commands did not move index_mcp'
+    assert joints[-1].effort[mcp] == pytest.approx(-0.3)
+
+
+def test_bad_input_services_pause_and_step(ros_graph):
+    ros_graph.start('hand_sim', wait_topics=TOPICS, wait_services=SERVICES, timeout=60)
+    diags = _latest(ros_graph, DiagnosticArray, '/diagnostics', qos.RELIABLE)
+    clock = _latest(ros_graph, Clock, '/clock', 10)
+    objects = _latest(ros_graph, PoseStamped, '/hand_sim/object_pose', qos.SENSOR)
+    commands = ros_graph.node.create_publisher(Float64MultiArray, '/hand_sim/commands',
+                                               qos.COMMANDS)
+
+    def rejected():
+        commands.publish(Float64MultiArray(data=[0.0] * 8))
+        commands.publish(Float64MultiArray(data=[float('nan')] + [0.0] * 8))
+        for d in diags:
+            for s in d.status:
+                if s.name == 'hand_sim: physics':
+                    values = {kv.key: kv.value for kv in s.values}
+                    if int(values['rejected_commands']) >= 2:
+                        return True
+        return False
+
+    assert ros_graph.spin_until(rejected, 20), 'bad commands were not counted'
+
+    bad = ros_graph.call(SetObject, '/hand_sim/set_object',
+                         SetObject.Request(radius=0.0, mass=0.4, stiffness=0.0, friction=-1.0))
+    assert not bad.success and 'radius' in bad.message
+    bad = ros_graph.call(SetObject, '/hand_sim/set_object',
+                         SetObject.Request(radius=0.05, mass=-1.0, stiffness=0.0, friction=-1.0))
+    assert not bad.success and 'mass' in bad.message
+    good = ros_graph.call(SetObject, '/hand_sim/set_object',
+                          SetObject.Request(radius=0.056, mass=0.48, stiffness=0.0,
+                                            friction=0.8))
+    assert good.success, good.message
+    assert ros_graph.spin_until(
+        lambda: objects and abs(objects[-1].pose.position.z - 0.056) < 1e-3, 10)
+
+    assert ros_graph.call(SetBool, '/hand_sim/pause', SetBool.Request(data=True)).success
+    ros_graph.spin_until(lambda: False, 0.3)
+    clock.clear()
+    ros_graph.spin_until(lambda: False, 0.3)
+    assert not clock, '/clock advanced while paused'
+    res = ros_graph.call(Trigger, '/hand_sim/step', Trigger.Request())
+    assert res.success
+    assert ros_graph.spin_until(lambda: clock, 5)
+    t0 = clock[-1].clock.sec + clock[-1].clock.nanosec * 1e-9
+    clock.clear()
+    assert ros_graph.call(Trigger, '/hand_sim/step', Trigger.Request()).success
+    assert ros_graph.spin_until(lambda: clock, 5)
+    t1 = clock[-1].clock.sec + clock[-1].clock.nanosec * 1e-9
+    assert t1 - t0 == pytest.approx(0.001, abs=1e-6)
+    assert ros_graph.call(SetBool, '/hand_sim/pause', SetBool.Request(data=False)).success
+    not_paused = ros_graph.call(Trigger, '/hand_sim/step', Trigger.Request())
+    assert not not_paused.success and 'pause' in not_paused.message
+    reset = ros_graph.call(Trigger, '/hand_sim/reset', Trigger.Request())
+    assert reset.success
+    clock.clear()
+    assert ros_graph.spin_until(lambda: len(clock) > 2, 5)
+    t2 = clock[-1].clock.sec + clock[-1].clock.nanosec * 1e-9
+    assert t2 >= t1, 'sim time went backwards across a reset'
