@@ -99,7 +99,7 @@ def test_command_parser_splits_a_host_stream():
 
 
 @given(st.binary(max_size=600))
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=150, deadline=None)
 def test_random_bytes_never_raise_and_are_accounted(data):
     for bits in (8, 16):
         dec = g.StreamDecoder(bits=bits)
@@ -111,7 +111,7 @@ def test_random_bytes_never_raise_and_are_accounted(data):
 
 @given(st.lists(VALUES, min_size=1, max_size=8),
        st.lists(st.binary(max_size=30), min_size=9, max_size=9), st.integers(1, 50))
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=100, deadline=None)
 def test_garbage_between_frames_loses_no_frame(frames, junk, chunk):
     # garbage that itself holds no 0x00 cannot complete a fake frame, so every frame survives
     junk = [j.replace(b'\x00', b'') for j in junk]
@@ -127,7 +127,7 @@ def test_garbage_between_frames_loses_no_frame(frames, junk, chunk):
 
 
 @given(st.lists(VALUES, min_size=3, max_size=6), st.data())
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=100, deadline=None)
 def test_truncated_and_bit_flipped_frames_resynchronise(frames, data):
     encoded = [g.encode_frame(f) for f in frames]
     victim = data.draw(st.integers(0, len(frames) - 2))

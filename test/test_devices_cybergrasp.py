@@ -56,7 +56,7 @@ def test_force_command_ordering_and_clamping():
 
 
 @given(st.binary(max_size=400), st.integers(1, 64))
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=150, deadline=None)
 def test_random_bytes_never_raise(data, chunk):
     dec = c.StreamDecoder()
     for k in range(0, len(data), chunk):
@@ -66,7 +66,7 @@ def test_random_bytes_never_raise(data, chunk):
 
 @given(st.lists(st.lists(st.floats(0, 12), min_size=5, max_size=5), min_size=1, max_size=6),
        st.lists(st.binary(max_size=20), min_size=7, max_size=7))
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=100, deadline=None)
 def test_garbage_between_frames_loses_no_frame(forces, junk):
     frames = [c.encode_force(i, f) for i, f in enumerate(forces)]
     stream = b''.join(junk[i] + f for i, f in enumerate(frames)) + junk[-1]

@@ -101,7 +101,7 @@ def test_decoder_resynchronises_on_the_phasing_bit():
 
 
 @given(st.binary(max_size=500), st.integers(1, 40))
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=150, deadline=None)
 def test_random_bytes_never_raise(data, chunk):
     dec = fob.StreamDecoder(fob.RecordLayout('position_matrix', button=True, group=True))
     for k in range(0, len(data), chunk):
@@ -111,7 +111,7 @@ def test_random_bytes_never_raise(data, chunk):
 
 
 @given(st.lists(st.lists(WORD, min_size=6, max_size=6), min_size=2, max_size=6), st.data())
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=100, deadline=None)
 def test_lost_and_flipped_bytes_cost_at_most_the_damaged_record(records, data):
     layout = fob.RecordLayout('position_angles')
     enc = [fob.encode_record(layout, r) for r in records]

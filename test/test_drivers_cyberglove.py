@@ -92,3 +92,30 @@ def test_configures_rate_and_status_byte_and_reloads_calibration(ros_graph, tmp_
             lambda: cal and np.allclose(cal[-1].position, 0.5), 10), 'calibration not reloaded'
     finally:
         emu.kill()
+
+
+def test_can_log_replay_through_the_driver(ros_graph, tmp_path):
+    import can
+
+    from graspil_ros.devices import canmap
+    log = tmp_path / 'glove.asc'
+    writer = can.Logger(str(log))
+    for seq in range(10):
+        for m in canmap.encode_glove(seq, [0.05 * seq] * 22):
+            m.timestamp = 1000.0 + 0.01 * seq
+            writer.on_message_received(m)
+    writer.stop()
+    raw, cal, diags = _subscribe(ros_graph)
+    _start(ros_graph, tmp_path, 'unused', transport='canlog', **{'replay.file': str(log),
+                                                                 'replay.loop': True})
+    want = [round(0.05 * k, 3) for k in range(10)]
+
+    def one_whole_cycle():
+        xs = [round(m.position[0], 3) for m in raw]
+        return any(xs[i:i + 10] == want for i in range(len(xs)))
+    assert ros_graph.spin_until(one_whole_cycle, 20)
+    assert ros_graph.spin_until(
+        lambda: (d := diag_values(diags, 'CyberGlove')) and int(d[2]['records']) >= 10, 10)
+    values = diag_values(diags, 'CyberGlove')[2]
+    assert values['errors'] == '0'
+    assert values['dropped_frames'] == '0'      # a loop restart is not a sequence gap

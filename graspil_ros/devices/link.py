@@ -44,6 +44,7 @@ class DeviceLink:
         self.transport = make_transport(
             config, canmap.filters(device, cmap) if self.medium == 'can' else None)
         self._listening = False
+        self._restarts = 0
         self._replies = bytearray()
         self._base = {'cyberglove': cmap.glove_base, 'fob': cmap.fob_base,
                       'cybergrasp': cmap.grasp_base}[device]
@@ -75,6 +76,10 @@ class DeviceLink:
     def read(self, timeout=0.05):
         """Return the records decoded from what arrives within ``timeout`` s."""
         chunk = self.transport.read(timeout)
+        restarts = getattr(self.transport, 'restarts', 0)
+        if restarts != self._restarts:          # a looping replay started over
+            self._restarts = restarts
+            self.decoder.reset()
         if not chunk:
             return []
         if self._listening and self.medium == 'bytes':

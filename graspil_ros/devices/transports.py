@@ -233,6 +233,7 @@ class ReplayTransport:
         self._index = 0
         self._t0 = 0.0
         self.written = 0
+        self.restarts = 0           # loops so far (the link resets its decoder on each)
 
     @property
     def is_open(self):
@@ -266,6 +267,7 @@ class ReplayTransport:
                 raise EndOfReplay(f'{self.config.replay_file}: end of replay')
             self._index = 0
             self._t0 = self._clock()
+            self.restarts += 1
         speed = self.config.replay_speed
         t_next = self._t0 + self._chunks[self._index][0] / speed
         now = self._clock()
@@ -299,6 +301,7 @@ class CanLogTransport:
         self._iter = None
         self._reader = None
         self.written = 0
+        self.restarts = 0
 
     @property
     def is_open(self):
@@ -335,6 +338,7 @@ class CanLogTransport:
             self.close()
             if self.config.replay_loop:
                 self.open()
+                self.restarts += 1
                 return []
             raise EndOfReplay(f'{self.config.replay_file}: end of replay') from None
         if self._ids is not None and msg.arbitration_id not in self._ids:

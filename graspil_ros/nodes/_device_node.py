@@ -84,10 +84,13 @@ class DeviceNodeMixin:
             logger.error(text)
 
     def _publish_guarded(self, records):
+        if not self.context.ok():
+            return                      # shutting down (Ctrl-C): the publishers are gone
         try:
             self.handle_records(records)
         except Exception as error:  # noqa: BLE001 - shutdown races: the context is gone
-            self._log_from_thread('error', f'publishing failed: {error}')
+            if self.context.ok():
+                self._log_from_thread('error', f'publishing failed: {error}')
 
     def _on_records(self):
         records = self.runner.drain()
