@@ -121,3 +121,17 @@ def test_workspace_map():
     assert p == pytest.approx([3.0, 2.0, 0.1]) and q == pytest.approx([0, 0, 0, 1])
     with pytest.raises(ValueError):
         WorkspaceMap(scale=0.0)
+
+
+def test_an_18_sensor_glove_calibrates_on_its_own_sensors():
+    from graspil_ros.devices.cyberglove import SENSORS_18
+    cal = Calibration.load().subset(SENSORS_18)
+    assert cal.sensors == SENSORS_18
+    assert all('index_dip' not in angles for angles in cal.poses.values())
+    proc = CalibrationProcedure(cal)
+    for pose, angles in cal.poses.items():
+        q = np.array([angles.get(s, 0.0) for s in cal.sensors])
+        proc.record(pose, [cal.invert(q)])
+    fitted, report = proc.fit()
+    assert fitted.sensors == SENSORS_18 and report['index_mcp'] == 'gain+offset'
+    assert fitted.gain == pytest.approx(cal.gain)

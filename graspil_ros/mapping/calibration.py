@@ -64,8 +64,9 @@ class Calibration:
     def subset(self, sensors):
         """Calibration restricted to ``sensors`` (an 18-sensor glove)."""
         idx = [self.sensors.index(s) for s in sensors]
-        return Calibration(tuple(sensors), self.gain[idx], self.offset[idx],
-                           dict(self.poses), self.user)
+        poses = {name: {s: a for s, a in angles.items() if s in sensors}
+                 for name, angles in self.poses.items()}
+        return Calibration(tuple(sensors), self.gain[idx], self.offset[idx], poses, self.user)
 
     # -- files --------------------------------------------------------------------------
     @classmethod

@@ -160,10 +160,17 @@ class HandMapper(Node):
     def _reorder(self, readings):
         names = self._raw_names or []
         index = {n: k for k, n in enumerate(names)}
-        missing = [s for s in self.nominal.sensors if s not in index]
-        if missing:
-            raise ValueError(f'/cyberglove/raw lacks sensors {missing}')
-        return readings[:, [index[s] for s in self.nominal.sensors]]
+        unknown = [n for n in names if n not in self.nominal.sensors]
+        if unknown:
+            raise ValueError(f'/cyberglove/raw has sensors {unknown} that the calibration '
+                             f'{self.p.calibration_nominal or "default"} does not know')
+        sensors = tuple(s for s in self.nominal.sensors if s in index)
+        if sensors != self.procedure.nominal.sensors:       # an 18-sensor glove
+            if self.procedure.samples:
+                raise ValueError('the glove changed its sensors during the calibration; '
+                                 'call ~/calibrate/reset and start again')
+            self.procedure = CalibrationProcedure(self.nominal.subset(sensors))
+        return readings[:, [index[s] for s in sensors]]
 
     def _calibrate(self, req, res):
         try:
