@@ -223,8 +223,8 @@ class World:
         self._coupling = kin.coupling
         self._max_torque = kin.max_torque.tolist()
         self._master_rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
-        self._limit_rows = [(r, kin.joints[r].lower, kin.joints[r].upper)
-                            for r in self._master_rows]
+        self._limit_pairs = [(kin.joints[r].lower, kin.joints[r].upper)
+                             for r in self._master_rows]
         self._limit_on = [0] * len(ACTUATORS)
         self._master_where = [(f, k) for f in range(5) for k in self._act_joints[f]]
         self._tip_len = [kin.joints[kin.finger_joints(f)[3]].segment for f in FINGERS]
@@ -297,7 +297,7 @@ class World:
         self.ground_force = (0.0, 0.0, mg)
         self._next_check = [0] * len(FINGERS)
         self._tips = [None] * len(FINGERS)
-        self._joints_step = -1
+        self._joints_step = self._masters_step = -1
         self._read_joints()
 
     def set_object(self, obj):
@@ -455,9 +455,8 @@ class World:
                 self._palm_watch = max(self._palm_watch, 50)
             elif pv != (0.0, 0.0, 0.0):
                 self._palm_vel = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
-        self._joints_step = -1
         if steps % self.params.check_every == 0:
-            self._read_joints()   # joint limits and runaway speeds, also when nobody reads
+            self._read_masters()   # joint limits and runaway speeds, also when nobody reads
         v2 = lin[0] * lin[0] + lin[1] * lin[1] + lin[2] * lin[2]
         if not v2 <= self.params.max_object_speed ** 2:
             raise SimulationDivergedError(f'sphere speed {math.sqrt(v2) if v2 == v2 else v2} m/s',
@@ -465,12 +464,48 @@ class World:
         if centre[2] < -radius:
             raise SimulationDivergedError('the sphere fell through the ground', self.time)
 
-    def _read_joints(self):
-        """Read all 20 joint states, enforce the masters' limits, check joint speeds.
+    def _read_masters(self):
+        """Read the 9 actuated joints, enforce their limits and check for runaway speeds.
 
-        Runs at most once per step: when a reader asks for joint state, and every
-        ``check_every`` steps otherwise.
+        Runs at most once per step: when a reader asks, and every ``check_every`` steps
+        otherwise.
         """
+        if self._masters_step == self.steps:
+            return
+        self._masters_step = self.steps
+        c = self._cid
+        qa, qda = [], []
+        get = pb.getJointStates
+        for body, joints in zip(self._fingers, self._act_joints):
+            for st in get(body, joints, physicsClientId=c):
+                qa.append(st[0])
+                qda.append(st[1])
+        self._qa, self._qda = qa, qda
+        top = max(max(qda), -min(qda))
+        if not top <= self.params.max_joint_speed:
+            raise SimulationDivergedError(f'joint speed {top:.1f} rad/s', self.time)
+        on = self._limit_on
+        for k, (lo, hi) in enumerate(self._limit_pairs):
+            x = qa[k]
+            if x > hi:
+                self._set_limit(k, 1, x - hi)
+            elif x < lo:
+                self._set_limit(k, -1, x - lo)
+            elif on[k]:
+                self._set_limit(k, 0, 0.0)
+
+    def _finger_q(self, f):
+        """Finger ``f``'s 4 joint positions from its masters through the coupling."""
+        self._read_masters()
+        qa = self._qa
+        q = [0.0, 0.0, 0.0, 0.0]
+        for k, col, ratio in self._finger_coupling[f]:
+            q[k] += ratio * qa[col]
+        return q
+
+    def _read_joints(self):
+        """Read all 20 joint states (at most once per step)."""
+        self._read_masters()
         if self._joints_step == self.steps:
             return
         self._joints_step = self.steps
@@ -483,18 +518,6 @@ class World:
             qd += (s0[1], s1[1], s2[1], s3[1])
         self._q, self._qd = q, qd
         self._q_np = None
-        top = max(max(qd), -min(qd))
-        if not top <= self.params.max_joint_speed:
-            raise SimulationDivergedError(f'joint speed {top:.1f} rad/s', self.time)
-        on = self._limit_on
-        for k, (r, lo, hi) in enumerate(self._limit_rows):
-            x = q[r]
-            if x > hi:
-                self._set_limit(k, 1, x - hi)
-            elif x < lo:
-                self._set_limit(k, -1, x - lo)
-            elif on[k]:
-                self._set_limit(k, 0, 0.0)
 
     def _set_limit(self, k, state, err):
         """Engage (state +-1, ``err`` past the limit) or release (0) a joint-limit motor."""
@@ -531,17 +554,18 @@ class World:
 
     def actuator_positions(self):
         """Positions (9,) of the actuators' master joints (ACTUATORS order)."""
-        return self._arrays()[0][self._master_rows]
+        self._read_masters()
+        return np.array(self._qa)
 
     def actuator_velocities(self):
         """Velocities (9,) of the actuators' master joints."""
-        return self._arrays()[1][self._master_rows]
+        self._read_masters()
+        return np.array(self._qda)
 
     def actuator_state_lists(self):
         """Master positions and velocities as two Python lists (the cheapest read)."""
-        self._read_joints()
-        q, qd, rows = self._q, self._qd, self._master_rows
-        return [q[r] for r in rows], [qd[r] for r in rows]
+        self._read_masters()
+        return list(self._qa), list(self._qda)
 
     def _distal_states(self, velocity):
         c = self._cid
@@ -572,11 +596,11 @@ class World:
         (3, 9) w.r.t. the actuators (``actuated=True``, i.e. ``J_all @ coupling``) or (3, 20)
         w.r.t. all JOINTS. PyBullet's calculateJacobian is given Python lists (numpy arrays
         segfault it) and the fingertip as a local position in the distal link's (joint)
-        frame, which is what it expects.
+        frame, which is what it expects. The coupled joints' positions are taken from their
+        masters through the coupling (exact up to the gear constraints' ~1e-4 rad).
         """
-        self._read_joints()
         f = FINGERS.index(finger)
-        q = self._q[4 * f:4 * f + 4]
+        q = self._finger_q(f)
         zeros = [0.0, 0.0, 0.0, 0.0]
         lin, _ = pb.calculateJacobian(self._fingers[f], 3, [self._tip_len[f], 0.0, 0.0], q,
                                       zeros, zeros, physicsClientId=self._cid)
@@ -591,10 +615,9 @@ class World:
 
         The cheap form of ``world.jacobian(finger).T @ force`` for per-step controllers.
         """
-        self._read_joints()
         f = FINGERS.index(finger)
         lin, _ = pb.calculateJacobian(self._fingers[f], 3, [self._tip_len[f], 0.0, 0.0],
-                                      self._q[4 * f:4 * f + 4], _ZEROS4, _ZEROS4,
+                                      self._finger_q(f), _ZEROS4, _ZEROS4,
                                       physicsClientId=self._cid)
         # the Jacobian is in the finger's base (= palm) frame: bring the force there
         fx, fy, fz = quat_rotate_inverse(self._palm_state[1], force)
