@@ -361,3 +361,10 @@ def test_a_pickle_in_a_model_file_is_never_executed(tmp_path):
     with pytest.raises(ModelFormatError):
         SkillModel.load(tmp_path / 'evil.npz')
     assert not marker.exists()
+
+
+def test_long_sequences_stay_finite():
+    # 3 x 4001 samples: Rabiner's c-scaled beta overflows here for ruled-out states
+    model = SkillModel(n_states=11, align='none', n_iter=8, tol=0).fit(table1_demos(1000.0))
+    assert np.all(np.isfinite(model.history_))
+    assert np.all(np.diff(model.history_) >= -1e-9 * np.abs(model.history_[:-1]))

@@ -152,26 +152,37 @@ def forward_backward(logb, lengths, startprob, stay):
             np.matmul(tmp, ones, out=c)
             np.divide(tmp, c[:, None], out=alpha[t])
         bad = ~np.all((scale > 0) | ~mask, axis=0) | ~np.all(np.isfinite(alpha), axis=(0, 2))
-        beta[T - 1] = 1.0
+        # beta is normalised to sum 1 at every step (not by c_t+1): Rabiner's scaled beta
+        # overflows over thousands of samples for states the forward pass rules out.
+        # gamma and xi are normalised explicitly, so any per-step scale of beta is exact.
+        beta[T - 1] = 1.0 / K
         last = lengths - 1
         tail = int(last.min())
         for t in range(T - 2, -1, -1):
             np.multiply(b[t + 1], beta[t + 1], out=tmp)
-            tmp /= scale[t + 1, :, None]
-            np.matmul(tmp, AT, out=beta[t])
+            bt = beta[t]
+            np.matmul(tmp, AT, out=bt)
+            bt /= np.matmul(bt, ones)[:, None]
             if t >= tail:
-                beta[t, t >= last] = 1.0
+                bt[t >= last] = 1.0 / K
         gamma = alpha * beta
         gamma *= mask[:, :, None]
         gamma[:, bad] = 0.0
         norm = gamma.sum(axis=2, keepdims=True)
+        bad |= np.any((norm[:, :, 0] <= 0) & mask, axis=0)
         norm[norm == 0] = 1.0
         gamma /= norm
+        pred = alpha[:-1] * stay                 # alpha_t A: one-step prediction
+        pred[:, :, 1:] += alpha[:-1, :, :-1] * (1.0 - stay[:-1])
         nxt = b[1:] * beta[1:]
-        nxt /= scale[1:, :, None]
+        Z = np.einsum('tek,tek->te', pred, nxt)
+        bad |= np.any((Z <= 0) & mask[1:], axis=0)
+        nxt /= np.where(Z > 0, Z, 1.0)[:, :, None]
         nxt *= mask[1:, :, None]
         stay_e = np.einsum('tek,tek->ek', alpha[:-1], nxt) * stay
         move_e = np.einsum('tek,tek->ek', alpha[:-1, :, :-1], nxt[:, :, 1:]) * (1.0 - stay[:-1])
+        bad |= ~(np.isfinite(gamma).all(axis=(0, 2)) & np.isfinite(stay_e).all(axis=1)
+                 & np.isfinite(move_e).all(axis=1))
         per_demo = np.where(mask, np.log(scale) + peak, 0.0).sum(axis=0)
     for e in np.flatnonzero(bad):
         g, stay_e[e], move_e[e], per_demo[e] = _forward_backward_log(
