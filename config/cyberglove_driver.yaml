@@ -14,6 +14,7 @@ cyberglove_driver:
     configure_device: true
     publish_in_reader_thread: true
     rate_hz: 100.0
+    stream: true
     n_sensors: 22
     bits: 8
     status_byte: false

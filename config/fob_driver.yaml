@@ -18,6 +18,7 @@ fob_driver:
     measurement_rate_hz: 100.0
     stream: true
     range_inches: 36.0
+    hemisphere: ''
     button_mode: false
     group_mode: false
     address: 1

@@ -78,6 +78,11 @@ def test_commands():
     assert fob.cmd_address(3) == b'\xf3'
     with pytest.raises(ValueError):
         fob.cmd_report_rate(3)
+    assert fob.cmd_hemisphere('upper') == b'L\x0c\x01'
+    with pytest.raises(ValueError, match='hemisphere'):
+        fob.cmd_hemisphere('north')
+    (cmd,) = fob.CommandParser().feed(fob.cmd_hemisphere('aft'))
+    assert cmd.kind == 'hemisphere' and cmd.value == b'\x00\x01'
     parser = fob.CommandParser()
     data = b'\xf1YQM\x01P\x23\x01@O\x23\x11\x13B'
     cmds = []

@@ -74,12 +74,13 @@ def test_raw_and_calibrated_joint_states_and_recovery_from_a_killed_glove(ros_gr
         emu.kill()
 
 
-def test_configures_rate_and_status_byte_and_reloads_calibration(ros_graph, tmp_path):
+def test_polls_with_status_byte_and_reloads_calibration(ros_graph, tmp_path):
     link = tmp_path / 'glove.tty'
     emu = EmulatorProcess('cyberglove', link)
     try:
         raw, cal, diags = _subscribe(ros_graph)
-        _start(ros_graph, tmp_path, link, rate_hz=50.0, status_byte=True)
+        # POLL mode: one G per record; the status byte is only there once U 1 was sent
+        _start(ros_graph, tmp_path, link, rate_hz=50.0, status_byte=True, stream=False)
         assert ros_graph.spin_until(lambda: len(cal) > 10, 15)
         assert ros_graph.spin_until(
             lambda: (d := diag_values(diags, 'CyberGlove')) and 'wrist_button' in d[2], 10)

@@ -255,9 +255,20 @@ def cmd_examine(param, proto=DEFAULT):
     return bytes([proto.examine, param])
 
 
-def cmd_hemisphere(word, proto=DEFAULT):
-    """HEMISPHERE command with its word (axis byte, sign byte)."""
-    return bytes([proto.hemisphere, word & 0xFF, (word >> 8) & 0xFF])
+#: HEMISPHERE data (axis byte, sign byte) per hemisphere. Source: the Flock of Birds
+#: Installation and Operation Guide as remembered, NOT in the public driver code the rest of
+#: this module follows: check it against your bird's manual before relying on it.
+HEMISPHERES = {
+    'forward': (0x00, 0x00), 'aft': (0x00, 0x01), 'upper': (0x0C, 0x01),
+    'lower': (0x0C, 0x00), 'left': (0x06, 0x01), 'right': (0x06, 0x00),
+}
+
+
+def cmd_hemisphere(hemisphere, proto=DEFAULT):
+    """HEMISPHERE command for a hemisphere name (see :data:`HEMISPHERES`)."""
+    if hemisphere not in HEMISPHERES:
+        raise ValueError(f'unknown hemisphere {hemisphere!r}; use one of {sorted(HEMISPHERES)}')
+    return bytes([proto.hemisphere, *HEMISPHERES[hemisphere]])
 
 
 def cmd_address(address, proto=DEFAULT):

@@ -24,7 +24,9 @@ from graspil_ros.ros.run import run_node
 USER_CALIBRATION = '~/.graspil/glove_calibration.yaml'
 
 PARAMS = transport_params('/dev/ttyUSB0', 115200) + [
-    Param('rate_hz', 100.0, 'glove sample rate to configure, Hz', low=1.0, high=1000.0),
+    Param('rate_hz', 100.0, 'glove sample rate to configure (or poll rate), Hz', low=1.0,
+          high=1000.0),
+    Param('stream', True, 'stream (S / 1S) or poll one record at a time (G) at rate_hz'),
     Param('n_sensors', 22, 'sensors of the glove (18 or 22)', low=1, high=24),
     Param('bits', 8, '8 (classic stream) or 16 (CyberGlove III 16-bit mode)', low=8, high=16),
     Param('status_byte', False, 'ask for (and expect) the status byte before 0x00'),
@@ -59,9 +61,13 @@ class CybergloveDriver(DeviceNodeMixin, Node):
         config = transport_config(p)
         link = DeviceLink('cyberglove', config, glove=self.proto, glove_bits=p.bits)
         self.create_timer(1.0, self._load_calibration)
-        configure = self._configure if (p.configure_device and config.kind in
-                                        ('serial', 'can')) else None
-        self.start_device(link, 'CyberGlove', configure=configure)
+        live = config.kind in ('serial', 'can')
+        if p.bits == 16 and not p.stream:
+            raise ValueError('cyberglove_driver: the 16-bit mode streams; set stream: true')
+        self._next_poll = 0.0
+        self.start_device(link, 'CyberGlove',
+                          configure=self._configure if (p.configure_device and live) else None,
+                          periodic=self._poll if (live and not p.stream) else None)
 
     # -- calibration --------------------------------------------------------------------
     def _load_calibration(self):
@@ -104,7 +110,13 @@ class CybergloveDriver(DeviceNodeMixin, Node):
             reply, _ = link.request(command, timeout=p.ack_timeout)
             if reply is None:
                 self.get_logger().warning(f'glove did not acknowledge {command!r}')
-        link.command(proto.stream16 if p.bits == 16 else bytes([proto.stream_lead]))
+        if p.stream:
+            link.command(proto.stream16 if p.bits == 16 else bytes([proto.stream_lead]))
+
+    def _poll(self, link, now):
+        if now >= self._next_poll:
+            link.command(bytes([self.proto.poll_lead]))
+            self._next_poll = max(self._next_poll + 1.0 / self.p.rate_hz, now)
 
     def handle_records(self, records):
         """Publish each frame as raw and calibrated JointState."""

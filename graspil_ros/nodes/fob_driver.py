@@ -33,6 +33,8 @@ PARAMS = transport_params('/dev/ttyUSB1', 38400, stopbits=2) + [
     Param('stream', True, 'STREAM mode (true) or POINT polling (false)'),
     Param('range_inches', 36.0, 'position range: 36 (standard) or 72 (extended transmitter)',
           low=1.0, high=144.0),
+    Param('hemisphere', '', 'operating hemisphere to set on connect ("" = leave the bird\'s)',
+          choices=('', *sorted(fob.HEMISPHERES))),
     Param('button_mode', False, 'records carry the button byte'),
     Param('group_mode', False, 'records carry the bird address byte (Fast Bird Bus)'),
     Param('address', 1, 'bird address to accept in group mode', low=0, high=14),
@@ -75,6 +77,8 @@ class FobDriver(DeviceNodeMixin, Node):
         link.command(bytes([proto.point]))           # leaves STREAM mode
         link.flush_input(0.05)
         cmds = fob.cmd_format(p.format) + fob.cmd_button_mode(p.button_mode, proto)
+        if p.hemisphere:
+            cmds += fob.cmd_hemisphere(p.hemisphere, proto)
         cmds += fob.cmd_change(proto.param_group_mode, bytes([int(p.group_mode)]), proto)
         if p.stream:
             cmds += fob.cmd_report_rate(fob.report_divisor_for(p.rate_hz, proto), proto)
