@@ -21,14 +21,20 @@ from graspil_ros.sim import ObjectParams, World
 from graspil_ros.sim.scripted import plan_grasp, ScriptedGrasp
 
 
-def full_grasp(world, plan):
+def full_grasp(world, plan, trace=None):
     """Run one scripted grasp; return (steps, wall s, cpu s, held)."""
     world.reset(palm_position=plan.palm_position, q_act=plan.q_open)
     ctl = ScriptedGrasp(plan)
     t0, c0 = time.perf_counter(), time.process_time()
     step = world.step
-    while not ctl.done:
-        step(ctl(world))
+    if trace is None:
+        while not ctl.done:
+            step(ctl(world))
+    else:
+        while not ctl.done:
+            step(ctl(world))
+            if world.steps % 10 == 0:
+                trace.append((world.time, world.sigma(), world.object_pose()[0][2]))
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     held = world.in_contact('thumb') and world.in_contact('index') and \
         world.object_pose()[0][2] > 0.12
@@ -49,6 +55,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--repeats', type=int, default=3)
     parser.add_argument('--json', metavar='PATH')
+    parser.add_argument('--plot', metavar='PATH', help='PNG of the traced grasp (timed apart)')
     args = parser.parse_args(argv)
     world = World(ObjectParams(radius=0.04, mass=0.40, friction=1.0))
     plan = plan_grasp(world.kin, 0.04)
@@ -78,11 +85,36 @@ def main(argv=None):
         'steps': steps, 'dt': world.dt, 'repeats': args.repeats,
     }
     print(json.dumps(result))
+    if args.plot:
+        trace = []
+        full_grasp(world, plan, trace)
+        _plot(trace, result, args.plot)
     if args.json:
         with open(args.json, 'w') as fh:
             json.dump(result, fh, indent=2)
     world.close()
     return 0
+
+
+def _plot(trace, result, path):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    import numpy as np
+    t, sigma, z = np.array(trace).T
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6))
+    a.plot(t, sigma, label='sigma (N)')
+    a.plot(t, 10 * (z - z[0]), label='sphere lift (dm)')
+    a.axhline(3.2, ls=':', c='k')
+    a.set_xlabel('sim time (s)')
+    a.legend()
+    a.set_title('scripted grasp: close, squeeze, lift, hold')
+    b.bar(['full grasp', 'bare stepSimulation'], [result['rtf'], result['floor_rtf']])
+    b.set_ylabel('real-time factor')
+    b.set_title(f"ratio {result['ratio']:.2f}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    print(f'plot: {path}')
 
 
 if __name__ == '__main__':

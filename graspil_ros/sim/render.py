@@ -4,7 +4,7 @@
 with the proxies drawn as small red spheres; :func:`save_png` writes it (matplotlib, Agg);
 :class:`FrameRecorder` is a per-step callback that writes a numbered PNG sequence every
 ``every`` steps (``frame_00000.png`` ...), e.g. to make a video with ffmpeg. No display or
-OpenGL is needed.
+OpenGL is needed. ``python -m graspil_ros.sim.render OUT_DIR`` renders the scripted grasp.
 """
 
 from pathlib import Path
@@ -91,3 +91,46 @@ class FrameRecorder:
             save_png(snapshot(world, *self.size, camera=self.camera), path)
             self.paths.append(path)
         self._n += 1
+
+
+def main(argv=None):
+    """Run the scripted grasp and write a frame sequence plus a final snapshot."""
+    import argparse
+
+    from graspil_ros.sim.scripted import run_scripted_grasp
+    from graspil_ros.sim.world import ObjectParams, World
+
+    parser = argparse.ArgumentParser(
+        prog='python -m graspil_ros.sim.render',
+        description='Render the scripted thumb-index grasp to PNG frames (headless).')
+    parser.add_argument('out', help='output directory')
+    parser.add_argument('--every', type=int, default=40, help='steps between frames')
+    parser.add_argument('--size', type=int, nargs=2, default=(480, 360), metavar=('W', 'H'))
+    parser.add_argument('--radius', type=float, default=0.04)
+    parser.add_argument('--mass', type=float, default=0.40)
+    parser.add_argument('--friction', type=float, default=1.0)
+    args = parser.parse_args(argv)
+    world = World(ObjectParams(radius=args.radius, mass=args.mass, friction=args.friction))
+    rec = FrameRecorder(Path(args.out) / 'frames', every=args.every, width=args.size[0],
+                        height=args.size[1])
+    original = world.step
+
+    def step(torques=None):
+        original(torques)
+        rec(world)
+        if len(rec.paths) and rec._n % (args.every * 25) == 0:
+            print(f't = {world.time:.2f} s, {len(rec.paths)} frames', flush=True)
+
+    world.step = step
+    result = run_scripted_grasp(world)
+    final = save_snapshot(world, Path(args.out) / 'final.png', width=args.size[0],
+                          height=args.size[1])
+    print(f'held={result.held} lift={result.lift:.3f} m; {len(rec.paths)} frames in '
+          f'{rec.directory}, final snapshot {final}')
+    world.close()
+    return 0
+
+
+if __name__ == '__main__':
+    import sys
+    sys.exit(main())
