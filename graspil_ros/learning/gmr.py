@@ -40,24 +40,32 @@ def weights(t, means, covars, smoothing=1.0):
 
 
 def regress(t, means, covars, smoothing=1.0, return_cov=False):
-    """Mean (len(t), D) of x given t, and its covariance (len(t), D, D) if asked."""
+    """Mean (len(t), D) of x given t, and its covariance (len(t), D, D) if asked.
+
+    With ``x_k(t) = a_k + s_k t`` (``a_k = s_mu - s_k t_mu``) the mean is
+    ``h @ a + (h t) @ s`` and the second moment
+    ``h @ (C + a a') + (h t) @ (a s' + s a') + (h t^2) @ (s s')``: a few (n, K) matrix
+    products, no (n, K, D) intermediate.
+    """
     t = np.atleast_1d(np.asarray(t, dtype=float))
     t_mu, _, s_mu, slope = _parts(means, covars)
     h = weights(t, means, covars, smoothing)
-    dt = t[:, None] - t_mu                                    # (n, K)
-    xk = s_mu[None, :, :] + slope[None, :, :] * dt[:, :, None]  # (n, K, D)
-    x = np.einsum('nk,nkd->nd', h, xk)
+    a = s_mu - slope * t_mu[:, None]              # (K, D)
+    ht = h * t[:, None]
+    x = h @ a + ht @ slope
     if not return_cov:
         return x
     covars = np.asarray(covars, dtype=float)
-    ss = covars[:, 1:, 1:]
+    K, D = a.shape
     st = covars[:, 1:, 0]
-    cond = ss - st[:, :, None] * st[:, None, :] / covars[:, 0, 0][:, None, None]
-    D = x.shape[1]
-    cov = (h @ cond.reshape(len(cond), -1)).reshape(-1, D, D)
-    cov += np.einsum('nk,nkd,nke->nde', h, xk, xk)
-    cov -= x[:, :, None] * x[:, None, :]
-    return x, 0.5 * (cov + np.swapaxes(cov, 1, 2))
+    cond = covars[:, 1:, 1:] - st[:, :, None] * st[:, None, :] / covars[:, 0, 0][:, None, None]
+    aa = cond + a[:, :, None] * a[:, None, :]
+    as_ = a[:, :, None] * slope[:, None, :]
+    ss = slope[:, :, None] * slope[:, None, :]
+    cov = (h @ aa.reshape(K, -1) + ht @ (as_ + np.swapaxes(as_, 1, 2)).reshape(K, -1)
+           + (ht * t[:, None]) @ ss.reshape(K, -1)).reshape(-1, D, D)
+    cov -= x[:, :, None] * x[:, None, :]   # symmetric by construction (a s' + s a')
+    return x, cov
 
 
 def derivatives(t, means, covars, smoothing=1.0):

@@ -38,6 +38,8 @@ import numpy as np
 from scipy.linalg import solve_triangular
 
 LOG_2PI = np.log(2.0 * np.pi)
+#: Forward/backward vectors are renormalised every RENORM steps (see forward_backward).
+RENORM = 8
 
 
 def log_gaussian(X, means, covars):
@@ -137,34 +139,45 @@ def forward_backward(logb, lengths, startprob, stay):
     ones = np.ones(K)
     alpha = np.empty((T, E, K))
     beta = np.empty((T, E, K))
-    scale = np.empty((T, E))
     tmp = np.empty((E, K))
-    # A sum that underflows to zero gives nan from there on for that demonstration only
-    # (demonstrations are independent rows); those are redone in log space below.
+    renorm = np.ones((T, E))
+    av, bv, betav, rv = list(alpha), list(b), list(beta), list(renorm)
+    # The vectors are renormalised only every RENORM steps (b <= 1 and A is stochastic,
+    # so they can only shrink, by the per-step likelihoods c_t); in between a step is one
+    # small matrix product and one product with b. The scales c_t follow afterwards from
+    # the ratios of the sums. A sum that underflows anyway flags its demonstration, which
+    # is redone in log space below (demonstrations are independent rows).
     with np.errstate(invalid='ignore', divide='ignore', over='ignore'):
-        np.multiply(startprob[None, :], b[0], out=tmp)
-        np.matmul(tmp, ones, out=scale[0])
-        np.divide(tmp, scale[0, :, None], out=alpha[0])
+        np.multiply(startprob[None, :], b[0], out=av[0])
+        c0 = np.matmul(av[0], ones)
+        av[0] /= c0[:, None]
         for t in range(1, T):
-            np.matmul(alpha[t - 1], A, out=tmp)
-            tmp *= b[t]
-            c = scale[t]
-            np.matmul(tmp, ones, out=c)
-            np.divide(tmp, c[:, None], out=alpha[t])
-        bad = ~np.all((scale > 0) | ~mask, axis=0) | ~np.all(np.isfinite(alpha), axis=(0, 2))
-        # beta is normalised to sum 1 at every step (not by c_t+1): Rabiner's scaled beta
-        # overflows over thousands of samples for states the forward pass rules out.
-        # gamma and xi are normalised explicitly, so any per-step scale of beta is exact.
-        beta[T - 1] = 1.0 / K
+            np.matmul(av[t - 1], A, out=av[t])
+            av[t] *= bv[t]
+            if t % RENORM == 0:
+                s = np.matmul(av[t], ones)
+                av[t] /= s[:, None]
+                rv[t][:] = s
+        norms = alpha.sum(axis=2)
+        alpha /= norms[:, :, None]
+        log_scale = np.log(renorm)
+        log_scale[0] = np.log(c0)
         last = lengths - 1
+        cum = np.cumsum(log_scale, axis=0)
+        per_demo = (cum[last, np.arange(E)] + np.log(norms[last, np.arange(E)])
+                    + np.where(mask, peak, 0.0).sum(axis=0))
+        bad = ~np.all(((norms > 0) & np.isfinite(norms)) | ~mask, axis=0)
+        bad |= ~np.isfinite(per_demo)
+        beta[T - 1] = 1.0 / K
         tail = int(last.min())
         for t in range(T - 2, -1, -1):
-            np.multiply(b[t + 1], beta[t + 1], out=tmp)
-            bt = beta[t]
-            np.matmul(tmp, AT, out=bt)
-            bt /= np.matmul(bt, ones)[:, None]
+            np.multiply(bv[t + 1], betav[t + 1], out=tmp)
+            np.matmul(tmp, AT, out=betav[t])
+            if t % RENORM == 0:
+                betav[t] /= np.matmul(betav[t], ones)[:, None]
             if t >= tail:
-                bt[t >= last] = 1.0 / K
+                betav[t][t >= last] = 1.0 / K
+        beta /= beta.sum(axis=2, keepdims=True)
         gamma = alpha * beta
         gamma *= mask[:, :, None]
         gamma[:, bad] = 0.0
@@ -183,7 +196,6 @@ def forward_backward(logb, lengths, startprob, stay):
         move_e = np.einsum('tek,tek->ek', alpha[:-1, :, :-1], nxt[:, :, 1:]) * (1.0 - stay[:-1])
         bad |= ~(np.isfinite(gamma).all(axis=(0, 2)) & np.isfinite(stay_e).all(axis=1)
                  & np.isfinite(move_e).all(axis=1))
-        per_demo = np.where(mask, np.log(scale) + peak, 0.0).sum(axis=0)
     for e in np.flatnonzero(bad):
         g, stay_e[e], move_e[e], per_demo[e] = _forward_backward_log(
             logb[:lengths[e], e], startprob, stay)

@@ -259,7 +259,8 @@ class SkillModel:
         if t.ndim != 1 or not np.all(np.isfinite(t)):
             raise ValueError('t must be a 1-D array of finite times')
         eps = self.smoothing if smoothing is None else smoothing
-        return gmr.regress(t, self.gmm_means_, self.gmm_covars_, eps, return_cov)
+        with blas_threads(1):
+            return gmr.regress(t, self.gmm_means_, self.gmm_covars_, eps, return_cov)
 
     def derivatives(self, t, smoothing=None):
         """Exact ``(x, dx/dt, d2x/dt2)`` of the regression at times ``t``."""
