@@ -32,6 +32,9 @@ from graspil_ros.learning.threads import blas_threads
 FORMAT = 'graspil_ros.skill_model'
 FORMAT_VERSION = 1
 SELECTIONS = ('bic', 'cv')
+#: EM iterations per candidate during automatic topology selection (the winner is then
+#: refitted with the full ``n_iter``).
+SELECTION_ITER = 25
 _ARRAYS = ('startprob', 'transmat', 'means', 'covars', 'gmm_means', 'gmm_covars',
            'history')
 
@@ -173,9 +176,10 @@ class SkillModel:
         if self.reg_covar < 0:
             raise ValueError(f'reg_covar must be >= 0, got {self.reg_covar}')
 
-    def _fit_fixed(self, demos, n_states, callback=None):
+    def _fit_fixed(self, demos, n_states, callback=None, n_iter=None):
         init = initialisation.initial_parameters(demos, n_states, self.reg_covar)
-        res = hmm.baum_welch([d[:, 1:] for d in demos], *init, n_iter=int(self.n_iter),
+        n_iter = int(self.n_iter if n_iter is None else n_iter)
+        res = hmm.baum_welch([d[:, 1:] for d in demos], *init, n_iter=n_iter,
                              tol=self.tol, reg_covar=self.reg_covar, callback=callback)
         batch_t = hmm.Batch.from_list(demos)
         mask = batch_t.mask.ravel()
@@ -209,7 +213,8 @@ class SkillModel:
         if not self.n_states:
             states = topology.candidates(aligned, self.min_states, self.max_states)
             say(f'choosing the number of states by {self.selection} among {states}')
-            fit = self._fit_fixed
+            def fit(subset, k):
+                return self._fit_fixed(subset, k, n_iter=min(self.n_iter, SELECTION_ITER))
             if self.selection == 'bic':
                 n_states, scores = topology.select_bic(aligned, states, fit, say)
             else:
