@@ -87,7 +87,7 @@ def peer_run(n, rate):
     return [1000 * (got[k] - sent[k]) for k in got if k in sent]
 
 
-def ros_run(n, rate, warmup, direct=True):
+def ros_run(n, rate, warmup, direct=True, priority=0):
     """Measure the driver in its own process, JointState received here."""
     from sensor_msgs.msg import JointState
 
@@ -104,6 +104,7 @@ def ros_run(n, rate, warmup, direct=True):
         graph.start('cyberglove_driver', params={'port': endpoint.path,
                                                  'configure_device': False,
                                                  'publish_in_reader_thread': direct,
+                                                 'reader_priority': priority,
                                                  'data_timeout': 60.0},
                     wait_topics=['/cyberglove/raw'])
         graph.spin_until(lambda: False, 1.0)        # let the subscription match
@@ -140,6 +141,8 @@ def main():
     parser.add_argument('--rate', type=float, default=100.0)
     parser.add_argument('--warmup', type=int, default=100,
                         help='frames not counted after the first one received')
+    parser.add_argument('--priority', type=int, default=0,
+                        help="driver's reader_priority (SCHED_FIFO 1..99; 0 = normal)")
     parser.add_argument('--plot', default='bench/latency_bench.png')
     parser.add_argument('--json', default='')
     args = parser.parse_args()
@@ -151,7 +154,7 @@ def main():
         mode = 'reader-thread publish' if direct else 'executor hand-off'
         print(f'ros ({mode}): pty -> cyberglove_driver process -> DDS -> this process, '
               f'{args.frames} frames (+{args.warmup} warm-up)')
-        lat, lost = ros_run(args.frames, args.rate, args.warmup, direct)
+        lat, lost = ros_run(args.frames, args.rate, args.warmup, direct, args.priority)
         ros = summary(lat)
         ros['lost'] = lost
         print(f'  {ros}')

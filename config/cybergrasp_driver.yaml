@@ -10,6 +10,7 @@ cybergrasp_driver:
     replay: {file: '', speed: 1.0, loop: false, delay: 0.0}
     reconnect_period: 1.0
     data_timeout: 1.0
+    reader_priority: 0
     diagnostics_period: 1.0
     configure_device: true
     publish_in_reader_thread: true

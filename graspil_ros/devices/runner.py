@@ -11,6 +11,7 @@ loop turn (the CyberGrasp driver sends its forces from there).
 
 from collections import deque
 from dataclasses import dataclass
+import os
 import threading
 import time
 
@@ -35,7 +36,7 @@ class DeviceRunner:
 
     def __init__(self, link, configure=None, notify=None, periodic=None,
                  reconnect_period=1.0, data_timeout=1.0, read_timeout=0.02,
-                 expect_data=True, log=None, on_records=None):
+                 expect_data=True, log=None, on_records=None, priority=0):
         self.link = link
         self.configure = configure or (lambda link: None)
         self.notify = notify or (lambda: None)
@@ -46,6 +47,7 @@ class DeviceRunner:
         self.expect_data = expect_data
         self._log = log or (lambda level, text: None)
         self.on_records = on_records        # called in the reader thread, bypassing the queue
+        self.priority = priority            # SCHED_FIFO priority of the reader thread (0: no)
         self.state = RunnerState()
         self.records = deque(maxlen=10000)
         self._stop = threading.Event()
@@ -113,7 +115,19 @@ class DeviceRunner:
         self.log('error', f'device lost: {error}')
         self.notify()
 
+    def _set_priority(self):
+        if not self.priority:
+            return
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(self.priority))
+            self.log('info', f'reader thread runs SCHED_FIFO priority {self.priority}')
+        except (OSError, AttributeError) as error:
+            self.log('warn', f'cannot give the reader thread SCHED_FIFO priority '
+                     f'{self.priority} ({error}); it runs with normal priority (needs '
+                     f'CAP_SYS_NICE or an rtprio limit)')
+
     def _run(self):
+        self._set_priority()
         st = self.state
         while not self._stop.is_set():
             if not self.link.is_open:

@@ -35,6 +35,8 @@ def transport_params(port, baudrate, stopbits=1, can_channel='graspil'):
               low=0.05, high=60.0),
         Param('data_timeout', 1.0, 'seconds without data before the device is configured '
               'again', low=0.05, high=60.0),
+        Param('reader_priority', 0, 'SCHED_FIFO priority of the reader thread, 1..99 (0: '
+              'normal scheduling; needs CAP_SYS_NICE or an rtprio limit)', low=0, high=99),
         Param('diagnostics_period', 1.0, 'seconds between /diagnostics reports',
               low=0.05, high=60.0),
         Param('configure_device', True, 'send the configuration commands on (re)connect'),
@@ -66,7 +68,8 @@ class DeviceNodeMixin:
             link, configure=configure, notify=self._guard.trigger, periodic=periodic,
             reconnect_period=p.reconnect_period, data_timeout=p.data_timeout,
             read_timeout=read_timeout, expect_data=expect_data, log=self._log_from_thread,
-            on_records=self._publish_guarded if p.publish_in_reader_thread else None)
+            on_records=self._publish_guarded if p.publish_in_reader_thread else None,
+            priority=p.reader_priority)
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', qos.RELIABLE)
         self._diag_last = (time.monotonic(), link.stats())
         self.extra_diagnostics = {}
