@@ -173,7 +173,7 @@ def main():
     for key, label in (('ros_direct', 'reader-thread publish'),
                        ('ros_executor', 'executor hand-off')):
         r = results[key]
-        ax.hist(np.clip(r['latencies'], 0, 20), bins=100, alpha=0.6,
+        ax.hist(np.clip(r['latencies'], 0, 20), bins=np.linspace(0, 20, 201), alpha=0.6,
                 label=f'{label} (p99 {r["p99_ms"]} ms)')
     ax.axvline(5.0, color='tab:red', linestyle='--', label='target p99 5 ms')
     ax.set_xlabel('frame written to pty -> JointState received, ms')
