@@ -200,3 +200,26 @@ def test_python_can_log_replays_through_logreader_and_messagesync(tmp_path):
             got += link.read(0.1)
     assert [round(r.position_m[0], 3) for r in got] == [0.0, 0.1, 0.2, 0.3, 0.4]
     assert got[0].angles_rad[1] == pytest.approx(0.1, abs=1e-3)
+
+
+def _random_frames(base):
+    from hypothesis import strategies as st
+    return st.lists(st.builds(
+        lambda off, data: can.Message(arbitration_id=base + off, data=data,
+                                      is_extended_id=False),
+        st.integers(0, 0x10), st.binary(max_size=8)), max_size=30)
+
+
+def test_can_decoders_never_raise_on_random_frames():
+    from hypothesis import given, settings
+
+    @given(_random_frames(0x300), _random_frames(0x320), _random_frames(0x340))
+    @settings(max_examples=60, deadline=None)
+    def check(glove, bird, grasp):
+        for dec, msgs in ((canmap.GloveCanDecoder(), glove), (canmap.FobCanDecoder(), bird),
+                          (canmap.GraspCanDecoder(), grasp),
+                          (canmap.GraspCanDecoder(direction='host'), grasp)):
+            for rec in dec.feed(msgs):
+                assert rec is not None
+            assert dec.stats.records <= len(msgs)
+    check()
