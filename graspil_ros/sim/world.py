@@ -297,6 +297,7 @@ class World:
         self.ground_force = (0.0, 0.0, mg)
         self._next_check = [0] * len(FINGERS)
         self._tips = [None] * len(FINGERS)
+        self._tips_at = [-1] * len(FINGERS)    # step at which _tips[f] was rendered
         self._joints_step = self._masters_step = -1
         self._read_joints()
 
@@ -368,7 +369,7 @@ class World:
         apply = pb.applyExternalForce
         getlink = pb.getLinkState
         steps = self.steps
-        tips = self._tips
+        tips, tips_at = self._tips, self._tips_at
         for f in range(5):
             proxy = self.proxies[f]
             if not proxy.in_contact and steps < self._next_check[f]:
@@ -383,6 +384,7 @@ class World:
                    lp[1] + L * 2.0 * (qx * qy + qz * qw),
                    lp[2] + L * 2.0 * (qx * qz - qy * qw))
             tips[f] = tip
+            tips_at[f] = steps
             dx, dy, dz = tip[0] - centre[0], tip[1] - centre[1], tip[2] - centre[2]
             if not proxy.in_contact:
                 gap = math.sqrt(dx * dx + dy * dy + dz * dz) - rho
@@ -571,6 +573,11 @@ class World:
         c = self._cid
         return [pb.getLinkState(b, 3, velocity, 1, physicsClientId=c) for b in self._fingers]
 
+    def _tip_now(self, f):
+        st = pb.getLinkState(self._fingers[f], 3, 0, 1, physicsClientId=self._cid)
+        R = np.array(pb.getMatrixFromQuaternion(st[5])).reshape(3, 3)
+        return np.array(st[4]) + self._tip_len[f] * R[:, 0]
+
     def fingertip_positions(self):
         """Fingertip points (5, 3) in FINGERS order, current."""
         out = []
@@ -679,7 +686,11 @@ class World:
     def contacts(self):
         """Return the rendered contact of every fingertip (:class:`ContactInfo` list)."""
         out = []
-        tips = self.fingertip_positions()
+        # fingertips rendered in the last step are current (they ran before the step, so
+        # they match the proxies); the others are read fresh
+        last = self.steps - 1
+        tips = [np.array(self._tips[f]) if self._tips_at[f] == last else self._tip_now(f)
+                for f in range(len(FINGERS))]
         for proxy, tip in zip(self.proxies, tips):
             on = proxy.in_contact
             zero = np.zeros(3)
