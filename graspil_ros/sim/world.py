@@ -297,7 +297,7 @@ class World:
         self.ground_force = (0.0, 0.0, mg)
         self._next_check = [0] * len(FINGERS)
         self._tips = [None] * len(FINGERS)
-        self._tips_at = [-1] * len(FINGERS)    # step at which _tips[f] was rendered
+        self._tips_at = [-10] * len(FINGERS)   # step at which _tips[f] was rendered
         self._joints_step = self._masters_step = -1
         self._read_joints()
 
