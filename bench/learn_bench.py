@@ -17,7 +17,8 @@ iterations plus the log-likelihood of the final parameters (our last E-step,
 Printed per case: both times, the ratio peer/ours and both final log-likelihoods. Also:
 GMR over a 4000-sample trajectory (11 states, 13 dimensions) and one learn call on 4
 synthetic demonstration bags through the learner's pipeline (load, align, fit, save,
-sample the trajectory). BLAS threads are set for both peers alike (``--threads``, default
+sample the trajectory), in-process and as a ``~/learn`` call to a learner node over DDS.
+BLAS threads are set for both peers alike (``--threads``, default
 1: multi-threaded OpenBLAS is many times slower for these small matrices on a busy
 machine).
 """
@@ -136,7 +137,30 @@ def time_learn():
         auto = time.perf_counter() - t0
         print(f'learn call, 4 bags, n_states=0 (BIC over 2..12 -> {res.model.n_states_}): '
               f'{auto:.2f} s', flush=True)
-        return times[0], min(times[1:]), auto
+        dds = time_learn_dds(bags, os.path.join(tmp, 'models_dds'))
+        return times[0], min(times[1:]), auto, dds
+
+
+def time_learn_dds(bags, model_dir):
+    """Round trip of ~/learn on a learner node in its own process, over DDS."""
+    from graspil_interfaces.srv import Learn
+    from graspil_ros.ros.launch import Graph
+
+    with Graph() as graph:
+        graph.start('learner', params={'model_directory': model_dir},
+                    wait_services=['/learner/learn'], timeout=60)
+        times = []
+        for k in range(3):
+            req = Learn.Request(bags=[str(b) for b in bags], mode='tension', n_states=4,
+                                smoothing=1.0, model_name=f'dds{k}')
+            t0 = time.perf_counter()
+            res = graph.call(Learn, '/learner/learn', req, timeout=60)
+            times.append(time.perf_counter() - t0)
+            if not res.success:
+                raise RuntimeError(res.message)
+    print(f'learn service over DDS, 4 bags, 4 states: first {times[0]:.2f} s, then '
+          f'{min(times[1:]):.2f} s', flush=True)
+    return {'first_s': times[0], 'warm_s': min(times[1:])}
 
 
 def main():
@@ -150,10 +174,11 @@ def main():
     cases = [run_case('a_table1', demonstrations(100.0), 11, ARGS.iters_a, ARGS.repeat),
              run_case('b_20x2000x13', case_b_demos(), 11, ARGS.iters_b, 1)]
     gmr_ms, gmr_cov_ms = time_gmr(ARGS.repeat)
-    learn_first, learn_warm, learn_auto = time_learn()
+    learn_first, learn_warm, learn_auto, dds = time_learn()
     out = {'cases': cases, 'gmr_4000_ms': gmr_ms, 'gmr_4000_cov_ms': gmr_cov_ms,
            'learn_4_bags_first_s': learn_first, 'learn_4_bags_s': learn_warm,
-           'learn_4_bags_auto_s': learn_auto, 'blas_threads': ARGS.threads}
+           'learn_4_bags_auto_s': learn_auto, 'learn_service_dds': dds,
+           'blas_threads': ARGS.threads}
     if ARGS.json:
         with open(ARGS.json, 'w') as f:
             json.dump(out, f, indent=2)

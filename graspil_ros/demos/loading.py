@@ -331,6 +331,25 @@ def _continuous_quaternions(q, path):
     return q
 
 
+def warm_up():
+    """Build the typestore and rosbags' deserialisers of the needed types now.
+
+    Both happen on first use otherwise (about 0.6 s together): a long-running node calls
+    this at start-up so its first request is as fast as the next ones.
+    """
+    import rosbags.highlevel  # noqa: F401
+
+    from graspil_ros.bags.typestore import typestore
+
+    store = typestore()
+    blank = b'\x00\x01\x00\x00' + bytes(64)
+    for msgtype in TYPES.values():
+        try:
+            store.deserialize_cdr(blank, msgtype)
+        except Exception:  # noqa: S110 - the blank message is invalid; the code is built
+            pass
+
+
 def load_demonstrations(paths_or_dirs, mode, rate_hz=100.0):
     """Load every bag named (or found in the directories named) as :class:`Demonstrations`."""
     if mode not in MODES:

@@ -18,6 +18,7 @@ from rclpy.node import Node
 
 from graspil_interfaces.msg import SkillTrajectory
 from graspil_interfaces.srv import Learn
+from graspil_ros.demos.loading import warm_up
 from graspil_ros.learning.model import SELECTIONS
 from graspil_ros.learning.pipeline import learn, LearnError, Settings
 from graspil_ros.ros.params import declare, Param
@@ -59,6 +60,7 @@ class Learner(Node):
         if self.p.auto_min_states > self.p.auto_max_states:
             raise ValueError(f'auto_min_states {self.p.auto_min_states} > auto_max_states '
                              f'{self.p.auto_max_states}')
+        warm_up()  # typestore and deserialisers now, not in the first request
         self.publisher = self.create_publisher(SkillTrajectory, '~/trajectory', LATCHED)
         self.create_service(Learn, '~/learn', self._on_learn)
         self.get_logger().info(f'ready: models go to {self.p.model_directory}; call ~/learn')
