@@ -12,15 +12,16 @@ The operator is a **scripted model of a person, not a person** (every bag says
 process wears all three emulated devices, as one person wears glove, tracker and
 exoskeleton; per demonstration it draws, from a seeded generator:
 
-* timing: reach, grasp, lift and hold durations (normal around 2.0 / 1.5 / 1.5 / 2.0 s);
-* amplitude: start position of the arm (+-3 cm), lift height (8-12 cm), how far the
-  fingers close before contact (0.9-1.1 of the nominal precision grasp), a few mm of
-  aim error above the sphere;
-* squeeze force: a target grip force (1.8-3.2 N) the operator regulates by feel: after
-  contact the closure follows ``dc/dt = k (F_target - F_felt)``, where ``F_felt`` is what
-  the emulated CyberGrasp applies to thumb and index (the haptic forces the simulator
-  rendered), delayed by a human reaction time (0.12-0.25 s);
-* tremor: physiological tremor, 8-12 Hz, 0.002-0.006 rad at the fingers and 0.5-1.5 mm
+* timing: reach, grasp, lift and hold durations (normal around 2.0 / 1.5 / 2.5 / 2.0 s);
+* amplitude: start position of the arm (+-3 cm), lift height (6-10 cm), how far the
+  fingers close before contact (0.9-1.1 of the planned closure), a few mm of aim error
+  (and 8-14 mm below the sphere's equator, where a person takes a sphere);
+* squeeze force: a target grip force (2.6-3.6 N) reached by feel: after contact the
+  operator keeps tightening, ``dc/dt = k max(0, F_target - F_felt)``, where ``F_felt`` is
+  what the emulated CyberGrasp applies to thumb and index (the haptic forces the
+  simulator rendered) delayed by a human reaction time (0.12-0.25 s), and does not lift
+  before the grip feels firm (85 % of the target, waiting at most 2.0 s);
+* tremor: physiological tremor, 8-12 Hz, 0.001-0.003 rad at the fingers and 0.5-1.5 mm
   at the palm, plus sensor noise.
 
 The sets: ``bags/paper/demo_01..04`` (four demonstrations, as in paper section VI) and
@@ -46,8 +47,14 @@ HELP = ('record the demonstration set (scripted synthetic operator -> emulated d
         'drivers -> mapper -> simulator -> recorder)')
 
 SETS = (('paper', 4), ('set10', 10))
+MAX_WAIT_S = 2.0      # longest the operator waits for a firm grip before lifting
 OBJECT_RADIUS = 0.04
-OBJECT_MASS = 0.2
+OBJECT_MASS = 0.24
+#: hand_sim parameters of the demonstrations: 40 Hz state topics keep the 14 bags under
+#: 5 MB; at most 5 physics steps per timer tick, so that on a loaded machine the
+#: simulator runs slower than real time (the operator follows its clock) instead of
+#: stepping 50 ms at a time against a stale palm target, which shakes the sphere loose.
+SIM_PARAMS = {'state_rate': 40.0, 'marker_rate': 0.0, 'max_catch_up': 5}
 
 
 # -- the operator model (no ROS) ---------------------------------------------------------------
@@ -83,63 +90,158 @@ def sample_plan(rng, seed):
     return OperatorPlan(
         seed=int(seed),
         reach_s=normal(2.0, 0.25, 1.5, 2.6), grasp_s=normal(1.5, 0.2, 1.1, 2.0),
-        lift_s=normal(1.5, 0.2, 1.1, 2.0), hold_s=normal(2.0, 0.25, 1.5, 2.6),
+        lift_s=normal(2.5, 0.3, 1.9, 3.2), hold_s=normal(2.0, 0.25, 1.5, 2.6),
         start_position=(float(-0.25 + rng.uniform(-0.03, 0.03)),
                         float(rng.uniform(-0.03, 0.03)), float(0.30 + rng.uniform(-0.02, 0.02))),
         aim_offset=(float(rng.uniform(-0.003, 0.003)), float(rng.uniform(-0.003, 0.003)),
-                    float(rng.uniform(-0.002, 0.002))),
-        lift_height=float(rng.uniform(0.08, 0.12)),
+                    float(rng.uniform(-0.007, -0.003))),
+        lift_height=float(rng.uniform(0.06, 0.10)),
         closure=float(rng.uniform(0.9, 1.1)),
-        squeeze_n=float(rng.uniform(1.8, 3.2)),
+        squeeze_n=float(rng.uniform(2.6, 3.6)),
         reaction_s=float(rng.uniform(0.12, 0.25)),
-        tremor_rad=float(rng.uniform(0.002, 0.006)),
+        tremor_rad=float(rng.uniform(0.0005, 0.0015)),
         tremor_hz=float(rng.uniform(8.0, 12.0)),
-        palm_tremor_m=float(rng.uniform(0.0005, 0.0015)),
+        palm_tremor_m=float(rng.uniform(0.0001, 0.0003)),
     )
 
 
-class ScriptedOperator:
-    """The motion source of the three emulators: glove angles and palm pose by wall time.
+def grasp_geometry(radius, mapping, calibration=None):
+    """Where and how the operator grasps a sphere of ``radius`` resting on the ground.
 
-    Between demonstrations (no plan, or before its start) the hand rests open at the
-    start position. ``felt`` is a callable returning the forces (N) the exoskeleton
-    applies to thumb and index now.
+    The simulator's own grasp planner (:func:`graspil_ros.sim.scripted.plan_grasp`, inverse
+    kinematics of the hand) gives the palm position and the thumb-index postures with the
+    fingertips outside, on and inside the sphere; they are turned into the glove joint
+    angles that the hand_mapper ``mapping`` (actuator = weighted sum of glove sensors)
+    maps back onto them, clipped to what the glove can measure. Return a dict with
+    ``palm`` (world, m), ``open`` and ``closed`` ({glove sensor: rad}).
+    """
+    from graspil_ros.hand import kinematics
+    from graspil_ros.hand.layout import ACTUATORS
+    from graspil_ros.mapping.calibration import Calibration
+    from graspil_ros.sim.scripted import plan_grasp
+    kin = kinematics.load()
+    plan = plan_grasp(kin, radius)
+    cal = calibration or Calibration.load()
+    lo = dict(zip(cal.sensors, cal.offset))
+    hi = dict(zip(cal.sensors, np.asarray(cal.offset) + np.asarray(cal.gain)))
+
+    def glove(q_act):
+        out = {}
+        for name, value in zip(ACTUATORS, q_act):
+            rule = mapping[name]
+            total = float(sum(rule['weights']))
+            for sensor in rule['sensors']:
+                v = (float(value) - float(rule.get('offset', 0.0))) / total
+                out[sensor] = float(np.clip(v, lo[sensor] + 0.02, hi[sensor] - 0.02))
+        return out
+    return {'palm': np.asarray(plan.palm_position, float), 'open': glove(plan.q_open),
+            'closed': glove(plan.q_inside)}
+
+
+def mapper_ranges(mapping, geometry):
+    """hand_mapper parameter overrides so that no grasp posture is clipped by its limits."""
+    out = {}
+    for name, rule in mapping.items():
+        values = [sum(w * g[s] for s, w in zip(rule['sensors'], rule['weights']))
+                  for g in (geometry['open'], geometry['closed'])]
+        if min(values) < rule['low']:
+            out[f'mapping.{name}.low'] = round(min(values) - 0.05, 3)
+        if max(values) > rule['high']:
+            out[f'mapping.{name}.high'] = round(max(values) + 0.05, 3)
+    return out
+
+
+class ScriptedOperator:
+    """The motion source of the three emulators: glove angles and palm pose over time.
+
+    Time is the simulator's clock when :meth:`set_clock` is fed (the orchestrator
+    forwards ``/clock``), so a simulator slowed down by a loaded machine sees the motion it
+    would see in real time; otherwise wall time. Before a plan starts (and between
+    demonstrations) the hand rests open at the start position. ``felt`` returns the
+    forces (N) the exoskeleton applies to thumb and index now.
     """
 
-    def __init__(self, felt=None, base=None):
-        from graspil_ros.devices.motion import HumanMotion
-        self._base = base or HumanMotion(loop=False)
+    def __init__(self, geometry, felt=None):
+        from graspil_ros.devices.cyberglove import SENSORS_22
+        self.names = list(SENSORS_22)
+        self._open = np.array([geometry['open'].get(n, 0.0) for n in self.names])
+        self._closed = np.array([geometry['closed'].get(n, geometry['open'].get(n, 0.0))
+                                 for n in self.names])
+        self._grasp = np.asarray(geometry['palm'], float)
+        self.orientation = np.array((1.0, 0.0, 0.0, 0.0))        # palm down
         self.felt = felt or (lambda: (0.0, 0.0))
+        self.on_firm = lambda wait: None      # called once per plan with the wait (s)
         self._lock = threading.Lock()
         self.plan = None
         self.t0 = None
         self._closure = 0.0
         self._last = None
-        self._felt_log = []          # (wall time, mean felt force) for the reaction delay
+        self._felt_log = []
         self._rng = np.random.default_rng(0)
-        self._phase = np.zeros(22)
+        self._phase = np.zeros(len(self.names))
+        self._clock = None            # (sim time, wall time, rate)
+        self._wait, self._firm, self._felt_now = 0.0, False, 0.0
+        self._now = 0.0
+        self._start = np.array((-0.25, 0.0, 0.30))
+
+    # clock ------------------------------------------------------------------------------
+    def set_clock(self, sim, wall):
+        """Take a simulator clock reading ``sim`` (s) taken at wall time ``wall``."""
+        with self._lock:
+            rate = 1.0
+            if self._clock is not None and wall > self._clock[1]:
+                rate = float(np.clip((sim - self._clock[0]) / (wall - self._clock[1]),
+                                     0.0, 2.0))
+            self._clock = (float(sim), float(wall), rate)
+
+    def now(self):
+        """Return the time on the operator's clock (simulator time if fed, else wall)."""
+        wall = time.time()
+        if self._clock is None:
+            return wall
+        sim, at, rate = self._clock
+        t = sim + min(0.1, (wall - at) * rate)
+        self._now = max(self._now, t)
+        return self._now
 
     def set_plan(self, plan, t0):
-        """Perform ``plan`` starting at wall time ``t0`` (time.time())."""
+        """Perform ``plan`` starting at ``t0`` on the operator's clock."""
         with self._lock:
             self.plan, self.t0 = plan, float(t0)
             self._closure, self._last = 0.0, None
+            self._wait, self._firm, self._felt_now = 0.0, False, 0.0
             self._felt_log.clear()
             self._rng = np.random.default_rng(plan.seed)
-            self._phase = self._rng.uniform(0, 2 * math.pi, 22)
+            self._phase = self._rng.uniform(0, 2 * math.pi, len(self.names))
+            self._start = np.asarray(plan.start_position, float)
 
+    # motion -------------------------------------------------------------------------------
     def _progress(self, now):
-        from graspil_ros.devices.motion import min_jerk
+        """Return (phase, progress 0..1, seconds since the plan started) at ``now``.
+
+        Like a person with haptic feedback, the operator does not lift before the grip
+        feels firm: the end of the grasp phase waits (at most ``MAX_WAIT_S``) until the
+        felt force reaches 85 % of the target squeeze; the whole plan shifts by the wait.
+        """
         p = self.plan
         if p is None or now < self.t0:
             return 'rest', 0.0, 0.0
-        t = now - self.t0
+        since = now - self.t0
+        t = since - self._wait
+        grasped = p.reach_s + p.grasp_s
+        if t > grasped and not self._firm:
+            if self._felt_now >= 0.85 * p.squeeze_n or self._wait >= MAX_WAIT_S:
+                self._firm = True
+                self.on_firm(self._wait)
+            else:
+                self._wait = min(MAX_WAIT_S, since - grasped)
+                t = grasped
         for name, length in (('reach', p.reach_s), ('grasp', p.grasp_s),
                              ('lift', p.lift_s), ('hold', p.hold_s)):
             if t < length:
-                return name, min_jerk(t / length), t
+                return name, min(1.0, t / length), since
             t -= length
-        return 'hold', 1.0, t
+        return 'hold', 1.0, since
 
     def _felt_delayed(self, now):
         force = float(np.mean(self.felt()))
@@ -149,65 +251,64 @@ class ScriptedOperator:
         return self._felt_log[0][1]
 
     def glove_angles(self, _t=None):
-        """22 glove joint angles (rad) now."""
-        now = time.time()
-        base = self._base
+        """22 glove joint angles (rad) now (the emulator's own clock is not used)."""
+        from graspil_ros.devices.motion import min_jerk
+        now = self.now()
         with self._lock:
             phase, s, t = self._progress(now)
             if phase == 'rest':
-                return base._open.copy()
+                return self._open.copy()
             p = self.plan
-            dt = 0.0 if self._last is None else min(0.05, now - self._last)
+            dt = 0.0 if self._last is None else min(0.05, max(0.0, now - self._last))
             self._last = now
             felt = self._felt_delayed(now)
+            self._felt_now = felt
             if phase == 'reach':
-                target = 0.0
-            elif phase == 'grasp':
-                target = p.closure * s
+                self._closure = 0.0
+            elif felt > 0.2:                    # in contact: tighten until it feels firm
+                self._closure += 0.8 * max(0.0, p.squeeze_n - felt) * dt
             else:
-                target = max(self._closure, p.closure)
-            if felt > 0.2:                     # in contact: regulate the grip by feel
-                self._closure += 0.08 * (p.squeeze_n - felt) * dt
-                self._closure = max(self._closure, 0.5 * p.closure)
-            else:
-                self._closure = max(self._closure, target) if phase != 'reach' else 0.0
-            self._closure = float(np.clip(self._closure, 0.0, 1.4))
-            q = base._open + self._closure * (base._closed - base._open)
+                nominal = p.closure * (min_jerk(s) if phase == 'grasp' else 1.0)
+                self._closure = max(self._closure, nominal)
+            self._closure = float(np.clip(self._closure, 0.0, 1.6))
+            q = self._open + self._closure * (self._closed - self._open)
             tremor = p.tremor_rad * np.sin(2 * math.pi * p.tremor_hz * t + self._phase)
-            return q + tremor + self._rng.normal(0.0, 0.3 * p.tremor_rad, q.shape)
+            return q + tremor + self._rng.normal(0.0, 0.2 * p.tremor_rad, q.shape)
 
     def palm_pose(self, _t=None):
         """(position m, quaternion x y z w) of the palm in the world now."""
-        now = time.time()
-        base = self._base
+        from graspil_ros.devices.motion import min_jerk
+        now = self.now()
         with self._lock:
             p = self.plan
-            orientation = np.array(base.orientation, float)
             if p is None:
-                return np.array(base.start_position, float), orientation
-            start = np.array(p.start_position, float)
-            grasp = np.array(base.grasp_position, float) + np.array(p.aim_offset)
+                return self._start.copy(), self.orientation.copy()
+            grasp = self._grasp + np.asarray(p.aim_offset)
+            above = grasp + np.array([0.0, 0.0, 0.06])       # approach from above
             lifted = grasp + np.array([0.0, 0.0, p.lift_height])
             phase, s, t = self._progress(now)
-            if phase in ('rest',):
-                pos = start
+            if phase == 'rest':
+                pos = self._start
             elif phase == 'reach':
-                pos = start + s * (grasp - start)
+                if s < 0.7:
+                    pos = self._start + min_jerk(s / 0.7) * (above - self._start)
+                else:
+                    pos = above + min_jerk((s - 0.7) / 0.3) * (grasp - above)
             elif phase == 'grasp':
                 pos = grasp
             elif phase == 'lift':
-                pos = grasp + s * (lifted - grasp)
+                pos = grasp + min_jerk(s) * (lifted - grasp)
             else:
                 pos = lifted
             if phase != 'rest':
                 w = 2 * math.pi * p.tremor_hz * t
                 pos = pos + p.palm_tremor_m * np.array([math.sin(w), math.sin(w + 2.1),
                                                         math.sin(w + 4.2)])
-            return pos, orientation
+            return np.array(pos, float), self.orientation.copy()
 
 
 def operator_main(argv):
-    """Operator process: the three emulated devices on pty links, plans from stdin."""
+    """Operator process: the three emulated devices on pty links; plans, clock on stdin."""
     from graspil_ros.devices.emulators import (
         FobEmulator,
         GloveEmulator,
@@ -215,10 +316,12 @@ def operator_main(argv):
         PtyEndpoint,
     )
     from graspil_ros.mapping.calibration import Calibration
-    glove_link, fob_link, grasp_link = argv
+    glove_link, fob_link, grasp_link, geometry_json = argv
+    geometry = json.loads(geometry_json)
     grasp = GraspEmulator(PtyEndpoint(grasp_link), rate_hz=50.0)
-    operator = ScriptedOperator(felt=lambda: grasp.applied[:2])
-    glove = GloveEmulator(PtyEndpoint(glove_link), operator, Calibration.load(), rate_hz=100.0)
+    operator = ScriptedOperator(geometry, felt=lambda: grasp.applied[:2])
+    operator.on_firm = lambda wait: print(f'FIRM {wait:.4f}', flush=True)
+    glove = GloveEmulator(PtyEndpoint(glove_link), operator, Calibration.load(), rate_hz=50.0)
     fob = FobEmulator(PtyEndpoint(fob_link), operator, rate_hz=100.0)
     for emulator in (grasp, glove, fob):
         emulator.start_thread()
@@ -228,6 +331,9 @@ def operator_main(argv):
             msg = json.loads(line)
             if msg.get('quit'):
                 break
+            if 'clock' in msg:
+                operator.set_clock(msg['clock'], msg['wall'])
+                continue
             plan = OperatorPlan(**{k: tuple(v) if isinstance(v, list) else v
                                    for k, v in msg['plan'].items()})
             operator.set_plan(plan, msg['t0'])
@@ -332,16 +438,40 @@ class _Operator:
         self._expect('READY', 30.0)
 
     def _expect(self, word, timeout):
-        ready, _, _ = select.select([self.proc.stdout], [], [], timeout)
-        line = self.proc.stdout.readline() if ready else ''
-        if not line.startswith(word):
-            self.stop()
-            raise RuntimeError(f'the operator process did not say {word} (said {line!r})')
+        deadline = time.monotonic() + timeout
+        line = ''
+        while time.monotonic() < deadline:
+            ready, _, _ = select.select([self.proc.stdout], [], [],
+                                        max(0.0, deadline - time.monotonic()))
+            line = self.proc.stdout.readline() if ready else ''
+            if line.startswith(word):
+                return
+            if not line.startswith('FIRM'):
+                break
+        self.stop()
+        raise RuntimeError(f'the operator process did not say {word} (said {line!r})')
+
+    def send_clock(self, sim, wall):
+        try:
+            self.proc.stdin.write(json.dumps({'clock': sim, 'wall': wall}) + '\n')
+            self.proc.stdin.flush()
+        except OSError:
+            pass
 
     def perform(self, plan, t0):
+        self.wait = None
         self.proc.stdin.write(json.dumps({'plan': asdict(plan), 't0': t0}) + '\n')
         self.proc.stdin.flush()
         self._expect('PLAN', 10.0)
+
+    def poll(self):
+        """Read what the operator reported (the wait for a firm grip, s) without blocking."""
+        while select.select([self.proc.stdout], [], [], 0)[0]:
+            line = self.proc.stdout.readline()
+            if not line:
+                return
+            if line.startswith('FIRM'):
+                self.wait = float(line.split()[1])
 
     def stop(self):
         if self.proc.poll() is None:
@@ -373,7 +503,8 @@ def _recorder_ready(graph):
     return True
 
 
-def start_pipeline(graph, links, out, storage, compression, sim_params, sim=True):
+def start_pipeline(graph, links, out, storage, compression, sim_params, sim=True,
+                   mapper_params=None):
     """Start drivers, mapper, simulator (teleoperation) and recorder on ``graph``."""
     glove, fob, grasp = (str(x) for x in links)
     cal = str(Path(graph.log_dir) / 'no_user_calibration.yaml')   # nominal calibration
@@ -381,7 +512,7 @@ def start_pipeline(graph, links, out, storage, compression, sim_params, sim=True
                 wait_topics=['/cyberglove/joint_states'])
     graph.start('fob_driver', params={'port': fob, 'format': 'position_quaternion'},
                 wait_topics=['/fob/pose'])
-    graph.start('hand_mapper', params={'calibration.file': cal},
+    graph.start('hand_mapper', params={'calibration.file': cal, **(mapper_params or {})},
                 wait_topics=['/hand_sim/joint_targets', '/hand_sim/palm_target'])
     if sim:
         graph.start('hand_sim', params=dict(sim_params),
@@ -390,11 +521,35 @@ def start_pipeline(graph, links, out, storage, compression, sim_params, sim=True
     graph.start('cybergrasp_driver', params={'port': grasp},
                 ros_args=['-r', '/cybergrasp/command:=/hand_sim/fingertip_forces'])
     graph.start('recorder', params={'output_dir': str(out), 'storage': storage,
-                                    'compression': compression, 'recover_on_start': False},
+                                    'compression': compression, 'recover_on_start': False,
+                                    'flush_period': 1.0},
                 wait_services=['/recorder/start', '/recorder/stop'])
 
 
-def record_one(graph, operator, plan, name, set_name, radius, mass, sim=True):
+class SimClock:
+    """The simulator's ``/clock`` as seen by the orchestrator, forwarded to the operator."""
+
+    def __init__(self, graph, operator):
+        from rclpy.qos import QoSProfile
+        from rosgraph_msgs.msg import Clock
+        self.sim = None
+        self.operator = operator
+        graph.node.create_subscription(Clock, '/clock', self._on_clock, QoSProfile(depth=10))
+        graph.node.create_timer(0.02, self._forward)
+
+    def _on_clock(self, msg):
+        self.sim = msg.clock.sec + msg.clock.nanosec * 1e-9
+
+    def _forward(self):
+        if self.sim is not None:
+            self.operator.send_clock(self.sim, time.time())
+
+    def now(self):
+        """Latest simulator time (s), or wall time without a simulator."""
+        return time.time() if self.sim is None else self.sim
+
+
+def record_one(graph, operator, clock, plan, name, set_name, radius, mass, sim=True):
     """Reset the world, let the operator perform ``plan``, record it as bag ``name``."""
     from diagnostic_msgs.msg import KeyValue
     from std_srvs.srv import Trigger
@@ -408,9 +563,12 @@ def record_one(graph, operator, plan, name, set_name, radius, mass, sim=True):
         res = graph.call(Trigger, '/hand_sim/reset', Trigger.Request())
         if not res.success:
             raise RuntimeError(f'hand_sim did not reset: {res.message}')
-    t0 = time.time() + LEAD_S
+    if not graph.spin_until(lambda: clock.sim is not None or not sim, 30):
+        raise RuntimeError('no /clock from hand_sim')
+    t0 = clock.now() + LEAD_S
     operator.perform(plan, t0)
-    graph.spin_until(lambda: time.time() >= t0 - 0.5, LEAD_S + 5)
+    patience = 60.0 + 20.0 * (LEAD_S + plan.duration + MAX_WAIT_S)   # a slow simulator
+    graph.spin_until(lambda: clock.now() >= t0 - 0.3, patience)
     meta = {'synthetic': 'true', 'set': set_name,
             'operator_model': 'graspil_ros.commands.record_demos.ScriptedOperator'}
     meta.update({f'plan.{k}': json.dumps(v) for k, v in asdict(plan).items()})
@@ -419,8 +577,14 @@ def record_one(graph, operator, plan, name, set_name, radius, mass, sim=True):
         object_mass=mass, metadata=[KeyValue(key=k, value=str(v)) for k, v in meta.items()]))
     if not res.success:
         raise RuntimeError(f'recorder: {res.message}')
-    end = t0 + plan.duration + 0.3
-    graph.spin_until(lambda: time.time() >= end, plan.duration + 10)
+    def finished():
+        operator.poll()
+        wait = MAX_WAIT_S if operator.wait is None else operator.wait
+        return clock.now() >= t0 + plan.duration + wait + 0.2
+
+    if not graph.spin_until(finished, patience):
+        raise RuntimeError(f'the simulator clock did not reach the end of {name} within '
+                           f'{patience:.0f} s')
     stop = graph.call(StopRecording, '/recorder/stop', StopRecording.Request())
     if not stop.success:
         raise RuntimeError(f'recorder: {stop.message}')
@@ -435,12 +599,22 @@ def record_sets(out, plans, logs, storage='mcap', compression='zstd', sim_params
     out = Path(out)
     links_dir = Path(tempfile.mkdtemp(prefix='graspil_ptys_'))
     links = [links_dir / 'glove.tty', links_dir / 'fob.tty', links_dir / 'grasp.tty']
-    operator = _Operator(operator_command or [sys.executable, '-m', __name__, '--operator'],
-                         links)
+    import yaml
+
+    from graspil_ros.ros.launch import config_file
+    mapping = yaml.safe_load(config_file('hand_mapper').read_text())[
+        'hand_mapper']['ros__parameters']['mapping']
+    geometry = grasp_geometry(object_radius, mapping)
+    command = operator_command or [sys.executable, '-m', __name__, '--operator']
+    operator = _Operator(command, links + [json.dumps(
+        {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in geometry.items()})])
     results = {}
     try:
         with Graph(log_dir=logs) as graph:
-            start_pipeline(graph, links, out, storage, compression, sim_params or {}, sim)
+            clock = SimClock(graph, operator)
+            start_pipeline(graph, links, out, storage, compression,
+                           {**SIM_PARAMS, **(sim_params or {})}, sim,
+                           mapper_ranges(mapping, geometry))
             if not graph.spin_until(lambda: _recorder_ready(graph) or not sim, 30):
                 raise RuntimeError('the recorder did not subscribe to every demonstration '
                                    f'topic {list(RECORDED)}')
@@ -453,8 +627,8 @@ def record_sets(out, plans, logs, storage='mcap', compression='zstd', sim_params
                              f'{plan.squeeze_n:.2f} N, closure {plan.closure:.2f}, tremor '
                              f'{plan.tremor_rad * 1000:.1f} mrad')
                     results.setdefault(set_name, []).append(record_one(
-                        graph, operator, plan, name, set_name, object_radius, object_mass,
-                        sim))
+                        graph, operator, clock, plan, name, set_name, object_radius,
+                        object_mass, sim))
     finally:
         operator.stop()
         shutil.rmtree(links_dir, ignore_errors=True)
