@@ -368,3 +368,23 @@ def test_long_sequences_stay_finite():
     model = SkillModel(n_states=11, align='none', n_iter=8, tol=0).fit(table1_demos(1000.0))
     assert np.all(np.isfinite(model.history_))
     assert np.all(np.diff(model.history_) >= -1e-9 * np.abs(model.history_[:-1]))
+
+
+def test_blas_threads_are_restored():
+    from graspil_ros.learning.threads import blas_threads, get_blas_threads
+    before = get_blas_threads()
+    with blas_threads(1):
+        assert all(n == 1 for n in get_blas_threads())
+    assert get_blas_threads() == before
+
+
+def test_score_bic_and_trajectory(table1_models):
+    model = table1_models['none']
+    demos = table1_demos()
+    assert model.score(demos) == pytest.approx(model.log_likelihood_, rel=1e-9)
+    assert model.bic(demos) > -2 * model.log_likelihood_
+    t, x, var = model.trajectory(rate=50.0, smoothing=2.0)
+    assert t[0] == 0.0 and t[-1] == pytest.approx(model.duration_) and len(t) == 201
+    assert np.allclose(x, model.predict(t, 2.0)) and np.all(var >= 0)
+    with pytest.raises(ValueError, match='dimensions'):
+        model.score([np.column_stack([t, t, t])])
