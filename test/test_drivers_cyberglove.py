@@ -4,6 +4,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 import numpy as np
 import pytest
 from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
 import yaml
 
 from graspil_ros.devices.cyberglove import SENSORS_22
@@ -86,6 +87,12 @@ def test_polls_with_status_byte_and_reloads_calibration(ros_graph, tmp_path):
             lambda: (d := diag_values(diags, 'CyberGlove')) and 'wrist_button' in d[2], 10)
         level, _, values = diag_values(diags, 'CyberGlove')
         assert values['resyncs'] == '0' and values['errors'] == '0'
+        res = ros_graph.call(Trigger, '/cyberglove_driver/reconnect', Trigger.Request())
+        assert res.success and 'glove.tty' in res.message
+        assert ros_graph.spin_until(
+            lambda: (d := diag_values(diags, 'CyberGlove')) and d[2]['connects'] == '2', 10)
+        n = len(cal)
+        assert ros_graph.spin_until(lambda: len(cal) > n + 5, 10)   # polling again
         # a per-user calibration appears: every joint reads gain 0, offset 0.5
         user = {'sensors': {s: {'gain': 0.0, 'offset': 0.5} for s in SENSORS_22}}
         (tmp_path / 'user_cal.yaml').write_text(yaml.safe_dump(user))

@@ -51,6 +51,7 @@ class DeviceRunner:
         self.state = RunnerState()
         self.records = deque(maxlen=10000)
         self._stop = threading.Event()
+        self._reconnect = threading.Event()
         self._thread = None
 
     def log(self, level, text):
@@ -78,6 +79,11 @@ class DeviceRunner:
             except (TransportError, OSError):
                 pass
         self.link.close()
+
+    def request_reconnect(self):
+        """Close the link and connect (and configure) again, from the reader thread."""
+        self.state.finished = False
+        self._reconnect.set()
 
     def drain(self):
         """Return and remove the queued ``(arrival_time, record)`` pairs."""
@@ -130,6 +136,12 @@ class DeviceRunner:
         self._set_priority()
         st = self.state
         while not self._stop.is_set():
+            if self._reconnect.is_set():
+                self._reconnect.clear()
+                if self.link.is_open:
+                    self.link.close()
+                    st.connected = False
+                    self.log('info', 'reconnecting on request')
             if not self.link.is_open:
                 if st.finished:
                     self._stop.wait(0.2)

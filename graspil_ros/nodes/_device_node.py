@@ -1,12 +1,14 @@
 """What the three device driver nodes share (a private module, not a node).
 
-Transport parameters, the reader thread's hand-off to the executor (a guard condition) and
-the /diagnostics report.
+Transport parameters, the reader thread's hand-off to the executor (a guard condition),
+the /diagnostics report and the ``~/reconnect`` service (std_srvs/Trigger: close the port,
+open it again and configure the device, e.g. after power-cycling it).
 """
 
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from std_srvs.srv import Trigger
 
 from graspil_ros.devices.runner import DeviceRunner
 from graspil_ros.devices.transports import KINDS, TransportConfig
@@ -74,7 +76,15 @@ class DeviceNodeMixin:
         self._diag_last = (time.monotonic(), link.stats())
         self.extra_diagnostics = {}
         self.create_timer(p.diagnostics_period, self._publish_diagnostics)
+        self.create_service(Trigger, '~/reconnect', self._on_reconnect)
         self.runner.start()
+
+    def _on_reconnect(self, request, response):
+        self.runner.request_reconnect()
+        response.success = True
+        response.message = (f'reconnecting to {self.link.config.describe()} (watch '
+                            f'/diagnostics: connects counts up once it is back)')
+        return response
 
     def _log_from_thread(self, level, text):
         # one call site per severity: rclpy refuses a severity change at one call site
