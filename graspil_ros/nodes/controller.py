@@ -25,14 +25,17 @@ hand is held (the last command is repeated) or zeroed (``watchdog_action``); aft
 
 import math
 from pathlib import Path
+import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseStamped
 import numpy as np
+import rclpy
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.serialization import serialize_message
-from rclpy.task import Future
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
@@ -55,14 +58,14 @@ PARAMS = [
     Param('model_directory', 'models', 'where model names are looked up (<dir>/<name>.npz)'),
     Param('bag_directory', 'reproductions', 'where the bag of every reproduction is written'),
     Param('record', True, 'write a bag of every reproduction'),
-    Param('kp', 4.0, 'PD K_p of the thumb and index joints, N m/rad', low=0.0, high=100.0),
-    Param('kd', 0.04, 'PD K_d of the thumb and index joints, N m s/rad', low=0.0, high=10.0),
-    Param('kp_rest', 2.0, 'PD K_p of the other fingers (rest posture), N m/rad', low=0.0,
+    Param('kp', 3.0, 'PD K_p of the thumb and index joints, N m/rad', low=0.0, high=100.0),
+    Param('kd', 0.008, 'PD K_d of the thumb and index joints, N m s/rad', low=0.0, high=10.0),
+    Param('kp_rest', 1.5, 'PD K_p of the other fingers (rest posture), N m/rad', low=0.0,
           high=100.0),
-    Param('kd_rest', 0.03, 'PD K_d of the other fingers, N m s/rad', low=0.0, high=10.0),
-    Param('force_gain', 1.0, 'proportional gain on the internal-force error', low=0.0,
+    Param('kd_rest', 0.008, 'PD K_d of the other fingers, N m s/rad', low=0.0, high=10.0),
+    Param('force_gain', 0.5, 'proportional gain on the internal-force error', low=0.0,
           high=100.0),
-    Param('ki', 40.0, 'integral gain of equation (5), 1/s', low=0.0, high=10000.0),
+    Param('ki', 20.0, 'integral gain of equation (5), 1/s', low=0.0, high=10000.0),
     Param('integral_limit', 0.5, 'anti-windup clamp of the force integral, N s', low=1e-6,
           high=100.0),
     Param('torque_limits', [0.0], 'motor torque limits (9, ACTUATORS order), N m; [0.0] = '
@@ -130,15 +133,15 @@ class Controller(Node):
         self.create_subscription(ContactState, f'{ns}/contacts', self._on_contacts,
                                  qos.RELIABLE)
         self.create_subscription(GraspTension, f'{ns}/tension', self._on_tension, qos.RELIABLE)
-        self.cli_reset = self.create_client(Trigger, f'{ns}/reset')
-        self.cli_object = self.create_client(SetObject, f'{ns}/set_object')
-        self.create_service(Reproduce, '~/reproduce', self._srv_reproduce)
+        self._busy_lock = threading.Lock()
+        self.service_thread = ServiceThread(self, ns)
         self.create_timer(1.0 / p.rate, self._tick)
         self.create_timer(p.diagnostics_period, self._publish_diagnostics)
         self._index = None
         self.q = self.qd = None
         self.joint_wall = None
         self.joint_stamp = None
+        self.joint_count = 0
         self.palm = None
         self.object_position = None
         self.contacts = None
@@ -174,6 +177,7 @@ class Controller(Node):
         self.q, self.qd = pos[self._index], vel[self._index]
         self.joint_wall = time.monotonic()
         self.joint_stamp = _stamp(msg)
+        self.joint_count += 1
         self._record('joint_states', msg)
         if self.session is not None:
             self.session.on_state(self._state(), self.joint_stamp)
@@ -281,132 +285,95 @@ class Controller(Node):
         self.session = None
         s.close(self.periods)
         self.periods = []
-        if s.future is not None and not s.future.done():
-            s.future.set_result(True)
+        if s.event is not None:
+            s.event.set()
 
     # -- the service ------------------------------------------------------------------
-    async def _srv_reproduce(self, request, response):
+    def _srv_reproduce(self, request, response):
+        """Run one reproduction (this runs on the service thread, see ServiceThread)."""
         response.success = False
         response.max_sigma = response.mean_sigma = response.contact_dt = math.nan
         response.bag_path = ''
-        if self.busy:
-            response.message = ('another reproduction is running; wait for it to finish '
-                                'and call again')
-            return response
+        with self._busy_lock:
+            if self.busy:
+                response.message = ('another reproduction is running; wait for it to finish '
+                                    'and call again')
+                return response
+            self.busy = True
+        try:
+            self._reproduce(request, response)
+        except Exception as error:  # noqa: BLE001 - answer the caller, keep the node up
+            self.get_logger().error(f'reproduction failed: {error!r}')
+            response.success = False
+            response.message = f'internal error: {error!r}'
+            self.session = None
+        finally:
+            self.busy = False
+        return response
+
+    def _reproduce(self, request, response):
         for name in ('object_radius', 'object_mass'):
             v = getattr(request, name)
             if not (math.isfinite(v) and v > 0):
                 response.message = f'{name} must be a finite number > 0, got {v}'
-                return response
+                return
         if not (math.isfinite(request.smoothing) and request.smoothing >= 0):
-            response.message = f'smoothing must be >= 0 (0 = model default), got ' \
-                               f'{request.smoothing}'
-            return response
-        self.busy = True
+            response.message = ('smoothing must be >= 0 (0 = the model default), got '
+                                f'{request.smoothing}')
+            return
         try:
-            try:
-                model, path = resolve_model(request.model, self.p.model_directory)
-            except (FileNotFoundError, ValueError) as error:
-                response.message = str(error)
-                return response
-            mode = 'position'
-            if request.force_control:
-                names = list(model.dimension_names_)
-                mode = ('tension' if 'sigma' in names else
-                        'fingertip_forces' if 'force_thumb' in names else None)
-                if mode is None:
-                    response.message = (f'model {request.model!r} learned motion only '
-                                        '(kinematic); it cannot run with force_control=true')
-                    return response
-            ok, text = await self._prepare_sim(request)
-            if not ok:
-                response.message = text
-                return response
-            self.joint_wall = None
-            self._last_tick = None
-            t_wait = time.monotonic()
-            while self.joint_wall is None and time.monotonic() - t_wait < self.p.service_timeout:
-                await self._sleep(0.01)
-            if self.joint_wall is None:
-                response.message = f'no joint state from {self.ns} after the reset'
-                return response
-            session = ReproductionSession(
-                model, path, request, mode, GraspController, self.kin, self.gains,
-                self.metric_params, approach_time=self.p.approach_time,
-                hold_time=self.p.hold_time, start_state=self._state(),
-                start_stamp=self.joint_stamp, object_friction=self.p.object_friction)
-            if self.p.record:
-                error = session.open_bag(Path(self.p.bag_directory), self.ns, _BAG_TOPICS)
-                if error:
-                    self.get_logger().warning(f'no bag of this reproduction: {error}')
-            session.future = Future()
-            self.periods = []
-            self.session = session
-            self.get_logger().info(
-                f'reproducing {path.name} ({mode}) on r = {request.object_radius} m, '
-                f'm = {request.object_mass} kg')
-            await session.future
-            result = session.result
-            response.success = bool(result['success'])
-            response.message = result['message']
-            response.max_sigma = float(result['max_sigma'])
-            response.mean_sigma = float(result['mean_sigma'])
-            response.contact_dt = float(result['contact_dt'])
-            response.bag_path = result['bag_path']
-            self.get_logger().info(f'reproduction done: {response.message}')
-            return response
-        finally:
-            self.busy = False
-
-    async def _prepare_sim(self, request):
-        """Set the object and reset the simulator; return (ok, message)."""
-        for client in (self.cli_object, self.cli_reset):
-            if not client.wait_for_service(timeout_sec=0.0):
-                t0 = time.monotonic()
-                while not client.service_is_ready():
-                    if time.monotonic() - t0 > self.p.service_timeout:
-                        return False, (f'simulator service {client.srv_name} is not available;'
-                                       ' start hand_sim')
-                    await self._sleep(0.05)
-        req = SetObject.Request()
-        req.radius = float(request.object_radius)
-        req.mass = float(request.object_mass)
-        req.stiffness = 0.0
-        req.friction = float(self.p.object_friction)
-        res = await self._call(self.cli_object, req)
-        if res is None:
-            return False, f'{self.cli_object.srv_name} did not answer'
-        if not res.success:
-            return False, f'the simulator refused the object: {res.message}'
-        res = await self._call(self.cli_reset, Trigger.Request())
-        if res is None or not res.success:
-            return False, f'{self.cli_reset.srv_name} failed'
-        return True, ''
-
-    async def _call(self, client, request):
-        future = client.call_async(request)
-        t0 = time.monotonic()
-        while not future.done():
-            if time.monotonic() - t0 > self.p.service_timeout:
-                client.remove_pending_request(future)
-                return None
-            await self._sleep(0.01)
-        return future.result()
-
-    async def _sleep(self, seconds):
-        """Yield to the executor for about ``seconds`` (a one-shot timer future)."""
-        future = Future()
-        timer = None
-
-        def fire():
-            timer.cancel()
-            if not future.done():
-                future.set_result(True)
-        timer = self.create_timer(seconds, fire)
-        try:
-            await future
-        finally:
-            self.destroy_timer(timer)
+            model, path = resolve_model(request.model, self.p.model_directory)
+        except (FileNotFoundError, ValueError) as error:
+            response.message = str(error)
+            return
+        mode = 'position'
+        if request.force_control:
+            names = list(model.dimension_names_)
+            mode = ('tension' if 'sigma' in names else
+                    'fingertip_forces' if 'force_thumb' in names else None)
+            if mode is None:
+                response.message = (f'model {request.model!r} learned motion only '
+                                    '(kinematic); call with force_control=false')
+                return
+        ok, text = self.service_thread.prepare_sim(request, self.p.object_friction,
+                                             self.p.service_timeout)
+        if not ok:
+            response.message = text
+            return
+        # states published before the reset may still be in flight: wait for 10 new ones
+        count = self.joint_count
+        if not _wait(lambda: self.joint_count >= count + 10 and self.palm is not None,
+                     self.p.service_timeout):
+            response.message = f'no joint state from {self.ns} after the reset'
+            return
+        session = ReproductionSession(
+            model, path, request, mode, GraspController, self.kin, self.gains,
+            self.metric_params, approach_time=self.p.approach_time,
+            hold_time=self.p.hold_time, start_state=self._state(),
+            start_stamp=self.joint_stamp, object_friction=self.p.object_friction)
+        if self.p.record:
+            error = session.open_bag(Path(self.p.bag_directory), self.ns, _BAG_TOPICS)
+            if error:
+                self.get_logger().warning(f'no bag of this reproduction: {error}')
+        session.event = threading.Event()
+        self.periods = []
+        self._last_tick = None
+        self.get_logger().info(f'reproducing {path.name} ({mode}) on r = '
+                               f'{request.object_radius} m, m = {request.object_mass} kg')
+        self.session = session
+        limit = session.end_time + session.approach_time + 30.0 + self.p.abort_after
+        if not session.event.wait(limit):
+            session.abort(f'no end after {limit:.0f} s')
+            self.session = None
+            session.close(self.periods)
+        result = session.result
+        response.success = bool(result['success'])
+        response.message = result['message']
+        response.max_sigma = float(result['max_sigma'])
+        response.mean_sigma = float(result['mean_sigma'])
+        response.contact_dt = float(result['contact_dt'])
+        response.bag_path = result['bag_path']
+        self.get_logger().info(f'reproduction done: {response.message}')
 
     # -- diagnostics ------------------------------------------------------------------
     def _publish_diagnostics(self):
@@ -426,9 +393,88 @@ class Controller(Node):
         self.pub_diag.publish(msg)
 
     def close(self):
-        """Stop commanding (zero torques once) at shutdown."""
+        """Stop commanding (zero torques once) and the service thread at shutdown."""
         if self.session is not None:
             self._publish(np.zeros(len(ACTUATORS)), None)
+        self.service_thread.stop()
+
+
+def _wait(condition, timeout, poll=0.002):
+    """Block (this thread only) until ``condition()``; return False on timeout."""
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(poll)
+    return True
+
+
+class ServiceThread:
+    """``~/reproduce`` and the simulator clients on their own node, executor and thread.
+
+    A reproduction takes seconds. rclpy's SingleThreadedExecutor re-runs a pending
+    coroutine callback before anything else, so an ``async`` service would starve the 1 kHz
+    timer; and the MultiThreadedExecutor collapses next to 1 kHz subscriptions (platform
+    notes). So the 1 kHz loop keeps the main node and its single-threaded executor, and the
+    service lives on a second node (no high-rate subscriptions) spun by a small
+    MultiThreadedExecutor in a daemon thread: its callback blocks until the loop has run
+    the reproduction, and a second request meanwhile is answered "busy" at once.
+    """
+
+    def __init__(self, owner, ns):
+        name = owner.get_fully_qualified_name().rstrip('/')
+        self.node = rclpy.create_node(f'{owner.get_name()}_services',
+                                      context=owner.context)
+        group = ReentrantCallbackGroup()
+        self.cli_reset = self.node.create_client(Trigger, f'{ns}/reset', callback_group=group)
+        self.cli_object = self.node.create_client(SetObject, f'{ns}/set_object',
+                                                  callback_group=group)
+        self.node.create_service(Reproduce, f'{name}/reproduce', owner._srv_reproduce,
+                                 callback_group=group)
+        self.executor = MultiThreadedExecutor(num_threads=3, context=owner.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self._spin, daemon=True,
+                                       name='controller-services')
+        self.thread.start()
+
+    def _spin(self):
+        try:
+            self.executor.spin()
+        except Exception:  # noqa: BLE001 - context shut down under us
+            pass
+
+    def call(self, client, request, timeout):
+        """Call a simulator service from the service thread; None on timeout."""
+        if not _wait(client.service_is_ready, timeout, 0.01):
+            return None
+        future = client.call_async(request)
+        if not _wait(future.done, timeout):
+            client.remove_pending_request(future)
+            return None
+        return future.result()
+
+    def prepare_sim(self, request, friction, timeout):
+        """Set the object and reset the simulator; return (ok, message)."""
+        req = SetObject.Request()
+        req.radius = float(request.object_radius)
+        req.mass = float(request.object_mass)
+        req.stiffness = 0.0
+        req.friction = float(friction)
+        res = self.call(self.cli_object, req, timeout)
+        if res is None:
+            return False, (f'simulator service {self.cli_object.srv_name} is not available '
+                           'or did not answer; start hand_sim')
+        if not res.success:
+            return False, f'the simulator refused the object: {res.message}'
+        res = self.call(self.cli_reset, Trigger.Request(), timeout)
+        if res is None or not res.success:
+            return False, f'simulator service {self.cli_reset.srv_name} failed'
+        return True, ''
+
+    def stop(self):
+        """Stop the executor thread and destroy the service node."""
+        self.executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
 
 
 def main(args=None):

@@ -38,16 +38,17 @@ REST_POSTURE = {'middle_mcp': 0.1, 'middle_pip': 0.1, 'ring_flexion': 0.1,
 class ControllerParams:
     """Gains and limits of the reproduction controller (SI units)."""
 
-    kp: float = 4.0                  # N m/rad, joints of thumb and index
-    kd: float = 0.04                 # N m s/rad
-    kp_rest: float = 2.0             # N m/rad, joints of the other fingers
-    kd_rest: float = 0.03
-    force_gain: float = 1.0          # proportional gain on the internal-force error
-    ki: float = 40.0                 # 1/s, the integral gain of equation (5)
+    kp: float = 3.0                  # N m/rad, joints of thumb and index
+    kd: float = 0.008                # N m s/rad (low: stable with 1-2 ms of DDS delay)
+    kp_rest: float = 1.5             # N m/rad, joints of the other fingers
+    kd_rest: float = 0.008
+    force_gain: float = 0.5          # proportional gain on the internal-force error
+    ki: float = 20.0                 # 1/s, the integral gain of equation (5)
     integral_limit: float = 0.5      # N s, anti-windup clamp of each integral component
     torque_limits: tuple = None      # N m per actuator; None = the hand's motor limits
     rest_posture: dict = field(default_factory=lambda: dict(REST_POSTURE))
     max_dt: float = 0.02             # s, a longer measured period is clamped
+    predict: float = 0.0             # s, joint positions are extrapolated by qd * predict
 
     def check(self):
         """Return an error text saying what to change, or None."""
@@ -154,15 +155,22 @@ class GraspController:
                                              state.palm_orientation) for f in GRASP_FINGERS]
         return np.array([o[0] for o in out]), np.array([o[1] for o in out])
 
-    def step(self, t, dt, state):
-        """Return the :class:`Command` at trajectory time ``t`` after a period ``dt`` (s)."""
+    def step(self, t, dt, state, predict=None):
+        """Return the :class:`Command` at trajectory time ``t`` after a period ``dt`` (s).
+
+        ``predict`` (s, default ``params.predict``): the state's age when the command will
+        act; the PD law uses ``q + qd * predict`` (latency compensation for a controller in
+        another process than the simulator).
+        """
         traj = self.trajectory
+        lead = self.params.predict if predict is None else float(predict)
         value, rate = traj.sampler.sample(t)
         a_d = self.a_rest.copy()
         a_d[self.grasp_idx] = value[traj.joint_columns]
         ad_dot = np.zeros(len(ACTUATORS))
         ad_dot[self.grasp_idx] = rate[traj.joint_columns]
-        tau_p_joint = self.pd.torques(self.C @ a_d, self.C @ ad_dot, state.q, state.qd)
+        q = state.q if lead <= 0 else state.q + state.qd * lead
+        tau_p_joint = self.pd.torques(self.C @ a_d, self.C @ ad_dot, q, state.qd)
         force_d = np.zeros(2)
         tau_f_joint = None
         e12 = np.zeros(3)

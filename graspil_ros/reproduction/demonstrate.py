@@ -106,6 +106,14 @@ class Operator:
                    lift_height=float(rng.uniform(0.075, 0.085)),
                    offset=tuple(rng.normal(0.0, 0.001, 3)))
 
+    @classmethod
+    def quick(cls, rng, scale=0.6):
+        """Return a varied operator whose phases are ``scale`` times as long (tests)."""
+        op = cls.random(rng)
+        op.reach, op.grasp, op.lift = op.reach * scale, op.grasp * scale, op.lift * scale
+        op.hold = op.hold * scale
+        return op
+
     @property
     def duration(self):
         """Demonstration length, s."""
@@ -216,11 +224,12 @@ def succeeded(record, lift=0.02):
             and float(np.mean(record['sigma'][-10:])) > 0.5)
 
 
-def demonstrations(n=4, seed=0, obj=None, progress=None, max_tries=3):
+def demonstrations(n=4, seed=0, obj=None, progress=None, max_tries=3, scale=1.0):
     """Record ``n`` successful varied demonstrations on ``obj``; return their records.
 
     A demonstration that dropped the sphere is discarded and tried again with another
     operator (as a human demonstrator would redo it), at most ``max_tries * n`` attempts.
+    ``scale`` < 1 makes every phase shorter (quick demonstrations for tests).
     """
     rng = np.random.default_rng(seed)
     obj = obj or ObjectParams()
@@ -232,7 +241,8 @@ def demonstrations(n=4, seed=0, obj=None, progress=None, max_tries=3):
             if attempts > max_tries * n:
                 raise RuntimeError(f'only {len(records)} of {attempts - 1} scripted '
                                    'demonstrations lifted the sphere')
-            rec = demonstrate(Operator.random(rng), obj, world)
+            op = Operator.random(rng) if scale == 1.0 else Operator.quick(rng, scale)
+            rec = demonstrate(op, obj, world)
             ok = succeeded(rec)
             if progress:
                 progress(f'demonstration attempt {attempts}: {rec["t"][-1]:.2f} s, hold sigma '

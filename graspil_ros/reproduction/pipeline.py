@@ -54,8 +54,12 @@ class Demonstrations:
         return f'{self.source} demonstrations ({self.detail})'
 
 
-def demonstration_vectors(source='auto', bags_dir='bags', n=4, seed=0, progress=None):
-    """Return :class:`Demonstrations` from ``source`` (see the module docstring)."""
+def demonstration_vectors(source='auto', bags_dir='bags', n=4, seed=0, progress=None,
+                          scale=1.0):
+    """Return :class:`Demonstrations` from ``source`` (see the module docstring).
+
+    ``scale`` < 1 shortens the simulated demonstrations' phases (quick runs, tests).
+    """
     if source not in SOURCES:
         raise ValueError(f'unknown demonstration source {source!r}; use one of {list(SOURCES)}')
     say = progress or (lambda text: None)
@@ -79,7 +83,7 @@ def demonstration_vectors(source='auto', bags_dir='bags', n=4, seed=0, progress=
                     for v in variations]
         return Demonstrations('synthetic', f'{n} analytic profiles, seed {seed}', synth)
     say(f'recording {n} scripted demonstrations in the simulator')
-    records = demonstrate.demonstrations(n=n, seed=seed, progress=say)
+    records = demonstrate.demonstrations(n=n, seed=seed, progress=say, scale=scale)
     vectors = {m: [demonstrate.learned_vector(r, m) for r in records]
                for m in ('kinematic', 'tension', 'fingertip_forces')}
     return Demonstrations('simulated', f'{n} scripted demonstrations in the simulator, '

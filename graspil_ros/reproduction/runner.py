@@ -90,12 +90,14 @@ def hand_state(world, controller=None):
 
 
 def reproduce(trajectory, obj, mode='tension', params=None, hold=1.5, world=None,
-              metric_params=None, record_every=1, progress=None):
+              metric_params=None, record_every=1, progress=None, delay=0):
     """Reproduce ``trajectory`` on sphere ``obj``; return a :class:`Reproduction`.
 
     ``mode``: ``position`` (force control off), ``tension`` or ``fingertip_forces``.
     ``world``: a World to reuse (its object is replaced by ``obj``); else a new one is
-    made and closed. ``progress(fraction)`` is called about 10 times.
+    made and closed. ``progress(fraction)`` is called about 10 times. ``delay``: control
+    periods between the state a command is computed from and the step it is applied to
+    (0 = none; a distributed controller sees 1-3).
     """
     err = obj.check()
     if err:
@@ -114,9 +116,15 @@ def reproduce(trajectory, obj, mode='tension', params=None, hold=1.5, world=None
         n = int(round((trajectory.duration + hold) / world.dt))
         diverged = ''
         t_prev = world.time
+        pending = []
         start = time.perf_counter()
+        k = -1
         for k in range(n):
-            state = hand_state(world)
+            try:
+                state = hand_state(world)
+            except SimulationDiverged as error:
+                diverged = error.reason
+                break
             t = world.time
             cmd = ctl.step(t, t - t_prev if k else world.dt, state)
             t_prev = t
@@ -132,6 +140,9 @@ def reproduce(trajectory, obj, mode='tension', params=None, hold=1.5, world=None
                 log.normal_force.append((cs[_FI[0]].normal_force, cs[_FI[1]].normal_force))
                 log.u.append(cmd.u)
                 log.saturated.append(cmd.saturated)
+            pending.append(cmd)
+            if len(pending) > delay:
+                cmd = pending.pop(0)
             world.set_palm_target(tuple(cmd.palm_position), tuple(cmd.palm_orientation))
             try:
                 world.step(cmd.u.tolist())

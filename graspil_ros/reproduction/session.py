@@ -110,7 +110,7 @@ class ReproductionSession:
         self.aborted = ''
         self.bag = None
         self.bag_error = ''
-        self.future = None
+        self.event = None
         self.result = None
         self._last_logged = None
         self._object = None
