@@ -1,8 +1,10 @@
 """The hand-and-sphere world: PyBullet multibody dynamics plus haptic contact rendering.
 
-One :class:`World` owns one PyBullet DIRECT client with a ground plane, the hand (URDF from
-:mod:`graspil_ros.hand.urdf`, a floating base held by a fixed constraint that follows the
-palm target, the 11 passive joints tied to their masters by gear constraints) and a sphere.
+One :class:`World` owns one PyBullet DIRECT client with a ground plane, the hand and a sphere.
+The hand is a free palm body that a fixed constraint pulls to the palm (tracker) target, and
+five fixed-base finger multibodies (URDF from :func:`graspil_ros.hand.urdf.finger_urdf`)
+whose bases follow the palm every step; the 11 passive joints are tied to their masters by
+gear constraints (a ratio of 0 by a position motor).
 PyBullet's own collisions are switched off: every fingertip-sphere force comes from the
 god-object proxies and the sphere-ground force from the single-point spring-damper of
 :mod:`graspil_ros.sim.haptics`, applied to both bodies every step. Finger dynamics,
