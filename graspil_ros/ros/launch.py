@@ -117,8 +117,9 @@ class NodeProcess:
         return self.popen.poll() is None
 
     def log(self):
-        """Everything the process printed so far."""
-        self._log.flush()
+        """Everything the process printed so far (also after :meth:`stop`)."""
+        if not self._log.closed:
+            self._log.flush()
         return self.log_path.read_text(errors='replace')
 
     def kill(self, sig=signal.SIGKILL):
