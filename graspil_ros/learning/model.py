@@ -104,6 +104,10 @@ def _joint_gaussians(points, gamma, reg_covar):
     scale = hmm.covariance_scale(points[:, 1:])
     span = np.ptp(points[:, 0])
     weight = gamma.sum(axis=0)
+    empty = np.flatnonzero(weight < 1e-6 * max(weight.sum(), 1.0) / K)
+    if len(empty):
+        raise ValueError(f'{K} states are more than the data supports: state {empty[0]} '
+                         'received no samples; use fewer states')
     for k in range(K):
         g = gamma[:, k]
         mu = g @ points / weight[k]

@@ -53,10 +53,17 @@ def select_bic(demos, states, fit, progress=None):
     D = demos[0].shape[1] - 1
     scores = {}
     for K in states:
-        fitted = fit(demos, K)
+        try:
+            fitted = fit(demos, K)
+        except ValueError as error:
+            if progress:
+                progress(f'BIC: {K} states skipped ({error})')
+            continue
         scores[K] = float(bic(fitted.log_likelihood, K, D, n))
         if progress:
             progress(f'BIC: {K} states -> {scores[K]:.1f}')
+    if not scores:
+        raise ValueError(f'no candidate number of states in {list(states)} fits the data')
     return min(scores, key=scores.get), scores
 
 
@@ -75,7 +82,11 @@ def select_cv(demos, states, fit, smoothing=1.0, progress=None):
             if K > max_states(rest):
                 errors = None
                 break
-            fitted = fit(rest, K)
+            try:
+                fitted = fit(rest, K)
+            except ValueError:
+                errors = None
+                break
             x = fitted.predict(held[:, 0], smoothing)
             errors.append(np.sqrt(np.mean(((x - held[:, 1:]) / scale) ** 2)))
         if errors is None:
