@@ -50,11 +50,15 @@ SETS = (('paper', 4), ('set10', 10))
 MAX_WAIT_S = 2.0      # longest the operator waits for a firm grip before lifting
 OBJECT_RADIUS = 0.04
 OBJECT_MASS = 0.24
-#: hand_sim parameters of the demonstrations: 40 Hz state topics keep the 14 bags under
+#: hand_sim parameters of the demonstrations: 30 Hz state topics keep the 14 bags under
 #: 5 MB; at most 5 physics steps per timer tick, so that on a loaded machine the
 #: simulator runs slower than real time (the operator follows its clock) instead of
-#: stepping 50 ms at a time against a stale palm target, which shakes the sphere loose.
-SIM_PARAMS = {'state_rate': 40.0, 'marker_rate': 0.0, 'max_catch_up': 5}
+#: stepping 50 ms at a time against a stale palm target, which shakes the sphere loose;
+#: position gains (equation (4), the only control during demonstrations) twice the
+#: simulator's defaults, stiff enough to carry the sphere with the grip the operator feels.
+SIM_PARAMS = {'state_rate': 30.0, 'marker_rate': 0.0, 'max_catch_up': 5,
+              'position.kp': [3.0, 4.0, 3.0, 3.0, 1.2, 3.0, 1.2, 3.0, 2.0],
+              'position.kd': [0.02, 0.04, 0.03, 0.035, 0.014, 0.035, 0.014, 0.04, 0.03]}
 
 
 # -- the operator model (no ROS) ---------------------------------------------------------------

@@ -1,0 +1,111 @@
+"""The scripted operator of ``graspil record-demos`` and, slow, one demonstration end to end."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from graspil_ros.commands.record_demos import (
+    grasp_geometry,
+    mapper_ranges,
+    MAX_WAIT_S,
+    sample_plan,
+    ScriptedOperator,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+MAPPING = yaml.safe_load((ROOT / 'config' / 'hand_mapper.yaml').read_text())[
+    'hand_mapper']['ros__parameters']['mapping']
+
+
+def test_plans_vary_within_their_ranges_and_are_reproducible():
+    rng = np.random.default_rng(3)
+    plans = [sample_plan(rng, i) for i in range(50)]
+    again = [sample_plan(np.random.default_rng(3), 0)]
+    assert again[0] == plans[0]
+    for field, low, high in (('reach_s', 1.5, 2.6), ('lift_s', 1.9, 3.2),
+                             ('squeeze_n', 2.6, 3.6), ('tremor_hz', 8.0, 12.0),
+                             ('closure', 0.9, 1.1), ('lift_height', 0.06, 0.10)):
+        values = np.array([getattr(p, field) for p in plans])
+        assert values.min() >= low and values.max() <= high, field
+        assert values.std() > 0.02 * (high - low), f'{field} does not vary'
+
+
+@pytest.fixture(scope='module')
+def geo():
+    return grasp_geometry(0.04, MAPPING)       # inverse kinematics: compute it once
+
+
+def test_geometry_maps_back_through_the_mapper(geo):
+    overrides = mapper_ranges(MAPPING, geo)
+    for name, rule in MAPPING.items():
+        for posture in ('open', 'closed'):
+            value = sum(w * geo[posture][s] for s, w in zip(rule['sensors'], rule['weights']))
+            low = overrides.get(f'mapping.{name}.low', rule['low'])
+            high = overrides.get(f'mapping.{name}.high', rule['high'])
+            assert low <= value <= high, (name, posture, value)
+    assert geo['palm'][2] > 0.04         # above the sphere's centre
+
+
+class Clock:
+    def __init__(self):
+        self.t = 0.0
+
+
+def test_operator_waits_for_a_firm_grip_and_only_tightens(geo):
+    clock = Clock()
+    felt = [0.0, 0.0]
+    op = ScriptedOperator(geo, felt=lambda: felt)
+    op.now = lambda: clock.t
+    plan = sample_plan(np.random.default_rng(1), 1)
+    firm = []
+    op.on_firm = firm.append
+    op.set_plan(plan, 1.0)
+    trace, palm_z = [], []
+    for k in range(int((1.0 + plan.duration + MAX_WAIT_S + 1.0) * 100)):
+        clock.t = k / 100.0
+        t = clock.t - 1.0
+        # contact 0.5 s before the end of the nominal grasp; force grows, then levels off
+        contact = t - (plan.reach_s + plan.grasp_s - 0.5)
+        felt[:] = [max(0.0, min(0.5 + 2.0 * contact, 0.9 * plan.squeeze_n))] * 2 \
+            if contact > 0 else [0.0, 0.0]
+        op.glove_angles()
+        trace.append(op._closure)
+        palm_z.append(op.palm_pose()[0][2])
+    assert trace[0] == trace[50] == 0.0                          # rests open before t0
+    # waited for the grip: the lift starts later than the nominal plan says
+    assert len(firm) == 1 and 0.0 < firm[0] <= MAX_WAIT_S
+    grasp_end = int((1.0 + plan.reach_s + plan.grasp_s) * 100)
+    lowest = min(palm_z)
+    assert palm_z[grasp_end + 5] == pytest.approx(lowest, abs=2e-3)   # not lifted yet
+    assert max(palm_z[grasp_end:]) > lowest + 0.9 * plan.lift_height
+    # the grip only tightens once closing began (no opening while holding)
+    closing = np.array(trace[int((1.0 + plan.reach_s) * 100) + 1:])
+    assert np.all(np.diff(closing) >= 0) and closing[-1] > plan.closure
+
+
+@pytest.mark.slow
+@pytest.mark.ros
+def test_one_demonstration_through_the_real_pipeline(tmp_path):
+    from graspil_ros.cli import main
+    from graspil_ros.demos.loading import load_demonstration
+    out = tmp_path / 'bags'
+    assert main(['record-demos', '--out', str(out), '--sets', 'one:1', '--seed', '5']) == 0
+    bag = out / 'one' / 'demo_01'
+    side = yaml.safe_load((bag / 'graspil.yaml').read_text())
+    assert side['metadata']['synthetic'] == 'true'
+    assert side['metadata']['operator'].startswith('scripted-operator-')
+    assert set(side['topics']) >= {'/hand_sim/joint_states', '/hand_sim/tension',
+                                   '/cyberglove/joint_states', '/hand_sim/object_pose'}
+    demo = load_demonstration(bag, 'tension')
+    sigma = demo.data[:, 1 + demo.names.index('sigma')]
+    assert sigma.max() > 1.0, 'the fingers never squeezed the sphere'
+    from rosbags.highlevel import AnyReader
+
+    from graspil_ros.bags.typestore import typestore
+    with AnyReader([bag], default_typestore=typestore()) as reader:
+        conns = [c for c in reader.connections if c.topic == '/hand_sim/object_pose']
+        z = [reader.deserialize(raw, c.msgtype).pose.position.z
+             for c, _, raw in reader.messages(connections=conns)]
+    assert max(z) > 0.04 + 0.03, 'the sphere was not lifted'
