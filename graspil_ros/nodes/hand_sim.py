@@ -38,7 +38,7 @@ from graspil_ros.ros.params import declare, Param
 from graspil_ros.ros.run import run_node
 from graspil_ros.sim.haptics import ContactParams
 from graspil_ros.sim.session import SessionParams, SimSession
-from graspil_ros.sim.world import ObjectParams, World, WorldParams
+from graspil_ros.sim.world import ObjectParams, SimulationDivergedError, World, WorldParams
 
 _KP = SessionParams.kp
 _KD = SessionParams.kd
@@ -264,13 +264,18 @@ class HandSim(Node):
         if not n:
             return
         self._due_state = self._due_markers = False
-        for _ in range(n):
-            self._one_step(wall)
-            if not self.p.realtime and self._due_state:
+        try:
+            for _ in range(n):
+                self._one_step(wall)
+                if not self.p.realtime and self._due_state:
+                    self._publish_state(markers=self._due_markers)
+                    self._due_state = self._due_markers = False
+            if self._due_state or self._due_markers:
                 self._publish_state(markers=self._due_markers)
-                self._due_state = self._due_markers = False
-        if self._due_state or self._due_markers:
-            self._publish_state(markers=self._due_markers)
+        except SimulationDivergedError as error:
+            # found while reading the state after a step: same handling as in step()
+            self.get_logger().error(f'{self.session.recover(error)}; the world was reset')
+            self._publish_state(markers=True)
 
     # -- outputs ----------------------------------------------------------------------
     def _publish_state(self, markers=False):

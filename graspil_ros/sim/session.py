@@ -180,11 +180,15 @@ class SimSession:
         try:
             self.world.step(self.torques(wall))
         except SimulationDivergedError as error:
-            self.blowups += 1
-            self.last_blowup = str(error)
-            self.reset()
-            return str(error)
+            return self.recover(error)
         return None
+
+    def recover(self, error):
+        """Count and report a blow-up found anywhere (step or state read), then reset."""
+        self.blowups += 1
+        self.last_blowup = str(error)
+        self.reset()
+        return str(error)
 
     def set_paused(self, paused):
         """Pause or resume; resuming re-locks to the wall clock."""
