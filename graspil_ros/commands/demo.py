@@ -1,0 +1,242 @@
+"""``graspil demo --out DIR``: the paper's pipeline end to end (what ``make demo`` runs).
+
+1. Demonstrations: recorded fresh through the real node graph (emulated CyberGlove, Flock
+   of Birds and CyberGrasp -> drivers -> hand_mapper -> hand_sim in teleoperation ->
+   recorder; ``graspil record-demos``), or the shipped ``bags/`` with ``--from-bags``.
+2. The learning and reproduction graph as separate processes over DDS: learner,
+   hand_sim, controller. ``/learner/learn`` learns the skill (motion + internal tension).
+3. ``/controller/reproduce`` reproduces it on several objects, force control on and off.
+4. The paper's experiments in-process (same core): ``fig7`` (fingertip forces versus
+   tension) and ``table2`` (mass and radius sweeps, ON/OFF, parallel processes).
+5. ``DIR/report.md``, ``DIR/report.json`` and the PNG figures (Fig. 3, 4, 7, Table II).
+"""
+
+import json
+from pathlib import Path
+import shutil
+import sys
+import time
+
+NAME = 'demo'
+HELP = 'run the whole pipeline: demonstrations, learning, reproduction, report'
+
+#: (radius m, mass kg) reproduced over DDS, each with force control on and off.
+OBJECTS = ((0.040, 0.40), (0.056, 0.40))
+
+
+def add_arguments(parser):
+    """Register the options of ``graspil demo``."""
+    parser.add_argument('--out', default='demo_out', help='output directory (default demo_out)')
+    parser.add_argument('--from-bags', nargs='?', const='bags/paper', default=None,
+                        metavar='DIR', help='use recorded bags (default bags/paper) instead '
+                        'of recording fresh demonstrations')
+    parser.add_argument('--n-demos', type=int, default=4,
+                        help='fresh demonstrations to record (default 4, as the paper)')
+    parser.add_argument('--seed', type=int, default=7, help='seed of the scripted operator')
+    parser.add_argument('--n-states', type=int, default=0,
+                        help='HMM states (default 0 = chosen automatically by BIC)')
+    parser.add_argument('--skip-experiments', action='store_true',
+                        help='do not run the fig7 and table2 experiments')
+
+
+class Progress:
+    """Numbered stage lines with the elapsed time."""
+
+    def __init__(self, stages):
+        self.stages = stages
+        self.k = 0
+        self.t0 = time.monotonic()
+
+    def stage(self, text):
+        """Announce the next stage."""
+        self.k += 1
+        self.say(f'[{self.k}/{self.stages}] {text}')
+
+    def say(self, text):
+        """Print one progress line with the elapsed time."""
+        print(f'{time.monotonic() - self.t0:6.1f} s  {text}', flush=True)
+
+    def elapsed(self):
+        """Seconds since the start."""
+        return time.monotonic() - self.t0
+
+
+def _record(out, n, seed, progress):
+    import numpy as np
+
+    from graspil_ros.commands import record_demos as rd
+    rng = np.random.default_rng(seed)
+    plans = {'demos': [rd.sample_plan(rng, seed * 1000 + i) for i in range(n)]}
+    rd.record_sets(out, plans, out.parent / 'logs' / 'record', progress=progress.say)
+    return out / 'demos'
+
+
+def _learn(graph, bags, mode, n_states):
+    from graspil_interfaces.srv import Learn
+    res = graph.call(Learn, '/learner/learn', Learn.Request(
+        bags=[str(bags)], mode=mode, n_states=n_states, smoothing=1.0,
+        model_name=f'demo_{mode}'), timeout=120)
+    if not res.success:
+        raise RuntimeError(f'learn ({mode}) failed: {res.message}')
+    return res
+
+
+def _reproduce(graph, model, radius, mass, force_control):
+    from graspil_interfaces.srv import Reproduce
+    res = graph.call(Reproduce, '/controller/reproduce', Reproduce.Request(
+        model=model, object_radius=radius, object_mass=mass, force_control=force_control,
+        smoothing=1.0), timeout=120)
+    return {'radius_m': radius, 'mass_kg': mass, 'force_control': force_control,
+            'success': bool(res.success), 'max_sigma': float(res.max_sigma),
+            'mean_sigma': float(res.mean_sigma), 'dt_ms': float(res.contact_dt) * 1000.0,
+            'bag': res.bag_path, 'message': res.message}
+
+
+def _figures(bags, model_path, out):
+    from graspil_ros.demos.loading import load_demonstrations
+    from graspil_ros.learning import SkillModel
+    from graspil_ros.learning.alignment import align
+    from graspil_ros.report import figures
+    demos = load_demonstrations([bags], 'tension')
+    aligned = align(demos.arrays, 'dtw', demos.types)
+    figures.fig3(demos.arrays, aligned, demos.names, out / 'fig3_demonstrations.png')
+    model = SkillModel.load(model_path)
+    figures.fig4(model, aligned, demos.names, out / 'fig4_gmr.png')
+    return len(demos)
+
+
+def _experiment(name, bags, out, progress):
+    from graspil_ros import cli
+    json_path, plot_path = out / f'{name}.json', out / f'{name}.png'
+    code = cli.main(['experiment', name, '--demos', 'bags', '--bags', str(bags),
+                     '--json', str(json_path), '--plot', str(plot_path)])
+    if code != 0:
+        progress.say(f'experiment {name} exited with {code}')
+        return None
+    return json.loads(json_path.read_text())
+
+
+def run(args):
+    """Run the demo; return 0 when every stage ran and the skill was reproduced."""
+    from graspil_ros.ros.launch import Graph
+    out = Path(args.out).resolve()
+    if out.exists():
+        shutil.rmtree(out)
+    out.mkdir(parents=True)
+    report = {'out': str(out)}
+    progress = Progress(5 if args.skip_experiments else 6)
+
+    progress.stage('demonstrations')
+    if args.from_bags:
+        bags = Path(args.from_bags).resolve()
+        progress.say(f'using the recorded demonstrations in {bags}')
+    else:
+        progress.say(f'recording {args.n_demos} demonstrations through the device -> driver '
+                     '-> mapper -> simulator -> recorder graph (synthetic scripted operator)')
+        bags = _record(out / 'bags', args.n_demos, args.seed, progress)
+    report['demonstrations'] = str(bags)
+
+    progress.stage('starting learner, hand_sim and controller as separate processes')
+    rows = []
+    with Graph(log_dir=out / 'logs' / 'reproduce') as graph:
+        graph.start('learner', params={'model_directory': str(out / 'models')},
+                    wait_services=['/learner/learn'], timeout=60)
+        graph.start('hand_sim', wait_services=['/hand_sim/reset', '/hand_sim/set_object'],
+                    timeout=60)
+        graph.start('controller', params={'model_directory': str(out / 'models'),
+                                          'bag_directory': str(out / 'reproductions')},
+                    wait_services=['/controller/reproduce'], timeout=60)
+
+        progress.stage('learning (HMM + GMR) through /learner/learn')
+        learned = {}
+        for mode in ('tension', 'kinematic'):
+            res = _learn(graph, bags, mode, args.n_states)
+            learned[mode] = {'model_path': res.model_path, 'n_states': res.n_states,
+                             'log_likelihood': res.log_likelihood,
+                             'n_demonstrations': res.n_demonstrations}
+            progress.say(f'{mode}: {res.n_demonstrations} demonstrations, {res.n_states} '
+                         f'states, log-likelihood {res.log_likelihood:.1f} -> {res.model_path}')
+        report['learned'] = learned
+
+        progress.stage('reproducing through /controller/reproduce')
+        for radius, mass in OBJECTS:
+            for force_control in (True, False):
+                row = _reproduce(graph, learned['tension']['model_path'], radius, mass,
+                                 force_control)
+                rows.append(row)
+                progress.say(f"r={radius * 100:.1f} cm m={mass:.2f} kg force control "
+                             f"{'ON ' if force_control else 'OFF'}: "
+                             f"{'held' if row['success'] else 'FAILED'}, max sigma "
+                             f"{row['max_sigma']:.2f} N, mean {row['mean_sigma']:.2f} N, "
+                             f"dT {row['dt_ms']:.0f} ms")
+    report['reproductions'] = rows
+
+    progress.stage('figures')
+    from graspil_ros.report import figures
+    report['n_demonstrations'] = _figures(bags, learned['tension']['model_path'], out)
+    figures.reproductions(rows, out / 'reproductions.png')
+
+    if not args.skip_experiments:
+        progress.stage("the paper's experiments: fig7 and table2 (in-process, same core)")
+        report['fig7'] = _experiment('fig7', bags, out, progress)
+        report['table2'] = _experiment('table2', bags, out, progress)
+
+    progress.stage('report')
+    report['wall_time_s'] = round(progress.elapsed(), 1)
+    (out / 'report.json').write_text(json.dumps(report, indent=2))
+    (out / 'report.md').write_text(_markdown(report))
+    progress.say(f'report: {out / "report.md"}')
+    ok = any(r['success'] and r['force_control'] for r in rows)
+    return 0 if ok else 1
+
+
+def _markdown(report):
+    lines = ['# graspil demo', '',
+             f"Demonstrations: `{report['demonstrations']}` ({report['n_demonstrations']} "
+             'demonstrations; the operator is a scripted synthetic model, see '
+             '`docs/recording.md`).', '', '## Learned skills', '',
+             '| mode | states | log-likelihood | model |', '|---|---|---|---|']
+    for mode, m in report['learned'].items():
+        lines.append(f"| {mode} | {m['n_states']} | {m['log_likelihood']:.1f} | "
+                     f"`{m['model_path']}` |")
+    lines += ['', '![Fig. 3](fig3_demonstrations.png)', '', '![Fig. 4](fig4_gmr.png)', '',
+              '## Reproductions over DDS', '',
+              '| radius [cm] | mass [kg] | force control | success | max sigma [N] | '
+              'mean sigma [N] | dT [ms] |', '|---|---|---|---|---|---|---|']
+    for r in report['reproductions']:
+        lines.append(f"| {r['radius_m'] * 100:.1f} | {r['mass_kg']:.2f} | "
+                     f"{'ON' if r['force_control'] else 'OFF'} | {r['success']} | "
+                     f"{r['max_sigma']:.2f} | {r['mean_sigma']:.2f} | {r['dt_ms']:.0f} |")
+    lines += ['', '![reproductions](reproductions.png)', '']
+    if report.get('fig7'):
+        lines += ['## Fig. 7: learning fingertip forces versus internal tension', '',
+                  '| learned | success | max sigma [N] | mean sigma [N] |', '|---|---|---|---|']
+        for k in ('fingertip_forces', 'tension'):
+            e = report['fig7'].get(k, {})
+            lines.append(f"| {k} | {e.get('success')} | {_num(e.get('max_sigma'))} | "
+                         f"{_num(e.get('mean_sigma'))} |")
+        lines += ['', '![Fig. 7](fig7.png)', '']
+    if report.get('table2'):
+        lines += ['## Table II', '', '| mass [kg] | radius [cm] | force control | success | '
+                  'max sigma [N] | mean sigma [N] | dT [ms] |', '|---|---|---|---|---|---|---|']
+        for r in report['table2']['rows']:
+            lines.append(f"| {r['mass_kg']:.2f} | {r['radius_m'] * 100:.1f} | "
+                         f"{'ON' if r['force_control'] else 'OFF'} | {r['success']} | "
+                         f"{_num(r['max_sigma'])} | {_num(r['mean_sigma'])} | "
+                         f"{_num(r['dt_ms'], 0)} |")
+        lines += ['', '![Table II](table2.png)', '']
+    lines.append(f"Wall time: {report['wall_time_s']} s.")
+    return '\n'.join(lines) + '\n'
+
+
+def _num(value, digits=2):
+    if value is None:
+        return '-'
+    try:
+        return f'{float(value):.{digits}f}'
+    except (TypeError, ValueError):
+        return str(value)
+
+
+if __name__ == '__main__':
+    sys.exit(run(None))

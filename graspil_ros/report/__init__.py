@@ -1,0 +1,1 @@
+"""Figures and reports of ``graspil demo`` (matplotlib, Agg backend; no ROS)."""
