@@ -12,7 +12,7 @@ The operator is a **scripted model of a person, not a person** (every bag says
 process wears all three emulated devices, as one person wears glove, tracker and
 exoskeleton; per demonstration it draws, from a seeded generator:
 
-* timing: reach, grasp, lift and hold durations (normal around 2.0 / 1.5 / 2.5 / 2.0 s);
+* timing: reach, grasp, lift and hold durations (normal around 2.0 / 1.5 / 3.0 / 2.0 s);
 * amplitude: start position of the arm (+-3 cm), lift height (6-10 cm), how far the
   fingers close before contact (0.9-1.1 of the planned closure), a few mm of aim error
   (and 8-14 mm below the sphere's equator, where a person takes a sphere);
@@ -34,6 +34,7 @@ import math
 from pathlib import Path
 import select
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -94,7 +95,7 @@ def sample_plan(rng, seed):
     return OperatorPlan(
         seed=int(seed),
         reach_s=normal(2.0, 0.25, 1.5, 2.6), grasp_s=normal(1.5, 0.2, 1.1, 2.0),
-        lift_s=normal(2.5, 0.3, 1.9, 3.2), hold_s=normal(2.0, 0.25, 1.5, 2.6),
+        lift_s=normal(3.0, 0.3, 2.4, 3.6), hold_s=normal(2.0, 0.25, 1.5, 2.6),
         start_position=(float(-0.25 + rng.uniform(-0.03, 0.03)),
                         float(rng.uniform(-0.03, 0.03)), float(0.30 + rng.uniform(-0.02, 0.02))),
         aim_offset=(float(rng.uniform(-0.003, 0.003)), float(rng.uniform(-0.003, 0.003)),
@@ -192,10 +193,11 @@ class ScriptedOperator:
     def set_clock(self, sim, wall):
         """Take a simulator clock reading ``sim`` (s) taken at wall time ``wall``."""
         with self._lock:
-            rate = 1.0
+            rate = 1.0 if self._clock is None else self._clock[2]
             if self._clock is not None and wall > self._clock[1]:
-                rate = float(np.clip((sim - self._clock[0]) / (wall - self._clock[1]),
-                                     0.0, 2.0))
+                measured = float(np.clip((sim - self._clock[0]) / (wall - self._clock[1]),
+                                         0.0, 2.0))
+                rate = 0.8 * rate + 0.2 * measured          # smooth: no jumps in the motion
             self._clock = (float(sim), float(wall), rate)
 
     def now(self):
@@ -204,7 +206,7 @@ class ScriptedOperator:
         if self._clock is None:
             return wall
         sim, at, rate = self._clock
-        t = sim + min(0.1, (wall - at) * rate)
+        t = sim + min(0.03, (wall - at) * rate)
         self._now = max(self._now, t)
         return self._now
 
@@ -405,14 +407,28 @@ def run(args):
     rng = np.random.default_rng(args.seed)
     plans = {name: [sample_plan(rng, args.seed * 1000 + 100 * k + i)
                     for i in range(count)] for k, (name, count) in enumerate(sets)}
+    attempts = []
     try:
         results = record_sets(out, plans, logs, storage=args.storage,
                               compression=args.compression, sim_params=sim_params,
                               operator_command=[sys.executable, '-m', __name__, '--operator'],
-                              object_radius=OBJECT_RADIUS, object_mass=OBJECT_MASS)
+                              object_radius=OBJECT_RADIUS, object_mass=OBJECT_MASS,
+                              log=attempts)
     except RuntimeError as err:
         print(f'graspil record-demos: {err}\n(node logs in {logs})')
         return 1
+    from graspil_ros import __version__
+    manifest = {
+        'generator': f'graspil record-demos (graspil_ros {__version__})',
+        'synthetic': True,
+        'operator': 'scripted model of a person (graspil_ros.commands.record_demos), '
+                    'not a person',
+        'seed': args.seed, 'sets': dict(sets),
+        'object': {'radius': OBJECT_RADIUS, 'mass': OBJECT_MASS},
+        'hand_sim': {**SIM_PARAMS, **sim_params},
+        'attempts': attempts,
+    }
+    (out / 'record_demos.json').write_text(json.dumps(manifest, indent=1))
     total = sum(f.stat().st_size for f in out.rglob('*') if f.is_file()) / 1e6
     for bags in results.values():
         for bag, count, duration in bags:
@@ -595,10 +611,39 @@ def record_one(graph, operator, clock, plan, name, set_name, radius, mass, sim=T
     return stop.bag_path, int(stop.message_count), float(stop.duration)
 
 
+def grasp_check(bag, plan):
+    """Did the demonstration lift the sphere and hold it? Read back from the bag."""
+    from rosbags.highlevel import AnyReader
+
+    from graspil_ros.bags.typestore import typestore
+    with AnyReader([Path(bag)], default_typestore=typestore()) as reader:
+        conns = [c for c in reader.connections if c.topic == '/hand_sim/object_pose']
+        z = np.array([reader.deserialize(raw, c.msgtype).pose.position.z
+                      for c, _, raw in reader.messages(connections=conns)])
+    if len(z) < 10:
+        return {'ok': False, 'reason': 'no object poses recorded'}
+    rise = float(z.max() - z[0])
+    end = float(z[-len(z) // 10:].mean() - z[0])
+    out = {'rise_m': round(rise, 4), 'final_rise_m': round(end, 4)}
+    if rise < 0.5 * plan.lift_height:
+        out.update(ok=False, reason=f'the sphere rose only {rise * 100:.1f} cm')
+    elif end < 0.5 * plan.lift_height:
+        out.update(ok=False, reason='the sphere was dropped before the end of the hold')
+    else:
+        out.update(ok=True, reason='lifted and held')
+    return out
+
+
 def record_sets(out, plans, logs, storage='mcap', compression='zstd', sim_params=None,
                 operator_command=None, object_radius=OBJECT_RADIUS, object_mass=OBJECT_MASS,
-                sim=True, progress=print):
-    """Run the whole pipeline once and record every plan of every set; return the bags."""
+                sim=True, progress=print, attempts=3, log=None):
+    """Run the whole pipeline once and record every plan of every set; return the bags.
+
+    A demonstration in which the sphere was not lifted and held is discarded and tried
+    again with a new draw of the operator's variability (at most ``attempts`` times; the
+    last attempt is kept either way). Every attempt is appended to ``log``.
+    """
+    log = [] if log is None else log
     from graspil_ros.ros.launch import Graph
     out = Path(out)
     links_dir = Path(tempfile.mkdtemp(prefix='graspil_ptys_'))
@@ -615,6 +660,7 @@ def record_sets(out, plans, logs, storage='mcap', compression='zstd', sim_params
     results = {}
     try:
         with Graph(log_dir=logs) as graph:
+            signal.signal(signal.SIGINT, signal.default_int_handler)   # Ctrl-C stops it all
             clock = SimClock(graph, operator)
             start_pipeline(graph, links, out, storage, compression,
                            {**SIM_PARAMS, **(sim_params or {})}, sim,
@@ -627,12 +673,29 @@ def record_sets(out, plans, logs, storage='mcap', compression='zstd', sim_params
                 _set_parameter(graph, 'recorder', 'output_dir', str((out / set_name).resolve()))
                 for i, plan in enumerate(set_plans):
                     name = f'demo_{i + 1:02d}'
-                    progress(f'{set_name}/{name}: {plan.duration:.1f} s, squeeze '
-                             f'{plan.squeeze_n:.2f} N, closure {plan.closure:.2f}, tremor '
-                             f'{plan.tremor_rad * 1000:.1f} mrad')
-                    results.setdefault(set_name, []).append(record_one(
-                        graph, operator, clock, plan, name, set_name, object_radius,
-                        object_mass, sim))
+                    for attempt in range(1, attempts + 1):
+                        if attempt > 1:            # the person tries again, differently
+                            plan = sample_plan(np.random.default_rng(plan.seed + 7919),
+                                               plan.seed + 7919)
+                        progress(f'{set_name}/{name} (attempt {attempt}): '
+                                 f'{plan.duration:.1f} s, squeeze {plan.squeeze_n:.2f} N, '
+                                 f'closure {plan.closure:.2f}, tremor '
+                                 f'{plan.tremor_rad * 1000:.1f} mrad')
+                        bag, count, duration = record_one(
+                            graph, operator, clock, plan, name, set_name, object_radius,
+                            object_mass, sim)
+                        check = grasp_check(bag, plan) if sim else {'ok': True}
+                        log.append({'set': set_name, 'name': name, 'attempt': attempt,
+                                    'kept': check['ok'], 'check': check,
+                                    'plan': asdict(plan)})
+                        if check['ok'] or attempt == attempts:
+                            if not check['ok']:
+                                progress(f'  kept although {check["reason"]}')
+                            results.setdefault(set_name, []).append(
+                                (bag, count, duration))
+                            break
+                        progress(f'  discarded: {check["reason"]}')
+                        shutil.rmtree(bag)
     finally:
         operator.stop()
         shutil.rmtree(links_dir, ignore_errors=True)
