@@ -388,3 +388,19 @@ def test_score_bic_and_trajectory(table1_models):
     assert np.allclose(x, model.predict(t, 2.0)) and np.all(var >= 0)
     with pytest.raises(ValueError, match='dimensions'):
         model.score([np.column_stack([t, t, t])])
+
+
+def test_expanded_emission_densities_equal_the_direct_ones():
+    rng = np.random.default_rng(5)
+    X = rng.normal(size=(500, 4)) * [1.0, 10.0, 0.1, 3.0] + 5.0
+    batch = hmm.Batch.from_list([X[:300], X[300:]])
+    moments = hmm.Moments(batch)
+    means = rng.normal(size=(3, 4)) + 5.0
+    A = rng.normal(size=(3, 4, 4))
+    covars = np.einsum('kij,klj->kil', A, A) + 0.1 * np.eye(4)
+    direct = hmm.log_gaussian(batch.flat, means, covars)
+    assert np.allclose(hmm.log_gaussian_moments(moments, means, covars), direct,
+                       rtol=1e-10, atol=1e-9)
+    tiny = covars * 1e-12   # the expansion would cancel: the direct form is used
+    assert np.allclose(hmm.log_gaussian_moments(moments, means, tiny),
+                       hmm.log_gaussian(batch.flat, means, tiny), rtol=1e-12)

@@ -62,6 +62,35 @@ def log_gaussian(X, means, covars):
     return const - 0.5 * y.reshape(n, K, d).sum(axis=2)
 
 
+def log_gaussian_moments(moments, means, covars):
+    """:func:`log_gaussian` of the batch behind ``moments`` by the expanded quadratic form.
+
+    ``(x-mu)' P (x-mu) = <xx', P> - 2 x' P mu + mu' P mu`` in the centred coordinates of
+    :class:`Moments`: one product of the precomputed outer products with the K precision
+    matrices (about twice as fast as :func:`log_gaussian`). The expansion cancels when a
+    covariance is tiny against the spread of the data; then (a relative rounding error
+    above about 1e-6 nats) the direct form is used.
+    """
+    Xc, outer = moments.Xc, moments.outer
+    K, d = len(means), Xc.shape[1]
+    P = np.empty((K, d, d))
+    const = np.empty(K)
+    for k, cov in enumerate(covars):
+        L = np.linalg.cholesky(cov)
+        Linv = solve_triangular(L, np.eye(d), lower=True, check_finite=False)
+        P[k] = Linv.T @ Linv
+        const[k] = -0.5 * d * LOG_2PI - np.log(np.diag(L)).sum()
+    if np.trace(P, axis1=1, axis2=2).max() * moments.spread > 1e10:
+        return log_gaussian(Xc, np.asarray(means) - moments.center, covars)
+    mc = np.asarray(means) - moments.center
+    Pm = np.einsum('kij,kj->ik', P, mc)             # (d, K)
+    const -= 0.5 * np.einsum('ki,ik->k', mc, Pm)
+    out = outer @ (P.reshape(K, d * d).T * -0.5)
+    out += Xc @ Pm
+    out += const
+    return out
+
+
 def bidiagonal(stay):
     """Return the K x K transition matrix with ``stay`` on the diagonal, ``1 - stay`` above."""
     stay = np.asarray(stay, dtype=float)
@@ -273,10 +302,14 @@ class FitResult:
     final: EStep
 
 
-def e_step(batch, startprob, stay, means, covars):
+def e_step(batch, startprob, stay, means, covars, moments=None):
     """Emission log-densities then forward-backward; return an :class:`EStep`."""
     T, E, _ = batch.X.shape
-    logb = log_gaussian(batch.flat, means, covars).reshape(T, E, len(means))
+    if moments is None:
+        logb = log_gaussian(batch.flat, means, covars)
+    else:
+        logb = log_gaussian_moments(moments, means, covars)
+    logb = logb.reshape(T, E, len(means))
     return forward_backward(logb, batch.lengths, startprob, stay)
 
 
@@ -289,6 +322,7 @@ class Moments:
         self.Xc = X - self.center
         D = X.shape[1]
         self.outer = (self.Xc[:, :, None] * self.Xc[:, None, :]).reshape(len(X), D * D)
+        self.spread = float(np.einsum('ij,ij->i', self.Xc, self.Xc).max())
 
 
 def m_step(batch, est, means, covars, scale, reg_covar, moments=None, min_weight=1e-8):
@@ -343,7 +377,7 @@ def baum_welch(sequences, startprob, transmat, means, covars, n_iter=100, tol=1e
     it = 0
     est = None
     for it in range(1, n_iter + 1):
-        est = e_step(batch, startprob, stay, means, covars)
+        est = e_step(batch, startprob, stay, means, covars, moments)
         history.append(est.log_likelihood)
         if callback is not None:
             callback(it, est.log_likelihood)
@@ -356,7 +390,7 @@ def baum_welch(sequences, startprob, transmat, means, covars, n_iter=100, tol=1e
     else:
         est = None
     if est is None:
-        est = e_step(batch, startprob, stay, means, covars)
+        est = e_step(batch, startprob, stay, means, covars, moments)
     if not np.isfinite(est.log_likelihood):
         raise ValueError('the HMM log-likelihood is not finite; check the data for outliers')
     return FitResult(startprob, bidiagonal(stay), means, covars, history, it, converged,
