@@ -25,14 +25,14 @@ SOURCES = ('auto', 'bags', 'simulated', 'synthetic')
 
 
 def find_bags(directory):
-    """Bag directories (holding metadata.yaml) or .mcap/.db3 files under ``directory``."""
+    """Complete bag directories (holding a metadata.yaml) under ``directory``, sorted.
+
+    A bag still being recorded (no metadata.yaml yet) is left out.
+    """
     root = Path(directory)
     if not root.is_dir():
         return []
-    bags = sorted({p.parent for p in root.rglob('metadata.yaml')})
-    loose = [p for p in sorted(root.rglob('*')) if p.suffix in ('.mcap', '.db3')
-             and not any(b in p.parents for b in bags)]
-    return bags + loose
+    return sorted({p.parent for p in root.rglob('metadata.yaml')})
 
 
 class Demonstrations:
@@ -71,7 +71,13 @@ def demonstration_vectors(source='auto', bags_dir='bags', n=4, seed=0, progress=
         say(f'loading {len(bags)} demonstration bags from {bags_dir}')
 
         def load(mode):
-            return _load_bags(loading, bags, mode)
+            arrays = _load_bags(loading, bags, mode)
+            if mode == 'tension':
+                dropped = sum(1 for a in arrays if float(np.mean(a[-10:, 6])) < 0.5)
+                if dropped:
+                    say(f'warning: {dropped} of {len(arrays)} demonstrations end with '
+                        'sigma < 0.5 N (the sphere was not held at their end)')
+            return arrays
         return Demonstrations('bags', f'{len(bags)} bags in {bags_dir}', load)
     if source == 'synthetic':
         from graspil_ros.demos import synthetic

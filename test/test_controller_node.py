@@ -1,0 +1,106 @@
+"""The controller node against the hand_sim node, separate processes over DDS."""
+
+import math
+
+import pytest
+
+from graspil_interfaces.srv import Reproduce
+from graspil_ros.reproduction import pipeline
+
+pytestmark = pytest.mark.ros
+
+#: hand_sim settings for torque control from another process: state and physics ticks at
+#: 1 kHz, and an effort command that is not renewed within 5 ms is dropped (the sim
+#: holds its posture) instead of being applied for half a second.
+SIM = {'state_rate': 1000.0, 'tick_period': 0.001, 'command_timeout': 0.005,
+       'max_catch_up': 5, 'marker_rate': 0.0}
+
+
+@pytest.fixture(scope='module')
+def models(tmp_path_factory):
+    """A tension and a motion-only model learned from quick simulated demonstrations."""
+    directory = tmp_path_factory.mktemp('models')
+    demos = pipeline.demonstration_vectors('simulated', n=2, seed=3, scale=0.6)
+    for mode in ('tension', 'kinematic'):
+        pipeline.learn(demos, mode, n_states=4).save(directory / f'{mode}.npz')
+    return directory
+
+
+def _start(graph, models, tmp_path, **params):
+    graph.start('hand_sim', params=SIM, wait_services=['/hand_sim/reset'])
+    params = dict({'model_directory': str(models), 'bag_directory': str(tmp_path / 'bags'),
+                   'hold_time': 1.0, 'approach_time': 0.3}, **params)
+    return graph.start('controller', params=params,
+                       wait_services=['/controller/reproduce'])
+
+
+def _request(model='tension', radius=0.04, mass=0.40, force_control=True):
+    return Reproduce.Request(model=model, object_radius=radius, object_mass=mass,
+                             force_control=force_control, smoothing=0.0)
+
+
+def test_reproduction_over_dds_lifts_and_holds_at_the_learned_tension(ros_graph, models,
+                                                                      tmp_path):
+    from graspil_ros.learning.model import SkillModel
+
+    _start(ros_graph, models, tmp_path)
+    learned = SkillModel.load(models / 'tension.npz')
+    sigma_learned = float(learned.predict([learned.duration_])[0][
+        learned.dimension_names_.index('sigma')])
+    res = ros_graph.call(Reproduce, '/controller/reproduce', _request(), timeout=120)
+    assert res.success, res.message
+    assert res.mean_sigma == pytest.approx(sigma_learned, rel=0.15), res.message
+    assert res.max_sigma >= res.mean_sigma
+    assert 0.0 <= res.contact_dt < 0.15
+    assert 'control rate' in res.message
+    # the bag of the reproduction is a real rosbag2 bag with the state and the commands
+    from rosbags.highlevel import AnyReader
+
+    with AnyReader([__import__('pathlib').Path(res.bag_path)]) as reader:
+        topics = {c.topic: c.msgcount for c in reader.connections}
+    assert topics['/hand_sim/commands'] > 500
+    assert topics['/hand_sim/joint_states'] > 500 and topics['/hand_sim/tension'] > 0
+
+
+def test_bad_requests_are_refused_with_a_reason(ros_graph, models, tmp_path):
+    _start(ros_graph, models, tmp_path)
+    call = lambda req: ros_graph.call(Reproduce, '/controller/reproduce', req)  # noqa: E731
+    res = call(_request(model='no_such_model'))
+    assert not res.success and 'unknown model' in res.message and 'tension' in res.message
+    res = call(_request(radius=0.0))
+    assert not res.success and 'object_radius must be' in res.message
+    res = call(_request(mass=-1.0))
+    assert not res.success and 'object_mass must be' in res.message
+    res = call(_request(model='kinematic', force_control=True))
+    assert not res.success and 'force_control=false' in res.message
+    assert math.isnan(res.max_sigma)
+
+
+def test_a_second_request_while_reproducing_is_busy(ros_graph, models, tmp_path):
+    _start(ros_graph, models, tmp_path)
+    client = ros_graph.node.create_client(Reproduce, '/controller/reproduce')
+    assert ros_graph.spin_until(client.service_is_ready, 10)
+    first = client.call_async(_request())
+    # the controller's service thread has the first request once it resets the simulator;
+    # a second request is answered at once
+    second = None
+    assert ros_graph.spin_until(lambda: False, 1.0) is False
+    second = client.call_async(_request())
+    assert ros_graph.spin_until(second.done, 10)
+    assert not second.result().success and 'another reproduction' in second.result().message
+    assert ros_graph.spin_until(first.done, 120)
+    ros_graph.node.destroy_client(client)
+
+
+def test_watchdog_fails_the_reproduction_when_the_simulator_stops(ros_graph, models,
+                                                                 tmp_path):
+    _start(ros_graph, models, tmp_path, abort_after=0.3)
+    client = ros_graph.node.create_client(Reproduce, '/controller/reproduce')
+    assert ros_graph.spin_until(client.service_is_ready, 10)
+    future = client.call_async(_request())
+    assert ros_graph.spin_until(lambda: False, 1.5) is False   # reproduction under way
+    ros_graph.processes[0].kill()                              # hand_sim dies
+    assert ros_graph.spin_until(future.done, 30)
+    res = future.result()
+    assert not res.success and 'older than 50 ms' in res.message
+    ros_graph.node.destroy_client(client)
