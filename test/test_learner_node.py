@@ -25,6 +25,9 @@ def bags(tmp_path_factory):
                         synthetic.BagOptions(omit=('/hand_sim/tension',)))
     synthetic.write_bag(bad / 'nan', synthetic.nominal(),
                         synthetic.BagOptions(nan_at=1.0))
+    synthetic.write_bag(bad / 'objects_only', synthetic.nominal(), synthetic.BagOptions(
+        omit=('/hand_sim/joint_states', '/hand_sim/tension', '/hand_sim/contacts',
+              '/hand_sim/palm_pose')))
     (bad / 'not_a_bag').mkdir()
     (bad / 'not_a_bag' / 'notes.txt').write_text('hello')
     corrupt = bad / 'corrupt'
@@ -85,6 +88,8 @@ def test_learn_service_good_and_bad_requests(ros_graph, bags, tmp_path):
          '/hand_sim/tension'),
         ({'bags': [good / 'demo_00', bags / 'bad' / 'nan'], 'mode': 'tension'}, 'NaN'),
         ({'bags': [bags / 'bad' / 'not_a_bag'], 'mode': 'tension'}, 'no rosbag2 bags'),
+        ({'bags': [good / 'demo_00', bags / 'bad' / 'objects_only'], 'mode': 'tension'},
+         'no demonstration in this bag'),
         ({'bags': [good / 'demo_00', bags / 'bad' / 'corrupt'], 'mode': 'tension'},
          'cannot read'),
         ({'bags': [good], 'mode': 'tension', 'n_states': 5000}, 'larger than the data allows'),
