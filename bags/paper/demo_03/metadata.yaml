@@ -1,0 +1,226 @@
+rosbag2_bagfile_information:
+  compression_format: ''
+  compression_mode: ''
+  custom_data:
+    graspil.compression: zstd
+    graspil.duration: '11.73277'
+    graspil.graspil_ros_version: 0.1.0
+    graspil.host: vm
+    graspil.message_count: '2870'
+    graspil.metadata.object_mass: '0.24'
+    graspil.metadata.object_radius: '0.04'
+    graspil.metadata.operator: scripted-operator-2026002
+    graspil.metadata.operator_model: 
+      graspil_ros.commands.record_demos.ScriptedOperator
+    graspil.metadata.plan.aim_offset: '[-0.0011170780364257796, -0.0014306817221292,
+      -0.004196636441996578]'
+    graspil.metadata.plan.closure: '0.9986220645969762'
+    graspil.metadata.plan.grasp_s: '1.7275433569310137'
+    graspil.metadata.plan.hold_s: '2.171138756371184'
+    graspil.metadata.plan.lift_height: '0.06911567915629431'
+    graspil.metadata.plan.lift_s: '2.734340053633351'
+    graspil.metadata.plan.palm_tremor_m: '0.00022430065192518753'
+    graspil.metadata.plan.reach_s: '2.208480749179563'
+    graspil.metadata.plan.reaction_s: '0.1445578274180796'
+    graspil.metadata.plan.seed: '2026002'
+    graspil.metadata.plan.squeeze_n: '3.1800284530205563'
+    graspil.metadata.plan.start_position: '[-0.22597302405974667, -0.010839491765888255,
+      0.30783979480535134]'
+    graspil.metadata.plan.tremor_hz: '10.19393225849852'
+    graspil.metadata.plan.tremor_rad: '0.0012312406583584448'
+    graspil.metadata.set: paper
+    graspil.metadata.synthetic: 'true'
+    graspil.name: demo_03
+    graspil.software.graspil_ros: 0.1.0
+    graspil.software.python: 3.11.7
+    graspil.software.rosbags: 0.11.9
+    graspil.started: '2026-12-13T05:49:57.061+00:00'
+    graspil.status: complete
+    graspil.stopped: '2026-12-13T05:50:08.799+00:00'
+    graspil.storage: mcap
+    graspil.topics./cyberglove/joint_states: '1172'
+    graspil.topics./hand_sim/contacts: '283'
+    graspil.topics./hand_sim/fingertip_forces: '283'
+    graspil.topics./hand_sim/joint_states: '283'
+    graspil.topics./hand_sim/object_pose: '283'
+    graspil.topics./hand_sim/palm_pose: '283'
+    graspil.topics./hand_sim/tension: '283'
+  duration:
+    nanoseconds: 11732769753
+  files:
+  - duration:
+      nanoseconds: 11732769753
+    message_count: 2870
+    path: demo_03.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797140997065129893
+  message_count: 2870
+  relative_file_paths:
+  - demo_03.mcap
+  ros_distro: rosbags
+  starting_time:
+    nanoseconds_since_epoch: 1797140997065129893
+  storage_identifier: mcap
+  topics_with_message_count:
+  - message_count: 1172
+    topic_metadata:
+      name: /cyberglove/joint_states
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 283
+    topic_metadata:
+      name: /hand_sim/palm_pose
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: geometry_msgs/msg/PoseStamped
+      type_description_hash: 
+        RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
+  - message_count: 283
+    topic_metadata:
+      name: /hand_sim/joint_states
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 283
+    topic_metadata:
+      name: /hand_sim/contacts
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: reliable
+      serialization_format: cdr
+      type: graspil_interfaces/msg/ContactState
+      type_description_hash: 
+        RIHS01_b27c302b434091f02a1364e44ea0b4f21db74ff6f10bb8e9e3eb4eca9733c1f1
+  - message_count: 283
+    topic_metadata:
+      name: /hand_sim/tension
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: reliable
+      serialization_format: cdr
+      type: graspil_interfaces/msg/GraspTension
+      type_description_hash: 
+        RIHS01_eec8d40a6b4bf6f771134241f1b757040706c0356777883c8e38ab66c8de1450
+  - message_count: 283
+    topic_metadata:
+      name: /hand_sim/fingertip_forces
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: graspil_interfaces/msg/FingertipForceCommand
+      type_description_hash: 
+        RIHS01_2d657ca8f3a5e9024cf39206472d075f525b93300f06cf47dd7769afdd0a9681
+  - message_count: 283
+    topic_metadata:
+      name: /hand_sim/object_pose
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: geometry_msgs/msg/PoseStamped
+      type_description_hash: 
+        RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
+  version: 9
