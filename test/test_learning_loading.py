@@ -136,3 +136,15 @@ def test_loaded_bags_learn_a_skill(tmp_path):
     assert abs(sigma[0]) < 0.3 and 2.5 < sigma[-1] < 3.8
     z = x[:, demos.names.index('palm_z')]
     assert z[-1] > z.min() + 0.05   # the lift is learned
+
+
+def test_incomplete_bags_are_left_out_of_a_directory_and_named(tmp_path):
+    root = tmp_path / 'set'
+    synthetic.write_bags(root, n=2, seed=4)
+    recording = root / 'demo_99'
+    recording.mkdir()
+    (recording / 'demo_99.mcap').write_bytes(b'\x89MCAP0\r\n')  # no metadata.yaml yet
+    demos = load_demonstrations([root], 'kinematic')
+    assert len(demos) == 2 and demos.skipped == [recording]
+    with pytest.raises(DemonstrationError, match='incomplete bag'):
+        load_demonstrations([recording], 'kinematic')

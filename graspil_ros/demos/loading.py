@@ -91,6 +91,7 @@ class Demonstrations:
     paths: list
     mode: str
     items: list = field(default_factory=list)
+    skipped: list = field(default_factory=list)   # incomplete bags left out
 
     def __len__(self):
         return len(self.arrays)
@@ -114,11 +115,24 @@ def bag_root(path):
         raise DemonstrationError(f'{path}: not a rosbag2 bag (a bag is a directory with a '
                                  'metadata.yaml, or its .mcap/.db3 file); give the bag '
                                  'directory')
+    if _is_incomplete_bag(path):
+        raise DemonstrationError(f'{path}: an incomplete bag (a storage file but no '
+                                 'metadata.yaml): it is still being recorded, or its recorder '
+                                 'died; wait for ~/stop or recover it (graspil_ros.bags.recover)')
     raise DemonstrationError(f'{path}: a directory without metadata.yaml, so not a bag')
 
 
-def find_bags(paths_or_dirs):
-    """Expand bag paths and directories of bags into a sorted-per-entry list of bags."""
+def _is_incomplete_bag(path):
+    return (path.is_dir() and not _is_bag_dir(path)
+            and any(p.suffix in _STORAGE_SUFFIXES for p in path.iterdir()))
+
+
+def find_bags(paths_or_dirs, skipped=None):
+    """Expand bag paths and directories of bags into a sorted-per-entry list of bags.
+
+    In a directory of bags, incomplete bags (still recording, or crashed) are left out;
+    their paths are appended to ``skipped`` if a list is given.
+    """
     if isinstance(paths_or_dirs, (str, Path)):
         paths_or_dirs = [paths_or_dirs]
     found = []
@@ -126,8 +140,11 @@ def find_bags(paths_or_dirs):
         path = Path(entry).expanduser()
         if not path.exists():
             raise DemonstrationError(f'{path}: no such bag file or directory; check the path')
-        if path.is_dir() and not _is_bag_dir(path):
-            bags = sorted(p for p in path.iterdir() if _is_bag_dir(p))
+        if path.is_dir() and not _is_bag_dir(path) and not _is_incomplete_bag(path):
+            children = sorted(path.iterdir())
+            bags = [p for p in children if _is_bag_dir(p)]
+            if skipped is not None:
+                skipped += [p for p in children if _is_incomplete_bag(p)]
             if not bags:
                 raise DemonstrationError(f'{path}: no rosbag2 bags in this directory (no '
                                          'subdirectory has a metadata.yaml); record '
@@ -354,7 +371,8 @@ def load_demonstrations(paths_or_dirs, mode, rate_hz=100.0):
     """Load every bag named (or found in the directories named) as :class:`Demonstrations`."""
     if mode not in MODES:
         raise DemonstrationError(f'unknown mode {mode!r}; use one of {list(MODES)}')
-    items = [load_demonstration(p, mode, rate_hz) for p in find_bags(paths_or_dirs)]
+    skipped = []
+    items = [load_demonstration(p, mode, rate_hz) for p in find_bags(paths_or_dirs, skipped)]
     names, types = dimensions(mode)
     return Demonstrations([d.data for d in items], names, types, [d.path for d in items],
-                          mode, items)
+                          mode, items, skipped)

@@ -58,6 +58,7 @@ class Learned:
     means: np.ndarray
     variances: np.ndarray
     seconds: float
+    skipped: list
 
 
 def model_name(mode, requested=''):
@@ -106,6 +107,9 @@ def learn(bags, mode, n_states=0, smoothing=0.0, name='', settings=None, log=Non
         raise LearnError(str(error)) from None
     say(f'loaded {len(demos)} demonstration(s) of {demos.arrays[0].shape[1] - 1} '
         f'dimensions ({mode}) from {[str(p) for p in demos.paths]}')
+    if demos.skipped:
+        say(f'left out incomplete bags (still recording or crashed): '
+            f'{[str(p) for p in demos.skipped]}')
     if len(demos) < 2:
         raise LearnError(f'only one demonstration ({demos.paths[0]}); learning needs at '
                          'least 2: record more demonstrations or name more bags')
@@ -143,4 +147,4 @@ def learn(bags, mode, n_states=0, smoothing=0.0, name='', settings=None, log=Non
     say(f'saved {path} ({model.n_states_} states, log-likelihood '
         f'{model.log_likelihood_:.3f})')
     return Learned(model, path, name, mode, eps, demos.paths, t, means, variances,
-                   time.monotonic() - started)
+                   time.monotonic() - started, list(demos.skipped))

@@ -93,6 +93,9 @@ class Learner(Node):
         response.message = (f'learned {model.n_states_} states from '
                             f'{model.n_demonstrations_} demonstrations in '
                             f'{result.seconds:.2f} s; saved {result.path}')
+        if result.skipped:
+            response.message += (f'; left out {len(result.skipped)} incomplete bag(s): '
+                                 f'{", ".join(str(p) for p in result.skipped)}')
         response.model_path = str(result.path)
         response.log_likelihood = float(model.log_likelihood_)
         response.n_states = int(model.n_states_)
