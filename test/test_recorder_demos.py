@@ -24,7 +24,7 @@ def test_plans_vary_within_their_ranges_and_are_reproducible():
     plans = [sample_plan(rng, i) for i in range(50)]
     again = [sample_plan(np.random.default_rng(3), 0)]
     assert again[0] == plans[0]
-    for field, low, high in (('reach_s', 1.5, 2.6), ('lift_s', 1.9, 3.2),
+    for field, low, high in (('reach_s', 1.5, 2.6), ('lift_s', 2.4, 3.6),
                              ('squeeze_n', 2.6, 3.6), ('tremor_hz', 8.0, 12.0),
                              ('closure', 0.9, 1.1), ('lift_height', 0.06, 0.10)):
         values = np.array([getattr(p, field) for p in plans])
