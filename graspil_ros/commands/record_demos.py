@@ -550,11 +550,12 @@ class SimClock:
     """The simulator's ``/clock`` as seen by the orchestrator, forwarded to the operator."""
 
     def __init__(self, graph, operator):
-        from rclpy.qos import QoSProfile
         from rosgraph_msgs.msg import Clock
+
+        from graspil_ros.ros import qos
         self.sim = None
         self.operator = operator
-        graph.node.create_subscription(Clock, '/clock', self._on_clock, QoSProfile(depth=10))
+        graph.node.create_subscription(Clock, '/clock', self._on_clock, qos.RELIABLE)
         graph.node.create_timer(0.02, self._forward)
 
     def _on_clock(self, msg):
