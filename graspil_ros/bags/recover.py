@@ -80,7 +80,15 @@ def storage_file(bag):
 
 def recover(bag):
     """Make ``bag`` readable if its recording was interrupted; return a :class:`Recovery`."""
-    bag = Path(bag)
+    try:
+        return _recover(Path(bag))
+    except OSError as err:
+        hint = ' (free space on that disk, or copy the bag to one with space)' \
+            if err.errno == 28 else ''
+        raise RecoverError(f'cannot recover {bag}: {err.strerror or err}{hint}') from err
+
+
+def _recover(bag):
     if not bag.is_dir():
         raise RecoverError(f'{bag} is not a bag directory')
     storage, path = storage_file(bag)
