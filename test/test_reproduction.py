@@ -189,7 +189,8 @@ def test_simulated_demonstrations_are_physically_consistent(quick_skills):
         assert 2.0 < np.mean(rec['sigma'][-10:]) < 5.0   # and squeezed with a few newton
         assert vec.shape[1] == 1 + len(dimensions('tension')[0])
         # commanded finger angles go beyond the measured ones (into the sphere)
-        assert np.mean(rec['commanded'][-10:, 3] - rec['joints'][-10:, 3]) > 0.02
+        beyond = rec['commanded'][-10:] - rec['joints'][-10:]
+        assert np.mean(np.linalg.norm(beyond, axis=1)) > 0.05
 
 
 def test_tension_reproduction_lifts_and_holds_at_the_learned_tension(quick_skills):

@@ -24,6 +24,27 @@ MASS = 0.40
 def add_arguments(parser):
     """Register fig7's options."""
     common.add_learning_arguments(parser)
+    parser.add_argument('--imbalance', type=float, nargs='*', default=[0.5, 1.0, 2.0],
+                        metavar='N',
+                        help='also reproduce the per-finger skill with the learned index '
+                             'force raised by N newton at the hold (the paper: "the index '
+                             'finger has a higher desired internal force than the thumb"); '
+                             'default 0.5 1 2')
+
+
+def with_imbalance(traj, delta):
+    """Return a copy of a per-finger trajectory whose index force is scaled up by delta N.
+
+    The whole index force profile is scaled so that its final (hold) value rises by
+    ``delta``; everything else is the learned skill.
+    """
+    from graspil_ros.reproduction.skill import SkillTrajectory
+
+    means = traj.means.copy()
+    col = traj.force_columns[1]
+    final = max(float(means[-1, col]), 1e-6)
+    means[:, col] *= (final + delta) / final
+    return SkillTrajectory(traj.times, means, traj.names, traj.smoothing, traj.model_id)
 
 
 def _entry(result, traj, demos):
@@ -37,11 +58,18 @@ def _entry(result, traj, demos):
                          'index': float(learned[traj.force_columns[1]])}
     else:
         learned_force = {'sigma': float(learned[traj.sigma_column])}
+    t = a['t']
+    hold = t >= t[-1] - 1.0
+    err = a['sigma_desired'] - a['force_actual']
     return {
         'success': bool(m.success), 'max_sigma': m.max_sigma, 'mean_sigma': m.mean_sigma,
         'contact_dt': m.contact_dt, 'lifted_m': m.lifted, 'held': bool(m.held),
         'max_object_shift_m': float(shift.max()), 'final_object_shift_m': float(shift[-1]),
         'learned_final': learned_force, 'saturated_steps': m.saturated_steps,
+        'hold_tracking_error_N': {'thumb': float(np.mean(err[hold, 0])),
+                                  'index': float(np.mean(err[hold, 1]))},
+        'final_integral_force_N': {'thumb': float(a['integral_force'][-1, 0]),
+                                   'index': float(a['integral_force'][-1, 1])},
         'reason': m.reason, 'demonstrations': demos.describe(),
     }
 
@@ -59,6 +87,17 @@ def run(args):
         res = reproduce(trajs[mode], obj, mode=mode, hold=args.hold)
         results[mode] = res
         out[mode] = _entry(res, trajs[mode], demos)
+    sweep = []
+    for delta in args.imbalance or ():
+        common.say(f'reproducing the fingertip_forces skill with the index force raised by '
+                   f'{delta:g} N ...')
+        res = reproduce(with_imbalance(trajs['fingertip_forces'], delta), obj,
+                        mode='fingertip_forces', hold=args.hold)
+        e = _entry(res, with_imbalance(trajs['fingertip_forces'], delta), demos)
+        sweep.append({'index_extra_N': delta, **{k: e[k] for k in (
+            'success', 'max_sigma', 'mean_sigma', 'max_object_shift_m', 'lifted_m',
+            'hold_tracking_error_N', 'final_integral_force_N', 'reason')}})
+    out['fingertip_forces']['imbalance_sweep'] = sweep
     common.say('')
     common.say(f'demonstrations: {demos.describe()}')
     common.say(f'{"learned":<18}{"success":>8}{"max sigma":>11}{"mean sigma":>12}'
@@ -70,8 +109,20 @@ def run(args):
                    f'{common.fmt(e["contact_dt"], 0, 1e3):>8}'
                    f'{common.fmt(e["lifted_m"], 1, 100):>11}'
                    f'{common.fmt(e["max_object_shift_m"], 1, 100):>10}  {paper[mode]}')
+        err, integ = e['hold_tracking_error_N'], e['final_integral_force_N']
+        common.say(f'  {mode}: force error in the last 1 s thumb {err["thumb"]:+.3f} N, index '
+                   f'{err["index"]:+.3f} N; integral force at the end thumb '
+                   f'{integ["thumb"]:+.2f} N, index {integ["index"]:+.2f} N')
         if e['reason']:
             common.say(f'  {mode}: {e["reason"]}')
+    for row in sweep:
+        common.say(f'fingertip_forces, index force +{row["index_extra_N"]:g} N: '
+                   f'{"success" if row["success"] else "failed"}, max sigma '
+                   f'{common.fmt(row["max_sigma"])} N, shift '
+                   f'{common.fmt(row["max_object_shift_m"], 1, 100)} cm, integral force at '
+                   f'the end thumb {row["final_integral_force_N"]["thumb"]:+.2f} N, index '
+                   f'{row["final_integral_force_N"]["index"]:+.2f} N'
+                   + (f'; {row["reason"]}' if row['reason'] else ''))
     if args.json:
         common.write_json(args.json, out)
     if args.plot:

@@ -96,6 +96,8 @@ class Command:
     a_desired: np.ndarray       # (9,) desired actuator angles
     force_desired: np.ndarray   # (2,) desired force magnitude of thumb, index (N)
     e12: np.ndarray             # (3,) unit vector thumb -> index used
+    force_actual: np.ndarray = None   # (2,) N, each finger's tracked force, pushing direction
+    integral_force: np.ndarray = None  # (2,) N, k_i * integral along each pushing direction
 
 
 class GraspController:
@@ -172,6 +174,8 @@ class GraspController:
         q = state.q if lead <= 0 else state.q + state.qd * lead
         tau_p_joint = self.pd.torques(self.C @ a_d, self.C @ ad_dot, q, state.qd)
         force_d = np.zeros(2)
+        force_a = np.zeros(2)
+        integral = np.zeros(2)
         tau_f_joint = None
         e12 = np.zeros(3)
         dt = min(max(float(dt), 0.0), self.params.max_dt)
@@ -199,6 +203,9 @@ class GraspController:
                 f_act = np.stack([(cf[0] @ e12) * e12, (cf[1] @ e12) * e12])
             forces = self.pi.finger_forces(f_des, f_act, touching, dt)
             tau_f_joint = self.pi.torques(jac, forces)
+            push = np.stack([e12, -e12])          # thumb pushes along +e12, index along -e12
+            force_a = np.einsum('ij,ij->i', f_act, push)
+            integral = self.pi.ki * np.einsum('ij,ij->i', self.pi.integral, push)
         u, k = command(self.C, tau_p_joint, tau_f_joint, self.limits)
         tau_p = self.C.T @ tau_p_joint
         tau_f = self.C.T @ tau_f_joint if tau_f_joint is not None else np.zeros(len(ACTUATORS))
@@ -209,4 +216,5 @@ class GraspController:
         pos, quat = traj.palm_pose(value)
         return Command(u=u, u_raw=u_raw, saturated=k, tau_p=tau_p, tau_f=tau_f,
                        palm_position=pos, palm_orientation=quat, a_desired=a_d,
-                       force_desired=force_d, e12=e12)
+                       force_desired=force_d, e12=e12, force_actual=force_a,
+                       integral_force=integral)

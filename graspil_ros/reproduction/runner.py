@@ -33,6 +33,8 @@ class RunLog:
     t: list = field(default_factory=list)
     sigma: list = field(default_factory=list)
     sigma_desired: list = field(default_factory=list)
+    force_actual: list = field(default_factory=list)     # (2,) N, tracked force per finger
+    integral_force: list = field(default_factory=list)   # (2,) N, k_i * integral per finger
     object_position: list = field(default_factory=list)
     palm_position: list = field(default_factory=list)
     tips: list = field(default_factory=list)             # (2, 3) thumb, index
@@ -132,6 +134,8 @@ def reproduce(trajectory, obj, mode='tension', params=None, hold=1.5, world=None
                 log.t.append(t)
                 log.sigma.append(state.sigma)
                 log.sigma_desired.append(cmd.force_desired.copy())
+                log.force_actual.append(cmd.force_actual)
+                log.integral_force.append(cmd.integral_force)
                 log.object_position.append(world.object_pose()[0])
                 log.palm_position.append(state.palm_position)
                 log.tips.append(world.fingertip_positions()[_FI])
