@@ -5,12 +5,12 @@ controller:
     model_directory: models     # <dir>/<name>.npz, as the learner writes them
     bag_directory: reproductions
     record: true                # a bag of every reproduction
-    kp: 3.0                     # N m/rad, thumb and index joints (equation (4))
-    kd: 0.008                   # N m s/rad
-    kp_rest: 1.5                # N m/rad, the other fingers' rest posture
-    kd_rest: 0.008
-    force_gain: 0.5             # proportional gain on the internal-force error (equation (5))
-    ki: 20.0                    # 1/s, integral gain of equation (5)
+    kp: 1.5                     # N m/rad, thumb and index joints (equation (4))
+    kd: 0.006                   # N m s/rad
+    kp_rest: 0.75               # N m/rad, the other fingers' rest posture
+    kd_rest: 0.006
+    force_gain: 0.2             # proportional gain on the internal-force error (equation (5))
+    ki: 10.0                    # 1/s, integral gain of equation (5)
     integral_limit: 0.5         # N s, anti-windup
     torque_limits: [0.0]        # N m x 9 (ACTUATORS order); [0.0] = the hand model's limits
     watchdog_timeout: 0.05      # s: older joint state = hold / zero the hand

@@ -12,7 +12,7 @@ pytestmark = pytest.mark.ros
 #: hand_sim settings for torque control from another process: state and physics ticks at
 #: 1 kHz, and an effort command that is not renewed within 5 ms is dropped (the sim
 #: holds its posture) instead of being applied for half a second.
-SIM = {'state_rate': 1000.0, 'tick_period': 0.001, 'command_timeout': 0.005,
+SIM = {'state_rate': 500.0, 'tick_period': 0.001, 'command_timeout': 0.005,
        'max_catch_up': 5, 'marker_rate': 0.0}
 
 

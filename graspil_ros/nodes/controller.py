@@ -35,7 +35,7 @@ import rclpy
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
-from rclpy.serialization import serialize_message
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
@@ -58,14 +58,14 @@ PARAMS = [
     Param('model_directory', 'models', 'where model names are looked up (<dir>/<name>.npz)'),
     Param('bag_directory', 'reproductions', 'where the bag of every reproduction is written'),
     Param('record', True, 'write a bag of every reproduction'),
-    Param('kp', 3.0, 'PD K_p of the thumb and index joints, N m/rad', low=0.0, high=100.0),
-    Param('kd', 0.008, 'PD K_d of the thumb and index joints, N m s/rad', low=0.0, high=10.0),
-    Param('kp_rest', 1.5, 'PD K_p of the other fingers (rest posture), N m/rad', low=0.0,
+    Param('kp', 1.5, 'PD K_p of the thumb and index joints, N m/rad', low=0.0, high=100.0),
+    Param('kd', 0.006, 'PD K_d of the thumb and index joints, N m s/rad', low=0.0, high=10.0),
+    Param('kp_rest', 0.75, 'PD K_p of the other fingers (rest posture), N m/rad', low=0.0,
           high=100.0),
-    Param('kd_rest', 0.008, 'PD K_d of the other fingers, N m s/rad', low=0.0, high=10.0),
-    Param('force_gain', 0.5, 'proportional gain on the internal-force error', low=0.0,
+    Param('kd_rest', 0.006, 'PD K_d of the other fingers, N m s/rad', low=0.0, high=10.0),
+    Param('force_gain', 0.2, 'proportional gain on the internal-force error', low=0.0,
           high=100.0),
-    Param('ki', 20.0, 'integral gain of equation (5), 1/s', low=0.0, high=10000.0),
+    Param('ki', 10.0, 'integral gain of equation (5), 1/s', low=0.0, high=10000.0),
     Param('integral_limit', 0.5, 'anti-windup clamp of the force integral, N s', low=1e-6,
           high=100.0),
     Param('torque_limits', [0.0], 'motor torque limits (9, ACTUATORS order), N m; [0.0] = '
@@ -91,6 +91,9 @@ PARAMS = [
     Param('service_timeout', 5.0, 's to wait for a simulator service', low=0.1, high=120.0),
     Param('diagnostics_period', 1.0, 's between /diagnostics reports', low=0.05, high=60.0),
 ]
+
+_TYPES = {'joint_states': JointState, 'palm_pose': PoseStamped, 'object_pose': PoseStamped,
+          'contacts': ContactState, 'tension': GraspTension, 'commands': Float64MultiArray}
 
 _BAG_TOPICS = {
     'joint_states': 'sensor_msgs/msg/JointState',
@@ -127,12 +130,19 @@ class Controller(Node):
         self.pub_cmd = self.create_publisher(Float64MultiArray, f'{ns}/commands', qos.COMMANDS)
         self.pub_palm = self.create_publisher(PoseStamped, f'{ns}/palm_target', qos.SENSOR)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', qos.RELIABLE)
-        self.create_subscription(JointState, f'{ns}/joint_states', self._on_joints, qos.SENSOR)
-        self.create_subscription(PoseStamped, f'{ns}/palm_pose', self._on_palm, qos.SENSOR)
-        self.create_subscription(PoseStamped, f'{ns}/object_pose', self._on_object, qos.SENSOR)
-        self.create_subscription(ContactState, f'{ns}/contacts', self._on_contacts,
-                                 qos.RELIABLE)
-        self.create_subscription(GraspTension, f'{ns}/tension', self._on_tension, qos.RELIABLE)
+        self._raw = dict.fromkeys(_TYPES)
+        self._parsed = {}
+        self._parse_lock = threading.Lock()
+        # the state subscriptions live on a node no executor spins: the tick takes their
+        # messages itself (see _poll)
+        self._state_node = rclpy.create_node(f'{self.get_name()}_state', context=self.context)
+        self._subs = {}
+        for key, msgtype in _TYPES.items():
+            if key == 'commands':
+                continue
+            profile = qos.RELIABLE if key in ('contacts', 'tension') else qos.SENSOR
+            self._subs[key] = self._state_node.create_subscription(
+                msgtype, f'{ns}/{key}', lambda data: None, profile, raw=True)
         self._busy_lock = threading.Lock()
         self.service_thread = ServiceThread(self, ns)
         self.create_timer(1.0 / p.rate, self._tick)
@@ -151,17 +161,47 @@ class Controller(Node):
         self._last_tick = None
         self.periods = []           # measured wall periods of the current reproduction
         self.ticks = 0
+        self._palm_tick = -10
         self.watchdog_trips = 0
         self.get_logger().info(f'ready: {p.rate:g} Hz on {ns}/commands; call ~/reproduce')
 
     # -- inputs -----------------------------------------------------------------------
-    def _record(self, topic, msg, stamp=None):
-        s = self.session
-        if s is not None and s.bag is not None:
-            s.write_bag(topic, msg if isinstance(msg, bytes) else serialize_message(msg),
-                        stamp)
+    # The state topics are polled raw (serialized) by the tick itself: rclpy's executor
+    # costs a few hundred microseconds per callback, and five state topics at the
+    # simulator's rate as callbacks pulled the 1 kHz timer down to ~530 Hz (measured,
+    # idle). The newest message of each topic is deserialized once, when a tick needs it;
+    # the bag gets every received message's bytes as they are.
+    def _poll(self):
+        """Take every message waiting on the state subscriptions."""
+        now = time.monotonic()
+        bag = self.session.bag if self.session is not None else None
+        for key, sub in self._subs.items():
+            while True:
+                try:
+                    with sub.handle:
+                        info = sub.handle.take_message(sub.msg_type, True)
+                except Exception:  # noqa: BLE001 - handle destroyed at shutdown
+                    return
+                if info is None:
+                    break
+                data = bytes(info[0])
+                self._raw[key] = data
+                if key == 'joint_states':
+                    self.joint_wall = now
+                    self.joint_count += 1
+                if bag is not None:
+                    self.session.write_bag(key, data)
 
-    def _on_joints(self, msg):
+    def _refresh(self):
+        """Deserialize the newest message of every topic that changed since the last call."""
+        with self._parse_lock:
+            for key, data in list(self._raw.items()):
+                if data is None or data is self._parsed.get(key):
+                    continue
+                self._parsed[key] = data
+                getattr(self, f'_parse_{key}')(deserialize_message(data, _TYPES[key]))
+
+    def _parse_joint_states(self, msg):
         if self._index is None or len(msg.name) != len(self._index or ()):
             try:
                 self._index = [list(msg.name).index(j) for j in JOINTS]
@@ -175,30 +215,21 @@ class Controller(Node):
         if pos.size != len(self._index) or not np.all(np.isfinite(pos)):
             return
         self.q, self.qd = pos[self._index], vel[self._index]
-        self.joint_wall = time.monotonic()
         self.joint_stamp = _stamp(msg)
-        self.joint_count += 1
-        self._record('joint_states', msg)
-        if self.session is not None:
-            self.session.on_state(self._state(), self.joint_stamp)
 
-    def _on_palm(self, msg):
+    def _parse_palm_pose(self, msg):
         p, o = msg.pose.position, msg.pose.orientation
         self.palm = (np.array([p.x, p.y, p.z]), np.array([o.x, o.y, o.z, o.w]))
-        self._record('palm_pose', msg)
 
-    def _on_object(self, msg):
+    def _parse_object_pose(self, msg):
         p = msg.pose.position
         self.object_position = np.array([p.x, p.y, p.z])
-        self._record('object_pose', msg)
 
-    def _on_contacts(self, msg):
+    def _parse_contacts(self, msg):
         self.contacts = {c.finger: c for c in msg.contacts}
-        self._record('contacts', msg)
 
-    def _on_tension(self, msg):
+    def _parse_tension(self, msg):
         self.tension = msg
-        self._record('tension', msg)
 
     def _state(self):
         """Build the controller's HandState from the newest messages (None if incomplete)."""
@@ -232,6 +263,7 @@ class Controller(Node):
         period = None if self._last_tick is None else now - self._last_tick
         self._last_tick = now
         self.ticks += 1
+        self._poll()
         s = self.session
         if s is None:
             return
@@ -255,6 +287,7 @@ class Controller(Node):
             return
         s.watchdog = False
         s.stale_time = 0.0
+        self._refresh()
         state = self._state()
         if state is None:
             return
@@ -268,8 +301,11 @@ class Controller(Node):
         msg = Float64MultiArray()
         msg.data = [float(v) for v in u]
         self.pub_cmd.publish(msg)
-        self._record('commands', msg, self.joint_stamp)
-        if cmd is not None:
+        s = self.session
+        if s is not None and s.bag is not None:
+            s.write_bag('commands', serialize_message(msg))
+        if cmd is not None and self.ticks - self._palm_tick >= 10:   # palm target at 100 Hz
+            self._palm_tick = self.ticks
             pose = PoseStamped()
             pose.header.stamp = self.get_clock().now().to_msg()
             pose.header.frame_id = 'world'
@@ -342,10 +378,11 @@ class Controller(Node):
             return
         # states published before the reset may still be in flight: wait for 10 new ones
         count = self.joint_count
-        if not _wait(lambda: self.joint_count >= count + 10 and self.palm is not None,
-                     self.p.service_timeout):
+        if not _wait(lambda: self.joint_count >= count + 10
+                     and self._raw['palm_pose'] is not None, self.p.service_timeout):
             response.message = f'no joint state from {self.ns} after the reset'
             return
+        self._refresh()
         session = ReproductionSession(
             model, path, request, mode, GraspController, self.kin, self.gains,
             self.metric_params, approach_time=self.p.approach_time,
@@ -397,6 +434,7 @@ class Controller(Node):
         if self.session is not None:
             self._publish(np.zeros(len(ACTUATORS)), None)
         self.service_thread.stop()
+        self._state_node.destroy_node()
 
 
 def _wait(condition, timeout, poll=0.002):

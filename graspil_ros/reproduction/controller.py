@@ -38,12 +38,12 @@ REST_POSTURE = {'middle_mcp': 0.1, 'middle_pip': 0.1, 'ring_flexion': 0.1,
 class ControllerParams:
     """Gains and limits of the reproduction controller (SI units)."""
 
-    kp: float = 3.0                  # N m/rad, joints of thumb and index
-    kd: float = 0.008                # N m s/rad (low: stable with 1-2 ms of DDS delay)
-    kp_rest: float = 1.5             # N m/rad, joints of the other fingers
-    kd_rest: float = 0.008
-    force_gain: float = 0.5          # proportional gain on the internal-force error
-    ki: float = 20.0                 # 1/s, the integral gain of equation (5)
+    kp: float = 1.5                  # N m/rad, joints of thumb and index
+    kd: float = 0.006                # N m s/rad (low: stable with 2-5 ms of DDS delay)
+    kp_rest: float = 0.75            # N m/rad, joints of the other fingers
+    kd_rest: float = 0.006
+    force_gain: float = 0.2          # proportional gain on the internal-force error
+    ki: float = 10.0                 # 1/s, the integral gain of equation (5)
     integral_limit: float = 0.5      # N s, anti-windup clamp of each integral component
     torque_limits: tuple = None      # N m per actuator; None = the hand's motor limits
     rest_posture: dict = field(default_factory=lambda: dict(REST_POSTURE))
@@ -137,6 +137,7 @@ class GraspController:
             self.a_rest[ACTUATORS.index(name)] = v
         self.saturated_steps = 0
         self.saturated_counts = np.zeros(len(ACTUATORS), dtype=int)
+        self.last_tips = (None, None, None)
 
     def reset(self):
         """Start a new reproduction: integral off, counters zero."""
@@ -155,7 +156,8 @@ class GraspController:
         """Fingertip points (2, 3) and Jacobians (2, 3, 20) of thumb and index."""
         out = [self.fingers.tip_and_jacobian(f, state.q, state.palm_position,
                                              state.palm_orientation) for f in GRASP_FINGERS]
-        return np.array([o[0] for o in out]), np.array([o[1] for o in out])
+        self.last_tips = (state, np.array([o[0] for o in out]), np.array([o[1] for o in out]))
+        return self.last_tips[1], self.last_tips[2]
 
     def step(self, t, dt, state, predict=None):
         """Return the :class:`Command` at trajectory time ``t`` after a period ``dt`` (s).

@@ -29,6 +29,10 @@ from graspil_ros.reproduction.runner import hand_state
 from graspil_ros.reproduction.skill import SkillTrajectory
 from graspil_ros.sim.world import ObjectParams, PALM_DOWN, SimulationDiverged, World
 
+#: The demonstrated sphere: the paper's 4.0 cm, 0.40 kg; fingertip friction 1.5 like the
+#: experiments' spheres (docs/control.md).
+DEMO_OBJECT = ObjectParams(radius=0.04, mass=0.40, friction=1.5)
+
 #: Opening (rad) of the grasp actuators before the fingers close.
 OPENING = np.array([-0.15, -0.1, -0.45, -0.45, -0.35])
 _IDX = [ACTUATORS.index(a) for a in GRASP_ACTUATORS]
@@ -148,7 +152,7 @@ def demonstrate(operator, obj=None, world=None, rate=100.0, gains=None):
     ``forces`` (T, 2) thumb/index normal forces, ``palm_position`` (T, 3),
     ``palm_orientation`` (T, 4), ``object_position`` (T, 3); ``diverged`` (reason or '').
     """
-    obj = obj or ObjectParams()
+    obj = obj or DEMO_OBJECT
     own = world is None
     world = world or World(obj)
     if not own:
@@ -232,7 +236,7 @@ def demonstrations(n=4, seed=0, obj=None, progress=None, max_tries=3, scale=1.0)
     ``scale`` < 1 makes every phase shorter (quick demonstrations for tests).
     """
     rng = np.random.default_rng(seed)
-    obj = obj or ObjectParams()
+    obj = obj or DEMO_OBJECT
     records = []
     attempts = 0
     with World(obj) as world:
