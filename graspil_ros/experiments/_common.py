@@ -7,6 +7,7 @@ import sys
 import time
 
 from graspil_ros.reproduction import pipeline
+from graspil_ros.reproduction.controller import ControllerParams
 from graspil_ros.reproduction.skill import SkillTrajectory
 from graspil_ros.sim.world import ObjectParams
 
@@ -33,6 +34,20 @@ def add_learning_arguments(parser):
                         help=f'fingertip-sphere friction coefficient (default: {FRICTION})')
     parser.add_argument('--hold', type=float, default=1.5,
                         help='s of hold after the learned trajectory (default: 1.5)')
+    d = ControllerParams()
+    for name, help_text in (('kp', 'PD K_p of thumb and index, N m/rad'),
+                            ('kd', 'PD K_d of thumb and index, N m s/rad'),
+                            ('force_gain', 'P gain on the internal-force error'),
+                            ('ki', 'integral gain of equation (5), 1/s')):
+        parser.add_argument(f'--{name.replace("_", "-")}', type=float,
+                            default=getattr(d, name),
+                            help=f'{help_text} (default: {getattr(d, name)}, as the node)')
+
+
+def controller_params(args):
+    """Return the ControllerParams the options ask for (the rest as the node defaults)."""
+    return ControllerParams(kp=args.kp, kd=args.kd, kp_rest=args.kp / 2, kd_rest=args.kd,
+                            force_gain=args.force_gain, ki=args.ki)
 
 
 def say(text):

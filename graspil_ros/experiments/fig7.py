@@ -84,7 +84,8 @@ def run(args):
     for mode in ('fingertip_forces', 'tension'):
         common.say(f'reproducing the {mode} skill on r = {RADIUS * 100:.1f} cm, '
                    f'm = {MASS:.2f} kg ...')
-        res = reproduce(trajs[mode], obj, mode=mode, hold=args.hold)
+        res = reproduce(trajs[mode], obj, mode=mode, hold=args.hold,
+                        params=common.controller_params(args))
         results[mode] = res
         out[mode] = _entry(res, trajs[mode], demos)
     sweep = []
@@ -92,7 +93,8 @@ def run(args):
         common.say(f'reproducing the fingertip_forces skill with the index force raised by '
                    f'{delta:g} N ...')
         res = reproduce(with_imbalance(trajs['fingertip_forces'], delta), obj,
-                        mode='fingertip_forces', hold=args.hold)
+                        mode='fingertip_forces', hold=args.hold,
+                        params=common.controller_params(args))
         e = _entry(res, with_imbalance(trajs['fingertip_forces'], delta), demos)
         sweep.append({'index_extra_N': delta, **{k: e[k] for k in (
             'success', 'max_sigma', 'mean_sigma', 'max_object_shift_m', 'lifted_m',

@@ -63,12 +63,13 @@ def _attempt(job):
     from graspil_ros.reproduction.runner import reproduce
     from graspil_ros.sim.world import World
 
-    mass, radius, fc, payload, friction, hold = job
+    mass, radius, fc, payload, friction, hold, gains = job
     obj = common.sphere(radius, mass, friction)
     if _WORLD is None:
         _WORLD = World(obj)
     traj = common.trajectory_from_payload(payload)
-    res = reproduce(traj, obj, mode='tension' if fc else 'position', hold=hold, world=_WORLD)
+    res = reproduce(traj, obj, mode='tension' if fc else 'position', hold=hold, world=_WORLD,
+                    params=gains)
     m = res.metrics
     return {'mass_kg': mass, 'radius_m': radius, 'force_control': fc,
             'max_sigma': m.max_sigma, 'mean_sigma': m.mean_sigma,
@@ -76,11 +77,11 @@ def _attempt(job):
             '_reason': m.reason, '_wall': res.wall_time, '_saturated': m.saturated_steps}
 
 
-def run_attempts(trajs, friction, hold, jobs, progress=common.say):
+def run_attempts(trajs, friction, hold, jobs, progress=common.say, gains=None):
     """Run every attempt of :func:`attempts` on ``jobs`` processes; return the rows."""
     payload = {True: common.trajectory_payload(trajs['tension']),
                False: common.trajectory_payload(trajs['kinematic'])}
-    work = [(m, r, fc, payload[fc], friction, hold) for m, r, fc in attempts()]
+    work = [(m, r, fc, payload[fc], friction, hold, gains) for m, r, fc in attempts()]
     rows = [None] * len(work)
     ctx = mp.get_context('spawn')
     start = time.monotonic()
@@ -154,7 +155,8 @@ def run(args):
     common.say('table2: learning with tension (ON) and motion only (OFF)')
     demos, trajs = common.learn_trajectories(args, ('tension', 'kinematic'))
     common.say(f'running {len(attempts())} attempts on {args.jobs} processes')
-    rows = run_attempts(trajs, args.friction, args.hold, args.jobs)
+    rows = run_attempts(trajs, args.friction, args.hold, args.jobs,
+                        gains=common.controller_params(args))
     print_table(rows, demos.describe())
     public = [{k: v for k, v in r.items() if not k.startswith('_')} for r in rows]
     if args.json:
