@@ -151,7 +151,7 @@ def test_deep_penetration_is_detected_as_a_blow_up(world):
     centre = plan_tip + np.array([0.0, 0.0, -(0.04 + 0.009 - 0.03)])
     pb.resetBasePositionAndOrientation(world.sphere_id, centre.tolist(), [0, 0, 0, 1],
                                        physicsClientId=world.client)
-    world._next_check = [0] * 5
+    world.invalidate()           # the sphere was moved behind the world's back
     with pytest.raises(SimulationDivergedError, match='deep'):
         world.step()
 

@@ -67,8 +67,11 @@ def urdf(kin=None, name='graspil_hand'):
     return '\n'.join(out) + '\n'
 
 
-def _finger_chain(kin, finger, parent, limits=True, tip_link=True):
-    """URDF lines of one finger's links and joints hanging from ``parent``."""
+def _finger_chain(kin, finger, parent, limits=True, tip_link=True, fixed=()):
+    """URDF lines of one finger's links and joints hanging from ``parent``.
+
+    Joints named in ``fixed`` become fixed joints (same link, inertia and frame).
+    """
     out = []
     r = kin.link_radius
     prev_segment = 0.0
@@ -90,6 +93,13 @@ def _finger_chain(kin, finger, parent, limits=True, tip_link=True):
         out += _link(child, mass, (j.segment / 2, 0, 0), inertia, visual)
         xyz = j.xyz if j.index_in_finger == 0 else (prev_segment, 0, 0)
         lower, upper = (j.lower, j.upper) if limits else (1.0, -1.0)  # lower > upper: none
+        if j.name in fixed:
+            out += [f'  <joint name="{j.name}" type="fixed">',
+                    f'    <parent link="{parent}"/>', f'    <child link="{child}"/>',
+                    f'    <origin xyz="{_v(xyz)}" rpy="{_v(j.rpy)}"/>',
+                    '  </joint>']
+            parent, prev_segment = child, j.segment
+            continue
         out += [f'  <joint name="{j.name}" type="revolute">',
                 f'    <parent link="{parent}"/>', f'    <child link="{child}"/>',
                 f'    <origin xyz="{_v(xyz)}" rpy="{_v(j.rpy)}"/>',
@@ -112,21 +122,33 @@ def _finger_chain(kin, finger, parent, limits=True, tip_link=True):
     return out
 
 
-def finger_urdf(kin, finger):
-    """URDF of one finger on a massless mount in the palm frame, as the simulator loads it.
+def fingers_urdf(kin, fingers):
+    """URDF of one fixed-base simulation body: the given fingers on a massless mount.
 
-    The simulator runs each finger as its own fixed-base multibody that follows the palm
-    (PyBullet's gear constraints are ~3x cheaper on a 4-joint body than on the 20-joint
-    hand). Joint limits are left out (the simulator enforces them on the masters) and so
-    is the fixed tip link (it costs ~5 us per step per finger; the fingertip is the point
-    ``(segment, 0, 0)`` in the distal link's frame).
+    The mount is the palm frame; the simulator keeps the body's base on the palm every
+    step. It differs from :func:`urdf` in what the simulator needs: joint limits are left
+    out (the simulator enforces them on the masters), so is the fixed tip link (it costs
+    ~5 us per step per finger; the fingertip is the point ``(segment, 0, 0)`` in the distal
+    link's frame), and a joint coupled with ratio 0 (held at 0, e.g. ``index_abduction``)
+    is a fixed joint: exact, and no degree of freedom or holding motor to pay for. Links
+    keep their order: finger m of ``fingers`` has links ``4 m .. 4 m + 3`` (proximal to
+    distal), each with the frame, mass and inertia of the full hand's URDF.
     """
-    mount = f'{finger}_mount'
-    out = ['<?xml version="1.0"?>', f'<robot name="graspil_{finger}">']
+    fingers = tuple(fingers)
+    name = '_'.join(fingers)
+    mount = f'{name}_mount'
+    held = {j.name for j in kin.joints if j.master != j.name and j.ratio == 0.0}
+    out = ['<?xml version="1.0"?>', f'<robot name="graspil_{name}">']
     out += _link(mount, 1e-3, (0, 0, 0), (1e-8, 1e-8, 1e-8))
-    out += _finger_chain(kin, finger, mount, limits=False, tip_link=False)
+    for finger in fingers:
+        out += _finger_chain(kin, finger, mount, limits=False, tip_link=False, fixed=held)
     out.append('</robot>')
     return '\n'.join(out) + '\n'
+
+
+def finger_urdf(kin, finger):
+    """URDF of one finger as a simulation body (:func:`fingers_urdf` of that finger)."""
+    return fingers_urdf(kin, (finger,))
 
 
 def write(path, kin=None):

@@ -35,13 +35,11 @@ import pybullet as pb
 from graspil_ros.grasp import decompose, virtual_linkage
 from graspil_ros.hand import kinematics
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
-from graspil_ros.hand.urdf import finger_urdf
-from graspil_ros.sim.haptics import ContactParams, ground_contact, Proxy, quat_rotate_inverse
+from graspil_ros.hand.urdf import fingers_urdf
+from graspil_ros.sim.haptics import ContactParams, ground_contact, Proxy, quat_rotate
 
 #: Palm facing the ground, fingers along world +x (180 degrees about x).
 PALM_DOWN = (1.0, 0.0, 0.0, 0.0)
-_FOUR = (0, 1, 2, 3)
-_ZEROS4 = [0.0, 0.0, 0.0, 0.0]
 
 
 class SimulationDivergedError(RuntimeError):
@@ -98,6 +96,11 @@ class WorldParams:
     max_object_speed: float = 5.0    # m/s, faster = diverged
     max_joint_speed: float = 80.0    # rad/s, faster = diverged
     check_every: int = 5             # steps between limit/speed checks nobody asked for
+    #: fingers per fixed-base simulation body (FINGERS order). Measured on the 2-core
+    #: machine: thumb and index alone and the three others together is the cheapest step
+    #: with the controller in the loop (fewer per-body reads than five bodies, cheaper gear
+    #: constraints than one 20-joint body).
+    finger_bodies: tuple = (('thumb',), ('index',), ('middle', 'ring', 'little'))
     object_start: tuple = (0.0, 0.0)     # sphere x, y on the ground at reset
     contact: ContactParams = field(default_factory=ContactParams)
 
@@ -172,54 +175,63 @@ class World:
             childFrameOrientation=PALM_DOWN, physicsClientId=c)
         pb.changeConstraint(self._palm_constraint, maxForce=self.params.palm_max_force,
                             physicsClientId=c)
-        # fingers: one fixed-base multibody each, its base kept on the palm frame
-        self._fingers = []
-        self._act_slices = []
-        self._act_joints = []
-        self._locks = []
+        groups = tuple(tuple(g) for g in self.params.finger_bodies)
+        if tuple(f for g in groups for f in g) != FINGERS or not all(groups):
+            raise ValueError(f'finger_bodies {groups} must split {FINGERS} into non-empty '
+                             'groups in that order')
+        # fingers: fixed-base multibodies (a group of fingers each), bases kept on the palm
+        self._bodies = []           # body id per group
+        self._finger_body = []      # body id per finger
+        self._finger_links = []     # per finger: link index of each of its 4 joints
+        self._master_reads = []     # per body: (body, master links), ACTUATORS order
+        self._torque_plan = []      # per body: (body, master links, slice start, end)
         self._gears = []
+        self._links = {}            # JOINTS index -> (body, link)
         start = 0
-        for finger in FINGERS:
-            fd, path = tempfile.mkstemp(suffix='.urdf', prefix=f'graspil_{finger}_')
+        for group in groups:
+            fd, path = tempfile.mkstemp(suffix='.urdf', prefix='graspil_fingers_')
             with os.fdopen(fd, 'w') as fh:
-                fh.write(finger_urdf(kin, finger))
+                fh.write(fingers_urdf(kin, group))
             try:
                 body = pb.loadURDF(path, [0, 0, 0.3], PALM_DOWN, useFixedBase=True,
                                    flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
             finally:
                 os.unlink(path)
-            self._fingers.append(body)
-            for link in range(-1, 4):
+            self._bodies.append(body)
+            n = pb.getNumJoints(body, physicsClientId=c)
+            info = [pb.getJointInfo(body, k, physicsClientId=c) for k in range(n)]
+            by_name = {i[1].decode(): i[0] for i in info}
+            revolute = [i[0] for i in info if i[2] == pb.JOINT_REVOLUTE]
+            for link in range(-1, n):
                 pb.setCollisionFilterGroupMask(body, link, 0, 0, physicsClientId=c)
-            pb.setJointMotorControlArray(body, [0, 1, 2, 3], pb.VELOCITY_CONTROL,
-                                         forces=[0.0] * 4, physicsClientId=c)
-            rows = kin.finger_joints(finger)
-            acts = [k for k, i in enumerate(rows) if kin.joints[i].master == JOINTS[i]]
-            self._act_joints.append(acts)
-            self._act_slices.append((start, start + len(acts)))
-            start += len(acts)
-            for k, i in enumerate(rows):
-                j = kin.joints[i]
-                if j.master == j.name:
-                    continue
-                if j.ratio == 0.0:
-                    # a zero ratio holds the joint at 0: an implicit position motor is exact
-                    pb.setJointMotorControl2(body, k, pb.POSITION_CONTROL, targetPosition=0.0,
-                                             force=self.params.gear_max_force,
-                                             physicsClientId=c)
-                    self._locks.append((body, k))
-                    continue
-                mk = rows.index(JOINTS.index(j.master))
-                g = pb.createConstraint(body, k, body, mk, pb.JOINT_GEAR, [0, 1, 0],
-                                        [0, 0, 0], [0, 0, 0], physicsClientId=c)
-                # PyBullet's gear rule is q_a + gearRatio * q_b = 0
-                pb.changeConstraint(g, gearRatio=-j.ratio, maxForce=self.params.gear_max_force,
-                                    erp=self.params.gear_erp,
-                                    physicsClientId=c)
-                self._gears.append(g)
+            pb.setJointMotorControlArray(body, revolute, pb.VELOCITY_CONTROL,
+                                         forces=[0.0] * len(revolute), physicsClientId=c)
+            masters = []
+            for finger in group:
+                rows = kin.finger_joints(finger)
+                self._finger_body.append(body)
+                self._finger_links.append([by_name[JOINTS[i]] for i in rows])
+                for i in rows:
+                    self._links[i] = (body, by_name[JOINTS[i]])
+                    j = kin.joints[i]
+                    if j.master == j.name:
+                        masters.append(by_name[j.name])
+                    elif j.ratio != 0.0:     # ratio 0: a fixed joint in the body's URDF
+                        g = pb.createConstraint(body, by_name[j.name], body,
+                                                by_name[j.master], pb.JOINT_GEAR, [0, 1, 0],
+                                                [0, 0, 0], [0, 0, 0], physicsClientId=c)
+                        # PyBullet's gear rule is q_a + gearRatio * q_b = 0
+                        pb.changeConstraint(g, gearRatio=-j.ratio,
+                                            maxForce=self.params.gear_max_force,
+                                            erp=self.params.gear_erp, physicsClientId=c)
+                        self._gears.append(g)
+            self._master_reads.append((body, masters))
+            self._torque_plan.append((body, masters, start, start + len(masters)))
+            start += len(masters)
         if start != len(ACTUATORS):
             raise ValueError('the coupling does not leave exactly 9 actuated joints')
-        order = [JOINTS[4 * f + k] for f in range(5) for k in self._act_joints[f]]
+        order = [JOINTS[i] for g in groups for f in g for i in kin.finger_joints(f)
+                 if kin.joints[i].master == JOINTS[i]]
         if order != [MASTER_JOINT[a] for a in ACTUATORS]:
             raise ValueError(f'actuated joints {order} are not in ACTUATORS order')
         self._coupling = kin.coupling
@@ -228,13 +240,23 @@ class World:
         self._limit_pairs = [(kin.joints[r].lower, kin.joints[r].upper)
                              for r in self._master_rows]
         self._limit_on = [0] * len(ACTUATORS)
-        self._master_where = [(f, k) for f in range(5) for k in self._act_joints[f]]
+        self._master_where = [self._links[r] for r in self._master_rows]
+        self._distal = [links[3] for links in self._finger_links]
         self._tip_len = [kin.joints[kin.finger_joints(f)[3]].segment for f in FINGERS]
         # per finger: (joint k in the finger, actuator column, ratio) of the coupling
         self._finger_coupling = [
             [(k, col, float(kin.coupling[4 * f + k, col])) for k in range(4)
              for col in range(len(ACTUATORS)) if kin.coupling[4 * f + k, col] != 0.0]
             for f in range(len(FINGERS))]
+        # per finger and joint: its axis in its link frame (the URDF joint frame)
+        self._axes = [[kin.joints[i].axis for i in kin.finger_joints(f)] for f in FINGERS]
+        # per body: every link of a finger joint, JOINTS order, for reading all 20 joints
+        self._joint_reads = []
+        for body in self._bodies:
+            rows = [i for i in range(len(JOINTS)) if self._links[i][0] == body]
+            movable = [i for i in rows if kin.joints[i].master == JOINTS[i]
+                       or kin.joints[i].ratio != 0.0]
+            self._joint_reads.append((body, [self._links[i][1] for i in movable], movable))
 
     def _make_sphere(self):
         c = self._cid
@@ -268,15 +290,16 @@ class World:
         if q_act.shape != (len(ACTUATORS),):
             raise ValueError(f'q_act must have {len(ACTUATORS)} values')
         q = (self._coupling @ q_act).tolist()
-        for f, body in enumerate(self._fingers):
+        for body in self._bodies:
             pb.resetBasePositionAndOrientation(body, palm_position, palm_orientation,
                                                physicsClientId=c)
-            for k in range(4):
-                pb.resetJointState(body, k, q[4 * f + k], 0.0, physicsClientId=c)
+        for body, links, rows in self._joint_reads:
+            for link, i in zip(links, rows):
+                pb.resetJointState(body, link, q[i], 0.0, physicsClientId=c)
         for k, on in enumerate(self._limit_on):
             if on:
-                f, jk = self._master_where[k]
-                pb.setJointMotorControl2(self._fingers[f], jk, pb.VELOCITY_CONTROL, force=0.0,
+                body, link = self._master_where[k]
+                pb.setJointMotorControl2(body, link, pb.VELOCITY_CONTROL, force=0.0,
                                          physicsClientId=c)
         self._limit_on = [0] * len(ACTUATORS)
         self._palm_state = (palm_position, palm_orientation)
@@ -300,8 +323,21 @@ class World:
         self._next_check = [0] * len(FINGERS)
         self._tips = [None] * len(FINGERS)
         self._tips_at = [-10] * len(FINGERS)   # step at which _tips[f] was rendered
-        self._joints_step = self._masters_step = -1
+        self.invalidate()
         self._read_joints()
+
+    def invalidate(self):
+        """Forget every state read in this step and look at every fingertip again.
+
+        Reads are cached per step (the state only changes in :meth:`step`); call this after
+        moving bodies behind the world's back (e.g. ``pybullet.resetBasePositionAndOrientation``
+        on the sphere).
+        """
+        self._joints_step = self._masters_step = -1
+        self._frames = [None] * len(FINGERS)      # 4 link states per finger (Jacobians)
+        self._distal_st = [None] * len(FINGERS)   # distal link state per finger
+        self._distal_at = [-1] * len(FINGERS)     # step at which _distal_st[f] was read
+        self._next_check = [0] * len(FINGERS)
 
     def set_object(self, obj):
         """Replace the sphere (validated; ValueError says what to change) and reset."""
@@ -320,9 +356,9 @@ class World:
 
     def set_palm_target(self, position, orientation=PALM_DOWN):
         """Move the palm's constraint target (the tracker pose); the palm follows."""
-        target = (tuple(float(v) for v in position), tuple(float(v) for v in orientation))
+        target = (tuple([float(v) for v in position]), tuple([float(v) for v in orientation]))
         if target != getattr(self, 'palm_target', None):
-            pb.changeConstraint(self._palm_constraint, list(target[0]), list(target[1]),
+            pb.changeConstraint(self._palm_constraint, target[0], target[1],
                                 maxForce=self.params.palm_max_force, physicsClientId=self._cid)
             self.palm_target = target
             self._palm_watch = 500    # steps to watch the palm settle after a new target
@@ -339,7 +375,7 @@ class World:
         if torques is None:
             tau = [0.0] * 9
         else:
-            tau = torques if isinstance(torques, list) else list(torques)
+            tau = torques if type(torques) is list else list(torques)
             if len(tau) != 9:
                 raise ValueError(f'expected 9 torques (ACTUATORS order), got {len(tau)}')
             total = sum(tau)
@@ -357,27 +393,22 @@ class World:
                 self.saturated += 1
                 tau = clipped
         self.torques = tau
-        fingers, sphere = self._fingers, self._sphere
-        palm_pos, palm_orn = self._palm_state
-        pv, pw = self._palm_vel
+        sphere = self._sphere
         centre, orn = pb.getBasePositionAndOrientation(sphere, physicsClientId=c)
         lin, ang = pb.getBaseVelocity(sphere, physicsClientId=c)
         obj = self.obj
-        radius, mu = obj.radius, obj.friction
-        r_tip = self.kin.fingertip_radius
+        radius = obj.radius
         p = self.contact_params
-        rho = radius + r_tip
+        rho = radius + self.kin.fingertip_radius
         fx = fy = fz = tx = ty = tz = 0.0
-        apply = pb.applyExternalForce
-        getlink = pb.getLinkState
         steps = self.steps
-        tips, tips_at = self._tips, self._tips_at
+        next_check = self._next_check
+        proxies = self.proxies
         for f in range(5):
-            proxy = self.proxies[f]
-            if not proxy.in_contact and steps < self._next_check[f]:
+            proxy = proxies[f]
+            if not proxy.in_contact and steps < next_check[f]:
                 continue
-            body = fingers[f]
-            st = getlink(body, 3, 1, 0, physicsClientId=c)
+            st = self._distal_state(f)
             # fingertip = (segment, 0, 0) in the distal link frame (x axis of its rotation)
             L = self._tip_len[f]
             qx, qy, qz, qw = st[5]
@@ -385,33 +416,37 @@ class World:
             tip = (lp[0] + L * (1.0 - 2.0 * (qy * qy + qz * qz)),
                    lp[1] + L * 2.0 * (qx * qy + qz * qw),
                    lp[2] + L * 2.0 * (qx * qz - qy * qw))
-            tips[f] = tip
-            tips_at[f] = steps
+            self._tips[f] = tip
+            self._tips_at[f] = steps
             dx, dy, dz = tip[0] - centre[0], tip[1] - centre[1], tip[2] - centre[2]
             if not proxy.in_contact:
                 gap = math.sqrt(dx * dx + dy * dy + dz * dz) - rho
                 if gap > 0.0:
                     # far away: look again when it could have closed the gap at 2 m/s
-                    self._next_check[f] = steps + min(int(gap / (2.0 * self.dt)), 50)
+                    next_check[f] = steps + min(int(gap / (2.0 * self.dt)), 50)
                     if proxy.penetration or proxy.force[0]:
                         proxy.release(tip)
                     proxy.proxy = tip
                     continue
             # fingertip velocity: the distal link's (its base is held still) plus the
             # palm's rigid motion
+            palm_pos = self._palm_state[0]
+            pv, pw = self._palm_vel
             v, w, com = st[6], st[7], st[0]
             rx, ry, rz = tip[0] - com[0], tip[1] - com[1], tip[2] - com[2]
             sx, sy, sz = tip[0] - palm_pos[0], tip[1] - palm_pos[1], tip[2] - palm_pos[2]
             tip_vel = (v[0] + w[1] * rz - w[2] * ry + pv[0] + pw[1] * sz - pw[2] * sy,
                        v[1] + w[2] * rx - w[0] * rz + pv[1] + pw[2] * sx - pw[0] * sz,
                        v[2] + w[0] * ry - w[1] * rx + pv[2] + pw[0] * sy - pw[1] * sx)
-            if proxy.update(tip, tip_vel, centre, orn, lin, ang, radius, r_tip, mu, p):
+            if proxy.update(tip, tip_vel, centre, orn, lin, ang, radius,
+                            self.kin.fingertip_radius, obj.friction, p):
                 if proxy.penetration > p.max_penetration:
                     raise SimulationDivergedError(
                         f'{proxy.name} fingertip {proxy.penetration * 1e3:.1f} mm deep in '
                         'the sphere', self.time)
                 frc = proxy.force
-                apply(body, 3, frc, tip, pb.WORLD_FRAME, physicsClientId=c)
+                pb.applyExternalForce(self._finger_body[f], self._distal[f], frc, tip,
+                                      pb.WORLD_FRAME, physicsClientId=c)
                 pt = proxy.point
                 rx, ry, rz = pt[0] - centre[0], pt[1] - centre[1], pt[2] - centre[2]
                 fx -= frc[0]
@@ -421,7 +456,7 @@ class World:
                 ty -= rz * frc[0] - rx * frc[2]
                 tz -= rx * frc[1] - ry * frc[0]
             else:
-                self._next_check[f] = steps + 1
+                next_check[f] = steps + 1
         g = ground_contact(centre, lin, ang, radius, obj.stiffness, obj.damping, p)
         if g is not None:
             fx += g[0]
@@ -433,40 +468,61 @@ class World:
             self.ground_force = g
         else:
             self.ground_force = (0.0, 0.0, 0.0)
-        apply(sphere, -1, (fx, fy, fz), centre, pb.WORLD_FRAME, physicsClientId=c)
-        pb.applyExternalTorque(sphere, -1, (tx, ty, tz), pb.WORLD_FRAME, physicsClientId=c)
-        motors = pb.setJointMotorControlArray
-        torque_mode = pb.TORQUE_CONTROL
-        for f, (a, b) in enumerate(self._act_slices):
+        pb.applyExternalForce(sphere, -1, (fx, fy, fz), centre, pb.WORLD_FRAME,
+                              physicsClientId=c)
+        if tx or ty or tz:
+            pb.applyExternalTorque(sphere, -1, (tx, ty, tz), pb.WORLD_FRAME,
+                                   physicsClientId=c)
+        for body, links, a, b in self._torque_plan:
             part = tau[a:b]
             if any(part):       # TORQUE_CONTROL lasts one step: zero needs no call
-                motors(fingers[f], self._act_joints[f], torque_mode, forces=part,
-                       physicsClientId=c)
+                pb.setJointMotorControlArray(body, links, pb.TORQUE_CONTROL, forces=part,
+                                             physicsClientId=c)
         pb.stepSimulation(physicsClientId=c)
         self.steps = steps = steps + 1
         self.time = steps * self.dt
         # palm: while it may move, read its pose and carry the finger bases along
         if self._palm_watch > 0:
             self._palm_watch -= 1
+            palm_pos, palm_orn = self._palm_state
             pos, porn = pb.getBasePositionAndOrientation(self._palm, physicsClientId=c)
             if (abs(pos[0] - palm_pos[0]) + abs(pos[1] - palm_pos[1]) + abs(pos[2] - palm_pos[2])
                     + abs(porn[0] - palm_orn[0]) + abs(porn[1] - palm_orn[1])
                     + abs(porn[2] - palm_orn[2]) > 1e-7):   # moved by more than ~0.1 um
-                for body in fingers:
+                for body in self._bodies:
                     pb.resetBasePositionAndOrientation(body, pos, porn, physicsClientId=c)
                 self._palm_vel = pb.getBaseVelocity(self._palm, physicsClientId=c)
                 self._palm_state = (pos, porn)
                 self._palm_watch = max(self._palm_watch, 50)
-            elif pv != (0.0, 0.0, 0.0):
+            elif self._palm_vel[0] != (0.0, 0.0, 0.0):
                 self._palm_vel = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
         if steps % self.params.check_every == 0:
             self._read_masters()   # joint limits and runaway speeds, also when nobody reads
         v2 = lin[0] * lin[0] + lin[1] * lin[1] + lin[2] * lin[2]
         if not v2 <= self.params.max_object_speed ** 2:
             raise SimulationDivergedError(f'sphere speed {math.sqrt(v2) if v2 == v2 else v2} m/s',
-                                     self.time)
+                                          self.time)
         if centre[2] < -radius:
             raise SimulationDivergedError('the sphere fell through the ground', self.time)
+
+    def _distal_state(self, f):
+        """PyBullet link state (with velocity) of finger ``f``'s distal link, this step."""
+        if self._distal_at[f] != self.steps:
+            self._distal_st[f] = pb.getLinkState(self._finger_body[f], self._distal[f], 1, 1,
+                                                 physicsClientId=self._cid)
+            self._distal_at[f] = self.steps
+        return self._distal_st[f]
+
+    def _finger_frames(self, f):
+        """Link states (with velocity) of finger ``f``'s 4 links, read once per step."""
+        fr = self._frames[f]
+        if fr is None or fr[0] != self.steps:
+            states = pb.getLinkStates(self._finger_body[f], self._finger_links[f], 1, 1,
+                                      physicsClientId=self._cid)
+            fr = self._frames[f] = (self.steps, states)
+            self._distal_st[f] = states[3]
+            self._distal_at[f] = self.steps
+        return fr[1]
 
     def _read_masters(self):
         """Read the 9 actuated joints, enforce their limits and check for runaway speeds.
@@ -480,8 +536,8 @@ class World:
         c = self._cid
         qa, qda = [], []
         get = pb.getJointStates
-        for body, joints in zip(self._fingers, self._act_joints):
-            for st in get(body, joints, physicsClientId=c):
+        for body, links in self._master_reads:
+            for st in get(body, links, physicsClientId=c):
                 qa.append(st[0])
                 qda.append(st[1])
         self._qa, self._qda = qa, qda
@@ -498,41 +554,31 @@ class World:
             elif on[k]:
                 self._set_limit(k, 0, 0.0)
 
-    def _finger_q(self, f):
-        """Finger ``f``'s 4 joint positions from its masters through the coupling."""
-        self._read_masters()
-        qa = self._qa
-        q = [0.0, 0.0, 0.0, 0.0]
-        for k, col, ratio in self._finger_coupling[f]:
-            q[k] += ratio * qa[col]
-        return q
-
     def _read_joints(self):
-        """Read all 20 joint states (at most once per step)."""
+        """Read all 20 joint states (at most once per step); held joints read 0."""
         self._read_masters()
         if self._joints_step == self.steps:
             return
         self._joints_step = self.steps
         c = self._cid
-        q, qd = [], []
-        get = pb.getJointStates
-        for body in self._fingers:
-            s0, s1, s2, s3 = get(body, _FOUR, physicsClientId=c)
-            q += (s0[0], s1[0], s2[0], s3[0])
-            qd += (s0[1], s1[1], s2[1], s3[1])
+        q, qd = [0.0] * len(JOINTS), [0.0] * len(JOINTS)
+        for body, links, rows in self._joint_reads:
+            for i, st in zip(rows, pb.getJointStates(body, links, physicsClientId=c)):
+                q[i] = st[0]
+                qd[i] = st[1]
         self._q, self._qd = q, qd
         self._q_np = None
 
     def _set_limit(self, k, state, err):
         """Engage (state +-1, ``err`` past the limit) or release (0) a joint-limit motor."""
-        f, jk = self._master_where[k]
+        body, link = self._master_where[k]
         if state:
-            pb.setJointMotorControl2(self._fingers[f], jk, pb.VELOCITY_CONTROL,
+            pb.setJointMotorControl2(body, link, pb.VELOCITY_CONTROL,
                                      targetVelocity=-err / (5 * self.dt),
                                      force=self.params.limit_max_torque,
                                      physicsClientId=self._cid)
         else:
-            pb.setJointMotorControl2(self._fingers[f], jk, pb.VELOCITY_CONTROL, force=0.0,
+            pb.setJointMotorControl2(body, link, pb.VELOCITY_CONTROL, force=0.0,
                                      physicsClientId=self._cid)
         self._limit_on[k] = state
 
@@ -571,52 +617,57 @@ class World:
         self._read_masters()
         return list(self._qa), list(self._qda)
 
-    def _distal_states(self, velocity):
-        c = self._cid
-        return [pb.getLinkState(b, 3, velocity, 1, physicsClientId=c) for b in self._fingers]
+    def _tip_of(self, f, st):
+        """Fingertip point (3-tuple) of finger ``f`` from its distal link state."""
+        L = self._tip_len[f]
+        qx, qy, qz, qw = st[5]
+        lp = st[4]
+        return (lp[0] + L * (1.0 - 2.0 * (qy * qy + qz * qz)),
+                lp[1] + L * 2.0 * (qx * qy + qz * qw),
+                lp[2] + L * 2.0 * (qx * qz - qy * qw))
 
     def _tip_now(self, f):
-        st = pb.getLinkState(self._fingers[f], 3, 0, 1, physicsClientId=self._cid)
-        R = np.array(pb.getMatrixFromQuaternion(st[5])).reshape(3, 3)
-        return np.array(st[4]) + self._tip_len[f] * R[:, 0]
+        return np.array(self._tip_of(f, self._distal_state(f)))
 
     def fingertip_positions(self):
         """Fingertip points (5, 3) in FINGERS order, current."""
-        out = []
-        for st, L in zip(self._distal_states(0), self._tip_len):
-            R = np.array(pb.getMatrixFromQuaternion(st[5])).reshape(3, 3)
-            out.append(np.array(st[4]) + L * R[:, 0])
-        return np.array(out)
+        return np.array([self._tip_of(f, self._distal_state(f)) for f in range(len(FINGERS))])
 
     def fingertip_velocities(self):
         """Fingertip velocities (5, 3) in the world (finger motion plus palm motion)."""
         pos, _ = self._palm_state
         pv, pw = np.array(self._palm_vel[0]), np.array(self._palm_vel[1])
-        tips = self.fingertip_positions()
         out = []
-        for st, tip in zip(self._distal_states(1), tips):
+        for f in range(len(FINGERS)):
+            st = self._distal_state(f)
+            tip = np.array(self._tip_of(f, st))
             v = np.array(st[6]) + np.cross(np.array(st[7]), tip - np.array(st[0]))
             out.append(v + pv + np.cross(pw, tip - np.array(pos)))
         return np.array(out)
+
+    def _joint_axes(self, f):
+        """World axes and origins of finger ``f``'s 4 joints and its fingertip point."""
+        states = self._finger_frames(f)
+        axes, origins = [], []
+        for st, axis in zip(states, self._axes[f]):
+            axes.append(quat_rotate(st[5], axis))
+            origins.append(st[4])
+        return axes, origins, self._tip_of(f, states[3])
 
     def jacobian(self, finger, actuated=True):
         """Return the translational Jacobian of a fingertip point in the world frame.
 
         (3, 9) w.r.t. the actuators (``actuated=True``, i.e. ``J_all @ coupling``) or (3, 20)
-        w.r.t. all JOINTS. PyBullet's calculateJacobian is given Python lists (numpy arrays
-        segfault it) and the fingertip as a local position in the distal link's (joint)
-        frame, which is what it expects. The coupled joints' positions are taken from their
-        masters through the coupling (exact up to the gear constraints' ~1e-4 rad).
+        w.r.t. all JOINTS. Column k is ``axis_k x (tip - origin_k)`` with each joint's axis
+        and origin from PyBullet's link frames at the current state (one batched link read
+        per finger and step, shared with the contact rendering); the held joints (coupling
+        ratio 0) have their column too.
         """
         f = FINGERS.index(finger)
-        q = self._finger_q(f)
-        zeros = [0.0, 0.0, 0.0, 0.0]
-        lin, _ = pb.calculateJacobian(self._fingers[f], 3, [self._tip_len[f], 0.0, 0.0], q,
-                                      zeros, zeros, physicsClientId=self._cid)
-        # PyBullet gives a fixed-base body's Jacobian in its base frame: rotate to world
-        R = np.array(pb.getMatrixFromQuaternion(self._palm_state[1])).reshape(3, 3)
+        axes, origins, tip = self._joint_axes(f)
         J = np.zeros((3, len(JOINTS)))
-        J[:, 4 * f:4 * f + 4] = R @ np.asarray(lin)
+        for k, (a, o) in enumerate(zip(axes, origins)):
+            J[:, 4 * f + k] = np.cross(a, np.subtract(tip, o))
         return J @ self._coupling if actuated else J
 
     def jacobian_transpose(self, finger, force):
@@ -625,16 +676,19 @@ class World:
         The cheap form of ``world.jacobian(finger).T @ force`` for per-step controllers.
         """
         f = FINGERS.index(finger)
-        lin, _ = pb.calculateJacobian(self._fingers[f], 3, [self._tip_len[f], 0.0, 0.0],
-                                      self._finger_q(f), _ZEROS4, _ZEROS4,
-                                      physicsClientId=self._cid)
-        # the Jacobian is in the finger's base (= palm) frame: bring the force there
-        fx, fy, fz = quat_rotate_inverse(self._palm_state[1], force)
-        jx, jy, jz = lin
-        tj = [jx[k] * fx + jy[k] * fy + jz[k] * fz for k in range(4)]
+        states = self._finger_frames(f)
+        tx, ty, tz = self._tip_of(f, states[3])
+        fx, fy, fz = force
         out = [0.0] * 9
+        axes = self._axes[f]
         for k, col, ratio in self._finger_coupling[f]:
-            out[col] += ratio * tj[k]
+            st = states[k]
+            o = st[4]
+            rx, ry, rz = tx - o[0], ty - o[1], tz - o[2]
+            # (axis x r) . F = axis . (r x F)
+            ax, ay, az = quat_rotate(st[5], axes[k])
+            out[col] += ratio * (ax * (ry * fz - rz * fy) + ay * (rz * fx - rx * fz)
+                                 + az * (rx * fy - ry * fx))
         return out
 
     def sigma(self):
@@ -679,9 +733,10 @@ class World:
         c = self._cid
         out = []
         tips = self.fingertip_positions()
-        for b, tip in zip(self._fingers, tips):
-            states = pb.getLinkStates(b, [0, 1, 2, 3], 0, 1, physicsClientId=c)
-            base = pb.getBasePositionAndOrientation(b, physicsClientId=c)[0]
+        for f, tip in enumerate(tips):
+            body = self._finger_body[f]
+            states = pb.getLinkStates(body, self._finger_links[f], 0, 1, physicsClientId=c)
+            base = pb.getBasePositionAndOrientation(body, physicsClientId=c)[0]
             out.append(np.array([base] + [s[4] for s in states] + [tuple(tip)]))
         return out
 
@@ -742,8 +797,16 @@ class World:
 
     @property
     def finger_ids(self):
-        """PyBullet body ids of the five finger multibodies (FINGERS order)."""
-        return list(self._fingers)
+        """PyBullet body id of each finger's multibody (FINGERS order; grouped fingers share one).
+
+        See ``WorldParams.finger_bodies``; :attr:`finger_links` gives the link indices.
+        """
+        return list(self._finger_body)
+
+    @property
+    def finger_links(self):
+        """Per finger the PyBullet link indices of its 4 joints (proximal to distal)."""
+        return [list(links) for links in self._finger_links]
 
     @property
     def palm_id(self):
