@@ -95,6 +95,9 @@ PARAMS = [
 _TYPES = {'joint_states': JointState, 'palm_pose': PoseStamped, 'object_pose': PoseStamped,
           'contacts': ContactState, 'tension': GraspTension, 'commands': Float64MultiArray}
 
+#: Ticks between two parses of a topic (1 = every new message).
+_EVERY = {'contacts': 4, 'palm_pose': 4, 'object_pose': 4}
+
 _BAG_TOPICS = {
     'joint_states': 'sensor_msgs/msg/JointState',
     'palm_pose': 'geometry_msgs/msg/PoseStamped',
@@ -132,6 +135,7 @@ class Controller(Node):
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', qos.RELIABLE)
         self._raw = dict.fromkeys(_TYPES)
         self._parsed = {}
+        self._parsed_tick = {}
         self._parse_lock = threading.Lock()
         # the state subscriptions live on a node no executor spins: the tick takes their
         # messages itself (see _poll)
@@ -192,12 +196,21 @@ class Controller(Node):
                 if bag is not None:
                     self.session.write_bag(key, data)
 
-    def _refresh(self):
-        """Deserialize the newest message of every topic that changed since the last call."""
+    def _refresh(self, force=False):
+        """Deserialize the newest message of every topic that changed since the last call.
+
+        Slowly changing or costly topics (contacts: ~170 us per message here) are parsed at
+        most every ``_EVERY[key]`` ticks unless ``force``.
+        """
         with self._parse_lock:
             for key, data in list(self._raw.items()):
                 if data is None or data is self._parsed.get(key):
                     continue
+                every = _EVERY.get(key, 1)
+                if not force and every > 1:
+                    if self.ticks - self._parsed_tick.get(key, -every) < every:
+                        continue
+                    self._parsed_tick[key] = self.ticks
                 self._parsed[key] = data
                 getattr(self, f'_parse_{key}')(deserialize_message(data, _TYPES[key]))
 
@@ -382,7 +395,7 @@ class Controller(Node):
                      and self._raw['palm_pose'] is not None, self.p.service_timeout):
             response.message = f'no joint state from {self.ns} after the reset'
             return
-        self._refresh()
+        self._refresh(force=True)
         session = ReproductionSession(
             model, path, request, mode, GraspController, self.kin, self.gains,
             self.metric_params, approach_time=self.p.approach_time,
