@@ -12,8 +12,7 @@ pytestmark = pytest.mark.ros
 #: hand_sim settings for torque control from another process: state and physics ticks at
 #: 1 kHz, and an effort command that is not renewed within 5 ms is dropped (the sim
 #: holds its posture) instead of being applied for half a second.
-SIM = {'state_rate': 500.0, 'tick_period': 0.001, 'command_timeout': 0.005,
-       'max_catch_up': 5, 'marker_rate': 0.0}
+SIM = {'lockstep': True, 'command_timeout': 0.005, 'marker_rate': 0.0}
 
 
 @pytest.fixture(scope='module')
@@ -39,12 +38,6 @@ def _request(model='tension', radius=0.04, mass=0.40, force_control=True):
                              force_control=force_control, smoothing=0.0)
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    'torque control of the gram-light fingers over DDS needs the loop at >= ~700 Hz with '
-    'p99 periods below ~3 ms; on the shared 2-core machine the controller measured 290-740 '
-    'Hz with p99 2.5-25 ms and hand_sim blew up and reset (docs/control.md, "Limits found"). '
-    'The same node logic lifts and holds in-process with 1 period of delay: '
-    'test_reproduction.py::test_session_runs_a_reproduction_tick_by_tick_with_delay'))
 def test_reproduction_over_dds_lifts_and_holds_at_the_learned_tension(ros_graph, models,
                                                                       tmp_path):
     from graspil_ros.learning.model import SkillModel

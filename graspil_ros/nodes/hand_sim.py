@@ -59,6 +59,9 @@ PARAMS = [
     Param('marker_rate', 20.0, 'Hz of sim time for ~/markers (0 = off)', low=0.0, high=200.0),
     Param('diagnostics_period', 1.0, 'wall seconds between /diagnostics reports', low=0.05,
           high=60.0),
+    Param('lockstep', False, 'true: one physics step per accepted effort command on '
+          '~/commands, the state published after each (the controller sets the pace, so '
+          'scheduling jitter cannot destabilise the loop; sim time stops without commands)'),
     Param('command_timeout', 0.5, 'wall seconds an effort command stays valid; then the hand '
           'holds its posture', low=0.001, high=60.0),
     Param('step_count', 1, 'physics steps per ~/step call (while paused)', low=1,
@@ -154,6 +157,7 @@ class HandSim(Node):
         self._master_rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
         self._rtf = (time.monotonic(), self.session.clock, 0.0)
         self._due_state = self._due_markers = False
+        self._last_command = self._last_idle_publish = 0.0
         # interfaces
         self.pub_joints = self.create_publisher(JointState, '~/joint_states', qos.SENSOR)
         self.pub_palm = self.create_publisher(PoseStamped, '~/palm_pose', qos.SENSOR)
@@ -183,10 +187,20 @@ class HandSim(Node):
 
     # -- inputs -----------------------------------------------------------------------
     def _on_commands(self, msg):
-        ok, reason = self.session.command_efforts(msg.data, time.monotonic())
+        now = time.monotonic()
+        ok, reason = self.session.command_efforts(msg.data, now)
         if not ok:
             self.get_logger().warning(f'rejected command: {reason}',
                                       throttle_duration_sec=1.0)
+        elif self.p.lockstep and not self.session.paused:
+            self._last_command = now
+            try:
+                self._one_step(now)
+                self._publish_state(markers=self._due_markers)
+            except SimulationDivergedError as error:
+                self.get_logger().error(f'{self.session.recover(error)}; the world was reset')
+                self._publish_state(markers=True)
+            self._due_state = self._due_markers = False
 
     def _on_targets(self, msg):
         ok, reason = self.session.command_targets(msg.name, msg.position, msg.velocity)
@@ -260,6 +274,14 @@ class HandSim(Node):
 
     def _tick(self):
         wall = time.monotonic()
+        if self.p.lockstep:
+            # stepped by ~/commands; while none come, keep publishing the (frozen) state
+            # at state_rate so that a controller sees the simulator alive
+            if (wall - self._last_command > self.p.command_timeout
+                    and wall - self._last_idle_publish > 1.0 / self.p.state_rate):
+                self._last_idle_publish = wall
+                self._publish_state()
+            return
         n = self.session.steps_due(wall)
         if not n:
             return
