@@ -140,7 +140,7 @@ class ScriptedGrasp:
         self._t_phase = 0.0
         self._integral = 0.0
         self._q_d = list(self.plan.q_open)
-        self._palm0 = np.array(self.plan.palm_position, float)
+        self._palm0 = tuple(float(v) for v in self.plan.palm_position)
         self.done = False
         self.phase_times = {'close': 0.0}
 
@@ -182,8 +182,8 @@ class ScriptedGrasp:
             elif self.phase == 'lift':
                 s = min(1.0, (t - self._t_phase) / self.lift_time)
                 s = s * s * (3 - 2 * s)
-                world.set_palm_target(self._palm0 + np.array([0, 0, self.lift_height * s]),
-                                      PALM_DOWN)
+                x0, y0, z0 = self._palm0
+                world.set_palm_target((x0, y0, z0 + self.lift_height * s), PALM_DOWN)
                 if s >= 1.0:
                     self._enter('hold', t)
             elif self.phase == 'hold' and t - self._t_phase >= self.hold_time:

@@ -26,6 +26,7 @@ A step that diverges (deep penetration, runaway speed, NaN) raises
 
 from dataclasses import dataclass, field, replace
 import math
+from operator import gt, itemgetter, lt
 import os
 import tempfile
 
@@ -40,6 +41,7 @@ from graspil_ros.sim.haptics import ContactParams, ground_contact, Proxy, quat_r
 
 #: Palm facing the ground, fingers along world +x (180 degrees about x).
 PALM_DOWN = (1.0, 0.0, 0.0, 0.0)
+_POS, _VEL = itemgetter(0), itemgetter(1)
 
 
 class SimulationDivergedError(RuntimeError):
@@ -236,10 +238,14 @@ class World:
             raise ValueError(f'actuated joints {order} are not in ACTUATORS order')
         self._coupling = kin.coupling
         self._max_torque = kin.max_torque.tolist()
+        self._min_limit = min(self._max_torque)
         self._master_rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
         self._limit_pairs = [(kin.joints[r].lower, kin.joints[r].upper)
                              for r in self._master_rows]
         self._limit_on = [0] * len(ACTUATORS)
+        self._limits_engaged = False
+        self._lower = [lo for lo, _ in self._limit_pairs]
+        self._upper = [hi for _, hi in self._limit_pairs]
         self._master_where = [self._links[r] for r in self._master_rows]
         self._distal = [links[3] for links in self._finger_links]
         self._tip_len = [kin.joints[kin.finger_joints(f)[3]].segment for f in FINGERS]
@@ -250,6 +256,31 @@ class World:
             for f in range(len(FINGERS))]
         # per finger and joint: its axis in its link frame (the URDF joint frame)
         self._axes = [[kin.joints[i].axis for i in kin.finger_joints(f)] for f in FINGERS]
+        # J^T F plan per finger: groups of consecutive joints about the same axis (they share
+        # it in the world: a rotation about an axis leaves it in place), each as (first
+        # joint, axis index 0-2 when it is +-x, +-y or +-z of the link frame else -1,
+        # [(joint, actuator column, ratio * axis sign)])
+        self._jt_groups = []
+        for f, finger in enumerate(FINGERS):
+            rows = kin.finger_joints(finger)
+            groups = []
+            for k in range(4):
+                axis = self._axes[f][k]
+                if not groups or axis != self._axes[f][k - 1] or any(kin.joints[rows[k]].rpy):
+                    nz = [i for i in range(3) if axis[i] != 0.0]
+                    unit = len(nz) == 1 and abs(axis[nz[0]]) == 1.0
+                    groups.append((k, nz[0] if unit else -1, axis[nz[0]] if unit else 1.0, []))
+                k0, i, sign, entries = groups[-1]
+                entries += [(k, col, ratio * sign) for kk, col, ratio in self._finger_coupling[f]
+                            if kk == k]
+            self._jt_groups.append([g for g in groups if g[3]])
+        self._finger_index = {f: i for i, f in enumerate(FINGERS)}
+        # per body all its finger links (one batched read serves every finger of it)
+        self._body_links = [[k for f in range(len(FINGERS)) if self._finger_body[f] == b
+                             for k in self._finger_links[f]] for b in self._bodies]
+        self._finger_bi = [self._bodies.index(b) for b in self._finger_body]
+        self._finger_slot = [self._body_links[self._finger_bi[f]].index(links[0])
+                             for f, links in enumerate(self._finger_links)]
         # per body: every link of a finger joint, JOINTS order, for reading all 20 joints
         self._joint_reads = []
         for body in self._bodies:
@@ -302,8 +333,10 @@ class World:
                 pb.setJointMotorControl2(body, link, pb.VELOCITY_CONTROL, force=0.0,
                                          physicsClientId=c)
         self._limit_on = [0] * len(ACTUATORS)
+        self._limits_engaged = False
         self._palm_state = (palm_position, palm_orientation)
         self._palm_vel = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+        self._palm_moving = False
         self.set_palm_target(palm_position, palm_orientation)
         self._palm_watch = 500
         xy = tuple(object_xy if object_xy is not None else self.params.object_start)
@@ -334,7 +367,7 @@ class World:
         on the sphere).
         """
         self._joints_step = self._masters_step = -1
-        self._frames = [None] * len(FINGERS)      # 4 link states per finger (Jacobians)
+        self._frames = [None] * len(self._bodies)  # (step, link states) per body
         self._distal_st = [None] * len(FINGERS)   # distal link state per finger
         self._distal_at = [-1] * len(FINGERS)     # step at which _distal_st[f] was read
         self._next_check = [0] * len(FINGERS)
@@ -382,16 +415,17 @@ class World:
             if total != total or total in (math.inf, -math.inf):
                 raise ValueError('torques must be finite (NaN or inf given)')
             lim = self._max_torque
-            clipped = None
-            for k in range(9):
-                v = tau[k]
-                if v > lim[k] or v < -lim[k]:
-                    if clipped is None:
-                        clipped = [float(x) for x in tau]
-                    clipped[k] = lim[k] if v > 0 else -lim[k]
-            if clipped is not None:
-                self.saturated += 1
-                tau = clipped
+            if max(tau) > self._min_limit or min(tau) < -self._min_limit:
+                clipped = None
+                for k in range(9):
+                    v = tau[k]
+                    if v > lim[k] or v < -lim[k]:
+                        if clipped is None:
+                            clipped = [float(x) for x in tau]
+                        clipped[k] = lim[k] if v > 0 else -lim[k]
+                if clipped is not None:
+                    self.saturated += 1
+                    tau = clipped
         self.torques = tau
         sphere = self._sphere
         centre, orn = pb.getBasePositionAndOrientation(sphere, physicsClientId=c)
@@ -399,7 +433,8 @@ class World:
         obj = self.obj
         radius = obj.radius
         p = self.contact_params
-        rho = radius + self.kin.fingertip_radius
+        r_tip = self.kin.fingertip_radius
+        rho = radius + r_tip
         fx = fy = fz = tx = ty = tz = 0.0
         steps = self.steps
         next_check = self._next_check
@@ -430,16 +465,19 @@ class World:
                     continue
             # fingertip velocity: the distal link's (its base is held still) plus the
             # palm's rigid motion
-            palm_pos = self._palm_state[0]
-            pv, pw = self._palm_vel
             v, w, com = st[6], st[7], st[0]
             rx, ry, rz = tip[0] - com[0], tip[1] - com[1], tip[2] - com[2]
-            sx, sy, sz = tip[0] - palm_pos[0], tip[1] - palm_pos[1], tip[2] - palm_pos[2]
-            tip_vel = (v[0] + w[1] * rz - w[2] * ry + pv[0] + pw[1] * sz - pw[2] * sy,
-                       v[1] + w[2] * rx - w[0] * rz + pv[1] + pw[2] * sx - pw[0] * sz,
-                       v[2] + w[0] * ry - w[1] * rx + pv[2] + pw[0] * sy - pw[1] * sx)
-            if proxy.update(tip, tip_vel, centre, orn, lin, ang, radius,
-                            self.kin.fingertip_radius, obj.friction, p):
+            tip_vel = (v[0] + w[1] * rz - w[2] * ry, v[1] + w[2] * rx - w[0] * rz,
+                       v[2] + w[0] * ry - w[1] * rx)
+            if self._palm_moving:
+                palm_pos = self._palm_state[0]
+                pv, pw = self._palm_vel
+                sx, sy, sz = tip[0] - palm_pos[0], tip[1] - palm_pos[1], tip[2] - palm_pos[2]
+                tip_vel = (tip_vel[0] + pv[0] + pw[1] * sz - pw[2] * sy,
+                           tip_vel[1] + pv[1] + pw[2] * sx - pw[0] * sz,
+                           tip_vel[2] + pv[2] + pw[0] * sy - pw[1] * sx)
+            if proxy.update(tip, tip_vel, centre, orn, lin, ang, radius, r_tip, obj.friction,
+                            p):
                 if proxy.penetration > p.max_penetration:
                     raise SimulationDivergedError(
                         f'{proxy.name} fingertip {proxy.penetration * 1e3:.1f} mm deep in '
@@ -492,10 +530,12 @@ class World:
                 for body in self._bodies:
                     pb.resetBasePositionAndOrientation(body, pos, porn, physicsClientId=c)
                 self._palm_vel = pb.getBaseVelocity(self._palm, physicsClientId=c)
+                self._palm_moving = True
                 self._palm_state = (pos, porn)
                 self._palm_watch = max(self._palm_watch, 50)
-            elif self._palm_vel[0] != (0.0, 0.0, 0.0):
+            elif self._palm_moving:
                 self._palm_vel = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+                self._palm_moving = False
         if steps % self.params.check_every == 0:
             self._read_masters()   # joint limits and runaway speeds, also when nobody reads
         v2 = lin[0] * lin[0] + lin[1] * lin[1] + lin[2] * lin[2]
@@ -508,21 +548,28 @@ class World:
     def _distal_state(self, f):
         """PyBullet link state (with velocity) of finger ``f``'s distal link, this step."""
         if self._distal_at[f] != self.steps:
-            self._distal_st[f] = pb.getLinkState(self._finger_body[f], self._distal[f], 1, 1,
-                                                 physicsClientId=self._cid)
+            fr = self._frames[self._finger_bi[f]]
+            if fr is not None and fr[0] == self.steps:
+                self._distal_st[f] = fr[1][self._finger_slot[f] + 3]
+            else:
+                self._distal_st[f] = pb.getLinkState(self._finger_body[f], self._distal[f],
+                                                     1, 1, physicsClientId=self._cid)
             self._distal_at[f] = self.steps
         return self._distal_st[f]
 
     def _finger_frames(self, f):
-        """Link states (with velocity) of finger ``f``'s 4 links, read once per step."""
-        fr = self._frames[f]
+        """Link states (with velocity) of finger ``f``'s 4 links, read once per step.
+
+        One batched read per body serves all of its fingers.
+        """
+        bi = self._finger_bi[f]
+        fr = self._frames[bi]
         if fr is None or fr[0] != self.steps:
-            states = pb.getLinkStates(self._finger_body[f], self._finger_links[f], 1, 1,
+            states = pb.getLinkStates(self._bodies[bi], self._body_links[bi], 1, 1,
                                       physicsClientId=self._cid)
-            fr = self._frames[f] = (self.steps, states)
-            self._distal_st[f] = states[3]
-            self._distal_at[f] = self.steps
-        return fr[1]
+            fr = self._frames[bi] = (self.steps, states)
+        k = self._finger_slot[f]
+        return fr[1][k:k + 4]
 
     def _read_masters(self):
         """Read the 9 actuated joints, enforce their limits and check for runaway speeds.
@@ -537,22 +584,24 @@ class World:
         qa, qda = [], []
         get = pb.getJointStates
         for body, links in self._master_reads:
-            for st in get(body, links, physicsClientId=c):
-                qa.append(st[0])
-                qda.append(st[1])
+            states = get(body, links, physicsClientId=c)
+            qa += map(_POS, states)
+            qda += map(_VEL, states)
         self._qa, self._qda = qa, qda
         top = max(max(qda), -min(qda))
         if not top <= self.params.max_joint_speed:
             raise SimulationDivergedError(f'joint speed {top:.1f} rad/s', self.time)
-        on = self._limit_on
-        for k, (lo, hi) in enumerate(self._limit_pairs):
-            x = qa[k]
-            if x > hi:
-                self._set_limit(k, 1, x - hi)
-            elif x < lo:
-                self._set_limit(k, -1, x - lo)
-            elif on[k]:
-                self._set_limit(k, 0, 0.0)
+        if self._limits_engaged or any(map(gt, qa, self._upper)) or any(map(lt, qa, self._lower)):
+            on = self._limit_on
+            for k, (lo, hi) in enumerate(self._limit_pairs):
+                x = qa[k]
+                if x > hi:
+                    self._set_limit(k, 1, x - hi)
+                elif x < lo:
+                    self._set_limit(k, -1, x - lo)
+                elif on[k]:
+                    self._set_limit(k, 0, 0.0)
+            self._limits_engaged = any(on)
 
     def _read_joints(self):
         """Read all 20 joint states (at most once per step); held joints read 0."""
@@ -675,20 +724,36 @@ class World:
 
         The cheap form of ``world.jacobian(finger).T @ force`` for per-step controllers.
         """
-        f = FINGERS.index(finger)
+        f = self._finger_index[finger]
         states = self._finger_frames(f)
-        tx, ty, tz = self._tip_of(f, states[3])
+        st = states[3]
+        L = self._tip_len[f]
+        x, y, z, w = st[5]
+        lp = st[4]
+        tx = lp[0] + L * (1.0 - 2.0 * (y * y + z * z))
+        ty = lp[1] + L * 2.0 * (x * y + z * w)
+        tz = lp[2] + L * 2.0 * (x * z - y * w)
         fx, fy, fz = force
         out = [0.0] * 9
-        axes = self._axes[f]
-        for k, col, ratio in self._finger_coupling[f]:
-            st = states[k]
-            o = st[4]
-            rx, ry, rz = tx - o[0], ty - o[1], tz - o[2]
-            # (axis x r) . F = axis . (r x F)
-            ax, ay, az = quat_rotate(st[5], axes[k])
-            out[col] += ratio * (ax * (ry * fz - rz * fy) + ay * (rz * fx - rx * fz)
-                                 + az * (rx * fy - ry * fx))
+        for k0, i, _, entries in self._jt_groups[f]:
+            x, y, z, w = states[k0][5]
+            # the joint axis in the world: a column of the link frame's rotation
+            if i == 1:
+                ax, ay, az = 2.0 * (x * y - z * w), 1.0 - 2.0 * (x * x + z * z), \
+                    2.0 * (y * z + x * w)
+            elif i == 0:
+                ax, ay, az = 1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + z * w), \
+                    2.0 * (x * z - y * w)
+            elif i == 2:
+                ax, ay, az = 2.0 * (x * z + y * w), 2.0 * (y * z - x * w), \
+                    1.0 - 2.0 * (x * x + y * y)
+            else:
+                ax, ay, az = quat_rotate(states[k0][5], self._axes[f][k0])
+            # (axis x r) . F = r . (F x axis), r = tip - joint origin
+            gx, gy, gz = fy * az - fz * ay, fz * ax - fx * az, fx * ay - fy * ax
+            for k, col, ratio in entries:
+                o = states[k][4]
+                out[col] += ratio * (gx * (tx - o[0]) + gy * (ty - o[1]) + gz * (tz - o[2]))
         return out
 
     def sigma(self):
