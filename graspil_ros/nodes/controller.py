@@ -98,6 +98,9 @@ _TYPES = {'joint_states': JointState, 'palm_pose': PoseStamped, 'object_pose': P
 #: Ticks between two parses of a topic (1 = every new message).
 _EVERY = {'contacts': 4, 'palm_pose': 4, 'object_pose': 4}
 
+#: s without simulator progress before a reproduction is given up
+_NO_PROGRESS_S = 10.0
+
 _BAG_TOPICS = {
     'joint_states': 'sensor_msgs/msg/JointState',
     'palm_pose': 'geometry_msgs/msg/PoseStamped',
@@ -331,6 +334,8 @@ class Controller(Node):
 
     def _finish(self):
         s = self.session
+        if s is None:       # already finished or aborted by the service thread
+            return
         self.session = None
         s.close(self.periods)
         self.periods = []
@@ -411,11 +416,17 @@ class Controller(Node):
         self.get_logger().info(f'reproducing {path.name} ({mode}) on r = '
                                f'{request.object_radius} m, m = {request.object_mass} kg')
         self.session = session
-        limit = session.end_time + session.approach_time + 30.0 + self.p.abort_after
-        if not session.event.wait(limit):
-            session.abort(f'no end after {limit:.0f} s')
-            self.session = None
-            session.close(self.periods)
+        # the simulator may run slower than the wall clock (lock-step, a loaded machine):
+        # give up only when its time stops advancing, not after a fixed wall time
+        last_stamp, last_change = None, time.monotonic()
+        while not session.event.wait(0.5):
+            if self.joint_stamp != last_stamp:
+                last_stamp, last_change = self.joint_stamp, time.monotonic()
+            elif time.monotonic() - last_change > _NO_PROGRESS_S and self.session is session:
+                session.abort(f'the simulator time stopped for {_NO_PROGRESS_S:.0f} s')
+                self.session = None
+                session.close(self.periods)
+                break
         result = session.result
         response.success = bool(result['success'])
         response.message = result['message']
