@@ -20,8 +20,13 @@ import time
 NAME = 'demo'
 HELP = 'run the whole pipeline: demonstrations, learning, reproduction, report'
 
-#: (radius m, mass kg) reproduced over DDS, each with force control on and off.
-OBJECTS = ((0.040, 0.40), (0.056, 0.40))
+#: hand_sim for torque control from the controller process: lock-step (one physics step
+#: per effort command), so OS scheduling cannot destabilise the 1 kHz loop.
+SIM = {'lockstep': True, 'command_timeout': 0.005, 'marker_rate': 0.0}
+
+#: (radius m, mass kg) reproduced over DDS, each with force control on and off: the
+#: demonstrated sphere (record-demos' 4 cm, 0.24 kg) and a larger, heavier one.
+OBJECTS = ((0.040, 0.24), (0.056, 0.40))
 
 
 def add_arguments(parser):
@@ -32,9 +37,12 @@ def add_arguments(parser):
                         'of recording fresh demonstrations')
     parser.add_argument('--n-demos', type=int, default=4,
                         help='fresh demonstrations to record (default 4, as the paper)')
-    parser.add_argument('--seed', type=int, default=7, help='seed of the scripted operator')
-    parser.add_argument('--n-states', type=int, default=0,
-                        help='HMM states (default 0 = chosen automatically by BIC)')
+    parser.add_argument('--seed', type=int, default=2026,
+                        help='seed of the scripted operator (default 2026, the seed of the '
+                        'shipped bags/paper)')
+    parser.add_argument('--n-states', type=int, default=3,
+                        help='HMM states (default 3, as the paper in section VI-A; '
+                        '0 = chosen automatically by BIC)')
     parser.add_argument('--skip-experiments', action='store_true',
                         help='do not run the fig7 and table2 experiments')
 
@@ -141,8 +149,8 @@ def run(args):
     with Graph(log_dir=out / 'logs' / 'reproduce') as graph:
         graph.start('learner', params={'model_directory': str(out / 'models')},
                     wait_services=['/learner/learn'], timeout=60)
-        graph.start('hand_sim', wait_services=['/hand_sim/reset', '/hand_sim/set_object'],
-                    timeout=60)
+        graph.start('hand_sim', params=SIM, timeout=60,
+                    wait_services=['/hand_sim/reset', '/hand_sim/set_object'])
         graph.start('controller', params={'model_directory': str(out / 'models'),
                                           'bag_directory': str(out / 'reproductions')},
                     wait_services=['/controller/reproduce'], timeout=60)
