@@ -4,21 +4,28 @@ A full grasp (close, squeeze to sigma = 3.2 N, lift 10 cm, hold 2 s) of the 0.40
 4 cm sphere at 1 ms steps, with the haptic rendering and the scripted PD + PI tension
 controller in the loop, timed against PyBullet's bare ``stepSimulation`` on the same
 scene (the floor) for the same number of steps, in the same run. Each is repeated and the
-best repetition counts (the machine is shared). Prints progress; ``--json PATH`` writes
-``{"rtf": ..., "floor_rtf": ..., "ratio": ...}`` plus details.
+best repetition counts (the machine is shared), by wall clock and by process CPU time.
+Prints progress; ``--json PATH`` writes ``{"rtf": ..., "floor_rtf": ..., "ratio": ...}``
+plus the CPU-time figures (``rtf_cpu``, ``floor_rtf_cpu``, ``ratio_cpu``), the per-step
+costs and the load average. It imports the package from this checkout.
 
 Usage: ``.venv/bin/python bench/sim_bench.py [--repeats 3] [--json PATH]``
 """
 
 import argparse
 import json
+import os
+from pathlib import Path
 import sys
 import time
 
-import pybullet as pb
+# measure this checkout, not whatever copy of the package is installed in the venv
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from graspil_ros.sim import ObjectParams, World
-from graspil_ros.sim.scripted import plan_grasp, ScriptedGrasp
+import pybullet as pb  # noqa: E402
+
+from graspil_ros.sim import ObjectParams, World  # noqa: E402
+from graspil_ros.sim.scripted import plan_grasp, ScriptedGrasp  # noqa: E402
 
 
 def full_grasp(world, plan, trace=None):
@@ -82,8 +89,12 @@ def main(argv=None):
         'floor_rtf_cpu': round(sim_time / min(c for _, c in floor), 2),
         'us_per_step': round(1e6 * min(w for w, _ in full) / steps, 1),
         'floor_us_per_step': round(1e6 * min(w for w, _ in floor) / steps, 1),
+        'cpu_us_per_step': round(1e6 * min(c for _, c in full) / steps, 1),
+        'floor_cpu_us_per_step': round(1e6 * min(c for _, c in floor) / steps, 1),
         'steps': steps, 'dt': world.dt, 'repeats': args.repeats,
+        'load_average': round(os.getloadavg()[0], 2),
     }
+    result['ratio_cpu'] = round(result['rtf_cpu'] / result['floor_rtf_cpu'], 3)
     print(json.dumps(result))
     if args.plot:
         trace = []

@@ -120,7 +120,14 @@ class Proxy:
             self.in_contact = True
             self.sliding = False
         else:
-            u = quat_rotate(orn, self.u_local)
+            # u = quat_rotate(orn, u_local), inlined (this runs every step per contact)
+            x, y, z, w = orn
+            vx, vy, vz = self.u_local
+            tx = 2.0 * (y * vz - z * vy)
+            ty = 2.0 * (z * vx - x * vz)
+            tz = 2.0 * (x * vy - y * vx)
+            u = (vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz),
+                 vz + w * tz + (x * ty - y * tx))
         # spring from fingertip to proxy
         ex = centre[0] + rho * u[0] - tip[0]
         ey = centre[1] + rho * u[1] - tip[1]

@@ -98,10 +98,12 @@ class WorldParams:
     max_object_speed: float = 5.0    # m/s, faster = diverged
     max_joint_speed: float = 80.0    # rad/s, faster = diverged
     check_every: int = 5             # steps between limit/speed checks nobody asked for
-    #: fingers per fixed-base simulation body (FINGERS order). Measured on the 2-core
-    #: machine: thumb and index alone and the three others together is the cheapest step
-    #: with the controller in the loop (fewer per-body reads than five bodies, cheaper gear
-    #: constraints than one 20-joint body).
+    #: fingers per fixed-base simulation body (FINGERS order). Every state read is one
+    #: PyBullet request of a fixed cost (~35k instructions, a tenth of a step), so fewer
+    #: bodies mean fewer reads, while gear constraints cost more on bigger bodies. Thumb
+    #: and index apart, middle + ring + little together (docs/simulator.md, Benchmark):
+    #: thumb + index in one body would save 7 % per grasp step but lets a gear coupling
+    #: slip 4-30x more while a joint-limit motor pushes (solver rows of one body interact).
     finger_bodies: tuple = (('thumb',), ('index',), ('middle', 'ring', 'little'))
     object_start: tuple = (0.0, 0.0)     # sphere x, y on the ground at reset
     contact: ContactParams = field(default_factory=ContactParams)
@@ -548,9 +550,11 @@ class World:
     def _distal_state(self, f):
         """PyBullet link state (with velocity) of finger ``f``'s distal link, this step."""
         if self._distal_at[f] != self.steps:
-            fr = self._frames[self._finger_bi[f]]
-            if fr is not None and fr[0] == self.steps:
-                self._distal_st[f] = fr[1][self._finger_slot[f] + 3]
+            bi = self._finger_bi[f]
+            fr = self._frames[bi]
+            if (fr is not None and fr[0] == self.steps) or len(self._body_links[bi]) > 4:
+                # read this step, or a body of several fingers: one read serves them all
+                self._distal_st[f] = self._finger_frames(f)[3]
             else:
                 self._distal_st[f] = pb.getLinkState(self._finger_body[f], self._distal[f],
                                                      1, 1, physicsClientId=self._cid)
