@@ -20,11 +20,11 @@ pytestmark = pytest.mark.ros
 TOPICS = ['/t/joint_states', '/t/pose']
 
 
-def start_recorder(graph, out, **params):
+def start_recorder(graph, out, name='recorder', **params):
     base = {'output_dir': str(out), 'topics': TOPICS, 'discovery_period': 0.1}
     base.update(params)
-    return graph.start('recorder', params=base,
-                       wait_services=['/recorder/start', '/recorder/stop', '/recorder/split'])
+    return graph.start('recorder', name=name, params=base,
+                       wait_services=[f'/{name}/start', f'/{name}/stop', f'/{name}/split'])
 
 
 class Publishers:

@@ -58,13 +58,14 @@ def test_restarted_recorder_recovers_and_refuses_the_name(ros_graph, tmp_path):
     pubs.run(1.5)
     proc.kill(signal.SIGKILL)
     assert not is_complete(out / 'k')
-    # recover_on_start (the killed node's services may linger in the graph for a while,
-    # so wait for the new process's work rather than for its service names)
-    start_recorder(ros_graph, out)
+    # recover_on_start. The killed node's services linger in the DDS graph until its
+    # participant lease expires, and a client may match only the dead server and wait for
+    # ever: the restarted recorder gets its own node name, so its services are new.
+    start_recorder(ros_graph, out, name='recorder_restarted')
     assert ros_graph.spin_until(lambda: is_complete(out / 'k'), 20)
     _, seqs = read_bag(out / 'k')
     assert len(seqs[TOPICS[0]]) > 0
-    again = ros_graph.call(StartRecording, '/recorder/start', start_request('k'))
+    again = ros_graph.call(StartRecording, '/recorder_restarted/start', start_request('k'))
     assert not again.success and 'never overwritten' in again.message
 
 
