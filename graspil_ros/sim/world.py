@@ -550,10 +550,8 @@ class World:
     def _distal_state(self, f):
         """PyBullet link state (with velocity) of finger ``f``'s distal link, this step."""
         if self._distal_at[f] != self.steps:
-            bi = self._finger_bi[f]
-            fr = self._frames[bi]
-            if (fr is not None and fr[0] == self.steps) or len(self._body_links[bi]) > 4:
-                # read this step, or a body of several fingers: one read serves them all
+            fr = self._frames[self._finger_bi[f]]
+            if fr is not None and fr[0] == self.steps:     # read this step for a Jacobian
                 self._distal_st[f] = self._finger_frames(f)[3]
             else:
                 self._distal_st[f] = pb.getLinkState(self._finger_body[f], self._distal[f],
