@@ -132,7 +132,7 @@ def run(args):
         shutil.rmtree(out)
     out.mkdir(parents=True)
     report = {'out': str(out)}
-    progress = Progress(5 if args.skip_experiments else 6)
+    progress = Progress(6 if args.skip_experiments else 7)
 
     progress.stage('demonstrations')
     if args.from_bags:
