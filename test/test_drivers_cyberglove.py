@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
+from support.diagnostics import diag_values
 import yaml
 
 from graspil_ros.devices.cyberglove import SENSORS_22
@@ -13,15 +14,6 @@ from graspil_ros.mapping.calibration import Calibration
 from graspil_ros.ros import qos
 
 pytestmark = pytest.mark.ros
-
-
-def diag_values(msgs, name_part):
-    """Latest (level, message, {key: value}) of the status whose name contains name_part."""
-    for msg in reversed(msgs):
-        for status in msg.status:
-            if name_part in status.name:
-                return status.level, status.message, {kv.key: kv.value for kv in status.values}
-    return None
 
 
 def _start(ros_graph, tmp_path, link, **params):

@@ -2,21 +2,13 @@
 
 from diagnostic_msgs.msg import DiagnosticArray
 import pytest
+from support.diagnostics import diag_values
 
 from graspil_interfaces.msg import FingertipForceCommand
 from graspil_ros.devices.emulators import EmulatorProcess
 from graspil_ros.ros import qos
 
 pytestmark = pytest.mark.ros
-
-
-def diag_values(msgs, name_part):
-    """Latest (level, message, {key: value}) of the status whose name contains name_part."""
-    for msg in reversed(msgs):
-        for status in msg.status:
-            if name_part in status.name:
-                return status.level, status.message, {kv.key: kv.value for kv in status.values}
-    return None
 
 
 def test_forces_are_clamped_applied_and_zeroed_when_commands_stop(ros_graph, tmp_path):

@@ -5,6 +5,7 @@ from geometry_msgs.msg import PoseStamped
 import numpy as np
 import pytest
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from support.diagnostics import diag_values
 
 from graspil_ros.devices import fob
 from graspil_ros.devices.capture import write_capture
@@ -15,13 +16,6 @@ from graspil_ros.ros import qos
 pytestmark = pytest.mark.ros
 
 
-def diag_values(msgs, name_part):
-    """Latest (level, message, {key: value}) of the status whose name contains name_part."""
-    for msg in reversed(msgs):
-        for status in msg.status:
-            if name_part in status.name:
-                return status.level, status.message, {kv.key: kv.value for kv in status.values}
-    return None
 BEST_EFFORT = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
 
 
