@@ -13,11 +13,12 @@ from pathlib import Path
 import pytest
 
 from graspil_interfaces.srv import Learn, Reproduce
+from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
 
 pytestmark = pytest.mark.ros
 
 BAGS = Path(__file__).resolve().parents[1] / 'bags' / 'paper'
-SIM = {'lockstep': True, 'command_timeout': 0.005, 'marker_rate': 0.0}
+SIM = LOCKSTEP_PARAMS
 
 
 def test_shipped_bags_are_learned_and_reproduced_over_dds(ros_graph, tmp_path):

@@ -5,14 +5,13 @@ import math
 import pytest
 
 from graspil_interfaces.srv import Reproduce
+from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
 from graspil_ros.reproduction import pipeline
 
 pytestmark = pytest.mark.ros
 
-#: hand_sim settings for torque control from another process: state and physics ticks at
-#: 1 kHz, and an effort command that is not renewed within 5 ms is dropped (the sim
-#: holds its posture) instead of being applied for half a second.
-SIM = {'lockstep': True, 'command_timeout': 0.005, 'marker_rate': 0.0}
+#: hand_sim for torque control from another process: one physics step per command.
+SIM = LOCKSTEP_PARAMS
 
 
 @pytest.fixture(scope='module')

@@ -20,10 +20,6 @@ import time
 NAME = 'demo'
 HELP = 'run the whole pipeline: demonstrations, learning, reproduction, report'
 
-#: hand_sim for torque control from the controller process: lock-step (one physics step
-#: per effort command), so OS scheduling cannot destabilise the 1 kHz loop.
-SIM = {'lockstep': True, 'command_timeout': 0.005, 'marker_rate': 0.0}
-
 #: (radius m, mass kg) reproduced over DDS, each with force control on and off: the
 #: demonstrated sphere (record-demos' 4 cm, 0.24 kg) and a larger, heavier one.
 OBJECTS = ((0.040, 0.24), (0.056, 0.40))
@@ -126,6 +122,7 @@ def _experiment(name, bags, out, progress):
 
 def run(args):
     """Run the demo; return 0 when every stage ran and the skill was reproduced."""
+    from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
     from graspil_ros.ros.launch import Graph
     out = Path(args.out).resolve()
     if out.exists():
@@ -149,7 +146,7 @@ def run(args):
     with Graph(log_dir=out / 'logs' / 'reproduce') as graph:
         graph.start('learner', params={'model_directory': str(out / 'models')},
                     wait_services=['/learner/learn'], timeout=60)
-        graph.start('hand_sim', params=SIM, timeout=60,
+        graph.start('hand_sim', params=LOCKSTEP_PARAMS, timeout=60,
                     wait_services=['/hand_sim/reset', '/hand_sim/set_object'])
         graph.start('controller', params={'model_directory': str(out / 'models'),
                                           'bag_directory': str(out / 'reproductions')},

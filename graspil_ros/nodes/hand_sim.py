@@ -95,6 +95,11 @@ PARAMS = [
 ]
 
 
+#: Parameters for torque control from another process (controller, tests, demo):
+#: lock-step stepping, and an effort command older than 5 ms is not reapplied.
+LOCKSTEP_PARAMS = {'lockstep': True, 'command_timeout': 0.005, 'marker_rate': 0.0}
+
+
 def _stamp(t):
     sec = int(math.floor(t))
     return Time(sec=sec, nanosec=int((t - sec) * 1e9))
@@ -196,7 +201,7 @@ class HandSim(Node):
             self._last_command = now
             try:
                 self._one_step(now)
-                self._publish_state(markers=self._due_markers)
+                self._publish_state(markers=self._due_markers, full=self._due_state)
             except SimulationDivergedError as error:
                 self.get_logger().error(f'{self.session.recover(error)}; the world was reset')
                 self._publish_state(markers=True)
@@ -300,7 +305,12 @@ class HandSim(Node):
             self._publish_state(markers=True)
 
     # -- outputs ----------------------------------------------------------------------
-    def _publish_state(self, markers=False):
+    def _publish_state(self, markers=False, full=True):
+        """Publish the state topics (``full=False``: only /clock, joints and tension).
+
+        In lock-step the torque loop needs joints and tension after every step; the rest
+        goes out at ``state_rate`` like in the other stepping modes.
+        """
         w, frame = self.world, self.p.frame_id
         stamp = _stamp(self.session.clock)
         self.pub_clock.publish(Clock(clock=stamp))
@@ -314,9 +324,12 @@ class HandSim(Node):
             effort[r] = float(t)
         js.effort = list(effort)
         self.pub_joints.publish(js)
+        contacts = w.contacts()
+        if not full:
+            self.pub_tension.publish(self._tension_msg(stamp, frame, contacts))
+            return
         self.pub_palm.publish(_pose(stamp, frame, *w.palm_pose()))
         self.pub_object.publish(_pose(stamp, frame, *w.object_pose()))
-        contacts = w.contacts()
         cs = ContactState()
         cs.header.stamp, cs.header.frame_id = stamp, frame
         for c in contacts:
