@@ -26,6 +26,7 @@ import pybullet as pb  # noqa: E402
 
 from graspil_ros.sim import ObjectParams, World  # noqa: E402
 from graspil_ros.sim.scripted import plan_grasp, ScriptedGrasp  # noqa: E402
+from graspil_ros.sim.world import SLEEP_STATE, WAKE_STATE  # noqa: E402
 
 
 def full_grasp(world, plan, trace=None):
@@ -48,13 +49,27 @@ def full_grasp(world, plan, trace=None):
     return world.steps, wall, cpu, held
 
 
-def bare_steps(world, plan, n):
-    """Step the same scene ``n`` times with nothing but stepSimulation."""
+def bare_steps(world, plan, n, events=()):
+    """Step the same scene ``n`` times with nothing but stepSimulation.
+
+    ``events``: the full grasp's (step, body, asleep) changes, replayed at the same steps,
+    so the floor's bodies sleep when and as long as they did in the grasp.
+    """
     world.reset(palm_position=plan.palm_position, q_act=plan.q_inside)
     c = world.client
+    ids = world.body_ids
+    plan_ = {}
+    for step, bi, asleep in events:
+        plan_.setdefault(step, []).append((ids[bi], SLEEP_STATE if asleep else WAKE_STATE))
+    step = pb.stepSimulation
+    change = pb.changeDynamics
     t0, c0 = time.perf_counter(), time.process_time()
-    for _ in range(n):
-        pb.stepSimulation(physicsClientId=c)
+    for k in range(n):
+        todo = plan_.get(k)
+        if todo:
+            for body, state in todo:
+                change(body, -1, activationState=state, physicsClientId=c)
+        step(physicsClientId=c)
     return time.perf_counter() - t0, time.process_time() - c0
 
 
@@ -75,7 +90,8 @@ def main(argv=None):
         if not held:
             print('error: the scripted grasp did not hold the sphere', file=sys.stderr)
             return 1
-        bw, bc = bare_steps(world, plan, steps)
+        events = list(world.sleep_events)
+        bw, bc = bare_steps(world, plan, steps, events)
         floor.append((bw, bc))
         print(f'[{rep + 1}/{args.repeats}] bare stepSimulation: {steps} steps in {bw:.2f} s '
               f'(rtf {steps * world.dt / bw:.1f})', flush=True)

@@ -85,3 +85,23 @@ def test_grasps_are_planned_over_the_papers_radius_range(radius):
         assert np.linalg.norm(tip - plan.centre_palm) == pytest.approx(rho, abs=2e-3)
     with pytest.raises(ValueError, match='cannot plan'):
         plan_grasp(kin, 0.2)
+
+
+def test_sleeping_fingers_leave_the_grasp_unchanged(held):
+    from graspil_ros.sim import WorldParams
+    _, asleep, _, _ = held
+    world = World(ObjectParams(radius=0.04, mass=MASS, friction=1.0),
+                  WorldParams(sleep_fingers=()))
+    try:
+        awake = run_scripted_grasp(world, sigma_d=3.2, lift_height=0.10, hold_time=2.0,
+                                   every=5)
+    finally:
+        world.close()
+    assert awake.held and asleep.held
+    hold_a = np.array([p == 'hold' for p in asleep.phase])
+    hold_b = np.array([p == 'hold' for p in awake.phase])
+    assert np.mean(asleep.sigma[hold_a]) == pytest.approx(np.mean(awake.sigma[hold_b]),
+                                                          abs=0.005)
+    assert asleep.lift == pytest.approx(awake.lift, abs=5e-4)
+    assert asleep.phase_times['squeeze'] == pytest.approx(awake.phase_times['squeeze'],
+                                                          abs=0.005)

@@ -3,7 +3,6 @@
 import math
 
 import numpy as np
-import pybullet as pb
 import pytest
 
 from graspil_ros.hand.layout import ACTUATORS
@@ -71,8 +70,7 @@ def test_blow_up_is_reported_counted_and_reset_and_the_clock_keeps_going(session
     for _ in range(30):
         session.step(0.0)
     before = session.clock
-    pb.resetBaseVelocity(session.world.sphere_id, [60.0, 0, 0], [0, 0, 0],
-                         physicsClientId=session.world.client)
+    session.world.set_object_state(velocity=(60.0, 0, 0))
     reason = session.step(0.0)
     assert reason and 'speed' in reason
     assert session.blowups == 1 and 'speed' in session.last_blowup

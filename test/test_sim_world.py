@@ -9,7 +9,7 @@ import pytest
 from graspil_ros.hand import kinematics
 from graspil_ros.hand.layout import ACTUATORS, JOINTS, MASTER_JOINT
 from graspil_ros.hand.urdf import urdf
-from graspil_ros.sim import ObjectParams, SimulationDivergedError, World
+from graspil_ros.sim import ObjectParams, SimulationDivergedError, World, WorldParams
 
 
 @pytest.fixture(scope='module')
@@ -110,8 +110,7 @@ def test_sphere_rests_on_the_ground_spring(world):
 
 def test_dropped_sphere_lands_without_passing_through(world):
     world.reset(palm_position=(-0.3, 0.0, 0.3))
-    pb.resetBasePositionAndOrientation(world.sphere_id, [0, 0, 0.2], [0, 0, 0, 1],
-                                       physicsClientId=world.client)
+    world.set_object_state(position=(0, 0, 0.2))
     low = 1.0
     for _ in range(1500):
         world.step()
@@ -149,17 +148,77 @@ def test_deep_penetration_is_detected_as_a_blow_up(world):
     plan_tip = world.fingertip_positions()[1]
     # put the sphere so that the index fingertip is 3 cm inside its surface
     centre = plan_tip + np.array([0.0, 0.0, -(0.04 + 0.009 - 0.03)])
-    pb.resetBasePositionAndOrientation(world.sphere_id, centre.tolist(), [0, 0, 0, 1],
-                                       physicsClientId=world.client)
-    world.invalidate()           # the sphere was moved behind the world's back
+    world.set_object_state(position=centre)
     with pytest.raises(SimulationDivergedError, match='deep'):
         world.step()
 
 
 def test_runaway_speed_is_detected_as_a_blow_up(world):
-    pb.resetBaseVelocity(world.sphere_id, [50.0, 0, 0], [0, 0, 0],
-                         physicsClientId=world.client)
+    world.set_object_state(velocity=(50.0, 0, 0))
     with pytest.raises(SimulationDivergedError, match='speed'):
         world.step()
     world.reset()
     world.step()      # usable again after a reset
+
+
+def _hold_open(world, steps, q_d, extra=None):
+    """PD-hold the hand at ``q_d`` for ``steps`` steps (``extra`` torques added)."""
+    kp, kd = 1.5, 0.02
+    for _ in range(steps):
+        q, qd = world.actuator_state_lists()
+        tau = [kp * (a - b) - kd * v for a, b, v in zip(q_d, q, qd)]
+        if extra is not None:
+            tau = [t + e for t, e in zip(tau, extra)]
+        world.step(tau)
+
+
+def test_still_fingers_outside_the_grasp_sleep_and_report_bullets_state(world):
+    q_d = [0.2] * 9
+    world.reset(palm_position=(-0.3, 0.0, 0.3), q_act=q_d)
+    _hold_open(world, 1500, q_d)
+    assert world.sleeping == ['middle', 'ring', 'little']     # thumb and index never sleep
+    q = world.joint_positions()
+    c = world.client
+    for body, links, rows in zip(world.body_ids, world._body_links, world._body_rows):
+        states = pb.getJointStates(body, links, physicsClientId=c)
+        assert [s[0] for s in states] == pytest.approx(q[rows].tolist(), abs=0.0)
+    asleep_q = q.copy()
+    _hold_open(world, 300, q_d)
+    assert world.joint_positions()[8:] == pytest.approx(asleep_q[8:], abs=0.0)
+    assert world.joint_velocities()[8:].tolist() == [0.0] * 12
+
+
+def test_a_changed_command_wakes_a_sleeping_finger_and_it_moves(world):
+    q_d = [0.2] * 9
+    world.reset(palm_position=(-0.3, 0.0, 0.3), q_act=q_d)
+    _hold_open(world, 1500, q_d)
+    assert 'ring' in world.sleeping
+    before = world.actuator_positions()[ACTUATORS.index('ring_flexion')]
+    q_d[ACTUATORS.index('ring_flexion')] = 0.6
+    _hold_open(world, 400, q_d)
+    after = world.actuator_positions()[ACTUATORS.index('ring_flexion')]
+    assert after - before == pytest.approx(0.4, abs=0.05)
+    assert any(not asleep for _, _, asleep in world.sleep_events)
+
+
+def test_turning_the_palm_wakes_the_sleeping_fingers(world):
+    q_d = [0.2] * 9
+    world.reset(palm_position=(-0.3, 0.0, 0.3), q_act=q_d)
+    _hold_open(world, 1500, q_d)
+    assert world.sleeping
+    world.set_palm_target((-0.3, 0.0, 0.3), (0.9238795, 0.0, 0.0, 0.3826834))  # 45 deg turn
+    _hold_open(world, 20, q_d)
+    assert world.sleeping == []
+
+
+def test_no_sleeping_fingers_when_switched_off():
+    w = World(ObjectParams(), WorldParams(sleep_fingers=()))
+    try:
+        q_d = [0.2] * 9
+        w.reset(palm_position=(-0.3, 0.0, 0.3), q_act=q_d)
+        _hold_open(w, 1500, q_d)
+        assert w.sleeping == [] and not w.sleep_events
+        with pytest.raises(ValueError, match='unknown fingers'):
+            World(ObjectParams(), WorldParams(sleep_fingers=('pinky',)))
+    finally:
+        w.close()

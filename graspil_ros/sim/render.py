@@ -39,6 +39,7 @@ def snapshot(world, width=640, height=480, camera=None, show_proxies=True):
     if cam['target'] is None:
         cam['target'] = tuple(world.object_pose()[0] + np.array([0.0, 0.0, 0.03]))
     c = world.client
+    world.sync_bodies()         # the finger bodies' bases onto the palm
     if show_proxies:
         markers = getattr(world, '_render_markers', None)
         if markers is None:

@@ -24,6 +24,7 @@ A step that diverges (deep penetration, runaway speed, NaN) raises
 :class:`SimulationDivergedError`; call :meth:`World.reset` before stepping again.
 """
 
+from collections import deque
 from dataclasses import dataclass, field, replace
 import math
 from operator import gt, itemgetter, lt
@@ -37,11 +38,16 @@ from graspil_ros.grasp import decompose, virtual_linkage
 from graspil_ros.hand import kinematics
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.hand.urdf import fingers_urdf
-from graspil_ros.sim.haptics import ContactParams, ground_contact, Proxy, quat_rotate
+from graspil_ros.sim.chain import FingerChain, palm_columns
+from graspil_ros.sim.haptics import ContactParams, ground_contact, Proxy
+from graspil_ros.sim.sphere import SphereBody
 
 #: Palm facing the ground, fingers along world +x (180 degrees about x).
 PALM_DOWN = (1.0, 0.0, 0.0, 0.0)
 _POS, _VEL = itemgetter(0), itemgetter(1)
+#: PyBullet activation states the world puts a finger body to sleep and wakes it with.
+SLEEP_STATE = pb.ACTIVATION_STATE_ENABLE_SLEEPING | pb.ACTIVATION_STATE_SLEEP
+WAKE_STATE = pb.ACTIVATION_STATE_DISABLE_SLEEPING | pb.ACTIVATION_STATE_WAKE_UP
 
 
 class SimulationDivergedError(RuntimeError):
@@ -98,13 +104,20 @@ class WorldParams:
     max_object_speed: float = 5.0    # m/s, faster = diverged
     max_joint_speed: float = 80.0    # rad/s, faster = diverged
     check_every: int = 5             # steps between limit/speed checks nobody asked for
-    #: fingers per fixed-base simulation body (FINGERS order). Every state read is one
-    #: PyBullet request of a fixed cost (~35k instructions, a tenth of a step), so fewer
-    #: bodies mean fewer reads, while gear constraints cost more on bigger bodies. Thumb
-    #: and index apart, middle + ring + little together (docs/simulator.md, Benchmark):
-    #: thumb + index in one body would save 7 % per grasp step but lets a gear coupling
-    #: slip 4-30x more while a joint-limit motor pushes (solver rows of one body interact).
-    finger_bodies: tuple = (('thumb',), ('index',), ('middle', 'ring', 'little'))
+    #: fingers per fixed-base simulation body (FINGERS order). One body per finger: the
+    #: gear constraints of a body's solver rows interact, so small bodies cost least per
+    #: step and keep the couplings tight (docs/simulator.md, Benchmark).
+    finger_bodies: tuple = (('thumb',), ('index',), ('middle',), ('ring',), ('little',))
+    #: fingers whose bodies may sleep (Bullet's deactivation): a body whose masters all move
+    #: slower than ``sleep_speed`` under an unchanged torque command for ``sleep_after``
+    #: seconds is put to sleep (frozen in joint space, not integrated); a changed command
+    #: (by more than ``wake_torque`` on any of its actuators) or a fingertip contact wakes
+    #: it, and it moves again from the next step. Default: the fingers outside the
+    #: thumb-index precision grasp. ``()`` keeps every finger awake.
+    sleep_fingers: tuple = ('middle', 'ring', 'little')
+    sleep_speed: float = 1e-3        # rad/s
+    sleep_after: float = 0.05        # s
+    wake_torque: float = 1e-6        # N m
     object_start: tuple = (0.0, 0.0)     # sphere x, y on the ground at reset
     contact: ContactParams = field(default_factory=ContactParams)
 
@@ -183,16 +196,21 @@ class World:
         if tuple(f for g in groups for f in g) != FINGERS or not all(groups):
             raise ValueError(f'finger_bodies {groups} must split {FINGERS} into non-empty '
                              'groups in that order')
-        # fingers: fixed-base multibodies (a group of fingers each), bases kept on the palm
+        sleep = tuple(self.params.sleep_fingers)
+        if set(sleep) - set(FINGERS):
+            raise ValueError(f'sleep_fingers {sleep} names unknown fingers; use {FINGERS}')
+        # fingers: fixed-base multibodies (a group of fingers each); the world computes
+        # their kinematics itself (sim/chain.py) from the joint states it reads
         self._bodies = []           # body id per group
         self._finger_body = []      # body id per finger
         self._finger_links = []     # per finger: link index of each of its 4 joints
-        self._master_reads = []     # per body: (body, master links), ACTUATORS order
-        self._torque_plan = []      # per body: (body, master links, slice start, end)
         self._gears = []
         self._links = {}            # JOINTS index -> (body, link)
+        self._body_links = []       # per body: links of its movable joints (one read)
+        self._body_rows = []        # per body: the JOINTS rows of those links
+        self._torque_plan = []      # per body: (bi, body, master links, a, b, sleepable, pos)
         start = 0
-        for group in groups:
+        for bi, group in enumerate(groups):
             fd, path = tempfile.mkstemp(suffix='.urdf', prefix='graspil_fingers_')
             with os.fdopen(fd, 'w') as fh:
                 fh.write(fingers_urdf(kin, group))
@@ -210,17 +228,18 @@ class World:
                 pb.setCollisionFilterGroupMask(body, link, 0, 0, physicsClientId=c)
             pb.setJointMotorControlArray(body, revolute, pb.VELOCITY_CONTROL,
                                          forces=[0.0] * len(revolute), physicsClientId=c)
-            masters = []
+            masters, links, rows = [], [], []
             for finger in group:
-                rows = kin.finger_joints(finger)
                 self._finger_body.append(body)
-                self._finger_links.append([by_name[JOINTS[i]] for i in rows])
-                for i in rows:
+                self._finger_links.append([by_name[JOINTS[i]] for i in kin.finger_joints(finger)])
+                for i in kin.finger_joints(finger):
                     self._links[i] = (body, by_name[JOINTS[i]])
                     j = kin.joints[i]
                     if j.master == j.name:
                         masters.append(by_name[j.name])
-                    elif j.ratio != 0.0:     # ratio 0: a fixed joint in the body's URDF
+                    elif j.ratio == 0.0:     # a fixed joint in the body's URDF
+                        continue
+                    else:
                         g = pb.createConstraint(body, by_name[j.name], body,
                                                 by_name[j.master], pb.JOINT_GEAR, [0, 1, 0],
                                                 [0, 0, 0], [0, 0, 0], physicsClientId=c)
@@ -229,8 +248,15 @@ class World:
                                             maxForce=self.params.gear_max_force,
                                             erp=self.params.gear_erp, physicsClientId=c)
                         self._gears.append(g)
-            self._master_reads.append((body, masters))
-            self._torque_plan.append((body, masters, start, start + len(masters)))
+                    links.append(by_name[j.name])
+                    rows.append(i)
+            self._body_links.append(links)
+            self._body_rows.append(rows)
+            sleepable = all(f in sleep for f in group)
+            if sleepable:   # Bullet's own motion test never wakes it; the world decides
+                pb.changeDynamics(body, -1, sleepThreshold=1e9, physicsClientId=c)
+            self._torque_plan.append((bi, body, masters, start, start + len(masters),
+                                      sleepable, [links.index(k) for k in masters]))
             start += len(masters)
         if start != len(ACTUATORS):
             raise ValueError('the coupling does not leave exactly 9 actuated joints')
@@ -238,6 +264,11 @@ class World:
                  if kin.joints[i].master == JOINTS[i]]
         if order != [MASTER_JOINT[a] for a in ACTUATORS]:
             raise ValueError(f'actuated joints {order} are not in ACTUATORS order')
+        self._master_pos = [plan[6] for plan in self._torque_plan]
+        # per body: a getter of its masters' entries from its joint-state lists (a tuple)
+        self._master_get = [itemgetter(*pos) if len(pos) > 1 else
+                            (lambda values, k=pos[0]: (values[k],)) if pos else
+                            (lambda values: ()) for pos in self._master_pos]
         self._coupling = kin.coupling
         self._max_torque = kin.max_torque.tolist()
         self._min_limit = min(self._max_torque)
@@ -249,63 +280,43 @@ class World:
         self._lower = [lo for lo, _ in self._limit_pairs]
         self._upper = [hi for _, hi in self._limit_pairs]
         self._master_where = [self._links[r] for r in self._master_rows]
-        self._distal = [links[3] for links in self._finger_links]
-        self._tip_len = [kin.joints[kin.finger_joints(f)[3]].segment for f in FINGERS]
+        # per finger: its chain, its body and where its 4 joints sit in the body's reads
+        self._chains = [FingerChain(kin, f) for f in FINGERS]
+        self._finger_bi = [self._bodies.index(b) for b in self._finger_body]
+        self._finger_cols = []      # per finger, per joint: index into the body read or -1
+        for f, finger in enumerate(FINGERS):
+            rows = self._body_rows[self._finger_bi[f]]
+            self._finger_cols.append([rows.index(i) if i in rows else -1
+                                      for i in kin.finger_joints(finger)])
         # per finger: (joint k in the finger, actuator column, ratio) of the coupling
         self._finger_coupling = [
             [(k, col, float(kin.coupling[4 * f + k, col])) for k in range(4)
              for col in range(len(ACTUATORS)) if kin.coupling[4 * f + k, col] != 0.0]
             for f in range(len(FINGERS))]
-        # per finger and joint: its axis in its link frame (the URDF joint frame)
-        self._axes = [[kin.joints[i].axis for i in kin.finger_joints(f)] for f in FINGERS]
-        # J^T F plan per finger: groups of consecutive joints about the same axis (they share
-        # it in the world: a rotation about an axis leaves it in place), each as (first
-        # joint, axis index 0-2 when it is +-x, +-y or +-z of the link frame else -1,
-        # [(joint, actuator column, ratio * axis sign)])
-        self._jt_groups = []
-        for f, finger in enumerate(FINGERS):
-            rows = kin.finger_joints(finger)
-            groups = []
-            for k in range(4):
-                axis = self._axes[f][k]
-                if not groups or axis != self._axes[f][k - 1] or any(kin.joints[rows[k]].rpy):
-                    nz = [i for i in range(3) if axis[i] != 0.0]
-                    unit = len(nz) == 1 and abs(axis[nz[0]]) == 1.0
-                    groups.append((k, nz[0] if unit else -1, axis[nz[0]] if unit else 1.0, []))
-                k0, i, sign, entries = groups[-1]
-                entries += [(k, col, ratio * sign) for kk, col, ratio in self._finger_coupling[f]
-                            if kk == k]
-            self._jt_groups.append([g for g in groups if g[3]])
         self._finger_index = {f: i for i, f in enumerate(FINGERS)}
-        # per body all its finger links (one batched read serves every finger of it)
-        self._body_links = [[k for f in range(len(FINGERS)) if self._finger_body[f] == b
-                             for k in self._finger_links[f]] for b in self._bodies]
-        self._finger_bi = [self._bodies.index(b) for b in self._finger_body]
-        self._finger_slot = [self._body_links[self._finger_bi[f]].index(links[0])
-                             for f, links in enumerate(self._finger_links)]
-        # per body: every link of a finger joint, JOINTS order, for reading all 20 joints
-        self._joint_reads = []
-        for body in self._bodies:
-            rows = [i for i in range(len(JOINTS)) if self._links[i][0] == body]
-            movable = [i for i in rows if kin.joints[i].master == JOINTS[i]
-                       or kin.joints[i].ratio != 0.0]
-            self._joint_reads.append((body, [self._links[i][1] for i in movable], movable))
+        nb = len(self._bodies)
+        self._sleep_steps = max(int(round(self.params.sleep_after / self.dt)), 1)
+        self._asleep = [False] * nb
+        self._frozen = [None] * nb          # per sleeping body: its joint positions
+        self._zeros = [[0.0] * len(links) for links in self._body_links]
+        self._falling_asleep = []           # bodies sent to sleep in this step
+        self._sleep_candidates = [(bi, a, b) for bi, _, _, a, b, can, _ in self._torque_plan
+                                  if can]
+        #: recent (step, body index, asleep) changes, oldest first (bench and tests)
+        self.sleep_events = deque(maxlen=1000)
 
     def _make_sphere(self):
+        """Make the sphere: a :class:`SphereBody` the world integrates, a PyBullet visual."""
         c = self._cid
         if self._sphere is not None:
             pb.removeBody(self._sphere, physicsClientId=c)
         r, m = self.obj.radius, self.obj.mass
-        col = pb.createCollisionShape(pb.GEOM_SPHERE, radius=r, physicsClientId=c)
         vis = pb.createVisualShape(pb.GEOM_SPHERE, radius=r, rgbaColor=[0.2, 0.45, 0.85, 1],
                                    physicsClientId=c)
-        self._sphere = pb.createMultiBody(m, col, vis, [0, 0, r], physicsClientId=c)
-        pb.setCollisionFilterGroupMask(self._sphere, -1, 0, 0, physicsClientId=c)
-        inertia = 0.4 * m * r * r
-        pb.changeDynamics(self._sphere, -1, localInertiaDiagonal=[inertia] * 3,
-                          physicsClientId=c)
-        pb.changeDynamics(self._sphere, -1, linearDamping=0.0, physicsClientId=c)
-        pb.changeDynamics(self._sphere, -1, angularDamping=0.0, physicsClientId=c)
+        # mass 0: a static visual; PyBullet neither integrates nor collides it
+        self._sphere = pb.createMultiBody(0, -1, vis, [0, 0, r], physicsClientId=c)
+        self._ball = SphereBody(m, r, self.params.gravity)
+        self._ball_drawn = None
 
     # -- episode ----------------------------------------------------------------------
     def reset(self, palm_position=None, palm_orientation=PALM_DOWN, q_act=None,
@@ -323,10 +334,12 @@ class World:
         if q_act.shape != (len(ACTUATORS),):
             raise ValueError(f'q_act must have {len(ACTUATORS)} values')
         q = (self._coupling @ q_act).tolist()
+        self._wake_all()
         for body in self._bodies:
             pb.resetBasePositionAndOrientation(body, palm_position, palm_orientation,
                                                physicsClientId=c)
-        for body, links, rows in self._joint_reads:
+        self._body_pose = (palm_position, palm_orientation)
+        for body, links, rows in zip(self._bodies, self._body_links, self._body_rows):
             for link, i in zip(links, rows):
                 pb.resetJointState(body, link, q[i], 0.0, physicsClientId=c)
         for k, on in enumerate(self._limit_on):
@@ -336,18 +349,17 @@ class World:
                                          physicsClientId=c)
         self._limit_on = [0] * len(ACTUATORS)
         self._limits_engaged = False
-        self._palm_state = (palm_position, palm_orientation)
-        self._palm_vel = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+        self._set_palm_state(palm_position, palm_orientation, ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)))
         self._palm_moving = False
+        self._sleep_orn = palm_orientation
         self.set_palm_target(palm_position, palm_orientation)
         self._palm_watch = 500
         xy = tuple(object_xy if object_xy is not None else self.params.object_start)
         r = self.obj.radius
         mg = self.obj.mass * self.params.gravity
         z = r - mg / self.obj.stiffness   # resting depth of the ground spring
-        pb.resetBasePositionAndOrientation(self._sphere, [xy[0], xy[1], z], [0, 0, 0, 1],
-                                           physicsClientId=c)
-        pb.resetBaseVelocity(self._sphere, [0, 0, 0], [0, 0, 0], physicsClientId=c)
+        self._ball.reset((xy[0], xy[1], z))
+        self._draw_sphere()
         for proxy in self.proxies:
             proxy.reset()
         self.time = 0.0
@@ -355,24 +367,116 @@ class World:
         self.torques = [0.0] * len(ACTUATORS)
         self.saturated = 0
         self.ground_force = (0.0, 0.0, mg)
-        self._next_check = [0] * len(FINGERS)
         self._tips = [None] * len(FINGERS)
         self._tips_at = [-10] * len(FINGERS)   # step at which _tips[f] was rendered
         self.invalidate()
+        self.sleep_events.clear()
         self._read_joints()
 
     def invalidate(self):
         """Forget every state read in this step and look at every fingertip again.
 
         Reads are cached per step (the state only changes in :meth:`step`); call this after
-        moving bodies behind the world's back (e.g. ``pybullet.resetBasePositionAndOrientation``
-        on the sphere).
+        moving finger bodies behind the world's back (``pybullet.resetJointState``); the
+        sphere is moved with :meth:`set_object_state`. Sleeping finger bodies are woken.
         """
+        self._wake_all()
+        nb = len(self._bodies)
+        self._calm_since = [getattr(self, 'steps', 0)] * nb
+        self._calm_tau = [(math.inf,) * (b - a) for _, _, _, a, b, _, _ in self._torque_plan]
         self._joints_step = self._masters_step = -1
-        self._frames = [None] * len(self._bodies)  # (step, link states) per body
-        self._distal_st = [None] * len(FINGERS)   # distal link state per finger
-        self._distal_at = [-1] * len(FINGERS)     # step at which _distal_st[f] was read
+        self._state_at = [-1] * nb          # step of each body's joint-state read
+        self._state_q = [None] * nb
+        self._state_qd = [None] * nb
+        self._fk_at = [-1] * len(FINGERS)   # step of each finger's kinematics
+        self._fk_val = [None] * len(FINGERS)
         self._next_check = [0] * len(FINGERS)
+
+    def _set_palm_state(self, position, orientation, velocity):
+        """Note the palm's pose and velocity (the finger bases move with it)."""
+        self._palm_state = (position, orientation)
+        self._palm_cols = palm_columns(orientation)
+        self._palm_vel = velocity
+        self._bases = [None] * len(FINGERS)     # finger base frames, computed when needed
+
+    def sync_bodies(self):
+        """Put every finger body's PyBullet base on the palm (for rendering and reads).
+
+        The dynamics of a fixed-base finger depend on its base's orientation only (gravity);
+        the world moves the bases when the palm turns and leaves pure translations to this.
+        """
+        pose = self._palm_state
+        if pose != self._body_pose:
+            for body in self._bodies:
+                pb.resetBasePositionAndOrientation(body, pose[0], pose[1],
+                                                   physicsClientId=self._cid)
+            self._body_pose = pose
+        self._draw_sphere()
+
+    def _draw_sphere(self):
+        """Move the sphere's PyBullet visual to the integrated pose."""
+        pose = (self._ball.position, self._ball.orientation)
+        if pose != self._ball_drawn:
+            pb.resetBasePositionAndOrientation(self._sphere, pose[0], pose[1],
+                                               physicsClientId=self._cid)
+            self._ball_drawn = pose
+
+    def set_object_state(self, position=None, orientation=None, velocity=None,
+                         angular_velocity=None):
+        """Move the sphere or set its velocity (what is not given is kept); see invalidate.
+
+        The contacts are looked at afresh (a proxy inside the moved sphere renders from its
+        new surface, a fingertip deep inside it is a blow-up at the next step).
+        """
+        b = self._ball
+        b.reset(b.position if position is None else position,
+                b.orientation if orientation is None else orientation,
+                b.velocity if velocity is None else velocity,
+                b.angular_velocity if angular_velocity is None else angular_velocity)
+        self.invalidate()
+
+    # -- sleeping bodies ----------------------------------------------------------------
+    def _wake_all(self):
+        for bi, asleep in enumerate(self._asleep):
+            if asleep or bi in self._falling_asleep:
+                self._wake(bi)
+
+    def _wake(self, bi):
+        """Wake body ``bi``: Bullet integrates it again from the step after the next."""
+        pb.changeDynamics(self._bodies[bi], -1, activationState=WAKE_STATE,
+                          physicsClientId=self._cid)
+        self._asleep[bi] = False
+        self._calm_since[bi] = self.steps
+        self._state_at[bi] = -1
+        self.sleep_events.append((self.steps, bi, False))
+        if bi in self._falling_asleep:
+            self._falling_asleep.remove(bi)
+
+    def _sleep(self, bi):
+        """Put body ``bi`` to sleep.
+
+        Bullet still integrates it in the next step (its command keeps being applied then);
+        after that step its joint states are frozen (:meth:`_frozen_state`, velocities 0).
+        """
+        pb.changeDynamics(self._bodies[bi], -1, activationState=SLEEP_STATE,
+                          physicsClientId=self._cid)
+        self._falling_asleep.append(bi)
+        self.sleep_events.append((self.steps, bi, True))
+
+    def _frozen_state(self):
+        """Record the joint positions of the bodies that fell asleep in this step."""
+        for bi in self._falling_asleep:
+            states = pb.getJointStates(self._bodies[bi], self._body_links[bi],
+                                       physicsClientId=self._cid)
+            self._frozen[bi] = list(map(_POS, states))
+            self._asleep[bi] = True
+            self._sleep_orn = self._palm_state[1]
+        self._falling_asleep = []
+
+    @property
+    def sleeping(self):
+        """Fingers whose bodies sleep now (see ``WorldParams.sleep_fingers``)."""
+        return [f for f in FINGERS if self._asleep[self._finger_bi[FINGERS.index(f)]]]
 
     def set_object(self, obj):
         """Replace the sphere (validated; ValueError says what to change) and reset."""
@@ -429,9 +533,9 @@ class World:
                     self.saturated += 1
                     tau = clipped
         self.torques = tau
-        sphere = self._sphere
-        centre, orn = pb.getBasePositionAndOrientation(sphere, physicsClientId=c)
-        lin, ang = pb.getBaseVelocity(sphere, physicsClientId=c)
+        ball = self._ball
+        centre, orn = ball.position, ball.orientation
+        lin, ang = ball.velocity, ball.angular_velocity
         obj = self.obj
         radius = obj.radius
         p = self.contact_params
@@ -441,22 +545,16 @@ class World:
         steps = self.steps
         next_check = self._next_check
         proxies = self.proxies
+        rendered = None         # per body index: joint torques J^T f of the rendered forces
         for f in range(5):
             proxy = proxies[f]
             if not proxy.in_contact and steps < next_check[f]:
                 continue
-            st = self._distal_state(f)
-            # fingertip = (segment, 0, 0) in the distal link frame (x axis of its rotation)
-            L = self._tip_len[f]
-            qx, qy, qz, qw = st[5]
-            lp = st[4]
-            tip = (lp[0] + L * (1.0 - 2.0 * (qy * qy + qz * qz)),
-                   lp[1] + L * 2.0 * (qx * qy + qz * qw),
-                   lp[2] + L * 2.0 * (qx * qz - qy * qw))
+            tip, tip_vel, cols = self._fk(f)[:3]
             self._tips[f] = tip
             self._tips_at[f] = steps
-            dx, dy, dz = tip[0] - centre[0], tip[1] - centre[1], tip[2] - centre[2]
             if not proxy.in_contact:
+                dx, dy, dz = tip[0] - centre[0], tip[1] - centre[1], tip[2] - centre[2]
                 gap = math.sqrt(dx * dx + dy * dy + dz * dz) - rho
                 if gap > 0.0:
                     # far away: look again when it could have closed the gap at 2 m/s
@@ -465,19 +563,6 @@ class World:
                         proxy.release(tip)
                     proxy.proxy = tip
                     continue
-            # fingertip velocity: the distal link's (its base is held still) plus the
-            # palm's rigid motion
-            v, w, com = st[6], st[7], st[0]
-            rx, ry, rz = tip[0] - com[0], tip[1] - com[1], tip[2] - com[2]
-            tip_vel = (v[0] + w[1] * rz - w[2] * ry, v[1] + w[2] * rx - w[0] * rz,
-                       v[2] + w[0] * ry - w[1] * rx)
-            if self._palm_moving:
-                palm_pos = self._palm_state[0]
-                pv, pw = self._palm_vel
-                sx, sy, sz = tip[0] - palm_pos[0], tip[1] - palm_pos[1], tip[2] - palm_pos[2]
-                tip_vel = (tip_vel[0] + pv[0] + pw[1] * sz - pw[2] * sy,
-                           tip_vel[1] + pv[1] + pw[2] * sx - pw[0] * sz,
-                           tip_vel[2] + pv[2] + pw[0] * sy - pw[1] * sx)
             if proxy.update(tip, tip_vel, centre, orn, lin, ang, radius, r_tip, obj.friction,
                             p):
                 if proxy.penetration > p.max_penetration:
@@ -485,16 +570,27 @@ class World:
                         f'{proxy.name} fingertip {proxy.penetration * 1e3:.1f} mm deep in '
                         'the sphere', self.time)
                 frc = proxy.force
-                pb.applyExternalForce(self._finger_body[f], self._distal[f], frc, tip,
-                                      pb.WORLD_FRAME, physicsClientId=c)
+                f0, f1, f2 = frc
+                bi = self._finger_bi[f]
+                if self._asleep[bi]:
+                    self._wake(bi)
+                # the force on the fingertip as joint torques J^T f (a fixed-base chain)
+                if rendered is None:
+                    rendered = {}
+                ext = rendered.get(bi)
+                if ext is None:
+                    ext = rendered[bi] = [0.0] * len(self._body_links[bi])
+                for k, (wx, wy, wz) in zip(self._finger_cols[f], cols):
+                    if k >= 0:
+                        ext[k] += wx * f0 + wy * f1 + wz * f2
                 pt = proxy.point
                 rx, ry, rz = pt[0] - centre[0], pt[1] - centre[1], pt[2] - centre[2]
-                fx -= frc[0]
-                fy -= frc[1]
-                fz -= frc[2]
-                tx -= ry * frc[2] - rz * frc[1]
-                ty -= rz * frc[0] - rx * frc[2]
-                tz -= rx * frc[1] - ry * frc[0]
+                fx -= f0
+                fy -= f1
+                fz -= f2
+                tx -= ry * f2 - rz * f1
+                ty -= rz * f0 - rx * f2
+                tz -= rx * f1 - ry * f0
             else:
                 next_check[f] = steps + 1
         g = ground_contact(centre, lin, ang, radius, obj.stiffness, obj.damping, p)
@@ -508,70 +604,120 @@ class World:
             self.ground_force = g
         else:
             self.ground_force = (0.0, 0.0, 0.0)
-        pb.applyExternalForce(sphere, -1, (fx, fy, fz), centre, pb.WORLD_FRAME,
-                              physicsClientId=c)
-        if tx or ty or tz:
-            pb.applyExternalTorque(sphere, -1, (tx, ty, tz), pb.WORLD_FRAME,
-                                   physicsClientId=c)
-        for body, links, a, b in self._torque_plan:
+        wt = self.params.wake_torque
+        for bi, body, links, a, b, can, pos in self._torque_plan:
             part = tau[a:b]
-            if any(part):       # TORQUE_CONTROL lasts one step: zero needs no call
+            if can:     # a changed command wakes a sleeping body; an unchanged one is moot
+                for x, y in zip(part, self._calm_tau[bi]):
+                    if x - y > wt or y - x > wt:
+                        self._calm_tau[bi] = part
+                        self._calm_since[bi] = steps
+                        if self._asleep[bi]:
+                            self._wake(bi)
+                        break
+                else:
+                    if self._asleep[bi]:
+                        continue
+            ext = rendered.get(bi) if rendered else None
+            if ext is not None:
+                for k, v in zip(pos, part):
+                    ext[k] += v
+                pb.setJointMotorControlArray(body, self._body_links[bi], pb.TORQUE_CONTROL,
+                                             forces=ext, physicsClientId=c)
+            elif any(part):     # TORQUE_CONTROL lasts one step: zero needs no call
                 pb.setJointMotorControlArray(body, links, pb.TORQUE_CONTROL, forces=part,
                                              physicsClientId=c)
         pb.stepSimulation(physicsClientId=c)
+        ball.step((fx, fy, fz), (tx, ty, tz), self.dt)
         self.steps = steps = steps + 1
         self.time = steps * self.dt
-        # palm: while it may move, read its pose and carry the finger bases along
+        if self._falling_asleep:
+            self._frozen_state()
+        # palm: while it may move, read its pose; the finger bases move with it
         if self._palm_watch > 0:
             self._palm_watch -= 1
             palm_pos, palm_orn = self._palm_state
             pos, porn = pb.getBasePositionAndOrientation(self._palm, physicsClientId=c)
-            if (abs(pos[0] - palm_pos[0]) + abs(pos[1] - palm_pos[1]) + abs(pos[2] - palm_pos[2])
-                    + abs(porn[0] - palm_orn[0]) + abs(porn[1] - palm_orn[1])
-                    + abs(porn[2] - palm_orn[2]) > 1e-7):   # moved by more than ~0.1 um
-                for body in self._bodies:
-                    pb.resetBasePositionAndOrientation(body, pos, porn, physicsClientId=c)
-                self._palm_vel = pb.getBaseVelocity(self._palm, physicsClientId=c)
+            turn = (abs(porn[0] - palm_orn[0]) + abs(porn[1] - palm_orn[1])
+                    + abs(porn[2] - palm_orn[2]) + abs(porn[3] - palm_orn[3]))
+            if (abs(pos[0] - palm_pos[0]) + abs(pos[1] - palm_pos[1])
+                    + abs(pos[2] - palm_pos[2]) + turn > 1e-7):   # moved by more than ~0.1 um
+                self._set_palm_state(pos, porn, pb.getBaseVelocity(self._palm,
+                                                                   physicsClientId=c))
                 self._palm_moving = True
-                self._palm_state = (pos, porn)
                 self._palm_watch = max(self._palm_watch, 50)
+                if turn > 1e-9:
+                    self._turn_bodies(porn)
             elif self._palm_moving:
                 self._palm_vel = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
                 self._palm_moving = False
         if steps % self.params.check_every == 0:
             self._read_masters()   # joint limits and runaway speeds, also when nobody reads
+        lin = ball.velocity
         v2 = lin[0] * lin[0] + lin[1] * lin[1] + lin[2] * lin[2]
         if not v2 <= self.params.max_object_speed ** 2:
             raise SimulationDivergedError(f'sphere speed {math.sqrt(v2) if v2 == v2 else v2} m/s',
                                           self.time)
-        if centre[2] < -radius:
+        if ball.position[2] < -radius:
             raise SimulationDivergedError('the sphere fell through the ground', self.time)
 
-    def _distal_state(self, f):
-        """PyBullet link state (with velocity) of finger ``f``'s distal link, this step."""
-        if self._distal_at[f] != self.steps:
-            fr = self._frames[self._finger_bi[f]]
-            if fr is not None and fr[0] == self.steps:     # read this step for a Jacobian
-                self._distal_st[f] = self._finger_frames(f)[3]
-            else:
-                self._distal_st[f] = pb.getLinkState(self._finger_body[f], self._distal[f],
-                                                     1, 1, physicsClientId=self._cid)
-            self._distal_at[f] = self.steps
-        return self._distal_st[f]
+    def _turn_bodies(self, orientation):
+        """Turn the finger bases with the palm (gravity) and wake the fingers it disturbs."""
+        pose = self._palm_state
+        c = self._cid
+        for bi, body in enumerate(self._bodies):
+            pb.resetBasePositionAndOrientation(body, pose[0], pose[1], physicsClientId=c)
+            if self._asleep[bi]:
+                so = self._sleep_orn
+                if (abs(so[0] - orientation[0]) + abs(so[1] - orientation[1])
+                        + abs(so[2] - orientation[2]) + abs(so[3] - orientation[3])) > 1e-3:
+                    self._wake(bi)
+        self._body_pose = pose
 
-    def _finger_frames(self, f):
-        """Link states (with velocity) of finger ``f``'s 4 links, read once per step.
+    def _body_state(self, bi):
+        """Joint positions and velocities (lists) of body ``bi``'s movable joints, now."""
+        if self._asleep[bi]:
+            return self._frozen[bi], self._zeros[bi]
+        if self._state_at[bi] != self.steps:
+            states = pb.getJointStates(self._bodies[bi], self._body_links[bi],
+                                       physicsClientId=self._cid)
+            self._state_q[bi] = list(map(_POS, states))
+            self._state_qd[bi] = list(map(_VEL, states))
+            self._state_at[bi] = self.steps
+        return self._state_q[bi], self._state_qd[bi]
 
-        One batched read per body serves all of its fingers.
+    def _fk(self, f):
+        """Finger ``f`` now: (tip, tip velocity, Jacobian columns, joint origins).
+
+        World frame, 3-tuples; the velocity includes the palm's motion; the 4 columns are
+        ``axis_k x (tip - origin_k)`` (the held joints' too).
         """
+        if self._fk_at[f] == self.steps:
+            return self._fk_val[f]
         bi = self._finger_bi[f]
-        fr = self._frames[bi]
-        if fr is None or fr[0] != self.steps:
-            states = pb.getLinkStates(self._bodies[bi], self._body_links[bi], 1, 1,
-                                      physicsClientId=self._cid)
-            fr = self._frames[bi] = (self.steps, states)
-        k = self._finger_slot[f]
-        return fr[1][k:k + 4]
+        if self._asleep[bi]:
+            q, qd = self._frozen[bi], self._zeros[bi]
+        elif self._state_at[bi] == self.steps:
+            q, qd = self._state_q[bi], self._state_qd[bi]
+        else:
+            q, qd = self._body_state(bi)
+        where = self._finger_cols[f]
+        base = self._bases[f]
+        if base is None:
+            base = self._bases[f] = self._chains[f].base(self._palm_state[0], self._palm_cols)
+        tip, (vx, vy, vz), cols, origins = self._chains[f].evaluate(
+            [q[k] if k >= 0 else 0.0 for k in where],
+            [qd[k] if k >= 0 else 0.0 for k in where], base)
+        if self._palm_moving:
+            palm_pos = self._palm_state[0]
+            (pvx, pvy, pvz), (wx, wy, wz) = self._palm_vel
+            sx, sy, sz = tip[0] - palm_pos[0], tip[1] - palm_pos[1], tip[2] - palm_pos[2]
+            vx += pvx + wy * sz - wz * sy
+            vy += pvy + wz * sx - wx * sz
+            vz += pvz + wx * sy - wy * sx
+        val = self._fk_val[f] = (tip, (vx, vy, vz), cols, origins)
+        self._fk_at[f] = self.steps
+        return val
 
     def _read_masters(self):
         """Read the 9 actuated joints, enforce their limits and check for runaway speeds.
@@ -582,13 +728,18 @@ class World:
         if self._masters_step == self.steps:
             return
         self._masters_step = self.steps
-        c = self._cid
         qa, qda = [], []
-        get = pb.getJointStates
-        for body, links in self._master_reads:
-            states = get(body, links, physicsClientId=c)
-            qa += map(_POS, states)
-            qda += map(_VEL, states)
+        steps = self.steps
+        asleep, state_at = self._asleep, self._state_at
+        for bi, get in enumerate(self._master_get):
+            if asleep[bi]:
+                qa += get(self._frozen[bi])
+                qda += get(self._zeros[bi])
+                continue
+            if state_at[bi] != steps:
+                self._body_state(bi)
+            qa += get(self._state_q[bi])
+            qda += get(self._state_qd[bi])
         self._qa, self._qda = qa, qda
         top = max(max(qda), -min(qda))
         if not top <= self.params.max_joint_speed:
@@ -604,6 +755,19 @@ class World:
                 elif on[k]:
                     self._set_limit(k, 0, 0.0)
             self._limits_engaged = any(on)
+        if self._sleep_candidates and steps % self.params.check_every == 0:
+            s = self.params.sleep_speed
+            asleep = self._asleep
+            for bi, a, b in self._sleep_candidates:
+                if asleep[bi]:
+                    continue
+                v = qda[a:b]
+                if max(v) < s and -min(v) < s:
+                    if (self.steps - self._calm_since[bi] >= self._sleep_steps
+                            and bi not in self._falling_asleep):
+                        self._sleep(bi)
+                else:
+                    self._calm_since[bi] = self.steps
 
     def _read_joints(self):
         """Read all 20 joint states (at most once per step); held joints read 0."""
@@ -611,12 +775,12 @@ class World:
         if self._joints_step == self.steps:
             return
         self._joints_step = self.steps
-        c = self._cid
         q, qd = [0.0] * len(JOINTS), [0.0] * len(JOINTS)
-        for body, links, rows in self._joint_reads:
-            for i, st in zip(rows, pb.getJointStates(body, links, physicsClientId=c)):
-                q[i] = st[0]
-                qd[i] = st[1]
+        for bi, rows in enumerate(self._body_rows):
+            qs, qds = self._body_state(bi)
+            for i, x, v in zip(rows, qs, qds):
+                q[i] = x
+                qd[i] = v
         self._q, self._qd = q, qd
         self._q_np = None
 
@@ -668,57 +832,26 @@ class World:
         self._read_masters()
         return list(self._qa), list(self._qda)
 
-    def _tip_of(self, f, st):
-        """Fingertip point (3-tuple) of finger ``f`` from its distal link state."""
-        L = self._tip_len[f]
-        qx, qy, qz, qw = st[5]
-        lp = st[4]
-        return (lp[0] + L * (1.0 - 2.0 * (qy * qy + qz * qz)),
-                lp[1] + L * 2.0 * (qx * qy + qz * qw),
-                lp[2] + L * 2.0 * (qx * qz - qy * qw))
-
-    def _tip_now(self, f):
-        return np.array(self._tip_of(f, self._distal_state(f)))
-
     def fingertip_positions(self):
         """Fingertip points (5, 3) in FINGERS order, current."""
-        return np.array([self._tip_of(f, self._distal_state(f)) for f in range(len(FINGERS))])
+        return np.array([self._fk(f)[0] for f in range(len(FINGERS))])
 
     def fingertip_velocities(self):
         """Fingertip velocities (5, 3) in the world (finger motion plus palm motion)."""
-        pos, _ = self._palm_state
-        pv, pw = np.array(self._palm_vel[0]), np.array(self._palm_vel[1])
-        out = []
-        for f in range(len(FINGERS)):
-            st = self._distal_state(f)
-            tip = np.array(self._tip_of(f, st))
-            v = np.array(st[6]) + np.cross(np.array(st[7]), tip - np.array(st[0]))
-            out.append(v + pv + np.cross(pw, tip - np.array(pos)))
-        return np.array(out)
-
-    def _joint_axes(self, f):
-        """World axes and origins of finger ``f``'s 4 joints and its fingertip point."""
-        states = self._finger_frames(f)
-        axes, origins = [], []
-        for st, axis in zip(states, self._axes[f]):
-            axes.append(quat_rotate(st[5], axis))
-            origins.append(st[4])
-        return axes, origins, self._tip_of(f, states[3])
+        return np.array([self._fk(f)[1] for f in range(len(FINGERS))])
 
     def jacobian(self, finger, actuated=True):
         """Return the translational Jacobian of a fingertip point in the world frame.
 
         (3, 9) w.r.t. the actuators (``actuated=True``, i.e. ``J_all @ coupling``) or (3, 20)
         w.r.t. all JOINTS. Column k is ``axis_k x (tip - origin_k)`` with each joint's axis
-        and origin from PyBullet's link frames at the current state (one batched link read
-        per finger and step, shared with the contact rendering); the held joints (coupling
+        and origin at the current state (:mod:`graspil_ros.sim.chain`, computed once per
+        finger and step and shared with the contact rendering); the held joints (coupling
         ratio 0) have their column too.
         """
         f = FINGERS.index(finger)
-        axes, origins, tip = self._joint_axes(f)
         J = np.zeros((3, len(JOINTS)))
-        for k, (a, o) in enumerate(zip(axes, origins)):
-            J[:, 4 * f + k] = np.cross(a, np.subtract(tip, o))
+        J[:, 4 * f:4 * f + 4] = np.array(self._fk(f)[2]).T
         return J @ self._coupling if actuated else J
 
     def jacobian_transpose(self, finger, force):
@@ -727,35 +860,12 @@ class World:
         The cheap form of ``world.jacobian(finger).T @ force`` for per-step controllers.
         """
         f = self._finger_index[finger]
-        states = self._finger_frames(f)
-        st = states[3]
-        L = self._tip_len[f]
-        x, y, z, w = st[5]
-        lp = st[4]
-        tx = lp[0] + L * (1.0 - 2.0 * (y * y + z * z))
-        ty = lp[1] + L * 2.0 * (x * y + z * w)
-        tz = lp[2] + L * 2.0 * (x * z - y * w)
+        cols = self._fk(f)[2]
         fx, fy, fz = force
         out = [0.0] * 9
-        for k0, i, _, entries in self._jt_groups[f]:
-            x, y, z, w = states[k0][5]
-            # the joint axis in the world: a column of the link frame's rotation
-            if i == 1:
-                ax, ay, az = 2.0 * (x * y - z * w), 1.0 - 2.0 * (x * x + z * z), \
-                    2.0 * (y * z + x * w)
-            elif i == 0:
-                ax, ay, az = 1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + z * w), \
-                    2.0 * (x * z - y * w)
-            elif i == 2:
-                ax, ay, az = 2.0 * (x * z + y * w), 2.0 * (y * z - x * w), \
-                    1.0 - 2.0 * (x * x + y * y)
-            else:
-                ax, ay, az = quat_rotate(states[k0][5], self._axes[f][k0])
-            # (axis x r) . F = r . (F x axis), r = tip - joint origin
-            gx, gy, gz = fy * az - fz * ay, fz * ax - fx * az, fx * ay - fy * ax
-            for k, col, ratio in entries:
-                o = states[k][4]
-                out[col] += ratio * (gx * (tx - o[0]) + gy * (ty - o[1]) + gz * (tz - o[2]))
+        for k, col, ratio in self._finger_coupling[f]:
+            wx, wy, wz = cols[k]
+            out[col] += ratio * (wx * fx + wy * fy + wz * fz)
         return out
 
     def sigma(self):
@@ -782,13 +892,11 @@ class World:
 
     def object_pose(self):
         """Sphere position (3,) and quaternion (x, y, z, w)."""
-        pos, orn = pb.getBasePositionAndOrientation(self._sphere, physicsClientId=self._cid)
-        return np.array(pos), np.array(orn)
+        return np.array(self._ball.position), np.array(self._ball.orientation)
 
     def object_velocity(self):
         """Sphere linear (3,) and angular (3,) velocity."""
-        lin, ang = pb.getBaseVelocity(self._sphere, physicsClientId=self._cid)
-        return np.array(lin), np.array(ang)
+        return np.array(self._ball.velocity), np.array(self._ball.angular_velocity)
 
     def palm_pose(self):
         """Palm position (3,) and quaternion (x, y, z, w)."""
@@ -797,14 +905,11 @@ class World:
 
     def finger_points(self):
         """Per finger the world positions (6, 3) of its base, its 4 joints and its tip."""
-        c = self._cid
+        base = self._palm_state[0]
         out = []
-        tips = self.fingertip_positions()
-        for f, tip in enumerate(tips):
-            body = self._finger_body[f]
-            states = pb.getLinkStates(body, self._finger_links[f], 0, 1, physicsClientId=c)
-            base = pb.getBasePositionAndOrientation(body, physicsClientId=c)[0]
-            out.append(np.array([base] + [s[4] for s in states] + [tuple(tip)]))
+        for f in range(len(FINGERS)):
+            tip, _, _, origins = self._fk(f)
+            out.append(np.array([base] + list(origins) + [tip]))
         return out
 
     def contacts(self):
@@ -813,8 +918,8 @@ class World:
         # fingertips rendered in the last step are current (they ran before the step, so
         # they match the proxies); the others are read fresh
         last = self.steps - 1
-        tips = [np.array(self._tips[f]) if self._tips_at[f] == last else self._tip_now(f)
-                for f in range(len(FINGERS))]
+        tips = [np.array(self._tips[f]) if self._tips_at[f] == last
+                else np.array(self._fk(f)[0]) for f in range(len(FINGERS))]
         for proxy, tip in zip(self.proxies, tips):
             on = proxy.in_contact
             zero = np.zeros(3)
@@ -863,6 +968,11 @@ class World:
         return self._cid
 
     @property
+    def body_ids(self):
+        """PyBullet body id of each finger body (``WorldParams.finger_bodies`` order)."""
+        return list(self._bodies)
+
+    @property
     def finger_ids(self):
         """PyBullet body id of each finger's multibody (FINGERS order; grouped fingers share one).
 
@@ -882,7 +992,7 @@ class World:
 
     @property
     def sphere_id(self):
-        """PyBullet body id of the sphere."""
+        """PyBullet body id of the sphere's visual (drawn only; see :meth:`set_object_state`)."""
         return self._sphere
 
     def __enter__(self):
