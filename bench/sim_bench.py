@@ -3,13 +3,17 @@
 A full grasp (close, squeeze to sigma = 3.2 N, lift 10 cm, hold 2 s) of the 0.40 kg,
 4 cm sphere at 1 ms steps, with the haptic rendering and the scripted PD + PI tension
 controller in the loop, timed against PyBullet's bare ``stepSimulation`` on the same
-scene (the floor) for the same number of steps, in the same run. Each is repeated and the
-best repetition counts (the machine is shared), by wall clock and by process CPU time.
-Prints progress; ``--json PATH`` writes ``{"rtf": ..., "floor_rtf": ..., "ratio": ...}``
-plus the CPU-time figures (``rtf_cpu``, ``floor_rtf_cpu``, ``ratio_cpu``), the per-step
-costs and the load average. It imports the package from this checkout.
+scene (the floor) for the same number of steps, in the same run. The floor replays the
+grasp's sleep and wake events at the same steps (the fingers outside the grasp sleep when
+still, ``WorldParams.sleep_fingers``), so it has the same bodies asleep for as long; a
+second floor keeps every finger awake (what PyBullet costs for this hand without the
+world's management). Each is repeated and the best repetition counts (the machine is
+shared), by wall clock and by process CPU time. Prints progress; ``--json PATH`` writes
+``{"rtf": ..., "floor_rtf": ..., "ratio": ...}`` plus ``floor_awake_rtf`` and
+``ratio_awake``, the CPU-time figures (``*_cpu``), the per-step costs and the load
+average. It imports the package from this checkout.
 
-Usage: ``.venv/bin/python bench/sim_bench.py [--repeats 3] [--json PATH]``
+Usage: ``.venv/bin/python bench/sim_bench.py [--repeats 3] [--json PATH] [--plot PNG]``
 """
 
 import argparse
@@ -58,6 +62,8 @@ def bare_steps(world, plan, n, events=()):
     world.reset(palm_position=plan.palm_position, q_act=plan.q_inside)
     c = world.client
     ids = world.body_ids
+    for body in ids:    # awake, whatever an earlier replay left behind the world's back
+        pb.changeDynamics(body, -1, activationState=WAKE_STATE, physicsClientId=c)
     plan_ = {}
     for step, bi, asleep in events:
         plan_.setdefault(step, []).append((ids[bi], SLEEP_STATE if asleep else WAKE_STATE))
@@ -81,7 +87,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     world = World(ObjectParams(radius=0.04, mass=0.40, friction=1.0))
     plan = plan_grasp(world.kin, 0.04)
-    full, floor = [], []
+    full, floor, awake = [], [], []
     for rep in range(args.repeats):
         steps, wall, cpu, held = full_grasp(world, plan)
         full.append((wall, cpu))
@@ -93,8 +99,11 @@ def main(argv=None):
         events = list(world.sleep_events)
         bw, bc = bare_steps(world, plan, steps, events)
         floor.append((bw, bc))
+        aw, ac = bare_steps(world, plan, steps)
+        awake.append((aw, ac))
         print(f'[{rep + 1}/{args.repeats}] bare stepSimulation: {steps} steps in {bw:.2f} s '
-              f'(rtf {steps * world.dt / bw:.1f})', flush=True)
+              f'(rtf {steps * world.dt / bw:.1f}; every finger awake: rtf '
+              f'{steps * world.dt / aw:.1f})', flush=True)
     sim_time = steps * world.dt
     rtf = sim_time / min(w for w, _ in full)
     floor_rtf = sim_time / min(w for w, _ in floor)
@@ -107,10 +116,14 @@ def main(argv=None):
         'floor_us_per_step': round(1e6 * min(w for w, _ in floor) / steps, 1),
         'cpu_us_per_step': round(1e6 * min(c for _, c in full) / steps, 1),
         'floor_cpu_us_per_step': round(1e6 * min(c for _, c in floor) / steps, 1),
+        'floor_awake_rtf': round(sim_time / min(w for w, _ in awake), 2),
+        'floor_awake_rtf_cpu': round(sim_time / min(c for _, c in awake), 2),
         'steps': steps, 'dt': world.dt, 'repeats': args.repeats,
         'load_average': round(os.getloadavg()[0], 2),
     }
     result['ratio_cpu'] = round(result['rtf_cpu'] / result['floor_rtf_cpu'], 3)
+    result['ratio_awake'] = round(rtf / result['floor_awake_rtf'], 3)
+    result['ratio_awake_cpu'] = round(result['rtf_cpu'] / result['floor_awake_rtf_cpu'], 3)
     print(json.dumps(result))
     if args.plot:
         trace = []

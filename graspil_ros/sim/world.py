@@ -298,7 +298,9 @@ class World:
         self._sleep_steps = max(int(round(self.params.sleep_after / self.dt)), 1)
         self._asleep = [False] * nb
         self._frozen = [None] * nb          # per sleeping body: its joint positions
-        self._zeros = [[0.0] * len(links) for links in self._body_links]
+        # joint-state lists carry a trailing 0.0: index -1 reads a held joint as 0
+        self._zeros = [[0.0] * (len(links) + 1) for links in self._body_links]
+        self._finger_pick = [itemgetter(*where) for where in self._finger_cols]
         self._falling_asleep = []           # bodies sent to sleep in this step
         self._sleep_candidates = [(bi, a, b) for bi, _, _, a, b, can, _ in self._torque_plan
                                   if can]
@@ -468,7 +470,7 @@ class World:
         for bi in self._falling_asleep:
             states = pb.getJointStates(self._bodies[bi], self._body_links[bi],
                                        physicsClientId=self._cid)
-            self._frozen[bi] = list(map(_POS, states))
+            self._frozen[bi] = [*map(_POS, states), 0.0]
             self._asleep[bi] = True
             self._sleep_orn = self._palm_state[1]
         self._falling_asleep = []
@@ -681,8 +683,8 @@ class World:
         if self._state_at[bi] != self.steps:
             states = pb.getJointStates(self._bodies[bi], self._body_links[bi],
                                        physicsClientId=self._cid)
-            self._state_q[bi] = list(map(_POS, states))
-            self._state_qd[bi] = list(map(_VEL, states))
+            self._state_q[bi] = [*map(_POS, states), 0.0]
+            self._state_qd[bi] = [*map(_VEL, states), 0.0]
             self._state_at[bi] = self.steps
         return self._state_q[bi], self._state_qd[bi]
 
@@ -701,13 +703,11 @@ class World:
             q, qd = self._state_q[bi], self._state_qd[bi]
         else:
             q, qd = self._body_state(bi)
-        where = self._finger_cols[f]
         base = self._bases[f]
         if base is None:
             base = self._bases[f] = self._chains[f].base(self._palm_state[0], self._palm_cols)
-        tip, (vx, vy, vz), cols, origins = self._chains[f].evaluate(
-            [q[k] if k >= 0 else 0.0 for k in where],
-            [qd[k] if k >= 0 else 0.0 for k in where], base)
+        pick = self._finger_pick[f]
+        tip, (vx, vy, vz), cols, origins = self._chains[f].evaluate(pick(q), pick(qd), base)
         if self._palm_moving:
             palm_pos = self._palm_state[0]
             (pvx, pvy, pvz), (wx, wy, wz) = self._palm_vel
