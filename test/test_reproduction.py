@@ -254,3 +254,53 @@ def test_session_runs_a_reproduction_tick_by_tick_with_delay(quick_skills, tmp_p
 def test_grasp_actuator_columns_are_the_learned_joints():
     traj = _flat_trajectory('tension')
     assert [traj.names[i] for i in traj.joint_columns] == list(GRASP_ACTUATORS)
+
+
+def test_hand_state_from_the_proxies_equals_the_world_contacts_and_tension(quick_skills):
+    """The runner's fast reads give what World.contacts() and World.tension() report."""
+    from graspil_ros.reproduction.runner import hand_state, two_contact_tension
+
+    _, trajs = quick_skills
+    traj = trajs['tension']
+    checked = 0
+    with World(ObjectParams(radius=0.04, mass=0.40, friction=1.5)) as world:
+        ctl = GraspController(traj, world.kin, 'tension')
+        a0, p0, q0 = ctl.start_posture()
+        world.reset(palm_position=tuple(p0), palm_orientation=tuple(q0), q_act=a0)
+        for k in range(int(traj.duration / world.dt)):
+            state = hand_state(world)
+            if k % 50 == 0:
+                cs = world.contacts()
+                assert state.touching == (cs[0].in_contact, cs[1].in_contact)
+                assert state.contact_forces == pytest.approx(-np.array([cs[0].force,
+                                                                        cs[1].force]))
+                if all(state.touching):
+                    dec = world.tension()
+                    assert state.sigma == pytest.approx(float(dec.sigma[0]), abs=1e-12)
+                    assert state.e12 == pytest.approx(dec.e12[0], abs=1e-12)
+                    assert state.internal_forces == pytest.approx(dec.internal_forces,
+                                                                  abs=1e-12)
+                    checked += 1
+            cmd = ctl.step(world.time, world.dt, state)
+            world.set_palm_target(cmd.palm_position.tolist(), cmd.palm_orientation.tolist())
+            world.step(cmd.u.tolist())
+    assert checked > 5                  # the grasp closed and was compared while held
+    # coincident points are separated along x, as World.tension does
+    f_int, sigma, e12 = two_contact_tension((0, 0, 0), (0, 0, 0), (1, 0, 0), (-1, 0, 0))
+    assert sigma == pytest.approx(1.0) and e12 == pytest.approx([1, 0, 0])
+
+
+def test_metrics_on_recorded_rows_match_every_period():
+    """Sampling the geometric series every 5th period leaves the metrics unchanged here."""
+    full = _log()
+    sampled = _log()
+    keep = list(range(0, len(full.t), 5)) + [len(full.t) - 1]
+    sampled.ts = [full.t[i] for i in keep]
+    sampled.object_position = [full.object_position[i] for i in keep]
+    sampled.tips = [full.tips[i] for i in keep]
+    a, b = evaluate(full, radius=0.04), evaluate(sampled, radius=0.04)
+    assert b.success and a.as_dict() == b.as_dict()
+    # a contact lost for one period in the hold window is still seen: contacts are per period
+    sampled.touching[-3] = (True, False)
+    lost = evaluate(sampled, radius=0.04)
+    assert not lost.success and 'not held' in lost.reason

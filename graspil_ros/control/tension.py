@@ -8,6 +8,11 @@ actual static internal forces ``f_int`` come from the virtual linkage (section I
 integral part is switched on when the first finger touches the object (paper V-C) and is
 clamped (anti-windup). In ``fingertip_forces`` mode (the paper's Fig. 7 comparison) each
 finger instead tracks its own learned force magnitude along the line between the fingers.
+
+Two forms of the same law: :meth:`TensionPI.finger_forces` on (2, 3) arrays, and
+:meth:`TensionPI.finger_forces6` on six Python floats (thumb x, y, z, index x, y, z), which
+the 1 kHz controller uses because numpy's per-call cost dominates on 3-vectors. Both update
+the same integral.
 """
 
 import numpy as np
@@ -22,12 +27,17 @@ class TensionPI:
         self.kp = float(kp)
         self.ki = float(ki)
         self.integral_limit = float(integral_limit)
-        self.integral = np.zeros((2, 3))
+        self._integral = [0.0] * 6
         self.active = False
+
+    @property
+    def integral(self):
+        """The integral of the force error per finger, (2, 3) N s (a copy)."""
+        return np.array(self._integral).reshape(2, 3)
 
     def reset(self):
         """Forget the integral and wait for the next first contact."""
-        self.integral[:] = 0.0
+        self._integral = [0.0] * 6
         self.active = False
 
     def desired_forces(self, sigma_d, e12):
@@ -41,14 +51,29 @@ class TensionPI:
         ``f_desired``/``f_internal`` are (2, 3); ``touching`` switches the integral on
         at the first contact (it stays on until :meth:`reset`).
         """
-        error = np.asarray(f_desired, dtype=float) - np.asarray(f_internal, dtype=float)
+        fd = np.asarray(f_desired, dtype=float).reshape(6).tolist()
+        fi = np.asarray(f_internal, dtype=float).reshape(6).tolist()
+        return np.array(self.finger_forces6(fd, fi, touching, dt)).reshape(2, 3)
+
+    def finger_forces6(self, f_desired, f_internal, touching, dt):
+        """:meth:`finger_forces` on two 6-float lists; return a 6-float list."""
         if touching:
             self.active = True
+        kp, ki = self.kp, self.ki
+        integral = self._integral
+        out = [0.0] * 6
         if self.active and dt > 0:
-            self.integral += error * dt
-            np.clip(self.integral, -self.integral_limit, self.integral_limit,
-                    out=self.integral)
-        return self.kp * error + self.ki * self.integral
+            lim = self.integral_limit
+            for k in range(6):
+                e = f_desired[k] - f_internal[k]
+                v = integral[k] + e * dt
+                v = lim if v > lim else -lim if v < -lim else v
+                integral[k] = v
+                out[k] = kp * e + ki * v
+        else:
+            for k in range(6):
+                out[k] = kp * (f_desired[k] - f_internal[k]) + ki * integral[k]
+        return out
 
     def torques(self, jacobians, forces):
         """Return tau_f* = sum_i J_i^T F_i over the fingers (joint space)."""

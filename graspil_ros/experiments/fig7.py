@@ -58,8 +58,8 @@ def _entry(result, traj, demos):
                          'index': float(learned[traj.force_columns[1]])}
     else:
         learned_force = {'sigma': float(learned[traj.sigma_column])}
-    t = a['t']
-    hold = t >= t[-1] - 1.0
+    ts = a['ts']                      # the recorded rows (every 5th control period)
+    hold = ts >= ts[-1] - 1.0
     err = a['sigma_desired'] - a['force_actual']
     return {
         'success': bool(m.success), 'max_sigma': m.max_sigma, 'mean_sigma': m.mean_sigma,
@@ -159,15 +159,15 @@ def plot(results, trajs, path):
         ax.legend(loc='best', fontsize=8)
         ax = axes[1, col]
         ax.plot(t, a['sigma'], label='sigma (measured)')
-        nf = a['normal_force']
-        ax.plot(t, nf[:, 0], lw=0.8, label='thumb normal force')
-        ax.plot(t, nf[:, 1], lw=0.8, label='index normal force')
+        nf, ts = a['normal_force'], a['ts']
+        ax.plot(ts, nf[:, 0], lw=0.8, label='thumb normal force')
+        ax.plot(ts, nf[:, 1], lw=0.8, label='index normal force')
         sd = a['sigma_desired']
         if mode == 'tension':
-            ax.plot(t, sd[:, 0], '--', color='k', label='sigma_d (learned)')
+            ax.plot(ts, sd[:, 0], '--', color='k', label='sigma_d (learned)')
         else:
-            ax.plot(t, sd[:, 0], '--', color='tab:orange', label='thumb force (learned)')
-            ax.plot(t, sd[:, 1], ':', color='tab:green', label='index force (learned)')
+            ax.plot(ts, sd[:, 0], '--', color='tab:orange', label='thumb force (learned)')
+            ax.plot(ts, sd[:, 1], ':', color='tab:green', label='index force (learned)')
         ax.set_xlabel('t [s]')
         ax.set_ylabel('force [N]')
         ax.legend(loc='best', fontsize=7)

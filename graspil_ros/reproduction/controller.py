@@ -13,19 +13,27 @@ and the measured hand state into the 9 motor torques, once per control period:
 Control modes: ``position`` (force control off: PD only), ``tension`` (the learned sigma
 through the virtual linkage) and ``fingertip_forces`` (each finger tracks its own learned
 force along the line between the fingers, the paper's Fig. 7 comparison). The palm
-target is the learned palm pose. Everything is numpy; the same object runs in-process
-(:mod:`.runner`) and in the controller node.
+target is the learned palm pose. The same object runs in-process (:mod:`.runner`) and in
+the controller node.
+
+Cost per period: numpy where it pays (the 20-joint PD law and the 20 x 9 C^T products),
+Python floats for the two fingers' kinematic chains, the 6 components of the PI law and
+``J^T F`` (each joint's column ``z x r`` times F, never forming the 3 x 20 Jacobian), where
+numpy's per-call overhead on 3-vectors would dominate. ``C a_d`` with ``a_d`` the rest
+posture plus the learned angles is evaluated as ``C a_rest + (C S) x`` (``S`` selects the
+learned columns of the sampled row ``x``): the same product, one call.
 """
 
 from dataclasses import dataclass, field
+import math
 
 import numpy as np
 
-from graspil_ros.control.actuation import command
+from graspil_ros.control.actuation import saturate
 from graspil_ros.control.pd import PDController
 from graspil_ros.control.tension import TensionPI
 from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS, GRASP_FINGERS, JOINTS
-from graspil_ros.reproduction.fingers import FingerKinematics
+from graspil_ros.reproduction.fingers import FingerKinematics, quat_matrix
 
 CONTROL_MODES = ('position', 'tension', 'fingertip_forces')
 
@@ -138,6 +146,24 @@ class GraspController:
         self.saturated_steps = 0
         self.saturated_counts = np.zeros(len(ACTUATORS), dtype=int)
         self.last_tips = (None, None, None)
+        # precomputed for step(): a_d = a_base + S x, q_d = C a_d = q_base + (C S) x
+        n_act = len(ACTUATORS)
+        self._a_base = self.a_rest.copy()
+        self._a_base[grasp] = 0.0
+        S = np.zeros((n_act, len(trajectory.names)))
+        S[grasp, trajectory.joint_columns] = 1.0
+        self._S = S
+        self._CS = self.C @ S
+        self._q_base = self.C @ self._a_base
+        self._CT = np.ascontiguousarray(self.C.T)
+        # C^T on the thumb and index joint torques: (actuator, ratio) per joint
+        self._coupled = [[(a, float(c)) for a, c in enumerate(row) if c != 0]
+                         for row in self.C]
+        self._zero9 = np.zeros(n_act)
+        self._zero2 = np.zeros(2)
+        self._zero3 = np.zeros(3)
+        self._pos_cols = list(trajectory.palm_position_columns)
+        self._orn_cols = list(trajectory.palm_orientation_columns)
 
     def reset(self):
         """Start a new reproduction: integral off, counters zero."""
@@ -159,6 +185,13 @@ class GraspController:
         self.last_tips = (state, np.array([o[0] for o in out]), np.array([o[1] for o in out]))
         return self.last_tips[1], self.last_tips[2]
 
+    def tips(self, state):
+        """Fingertip points (2, 3) of thumb and index (from the last step if same state)."""
+        cached, tips, _ = self.last_tips
+        if cached is state and tips is not None:
+            return tips
+        return self.tips_and_jacobians(state)[0]
+
     def step(self, t, dt, state, predict=None):
         """Return the :class:`Command` at trajectory time ``t`` after a period ``dt`` (s).
 
@@ -169,54 +202,82 @@ class GraspController:
         traj = self.trajectory
         lead = self.params.predict if predict is None else float(predict)
         value, rate = traj.sampler.sample(t)
-        a_d = self.a_rest.copy()
-        a_d[self.grasp_idx] = value[traj.joint_columns]
-        ad_dot = np.zeros(len(ACTUATORS))
-        ad_dot[self.grasp_idx] = rate[traj.joint_columns]
+        a_d = self._a_base + self._S @ value
         q = state.q if lead <= 0 else state.q + state.qd * lead
-        tau_p_joint = self.pd.torques(self.C @ a_d, self.C @ ad_dot, q, state.qd)
-        force_d = np.zeros(2)
-        force_a = np.zeros(2)
-        integral = np.zeros(2)
-        tau_f_joint = None
-        e12 = np.zeros(3)
+        # equation (4) over the 20 joints, q_d = C a_d and dq_d = C da_d; then C^T
+        tau_p = self._CT @ self.pd.torques(self._q_base + self._CS @ value, self._CS @ rate,
+                                           q, state.qd)
+        x = value.tolist()
         dt = min(max(float(dt), 0.0), self.params.max_dt)
-        if self.mode != 'position':
-            tips, jac = self.tips_and_jacobians(state)
-            # the actual unit vector between the contact points (the virtual link) while
-            # both touch, else between the fingertips
-            e12 = (np.asarray(state.e12, float) if state.e12 is not None
-                   else tips[1] - tips[0])
-            n = float(np.linalg.norm(e12))
-            e12 = e12 / n if n > 1e-9 else np.array([0.0, 1.0, 0.0])
-            touching = bool(state.touching[0] or state.touching[1])
-            if self.mode == 'tension':
-                sigma_d = max(float(value[traj.sigma_column]), 0.0)
-                force_d[:] = sigma_d
-                f_des = self.pi.desired_forces(sigma_d, e12)
-                f_act = (np.zeros((2, 3)) if state.internal_forces is None
-                         else np.asarray(state.internal_forces, float))
-            else:
-                force_d[:] = np.maximum(value[traj.force_columns], 0.0)
-                f_des = np.stack([force_d[0] * e12, -force_d[1] * e12])
-                cf = (np.zeros((2, 3)) if state.contact_forces is None
-                      else np.asarray(state.contact_forces, float))
-                # each finger's own force along the line between the fingers
-                f_act = np.stack([(cf[0] @ e12) * e12, (cf[1] @ e12) * e12])
-            forces = self.pi.finger_forces(f_des, f_act, touching, dt)
-            tau_f_joint = self.pi.torques(jac, forces)
-            push = np.stack([e12, -e12])          # thumb pushes along +e12, index along -e12
-            force_a = np.einsum('ij,ij->i', f_act, push)
-            integral = self.pi.ki * np.einsum('ij,ij->i', self.pi.integral, push)
-        u, k = command(self.C, tau_p_joint, tau_f_joint, self.limits)
-        tau_p = self.C.T @ tau_p_joint
-        tau_f = self.C.T @ tau_f_joint if tau_f_joint is not None else np.zeros(len(ACTUATORS))
+        if self.mode == 'position':
+            tau_f = self._zero9
+            force_d = force_a = integral = self._zero2
+            e12 = self._zero3
+        else:
+            tau_f, force_d, force_a, integral, e12 = self._force_torques(x, dt, state)
         u_raw = tau_p + tau_f
+        u, k = saturate(u_raw, self.limits)         # equation (6), saturated
         if k:
             self.saturated_steps += 1
             self.saturated_counts += (np.abs(u_raw) > self.limits).astype(int)
-        pos, quat = traj.palm_pose(value)
+        px, py, pz = (x[i] for i in self._pos_cols)
+        ox, oy, oz, ow = (x[i] for i in self._orn_cols)
+        n = math.sqrt(ox * ox + oy * oy + oz * oz + ow * ow)
+        quat = (ox / n, oy / n, oz / n, ow / n) if n > 1e-9 else (0.0, 0.0, 0.0, 1.0)
         return Command(u=u, u_raw=u_raw, saturated=k, tau_p=tau_p, tau_f=tau_f,
-                       palm_position=pos, palm_orientation=quat, a_desired=a_d,
-                       force_desired=force_d, e12=e12, force_actual=force_a,
-                       integral_force=integral)
+                       palm_position=np.array((px, py, pz)), palm_orientation=np.array(quat),
+                       a_desired=a_d, force_desired=force_d, e12=e12,
+                       force_actual=force_a, integral_force=integral)
+
+    def _force_torques(self, x, dt, state):
+        """Equation (5) for thumb and index and C^T J^T F, on floats; see the module doc."""
+        traj = self.trajectory
+        q = state.q.tolist() if hasattr(state.q, 'tolist') else list(state.q)
+        palm = tuple(float(v) for v in state.palm_position)
+        R = quat_matrix(state.palm_orientation)
+        fingers = self.fingers
+        tip0, j0 = fingers.chain(GRASP_FINGERS[0], q, palm, R)
+        tip1, j1 = fingers.chain(GRASP_FINGERS[1], q, palm, R)
+        self.last_tips = (state, np.array((tip0, tip1)), None)
+        # the actual unit vector between the contact points (the virtual link) while both
+        # touch, else between the fingertips
+        if state.e12 is not None:
+            ex, ey, ez = (float(v) for v in state.e12)
+        else:
+            ex, ey, ez = tip1[0] - tip0[0], tip1[1] - tip0[1], tip1[2] - tip0[2]
+        n = math.sqrt(ex * ex + ey * ey + ez * ez)
+        if n > 1e-9:
+            ex, ey, ez = ex / n, ey / n, ez / n
+        else:
+            ex, ey, ez = 0.0, 1.0, 0.0
+        touching = bool(state.touching[0] or state.touching[1])
+        if self.mode == 'tension':
+            s0 = s1 = max(x[traj.sigma_column], 0.0)
+            f_act = ([0.0] * 6 if state.internal_forces is None
+                     else np.asarray(state.internal_forces, float).reshape(6).tolist())
+        else:
+            s0 = max(x[traj.force_columns[0]], 0.0)
+            s1 = max(x[traj.force_columns[1]], 0.0)
+            cf = ([0.0] * 6 if state.contact_forces is None
+                  else np.asarray(state.contact_forces, float).reshape(6).tolist())
+            # each finger's own force along the line between the fingers
+            c0 = cf[0] * ex + cf[1] * ey + cf[2] * ez
+            c1 = cf[3] * ex + cf[4] * ey + cf[5] * ez
+            f_act = [c0 * ex, c0 * ey, c0 * ez, c1 * ex, c1 * ey, c1 * ez]
+        # thumb pushes along +e12, index along -e12
+        f_des = [s0 * ex, s0 * ey, s0 * ez, -s1 * ex, -s1 * ey, -s1 * ez]
+        F = self.pi.finger_forces6(f_des, f_act, touching, dt)
+        uf = [0.0] * len(ACTUATORS)
+        coupled = self._coupled
+        for tip, joints, force in ((tip0, j0, F[:3]), (tip1, j1, F[3:])):
+            for i, tau in fingers.jt_force(tip, joints, force):   # J^T F, joint i
+                for a, c in coupled[i]:                          # C^T
+                    uf[a] += c * tau
+        g = self.pi.ki
+        acc = self.pi._integral
+        force_a = (f_act[0] * ex + f_act[1] * ey + f_act[2] * ez,
+                   -(f_act[3] * ex + f_act[4] * ey + f_act[5] * ez))
+        integral = (g * (acc[0] * ex + acc[1] * ey + acc[2] * ez),
+                    -g * (acc[3] * ex + acc[4] * ey + acc[5] * ez))
+        return (np.array(uf), np.array((s0, s1)), np.array(force_a), np.array(integral),
+                np.array((ex, ey, ez)))

@@ -15,6 +15,12 @@ Definitions (all configurable in :class:`MetricParams`):
   them never touches);
 * **saturation**: control periods in which at least one motor torque was clipped, and
   their fraction.
+
+Sampling: the tension, the contact flags and the saturation are in the log once per
+control period, so max sigma, mean sigma, Delta T, "both touch during the hold window" and
+the saturation count use every period; the sphere's final height and "its centre lies
+between the fingertips" use the log's recorded rows (``RunLog.ts``: every period over DDS,
+every 5th in-process by default, and always the last one).
 """
 
 from dataclasses import asdict, dataclass
@@ -80,15 +86,18 @@ def evaluate(log, radius, params=None, diverged=''):
                        (math.nan, math.nan), 0, 0.0, diverged, 'no samples')
     touching = np.asarray(log.touching, bool)
     sigma = np.asarray(log.sigma, float)
-    z = np.asarray(log.object_position)[:, 2]
+    ts = np.asarray(log.ts) if len(log.ts) else t
+    objects = np.asarray(log.object_position)
+    tips = np.asarray(log.tips)
+    z = objects[:, 2]
     lifted = float(z[-1] - log.object_rest[2])
     t_end = float(t[-1])
     hold = t >= t_end - p.hold_window
+    hold_rows = ts >= t_end - p.hold_window
     both = touching[:, 0] & touching[:, 1]
     held = bool(np.all(both[hold]) and all(
         between(c, a, b, radius) for c, a, b in zip(
-            np.asarray(log.object_position)[hold], np.asarray(log.tips)[hold, 0],
-            np.asarray(log.tips)[hold, 1])))
+            objects[hold_rows], tips[hold_rows, 0], tips[hold_rows, 1])))
     steady = (t >= t_end - p.steady_window) & both
     mean_sigma = float(np.mean(sigma[steady])) if steady.any() else math.nan
     max_sigma = float(np.max(sigma)) if sigma.size else math.nan

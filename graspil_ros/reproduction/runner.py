@@ -5,15 +5,24 @@
 >>> result.metrics.success, result.metrics.max_sigma                    # doctest: +SKIP
 
 Each control period reads the World's state (joint positions and velocities, palm pose,
-contacts, virtual-linkage tension), asks the :class:`~.controller.GraspController` for the
-torques and the palm target, and steps the World once. The period the controller uses is
-the one the simulation actually advanced (``world.time`` difference, 1 ms); the wall time
-per period is measured too, so the result tells how fast the run was. The learned
-trajectory is followed for its duration and then held for ``hold`` seconds (the hold
-phase the steady-state metrics look at).
+the thumb and index contacts and their virtual-linkage tension), asks the
+:class:`~.controller.GraspController` for the torques and the palm target, and steps the
+World once. The period the controller uses is the one the simulation actually advanced
+(``world.time`` difference, 1 ms); the wall time per period is measured too, so the result
+tells how fast the run was. The learned trajectory is followed for its duration and then
+held for ``hold`` seconds (the hold phase the steady-state metrics look at).
+
+What is logged when (:class:`RunLog`): the tension, both fingers' contact flags and the
+saturation count every control period (so max sigma, the first contacts and Delta T, the
+contact test of the hold window and mean sigma are at the full 1 kHz); the sphere and palm
+positions, the fingertips, the normal forces, the torques and the controller's force terms
+every ``record_every``-th period and at the last one (200 Hz by default: the sphere's
+final height and the "between the fingertips" test of the hold window use these samples,
+and so do the figures).
 """
 
 from dataclasses import dataclass, field
+import math
 import time
 
 import numpy as np
@@ -28,25 +37,34 @@ _FI = [FINGERS.index(f) for f in GRASP_FINGERS]
 
 @dataclass
 class RunLog:
-    """Time series of a run, one row per recorded control period."""
+    """Time series of a run: see the module docstring for which series are per period.
+
+    ``t``, ``sigma``, ``touching``, ``saturated``: one row per control period. ``ts`` and
+    the series after it: one row per recorded period; when ``ts`` is empty they are taken
+    to be one row per control period too (aligned with ``t``).
+    """
 
     t: list = field(default_factory=list)
     sigma: list = field(default_factory=list)
+    touching: list = field(default_factory=list)         # (2,) bool
+    saturated: list = field(default_factory=list)        # actuators clipped
+    ts: list = field(default_factory=list)               # times of the recorded rows
     sigma_desired: list = field(default_factory=list)
     force_actual: list = field(default_factory=list)     # (2,) N, tracked force per finger
     integral_force: list = field(default_factory=list)   # (2,) N, k_i * integral per finger
     object_position: list = field(default_factory=list)
     palm_position: list = field(default_factory=list)
     tips: list = field(default_factory=list)             # (2, 3) thumb, index
-    touching: list = field(default_factory=list)         # (2,) bool
     normal_force: list = field(default_factory=list)     # (2,) N
     u: list = field(default_factory=list)                # (9,) N m
-    saturated: list = field(default_factory=list)        # actuators clipped
     object_rest: np.ndarray = None
 
     def arrays(self):
-        """Return every series as a numpy array (dict)."""
-        return {k: np.asarray(v) for k, v in self.__dict__.items() if isinstance(v, list)}
+        """Return every series as a numpy array (dict); ``ts`` defaults to ``t``."""
+        out = {k: np.asarray(v) for k, v in self.__dict__.items() if isinstance(v, list)}
+        if not self.ts:
+            out['ts'] = out['t']
+        return out
 
 
 @dataclass
@@ -76,34 +94,67 @@ class Reproduction:
         return d
 
 
+def two_contact_tension(p1, p2, f1, f2):
+    """Section IV's two-contact virtual linkage on floats (as World.tension, thumb-index).
+
+    ``p1``, ``p2``: contact points; ``f1``, ``f2``: forces on the object (3-sequences).
+    Return ``(internal_forces (2, 3), sigma, e12 (3,))``; coincident points are separated
+    by 1 um along x first, as :meth:`World.tension` does.
+    """
+    ex, ey, ez = p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]
+    n = math.sqrt(ex * ex + ey * ey + ez * ez)
+    if n < 1e-9:
+        ex += 1e-6
+        n = math.sqrt(ex * ex + ey * ey + ez * ez)
+    ex, ey, ez = ex / n, ey / n, ez / n
+    a = f1[0] * ex + f1[1] * ey + f1[2] * ez
+    b = -(f2[0] * ex + f2[1] * ey + f2[2] * ez)
+    sign = 1.0 if (a > 0 and b > 0) else -1.0 if (a < 0 and b < 0) else 0.0
+    s = sign * min(abs(a), abs(b))
+    return (np.array(((s * ex, s * ey, s * ez), (-s * ex, -s * ey, -s * ez))), s,
+            np.array((ex, ey, ez)))
+
+
 def hand_state(world, controller=None):
-    """Build the controller's :class:`HandState` from a World."""
+    """Build the controller's :class:`HandState` from a World.
+
+    Thumb and index contacts are read from the World's proxies (what
+    :meth:`World.contacts` reports for them, without building all five fingers' records).
+    """
     palm_p, palm_q = world.palm_pose()
-    contacts = world.contacts()
-    touching = (contacts[_FI[0]].in_contact, contacts[_FI[1]].in_contact)
-    cf = -np.array([contacts[i].force for i in _FI])
+    a, b = world.proxies[_FI[0]], world.proxies[_FI[1]]
+    touching = (a.in_contact, b.in_contact)
+    fa = a.force if touching[0] else (0.0, 0.0, 0.0)
+    fb = b.force if touching[1] else (0.0, 0.0, 0.0)
+    fa = (-fa[0], -fa[1], -fa[2])           # the proxies hold the force on the fingertip
+    fb = (-fb[0], -fb[1], -fb[2])
     f_int, sigma, e12 = None, 0.0, None
     if touching[0] and touching[1]:
-        dec = world.tension()
-        f_int, sigma, e12 = dec.internal_forces, float(dec.sigma[0]), dec.e12[0]
+        f_int, sigma, e12 = two_contact_tension(a.point, b.point, fa, fb)
     return HandState(q=world.joint_positions(), qd=world.joint_velocities(),
                      palm_position=palm_p, palm_orientation=palm_q, touching=touching,
-                     contact_forces=cf, internal_forces=f_int, sigma=sigma, e12=e12)
+                     contact_forces=np.array((fa, fb)), internal_forces=f_int, sigma=sigma,
+                     e12=e12)
 
 
 def reproduce(trajectory, obj, mode='tension', params=None, hold=1.5, world=None,
-              metric_params=None, record_every=1, progress=None, delay=0):
+              metric_params=None, record_every=5, progress=None, delay=0):
     """Reproduce ``trajectory`` on sphere ``obj``; return a :class:`Reproduction`.
 
     ``mode``: ``position`` (force control off), ``tension`` or ``fingertip_forces``.
     ``world``: a World to reuse (its object is replaced by ``obj``); else a new one is
-    made and closed. ``progress(fraction)`` is called about 10 times. ``delay``: control
-    periods between the state a command is computed from and the step it is applied to
-    (0 = none; a distributed controller sees 1-3).
+    made and closed. ``record_every``: control periods between two recorded rows of the
+    sampled series (see the module docstring; 1 = every period). ``progress(fraction)``
+    is called about 10 times. ``delay``: control periods between the state a command is
+    computed from and the step it is applied to (0 = none; a distributed controller sees
+    1-3).
     """
     err = obj.check()
     if err:
         raise ValueError(err)
+    if int(record_every) < 1:
+        raise ValueError(f'record_every must be >= 1, got {record_every}')
+    record_every = int(record_every)
     own = world is None
     if own:
         world = World(obj)
@@ -119,6 +170,9 @@ def reproduce(trajectory, obj, mode='tension', params=None, hold=1.5, world=None
         diverged = ''
         t_prev = world.time
         pending = []
+        every_progress = max(n // 10, 1)
+        proxies = world.proxies
+        t_log, sigma_log, touch_log, sat_log = log.t, log.sigma, log.touching, log.saturated
         start = time.perf_counter()
         k = -1
         for k in range(n):
@@ -130,30 +184,31 @@ def reproduce(trajectory, obj, mode='tension', params=None, hold=1.5, world=None
             t = world.time
             cmd = ctl.step(t, t - t_prev if k else world.dt, state)
             t_prev = t
-            if k % record_every == 0:
-                log.t.append(t)
-                log.sigma.append(state.sigma)
+            t_log.append(t)
+            sigma_log.append(state.sigma)
+            touch_log.append(state.touching)
+            sat_log.append(cmd.saturated)
+            if k % record_every == 0 or k == n - 1:
+                log.ts.append(t)
                 log.sigma_desired.append(cmd.force_desired.copy())
                 log.force_actual.append(cmd.force_actual)
                 log.integral_force.append(cmd.integral_force)
                 log.object_position.append(world.object_pose()[0])
                 log.palm_position.append(state.palm_position)
                 log.tips.append(world.fingertip_positions()[_FI])
-                log.touching.append(state.touching)
-                cs = world.contacts()
-                log.normal_force.append((cs[_FI[0]].normal_force, cs[_FI[1]].normal_force))
+                log.normal_force.append(tuple(proxies[i].normal_force if proxies[i].in_contact
+                                              else 0.0 for i in _FI))
                 log.u.append(cmd.u)
-                log.saturated.append(cmd.saturated)
             pending.append(cmd)
             if len(pending) > delay:
                 cmd = pending.pop(0)
-            world.set_palm_target(tuple(cmd.palm_position), tuple(cmd.palm_orientation))
+            world.set_palm_target(cmd.palm_position.tolist(), cmd.palm_orientation.tolist())
             try:
                 world.step(cmd.u.tolist())
             except SimulationDiverged as error:
                 diverged = error.reason
                 break
-            if progress and k % max(n // 10, 1) == 0:
+            if progress and k % every_progress == 0:
                 progress(k / n)
         wall = time.perf_counter() - start
         steps = k + 1 if n else 0

@@ -194,9 +194,7 @@ class ReproductionSession:
                 np.linalg.norm(obj - log.object_position[-1]) > 0.02):
             self.abort('the sphere jumped by more than 2 cm between two states: the simulator '
                        'was reset (a blow-up?) during the reproduction')
-        cached, tips, _ = self.ctl.last_tips
-        if cached is not state:
-            tips, _ = self.ctl.tips_and_jacobians(state)
+        tips = self.ctl.tips(state)
         log.t.append(self.t)
         log.sigma.append(state.sigma)
         log.sigma_desired.append(cmd.force_desired.copy())
