@@ -22,6 +22,7 @@ from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, PoseStamped, Vector3
 import numpy as np
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
@@ -99,6 +100,11 @@ PARAMS = [
 #: lock-step stepping, and an effort command older than 5 ms is not reapplied.
 LOCKSTEP_PARAMS = {'lockstep': True, 'command_timeout': 0.005, 'marker_rate': 0.0}
 
+#: Lock-step: wall seconds one timer tick keeps taking commands itself (then the executor
+#: serves the services), and the command gap after which the frozen state is republished.
+LOCKSTEP_SLICE = 0.02
+LOCKSTEP_IDLE = 0.02
+
 
 def _stamp(t):
     sec = int(math.floor(t))
@@ -159,6 +165,8 @@ class HandSim(Node):
         self._marker_every = (max(1, round(p.physics_rate / p.marker_rate))
                               if p.marker_rate > 0 else 0)
         self._effort = [0.0] * 20
+        self._js = JointState()                  # reused: the names are set once
+        self._js.name = list(JOINTS)
         self._master_rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
         self._rtf = (time.monotonic(), self.session.clock, 0.0)
         self._due_state = self._due_markers = False
@@ -174,8 +182,10 @@ class HandSim(Node):
         self.pub_markers = self.create_publisher(MarkerArray, '~/markers', 10)
         self.pub_clock = self.create_publisher(Clock, '/clock', 10)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', qos.RELIABLE)
-        self.create_subscription(Float64MultiArray, '~/commands', self._on_commands,
-                                 qos.COMMANDS)
+        self._sub_commands = self.create_subscription(
+            Float64MultiArray, '~/commands', self._on_commands, qos.COMMANDS)
+        self._waitset = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, self.context.handle) \
+            if p.lockstep else None
         self.create_subscription(JointState, '~/joint_targets', self._on_targets, qos.SENSOR)
         self.create_subscription(PoseStamped, '~/palm_target', self._on_palm, qos.SENSOR)
         self.create_service(Trigger, '~/reset', self._srv_reset)
@@ -280,12 +290,7 @@ class HandSim(Node):
     def _tick(self):
         wall = time.monotonic()
         if self.p.lockstep:
-            # stepped by ~/commands; while none come, keep publishing the (frozen) state
-            # at state_rate so that a controller sees the simulator alive
-            if (wall - self._last_command > self.p.command_timeout
-                    and wall - self._last_idle_publish > 1.0 / self.p.state_rate):
-                self._last_idle_publish = wall
-                self._publish_state()
+            self._lockstep_slice(wall)
             return
         n = self.session.steps_due(wall)
         if not n:
@@ -304,6 +309,43 @@ class HandSim(Node):
             self.get_logger().error(f'{self.session.recover(error)}; the world was reset')
             self._publish_state(markers=True)
 
+    def _lockstep_slice(self, start):
+        """Lock-step: take and answer commands for up to LOCKSTEP_SLICE, then return.
+
+        Each command is handled as :meth:`_on_commands` (one step, the state published)
+        as soon as it arrives: the tick waits on the commands subscription in an rcl wait
+        set, with no executor round per command. While no command comes for
+        LOCKSTEP_IDLE, the (frozen) state is republished at ``state_rate``, so that a
+        controller sees the simulator alive.
+        """
+        end = start + LOCKSTEP_SLICE
+        sub, ws = self._sub_commands, self._waitset
+        idle = max(self.p.command_timeout, LOCKSTEP_IDLE)
+        while True:
+            while True:
+                try:
+                    with sub.handle:
+                        info = sub.handle.take_message(sub.msg_type, False)
+                except Exception:  # noqa: BLE001 - handle destroyed at shutdown
+                    return
+                if info is None:
+                    break
+                self._on_commands(info[0])
+            wall = time.monotonic()
+            if (wall - self._last_command > idle
+                    and wall - self._last_idle_publish > 1.0 / self.p.state_rate):
+                self._last_idle_publish = wall
+                self._publish_state()
+            if wall >= end or self.session.paused:
+                return
+            try:
+                with sub.handle:
+                    ws.clear_entities()
+                    ws.add_subscription(sub.handle)
+                    ws.wait(int(min(end - wall, 1.0 / self.p.state_rate) * 1e9))
+            except Exception:  # noqa: BLE001
+                return
+
     # -- outputs ----------------------------------------------------------------------
     def _publish_state(self, markers=False, full=True):
         """Publish the state topics (``full=False``: only /clock, joints and tension).
@@ -314,20 +356,19 @@ class HandSim(Node):
         w, frame = self.world, self.p.frame_id
         stamp = _stamp(self.session.clock)
         self.pub_clock.publish(Clock(clock=stamp))
-        js = JointState()
-        js.header.stamp, js.header.frame_id = stamp, ''
-        js.name = list(JOINTS)
+        js = self._js
+        js.header.stamp = stamp
         js.position = w.joint_positions().tolist()
         js.velocity = w.joint_velocities().tolist()
         effort = self._effort
         for r, t in zip(self._master_rows, w.torques):
             effort[r] = float(t)
-        js.effort = list(effort)
+        js.effort = effort
         self.pub_joints.publish(js)
-        contacts = w.contacts()
         if not full:
-            self.pub_tension.publish(self._tension_msg(stamp, frame, contacts))
+            self.pub_tension.publish(self._tension_fast(stamp, frame))
             return
+        contacts = w.contacts()
         self.pub_palm.publish(_pose(stamp, frame, *w.palm_pose()))
         self.pub_object.publish(_pose(stamp, frame, *w.object_pose()))
         cs = ContactState()
@@ -349,6 +390,47 @@ class HandSim(Node):
         self.pub_forces.publish(ff)
         if markers and self.pub_markers.get_subscription_count():
             self.pub_markers.publish(self._markers(stamp, frame, contacts))
+
+    def _tension_fast(self, stamp, frame):
+        """Return the GraspTension of :meth:`_tension_msg`, from the proxies on floats.
+
+        The lock-step path runs this after every step. While no finger but thumb and
+        index touches (the precision grasp) it is section IV's two-contact linkage on
+        floats; with any other finger on the sphere it is :meth:`_tension_msg` (E^+).
+        A fingertip that does not touch is taken where it is now (``World.contacts()``
+        reports it as rendered before the last step); sigma is 0 then either way.
+        """
+        w = self.world
+        proxies = w.proxies
+        if any(pr.in_contact for pr in proxies[2:]):
+            return self._tension_msg(stamp, frame, w.contacts())
+        a, b = proxies[0], proxies[1]
+        pa = a.point if a.in_contact else w.fingertip_positions()[0].tolist()
+        pb = b.point if b.in_contact else w.fingertip_positions()[1].tolist()
+        fa = a.force if a.in_contact else (0.0, 0.0, 0.0)
+        fb = b.force if b.in_contact else (0.0, 0.0, 0.0)
+        ex, ey, ez = pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]
+        n = math.sqrt(ex * ex + ey * ey + ez * ez)
+        if n < 1e-9:
+            ex += 1e-6
+            n = math.sqrt(ex * ex + ey * ey + ez * ez)
+        ex, ey, ez = ex / n, ey / n, ez / n
+        # forces on the object are the proxies' negatives
+        s1 = -(fa[0] * ex + fa[1] * ey + fa[2] * ez)
+        s2 = fb[0] * ex + fb[1] * ey + fb[2] * ez
+        sign = 1.0 if (s1 > 0 and s2 > 0) else -1.0 if (s1 < 0 and s2 < 0) else 0.0
+        sig = sign * min(abs(s1), abs(s2))
+        msg = GraspTension()
+        msg.header.stamp, msg.header.frame_id = stamp, frame
+        msg.link_a, msg.link_b = ['thumb'], ['index']
+        msg.sigma = [sig]
+        msg.e12 = [Vector3(x=ex, y=ey, z=ez)]
+        msg.finger_names = ['thumb', 'index']
+        msg.internal_forces = [Vector3(x=sig * ex, y=sig * ey, z=sig * ez),
+                               Vector3(x=-sig * ex, y=-sig * ey, z=-sig * ez)]
+        msg.external_force = Vector3(x=float(-fa[0] - fb[0]), y=float(-fa[1] - fb[1]),
+                                     z=float(-fa[2] - fb[2]))
+        return msg
 
     def _tension_msg(self, stamp, frame, contacts):
         w = self.world
