@@ -102,3 +102,57 @@ def test_watchdog_fails_the_reproduction_when_the_simulator_stops(ros_graph, mod
     res = future.result()
     assert not res.success and 'older than 50 ms' in res.message
     ros_graph.node.destroy_client(client)
+
+
+def test_lockstep_tension_message_equals_the_general_one(models):
+    """hand_sim's per-step GraspTension (floats) is the one of World.tension()/contacts()."""
+    from builtin_interfaces.msg import Time
+    import numpy as np
+    import rclpy
+
+    from graspil_ros.learning.model import SkillModel
+    from graspil_ros.nodes.hand_sim import HandSim
+    from graspil_ros.reproduction.controller import GraspController
+    from graspil_ros.reproduction.runner import hand_state
+    from graspil_ros.reproduction.skill import SkillTrajectory
+
+    traj = SkillTrajectory.from_model(SkillModel.load(models / 'tension.npz'))
+    rclpy.init(args=['hand_sim', '--ros-args', '-p', 'lockstep:=true',
+                     '-p', 'object.friction:=1.5'])
+    try:
+        sim = HandSim()
+        world = sim.world
+        ctl = GraspController(traj, world.kin, 'tension')
+        a0, p0, q0 = ctl.start_posture()
+        world.reset(palm_position=tuple(p0), palm_orientation=tuple(q0), q_act=a0)
+        compared = 0
+        for k in range(int(traj.duration / world.dt)):
+            state = hand_state(world)
+            if k % 40 == 0:
+                fast = sim._tension_fast(Time(), 'world')
+                if all(state.touching):
+                    ref = sim._tension_msg(Time(), 'world', world.contacts())
+                    assert list(fast.link_a) == list(ref.link_a)
+                    assert list(fast.finger_names) == list(ref.finger_names)
+                    assert np.allclose(fast.sigma, ref.sigma, atol=1e-12)
+                    for a, b in zip(list(fast.e12) + list(fast.internal_forces)
+                                    + [fast.external_force],
+                                    list(ref.e12) + list(ref.internal_forces)
+                                    + [ref.external_force]):
+                        assert np.allclose([a.x, a.y, a.z], [b.x, b.y, b.z], atol=1e-12)
+                    compared += 1
+                elif not any(state.touching):
+                    # e12 between the current fingertips (World.contacts() gives a free
+                    # fingertip as rendered before the last step)
+                    tips = world.fingertip_positions()
+                    e = (tips[1] - tips[0]) / np.linalg.norm(tips[1] - tips[0])
+                    assert list(fast.sigma) == [0.0]
+                    assert np.allclose([fast.e12[0].x, fast.e12[0].y, fast.e12[0].z], e)
+            cmd = ctl.step(world.time, world.dt, state)
+            world.set_palm_target(cmd.palm_position.tolist(), cmd.palm_orientation.tolist())
+            world.step(cmd.u.tolist())
+        assert compared > 5
+        sim.close()
+        sim.destroy_node()
+    finally:
+        rclpy.shutdown()

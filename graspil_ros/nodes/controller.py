@@ -21,10 +21,21 @@ equals the measured wall period), never by the nominal 1 ms. Watchdog: when the 
 joint state is older than ``watchdog_timeout`` (50 ms) the trajectory clock stops and the
 hand is held (the last command is repeated) or zeroed (``watchdog_action``); after
 ``abort_after`` the reproduction fails with a message.
+
+Lock-step (``lockstep: true``, with hand_sim's ``lockstep``): the simulator makes one
+physics step per command, so the controller answers every new simulator state (a new
+joint_states stamp, with the tension of the same step) with exactly one command, at once:
+the 1 kHz tick runs a control slice that waits on the state subscriptions (an rcl wait set,
+no executor round per state) and handles state after state for up to ``slice_time``
+before it returns to the executor (services, diagnostics). The loop delay is then exactly
+one period, and the wall-clock rate is what the round trip allows (it can be above
+1 kHz: simulated time runs faster than the wall clock then). A command the simulator
+did not answer within ``resend_after`` is sent again.
 """
 
 import math
 from pathlib import Path
+import struct
 import threading
 import time
 
@@ -34,6 +45,7 @@ import numpy as np
 import rclpy
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
@@ -90,6 +102,13 @@ PARAMS = [
           high=60.0),
     Param('service_timeout', 5.0, 's to wait for a simulator service', low=0.1, high=120.0),
     Param('diagnostics_period', 1.0, 's between /diagnostics reports', low=0.05, high=60.0),
+    Param('lockstep', False, 'true (with hand_sim lockstep): one command per new simulator '
+          'state, sent as soon as the state arrives; false: one command per timer tick',
+          read_only=True),
+    Param('slice_time', 0.02, 'lockstep: s a tick keeps answering states before it returns '
+          'to the executor', low=0.001, high=1.0),
+    Param('resend_after', 0.02, 'lockstep: s without an answer after which the last command '
+          'is sent again', low=0.001, high=1.0),
 ]
 
 _TYPES = {'joint_states': JointState, 'palm_pose': PoseStamped, 'object_pose': PoseStamped,
@@ -114,6 +133,20 @@ _BAG_TOPICS = {
 def _stamp(msg):
     s = msg.header.stamp
     return s.sec + s.nanosec * 1e-9
+
+
+_STAMP = struct.Struct('<iI')
+
+
+def _raw_stamp(data):
+    """header.stamp (sec, nanosec) of a serialized stamped message (little-endian CDR).
+
+    The 4-byte encapsulation header is followed by std_msgs/Header, whose first field is
+    the stamp. None for big-endian or short data (then the message is parsed instead).
+    """
+    if len(data) < 12 or data[1] != 1:
+        return None
+    return _STAMP.unpack_from(data, 4)
 
 
 class Controller(Node):
@@ -152,6 +185,12 @@ class Controller(Node):
                 msgtype, f'{ns}/{key}', lambda data: None, profile, raw=True)
         self._busy_lock = threading.Lock()
         self.service_thread = ServiceThread(self, ns)
+        self._waitset = None
+        self._answered = None        # raw stamp of the last state answered (lockstep)
+        self._sent_at = 0.0
+        self._last_msg = None
+        if p.lockstep:
+            self._waitset = _rclpy.WaitSet(2, 0, 0, 0, 0, 0, self.context.handle)
         self.create_timer(1.0 / p.rate, self._tick)
         self.create_timer(p.diagnostics_period, self._publish_diagnostics)
         self._index = None
@@ -283,7 +322,7 @@ class Controller(Node):
         s = self.session
         if s is None:
             return
-        if period is not None:
+        if period is not None and self._waitset is None:
             self.periods.append(period)
         age = math.inf if self.joint_wall is None else now - self.joint_wall
         stale = age > self.p.watchdog_timeout
@@ -303,23 +342,73 @@ class Controller(Node):
             return
         s.watchdog = False
         s.stale_time = 0.0
+        if self._waitset is not None:
+            self._lockstep_slice(s, now)
+            return
+        self._control(s)
+
+    def _control(self, s):
+        """One control period from the newest state: compute, publish; True if sent."""
         self._refresh()
         state = self._state()
         if state is None:
-            return
+            return False
         cmd = s.tick(state, self.joint_stamp, self.object_position)
         if cmd is not None:
             self._publish(cmd.u, cmd)
         if s.done:
             self._finish()
+        return cmd is not None
+
+    def _lockstep_slice(self, s, start):
+        """Answer each new simulator state with one command for up to ``slice_time``."""
+        p = self.p
+        end = start + p.slice_time
+        subs = (self._subs['joint_states'], self._subs['tension'])
+        ws = self._waitset
+        first = True
+        while self.session is s and not s.done:
+            if not first:
+                self._poll()
+            first = False
+            now = time.monotonic()
+            js, tn = self._raw['joint_states'], self._raw['tension']
+            stamp = _raw_stamp(js) if js is not None else None
+            if js is not None and stamp != self._answered and (
+                    stamp is None or (tn is not None and _raw_stamp(tn) == stamp)
+                    or now - self.joint_wall > 0.002):
+                if self._answered is not None:
+                    self.periods.append(now - self._sent_at)
+                self._answered = stamp
+                self.ticks += 1
+                if self._control(s):
+                    self._sent_at = now
+            elif self._last_msg is not None and now - self._sent_at > p.resend_after:
+                self.pub_cmd.publish(self._last_msg)       # lost on the way: once more
+                self._sent_at = now
+            now = time.monotonic()
+            if now >= end:
+                return
+            try:
+                with subs[0].handle, subs[1].handle:
+                    ws.clear_entities()
+                    ws.add_subscription(subs[0].handle)
+                    ws.add_subscription(subs[1].handle)
+                    ws.wait(int(min(end - now, p.resend_after) * 1e9))
+            except Exception:  # noqa: BLE001 - handles destroyed at shutdown
+                return
 
     def _publish(self, u, cmd):
         msg = Float64MultiArray()
-        msg.data = [float(v) for v in u]
-        self.pub_cmd.publish(msg)
+        msg.data = u.tolist() if hasattr(u, 'tolist') else [float(v) for v in u]
         s = self.session
         if s is not None and s.bag is not None:
-            s.write_bag('commands', serialize_message(msg))
+            data = serialize_message(msg)          # serialized once: DDS and the bag
+            self.pub_cmd.publish(data)
+            s.write_bag('commands', data)
+        else:
+            self.pub_cmd.publish(msg)
+        self._last_msg = msg
         if cmd is not None and self.ticks - self._palm_tick >= 10:   # palm target at 100 Hz
             self._palm_tick = self.ticks
             pose = PoseStamped()
@@ -413,6 +502,8 @@ class Controller(Node):
         session.event = threading.Event()
         self.periods = []
         self._last_tick = None
+        self._answered = None
+        self._last_msg = None
         self.get_logger().info(f'reproducing {path.name} ({mode}) on r = '
                                f'{request.object_radius} m, m = {request.object_mass} kg')
         self.session = session
