@@ -4,24 +4,29 @@
    of Birds and CyberGrasp -> drivers -> hand_mapper -> hand_sim in teleoperation ->
    recorder; ``graspil record-demos``), or the shipped ``bags/`` with ``--from-bags``.
 2. The learning and reproduction graph as separate processes over DDS: learner,
-   hand_sim, controller. ``/learner/learn`` learns the skill (motion + internal tension).
-3. ``/controller/reproduce`` reproduces it on several objects, force control on and off.
-4. The paper's experiments in-process (same core): ``fig7`` (fingertip forces versus
-   tension) and ``table2`` (mass and radius sweeps, ON/OFF, parallel processes).
+   hand_sim (lock-step), controller (lock-step). ``/learner/learn`` learns the skill
+   (motion + internal tension).
+3. ``/controller/reproduce`` reproduces it with force control on two objects: the
+   demonstrated sphere and a larger, heavier one. Meanwhile (the lock-step loop keeps
+   about one core busy) ``fig7`` runs in a separate process.
+4. ``table2`` (mass and radius sweeps, force control ON and OFF, 2 worker processes): the
+   ON/OFF comparison is this table's, not the DDS runs'. fig7 and table2 run the same
+   core in-process on the same demonstrations, with the same number of HMM states.
 5. ``DIR/report.md``, ``DIR/report.json`` and the PNG figures (Fig. 3, 4, 7, Table II).
 """
 
 import json
 from pathlib import Path
 import shutil
+import subprocess
 import sys
 import time
 
 NAME = 'demo'
 HELP = 'run the whole pipeline: demonstrations, learning, reproduction, report'
 
-#: (radius m, mass kg) reproduced over DDS, each with force control on and off: the
-#: demonstrated sphere (record-demos' 4 cm, 0.24 kg) and a larger, heavier one.
+#: (radius m, mass kg) reproduced over DDS with force control on: the demonstrated sphere
+#: (record-demos' 4 cm, 0.24 kg) and a larger, heavier one (a row of Table II).
 OBJECTS = ((0.040, 0.24), (0.056, 0.40))
 
 
@@ -36,9 +41,11 @@ def add_arguments(parser):
     parser.add_argument('--seed', type=int, default=2026,
                         help='seed of the scripted operator (default 2026, the seed of the '
                         'shipped bags/paper)')
-    parser.add_argument('--n-states', type=int, default=3,
-                        help='HMM states (default 3, as the paper in section VI-A; '
-                        '0 = chosen automatically by BIC)')
+    parser.add_argument('--n-states', type=int, default=5,
+                        help='HMM states of every learned skill, over DDS and in fig7 / '
+                        "table2 (default 5, as the experiments; the paper's 3 closes "
+                        'the fingers 1.5 s apart on the 5.6 cm sphere, which then fails, '
+                        'in-process as over DDS)')
     parser.add_argument('--skip-experiments', action='store_true',
                         help='do not run the fig7 and table2 experiments')
 
@@ -50,10 +57,12 @@ class Progress:
         self.stages = stages
         self.k = 0
         self.t0 = time.monotonic()
+        self.times = []           # (stage, start s) of every stage so far
 
     def stage(self, text):
         """Announce the next stage."""
         self.k += 1
+        self.times.append((text, round(self.elapsed(), 1)))
         self.say(f'[{self.k}/{self.stages}] {text}')
 
     def say(self, text):
@@ -109,14 +118,34 @@ def _figures(bags, model_path, out):
     return len(demos)
 
 
-def _experiment(name, bags, out, progress):
-    from graspil_ros import cli
+def _experiment_start(name, bags, out, n_states, log_dir, stream=False):
+    """Start ``graspil experiment NAME`` as a separate process; return (process, paths)."""
     json_path, plot_path = out / f'{name}.json', out / f'{name}.png'
-    code = cli.main(['experiment', name, '--demos', 'bags', '--bags', str(bags),
-                     '--json', str(json_path), '--plot', str(plot_path)])
+    log_dir.mkdir(parents=True, exist_ok=True)
+    log_path = log_dir / f'{name}.log'
+    command = [sys.executable, '-c', 'import sys; from graspil_ros import cli; '
+               'sys.exit(cli.main(sys.argv[1:]))', 'experiment', name, '--demos', 'bags',
+               '--bags', str(bags), '--n-states', str(n_states), '--json', str(json_path),
+               '--plot', str(plot_path)]
+    log = open(log_path, 'w')
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE if stream else log,
+                            stderr=subprocess.STDOUT, text=True)
+    return proc, log, log_path, json_path
+
+
+def _experiment_finish(name, started, progress, stream=False):
+    """Wait for an experiment process (echoing its output if ``stream``); return its JSON."""
+    proc, log, log_path, json_path = started
+    if stream:
+        for line in proc.stdout:
+            log.write(line)
+            print(f'          {line.rstrip()}', flush=True)
+    code = proc.wait()
+    log.close()
     if code != 0:
-        progress.say(f'experiment {name} exited with {code}')
+        progress.say(f'experiment {name} exited with {code}; its output: {log_path}')
         return None
+    progress.say(f'{name} done (output in {log_path})')
     return json.loads(json_path.read_text())
 
 
@@ -130,6 +159,7 @@ def run(args):
     out.mkdir(parents=True)
     report = {'out': str(out)}
     progress = Progress(6 if args.skip_experiments else 7)
+    report['n_states'] = args.n_states
 
     progress.stage('demonstrations')
     if args.from_bags:
@@ -142,57 +172,85 @@ def run(args):
     report['demonstrations'] = str(bags)
 
     progress.stage('starting learner, hand_sim and controller as separate processes')
+    from graspil_ros.commands.record_demos import interrupt_all
     rows = []
-    with Graph(log_dir=out / 'logs' / 'reproduce') as graph:
-        graph.start('learner', params={'model_directory': str(out / 'models')},
-                    wait_services=['/learner/learn'], timeout=60)
-        graph.start('hand_sim', params=LOCKSTEP_PARAMS, timeout=60,
-                    wait_services=['/hand_sim/reset', '/hand_sim/set_object'])
-        graph.start('controller', params={'model_directory': str(out / 'models'),
-                                          'bag_directory': str(out / 'reproductions')},
-                    wait_services=['/controller/reproduce'], timeout=60)
+    experiments = {}
+    logs = out / 'logs'
+    with Graph(log_dir=logs / 'reproduce') as graph:
+        procs = [
+            graph.start('learner', params={'model_directory': str(out / 'models')}),
+            graph.start('hand_sim', params=LOCKSTEP_PARAMS),
+            graph.start('controller', params={'model_directory': str(out / 'models'),
+                                              'bag_directory': str(out / 'reproductions'),
+                                              'lockstep': True})]
+        graph.wait_for(services=['/learner/learn', '/hand_sim/reset', '/hand_sim/set_object',
+                                 '/controller/reproduce'], timeout=60, watch=procs)
 
         progress.stage('learning (HMM + GMR) through /learner/learn')
         learned = {}
-        for mode in ('tension', 'kinematic'):
-            res = _learn(graph, bags, mode, args.n_states)
-            learned[mode] = {'model_path': res.model_path, 'n_states': res.n_states,
-                             'log_likelihood': res.log_likelihood,
-                             'n_demonstrations': res.n_demonstrations}
-            progress.say(f'{mode}: {res.n_demonstrations} demonstrations, {res.n_states} '
-                         f'states, log-likelihood {res.log_likelihood:.1f} -> {res.model_path}')
+        res = _learn(graph, bags, 'tension', args.n_states)
+        learned['tension'] = {'model_path': res.model_path, 'n_states': res.n_states,
+                              'log_likelihood': res.log_likelihood,
+                              'n_demonstrations': res.n_demonstrations}
+        progress.say(f'tension: {res.n_demonstrations} demonstrations, {res.n_states} '
+                     f'states, log-likelihood {res.log_likelihood:.1f} -> {res.model_path}')
         report['learned'] = learned
 
-        progress.stage('reproducing through /controller/reproduce')
+        progress.stage('reproducing through /controller/reproduce (force control on; '
+                       'fig7 runs meanwhile in its own process)')
+        if not args.skip_experiments:
+            experiments['fig7'] = _experiment_start('fig7', bags, out, args.n_states,
+                                                    logs / 'experiments')
         for radius, mass in OBJECTS:
-            for force_control in (True, False):
-                row = _reproduce(graph, learned['tension']['model_path'], radius, mass,
-                                 force_control)
-                rows.append(row)
-                progress.say(f"r={radius * 100:.1f} cm m={mass:.2f} kg force control "
-                             f"{'ON ' if force_control else 'OFF'}: "
-                             f"{'held' if row['success'] else 'FAILED'}, max sigma "
-                             f"{row['max_sigma']:.2f} N, mean {row['mean_sigma']:.2f} N, "
-                             f"dT {row['dt_ms']:.0f} ms")
+            start = time.monotonic()
+            row = _reproduce(graph, learned['tension']['model_path'], radius, mass, True)
+            row['wall_s'] = round(time.monotonic() - start, 1)
+            rows.append(row)
+            progress.say(f"r={radius * 100:.1f} cm m={mass:.2f} kg force control ON: "
+                         f"{'held' if row['success'] else 'FAILED'}, max sigma "
+                         f"{row['max_sigma']:.2f} N, mean {row['mean_sigma']:.2f} N, "
+                         f"dT {row['dt_ms']:.0f} ms ({row['wall_s']:.1f} s; "
+                         f"{_rate(row['message'])})")
+        interrupt_all(graph)
     report['reproductions'] = rows
+
+    if not args.skip_experiments:
+        progress.stage('Table II in-process (same core, 20 attempts on 2 processes)')
+        table2 = _experiment_start('table2', bags, out, args.n_states, logs / 'experiments',
+                                   stream=True)
+        report['table2'] = _experiment_finish('table2', table2, progress, stream=True)
+        report['fig7'] = _experiment_finish('fig7', experiments['fig7'], progress)
+        _say_fig7(report['fig7'], progress)
 
     progress.stage('figures')
     from graspil_ros.report import figures
     report['n_demonstrations'] = _figures(bags, learned['tension']['model_path'], out)
     figures.reproductions(rows, out / 'reproductions.png')
 
-    if not args.skip_experiments:
-        progress.stage("the paper's experiments: fig7 and table2 (in-process, same core)")
-        report['fig7'] = _experiment('fig7', bags, out, progress)
-        report['table2'] = _experiment('table2', bags, out, progress)
-
     progress.stage('report')
     report['wall_time_s'] = round(progress.elapsed(), 1)
+    report['stages'] = [{'stage': text, 'start_s': t} for text, t in progress.times]
     (out / 'report.json').write_text(json.dumps(report, indent=2))
     (out / 'report.md').write_text(_markdown(report))
     progress.say(f'report: {out / "report.md"}')
     ok = any(r['success'] and r['force_control'] for r in rows)
     return 0 if ok else 1
+
+
+def _rate(message):
+    """Return the control-rate part of a reproduce message."""
+    _, _, tail = message.partition('control rate ')
+    return f'control rate {tail}' if tail else 'no timing in the answer'
+
+
+def _say_fig7(fig7, progress):
+    if not fig7:
+        return
+    for k in ('fingertip_forces', 'tension'):
+        e = fig7.get(k, {})
+        progress.say(f"fig7: learned {k}: {'success' if e.get('success') else 'failed'}, "
+                     f"max sigma {_num(e.get('max_sigma'))} N, mean sigma "
+                     f"{_num(e.get('mean_sigma'))} N")
 
 
 def _markdown(report):
@@ -206,6 +264,11 @@ def _markdown(report):
                      f"`{m['model_path']}` |")
     lines += ['', '![Fig. 3](fig3_demonstrations.png)', '', '![Fig. 4](fig4_gmr.png)', '',
               '## Reproductions over DDS', '',
+              f"Learner, hand_sim and controller as separate processes; hand_sim and the "
+              f"controller in lock-step (one physics step per command, one command per "
+              f"state). Force control on; the ON/OFF comparison is Table II's below. "
+              f"Every skill here and in Fig. 7 / Table II has {report.get('n_states')} "
+              'HMM states.', '',
               '| radius [cm] | mass [kg] | force control | success | max sigma [N] | '
               'mean sigma [N] | dT [ms] |', '|---|---|---|---|---|---|---|']
     for r in report['reproductions']:
@@ -213,6 +276,9 @@ def _markdown(report):
                      f"{'ON' if r['force_control'] else 'OFF'} | {r['success']} | "
                      f"{r['max_sigma']:.2f} | {r['mean_sigma']:.2f} | {r['dt_ms']:.0f} |")
     lines += ['', '![reproductions](reproductions.png)', '']
+    if report.get('reproductions'):
+        lines += [f"- r={r['radius_m'] * 100:.1f} cm: {r['message']} ({r.get('wall_s')} s "
+                  'wall)' for r in report['reproductions']] + ['']
     if report.get('fig7'):
         lines += ['## Fig. 7: learning fingertip forces versus internal tension', '',
                   '| learned | success | max sigma [N] | mean sigma [N] |', '|---|---|---|---|']
@@ -230,7 +296,8 @@ def _markdown(report):
                          f"{_num(r['max_sigma'])} | {_num(r['mean_sigma'])} | "
                          f"{_num(r['dt_ms'], 0)} |")
         lines += ['', '![Table II](table2.png)', '']
-    lines.append(f"Wall time: {report['wall_time_s']} s.")
+    lines.append(f"Wall time: {report['wall_time_s']} s; stages started at " + ', '.join(
+        f"{st['start_s']} s ({st['stage']})" for st in report.get('stages', [])) + '.')
     return '\n'.join(lines) + '\n'
 
 

@@ -31,6 +31,7 @@ The sets: ``bags/paper/demo_01..04`` (four demonstrations, as in paper section V
 from dataclasses import asdict, dataclass
 import json
 import math
+import os
 from pathlib import Path
 import select
 import shutil
@@ -446,7 +447,7 @@ def run(args):
 RECORDED = ('/cyberglove/joint_states', '/hand_sim/palm_pose', '/hand_sim/joint_states',
             '/hand_sim/contacts', '/hand_sim/tension', '/hand_sim/fingertip_forces',
             '/hand_sim/object_pose')
-LEAD_S = 2.5          # s of rest in the start pose before each reach (the sim settles)
+LEAD_S = 1.2          # s of rest in the start pose before each reach (the sim settles)
 
 
 class _Operator:
@@ -525,25 +526,51 @@ def _recorder_ready(graph):
 
 def start_pipeline(graph, links, out, storage, compression, sim_params, sim=True,
                    mapper_params=None):
-    """Start drivers, mapper, simulator (teleoperation) and recorder on ``graph``."""
+    """Start drivers, mapper, simulator (teleoperation) and recorder on ``graph``.
+
+    All processes are started at once and then waited for together (each node's
+    start-up, ~0.5-2 s, overlaps the others').
+    """
     glove, fob, grasp = (str(x) for x in links)
     cal = str(Path(graph.log_dir) / 'no_user_calibration.yaml')   # nominal calibration
-    graph.start('cyberglove_driver', params={'port': glove, 'calibration_file': cal},
-                wait_topics=['/cyberglove/joint_states'])
-    graph.start('fob_driver', params={'port': fob, 'format': 'position_quaternion'},
-                wait_topics=['/fob/pose'])
-    graph.start('hand_mapper', params={'calibration.file': cal, **(mapper_params or {})},
-                wait_topics=['/hand_sim/joint_targets', '/hand_sim/palm_target'])
+    procs = [
+        graph.start('cyberglove_driver', params={'port': glove, 'calibration_file': cal}),
+        graph.start('fob_driver', params={'port': fob, 'format': 'position_quaternion'}),
+        graph.start('hand_mapper', params={'calibration.file': cal, **(mapper_params or {})}),
+    ]
+    topics = ['/cyberglove/joint_states', '/fob/pose', '/hand_sim/joint_targets',
+              '/hand_sim/palm_target']
+    services = ['/recorder/start', '/recorder/stop']
     if sim:
-        graph.start('hand_sim', params=dict(sim_params),
-                    wait_topics=['/hand_sim/joint_states', '/hand_sim/fingertip_forces'],
-                    wait_services=['/hand_sim/reset', '/hand_sim/set_object'], timeout=90)
-    graph.start('cybergrasp_driver', params={'port': grasp},
-                ros_args=['-r', '/cybergrasp/command:=/hand_sim/fingertip_forces'])
-    graph.start('recorder', params={'output_dir': str(out), 'storage': storage,
-                                    'compression': compression, 'recover_on_start': False,
-                                    'flush_period': 1.0},
-                wait_services=['/recorder/start', '/recorder/stop'])
+        procs.append(graph.start('hand_sim', params=dict(sim_params)))
+        topics += ['/hand_sim/joint_states', '/hand_sim/fingertip_forces']
+        services += ['/hand_sim/reset', '/hand_sim/set_object']
+    procs.append(graph.start('cybergrasp_driver', params={'port': grasp}, ros_args=[
+        '-r', '/cybergrasp/command:=/hand_sim/fingertip_forces']))
+    procs.append(graph.start('recorder', params={
+        'output_dir': str(out), 'storage': storage, 'compression': compression,
+        'recover_on_start': False, 'flush_period': 1.0}))
+    graph.wait_for(topics=topics, services=services, timeout=90, watch=procs)
+
+
+def interrupt_all(graph, timeout=5.0):
+    """SIGINT every node of ``graph`` at once and wait for them (shutdown stops the rest).
+
+    ``Graph.shutdown`` stops the nodes one after the other; interrupting them together
+    first lets their clean-ups overlap.
+    """
+    for proc in graph.processes:
+        if proc.alive():
+            try:
+                os.killpg(proc.popen.pid, signal.SIGINT)
+            except ProcessLookupError:
+                pass
+    deadline = time.monotonic() + timeout
+    for proc in graph.processes:
+        try:
+            proc.popen.wait(max(0.0, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            pass
 
 
 class SimClock:
@@ -697,6 +724,7 @@ def record_sets(out, plans, logs, storage='mcap', compression='zstd', sim_params
                             break
                         progress(f'  discarded: {check["reason"]}')
                         shutil.rmtree(bag)
+            interrupt_all(graph)
     finally:
         operator.stop()
         shutil.rmtree(links_dir, ignore_errors=True)
