@@ -3,9 +3,9 @@
 The learner, the simulator and the controller run as separate processes. The learner
 learns the tension skill from ``bags/paper`` (the four demonstrations recorded through the
 device -> driver -> mapper -> simulator -> recorder pipeline); the controller reproduces
-it against ``hand_sim`` (lock-step, so the 1 kHz loop is paced by the controller and OS
-scheduling cannot destabilise it); the sphere must be lifted and held at the learned
-tension.
+it against ``hand_sim`` (both in lock-step: one physics step per command, one command per
+state, so OS scheduling cannot destabilise the loop); the sphere must be lifted and held at
+the learned tension.
 """
 
 from pathlib import Path
@@ -28,7 +28,8 @@ def test_shipped_bags_are_learned_and_reproduced_over_dds(ros_graph, tmp_path):
                     wait_services=['/learner/learn'])
     ros_graph.start('hand_sim', params=SIM, wait_services=['/hand_sim/reset'])
     ros_graph.start('controller', params={'model_directory': str(models),
-                                          'bag_directory': str(tmp_path / 'reproductions')},
+                                          'bag_directory': str(tmp_path / 'reproductions'),
+                                          'lockstep': True},
                     wait_services=['/controller/reproduce'])
 
     learned = ros_graph.call(Learn, '/learner/learn', Learn.Request(

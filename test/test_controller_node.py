@@ -27,7 +27,7 @@ def models(tmp_path_factory):
 def _start(graph, models, tmp_path, **params):
     graph.start('hand_sim', params=SIM, wait_services=['/hand_sim/reset'])
     params = dict({'model_directory': str(models), 'bag_directory': str(tmp_path / 'bags'),
-                   'hold_time': 1.0, 'approach_time': 0.3}, **params)
+                   'hold_time': 1.0, 'approach_time': 0.3, 'lockstep': True}, **params)
     return graph.start('controller', params=params,
                        wait_services=['/controller/reproduce'])
 
@@ -152,6 +152,107 @@ def test_lockstep_tension_message_equals_the_general_one(models):
             world.set_palm_target(cmd.palm_position.tolist(), cmd.palm_orientation.tolist())
             world.step(cmd.u.tolist())
         assert compared > 5
+        sim.close()
+        sim.destroy_node()
+    finally:
+        rclpy.shutdown()
+
+
+def test_cdr_readers_match_rclpy_deserialization():
+    """The controller's fast readers give the fields rclpy's deserializer gives."""
+    from geometry_msgs.msg import Point, PoseStamped, Vector3
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import JointState
+
+    from graspil_interfaces.msg import Contact, ContactState, GraspTension
+    from graspil_ros.hand.layout import JOINTS
+    from graspil_ros.ros import cdr
+
+    for frame in ('', 'w', 'world'):            # every padding of the names block
+        js = JointState()
+        js.header.frame_id, js.header.stamp.sec, js.header.stamp.nanosec = frame, 7, 250
+        js.name = list(JOINTS)
+        js.position = [0.01 * i for i in range(20)]
+        js.velocity = [-0.02 * i for i in range(20)]
+        for _ in range(2):                       # decoded, then from the names cache
+            stamp, names, pos, vel = cdr.joint_state(serialize_message(js))
+            assert stamp == 7 + 250e-9 and names == list(JOINTS)
+            assert pos == list(js.position) and vel == list(js.velocity)
+    t = GraspTension(link_a=['thumb', 'thumb'], link_b=['index', 'middle'], sigma=[1.5, 0.2],
+                     e12=[Vector3(x=0.0, y=1.0, z=0.0), Vector3(x=1.0)],
+                     external_force=Vector3(z=-3.9), finger_names=['thumb', 'index'],
+                     internal_forces=[Vector3(x=0.1, y=1.5), Vector3(y=-1.5, z=0.2)])
+    t.header.frame_id = 'world'
+    fast = cdr.grasp_tension(serialize_message(t))
+    assert fast.sigma == [1.5, 0.2] and fast.finger_names == ['thumb', 'index']
+    assert fast.e12 == [(0.0, 1.0, 0.0), (1.0, 0.0, 0.0)]
+    assert fast.internal_forces == [(0.1, 1.5, 0.0), (0.0, -1.5, 0.2)]
+    cs = ContactState(object_on_ground=True, ground_force=2.0)
+    cs.contacts = [Contact(finger=f, in_contact=k != 1, sliding=k == 2,
+                           point=Point(x=0.1 * k), proxy_position=Point(y=1.0),
+                           normal=Vector3(z=1.0), normal_force=3.0 + k,
+                           friction_force=Vector3(x=0.5),
+                           force=Vector3(x=float(k), y=-1.0, z=2.0))
+                   for k, f in enumerate(('thumb', 'index', 'middle'))]
+    fast = cdr.contact_state(serialize_message(cs))
+    assert list(fast) == ['thumb', 'index', 'middle']
+    assert [c.in_contact for c in fast.values()] == [True, False, True]
+    assert fast['middle'].force == (2.0, -1.0, 2.0)
+    pose = PoseStamped()
+    pose.header.frame_id = 'world'
+    pose.pose.position.x, pose.pose.orientation.x, pose.pose.orientation.w = 0.3, 0.6, 0.8
+    assert cdr.pose_stamped(serialize_message(pose)) == ((0.3, 0.0, 0.0), (0.6, 0.0, 0.0, 0.8))
+    with pytest.raises(cdr.CdrError):
+        cdr.joint_state(b'\x00\x00\x00\x00' + b'\x00' * 8)     # big-endian header
+
+
+def test_lockstep_state_bytes_deserialize_to_the_usual_messages(models):
+    """hand_sim's lock-step path publishes bytes that read back as the typed messages."""
+    import rclpy
+    from rclpy.serialization import deserialize_message
+
+    from graspil_ros.learning.model import SkillModel
+    from graspil_ros.nodes.hand_sim import HandSim
+    from graspil_ros.reproduction.controller import GraspController
+    from graspil_ros.reproduction.runner import hand_state
+    from graspil_ros.reproduction.skill import SkillTrajectory
+
+    def capture(sim):
+        out = {}
+        for key in ('clock', 'joints', 'palm', 'object', 'contacts', 'tension', 'forces'):
+            pub = getattr(sim, f'pub_{key}')
+            pub.publish = lambda m, key=key, t=pub.msg_type: out.__setitem__(
+                key, deserialize_message(m, t) if isinstance(m, bytes) else m)
+        return out
+
+    traj = SkillTrajectory.from_model(SkillModel.load(models / 'tension.npz'))
+    rclpy.init(args=['hand_sim', '--ros-args', '-p', 'lockstep:=true',
+                     '-p', 'object.friction:=1.5'])
+    try:
+        sim = HandSim()
+        world = sim.world
+        ctl = GraspController(traj, world.kin, 'tension')
+        a0, p0, q0 = ctl.start_posture()
+        world.reset(palm_position=tuple(p0), palm_orientation=tuple(q0), q_act=a0)
+        held = 0
+        for k in range(int(traj.duration / world.dt)):
+            state = hand_state(world)
+            if k % 500 == 0 or (all(state.touching) and held < 2):
+                held += all(state.touching)
+                raw = capture(sim)
+                sim._publish_state(full=True)
+                sim.p.lockstep = False
+                typed = capture(sim)
+                sim._publish_state(full=True)
+                sim.p.lockstep = True
+                typed['tension'] = sim._tension_fast(typed['joints'].header.stamp,
+                                                     sim.p.frame_id)
+                for key, msg in typed.items():
+                    assert str(raw[key]) == str(msg), key
+            cmd = ctl.step(world.time, world.dt, state)
+            world.set_palm_target(cmd.palm_position.tolist(), cmd.palm_orientation.tolist())
+            world.step(cmd.u.tolist())
+        assert held >= 2                # compared while thumb and index held the sphere
         sim.close()
         sim.destroy_node()
     finally:

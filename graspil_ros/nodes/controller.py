@@ -59,7 +59,7 @@ from graspil_ros.hand.layout import ACTUATORS, JOINTS
 from graspil_ros.reproduction.controller import ControllerParams, GraspController, HandState
 from graspil_ros.reproduction.metrics import MetricParams
 from graspil_ros.reproduction.session import ReproductionSession, resolve_model
-from graspil_ros.ros import qos
+from graspil_ros.ros import cdr, qos
 from graspil_ros.ros.params import declare, Param
 from graspil_ros.ros.run import run_node
 
@@ -194,6 +194,7 @@ class Controller(Node):
         self.create_timer(1.0 / p.rate, self._tick)
         self.create_timer(p.diagnostics_period, self._publish_diagnostics)
         self._index = None
+        self._names = None
         self.q = self.qd = None
         self.joint_wall = None
         self.joint_stamp = None
@@ -217,11 +218,13 @@ class Controller(Node):
     # simulator's rate as callbacks pulled the 1 kHz timer down to ~530 Hz (measured,
     # idle). The newest message of each topic is deserialized once, when a tick needs it;
     # the bag gets every received message's bytes as they are.
-    def _poll(self):
-        """Take every message waiting on the state subscriptions."""
+    def _poll(self, keys=None):
+        """Take every message waiting on the state subscriptions (or on ``keys``')."""
         now = time.monotonic()
         bag = self.session.bag if self.session is not None else None
-        for key, sub in self._subs.items():
+        subs = self._subs
+        for key in keys or subs:
+            sub = subs[key]
             while True:
                 try:
                     with sub.handle:
@@ -254,23 +257,51 @@ class Controller(Node):
                         continue
                     self._parsed_tick[key] = self.ticks
                 self._parsed[key] = data
-                getattr(self, f'_parse_{key}')(deserialize_message(data, _TYPES[key]))
+                # the few fields needed, straight from the bytes; else the usual way
+                try:
+                    getattr(self, f'_fast_{key}')(data)
+                except cdr.CdrError:
+                    getattr(self, f'_parse_{key}')(deserialize_message(data, _TYPES[key]))
+
+    def _fast_joint_states(self, data):
+        stamp, names, pos, vel = cdr.joint_state(data)
+        self._set_joints(names, pos, vel, stamp)
+
+    def _fast_palm_pose(self, data):
+        p, o = cdr.pose_stamped(data)
+        self.palm = (np.array(p), np.array(o))
+
+    def _fast_object_pose(self, data):
+        self.object_position = np.array(cdr.pose_stamped(data)[0])
+
+    def _fast_contacts(self, data):
+        self.contacts = cdr.contact_state(data)
+
+    def _fast_tension(self, data):
+        self.tension = cdr.grasp_tension(data)
 
     def _parse_joint_states(self, msg):
-        if self._index is None or len(msg.name) != len(self._index or ()):
+        self._set_joints(list(msg.name), list(msg.position), list(msg.velocity),
+                         _stamp(msg))
+
+    def _set_joints(self, names, pos, vel, stamp):
+        if self._index is None or names is not self._names:
+            self._names = names
             try:
-                self._index = [list(msg.name).index(j) for j in JOINTS]
+                self._index = [names.index(j) for j in JOINTS]
             except ValueError:
                 self.get_logger().warning('joint_states without all 20 JOINTS; ignored',
                                           throttle_duration_sec=2.0)
                 self._index = None
                 return
-        pos = np.asarray(msg.position, float)
-        vel = np.asarray(msg.velocity, float) if len(msg.velocity) else np.zeros(len(pos))
-        if pos.size != len(self._index) or not np.all(np.isfinite(pos)):
+        if len(pos) != len(names):
             return
-        self.q, self.qd = pos[self._index], vel[self._index]
-        self.joint_stamp = _stamp(msg)
+        pos = np.array(pos)[self._index]
+        vel = np.array(vel)[self._index] if len(vel) == len(names) else np.zeros(len(pos))
+        if not np.all(np.isfinite(pos)):
+            return
+        self.q, self.qd = pos, vel
+        self.joint_stamp = stamp
 
     def _parse_palm_pose(self, msg):
         p, o = msg.pose.position, msg.pose.orientation
