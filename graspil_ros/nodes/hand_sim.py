@@ -16,6 +16,7 @@ Services: ``~/reset`` (Trigger), ``~/set_object`` (SetObject), ``~/pause`` (SetB
 """
 
 import math
+import struct
 import time
 
 from builtin_interfaces.msg import Time
@@ -34,7 +35,7 @@ from graspil_interfaces.msg import Contact, ContactState, FingertipForceCommand,
 from graspil_interfaces.srv import SetObject
 from graspil_ros.grasp import decompose
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
-from graspil_ros.ros import qos
+from graspil_ros.ros import cdr, qos
 from graspil_ros.ros.params import declare, Param
 from graspil_ros.ros.run import run_node
 from graspil_ros.sim.haptics import ContactParams
@@ -111,6 +112,10 @@ def _stamp(t):
     return Time(sec=sec, nanosec=int((t - sec) * 1e9))
 
 
+def _time(sec, nanosec):
+    return Time(sec=sec, nanosec=nanosec)
+
+
 def _point(v):
     return Point(x=float(v[0]), y=float(v[1]), z=float(v[2]))
 
@@ -167,6 +172,7 @@ class HandSim(Node):
         self._effort = [0.0] * 20
         self._js = JointState()                  # reused: the names are set once
         self._js.name = list(JOINTS)
+        self._js_names = None                    # lock-step: the serialized names
         self._master_rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
         self._rtf = (time.monotonic(), self.session.clock, 0.0)
         self._due_state = self._due_markers = False
@@ -353,6 +359,9 @@ class HandSim(Node):
         In lock-step the torque loop needs joints and tension after every step; the rest
         goes out at ``state_rate`` like in the other stepping modes.
         """
+        if self.p.lockstep:
+            self._publish_state_raw(markers, full)
+            return
         w, frame = self.world, self.p.frame_id
         stamp = _stamp(self.session.clock)
         self.pub_clock.publish(Clock(clock=stamp))
@@ -391,22 +400,102 @@ class HandSim(Node):
         if markers and self.pub_markers.get_subscription_count():
             self.pub_markers.publish(self._markers(stamp, frame, contacts))
 
-    def _tension_fast(self, stamp, frame):
-        """Return the GraspTension of :meth:`_tension_msg`, from the proxies on floats.
+    def _publish_state_raw(self, markers, full):
+        """Lock-step: :meth:`_publish_state`'s messages, serialized with :mod:`..ros.cdr`.
 
-        The lock-step path runs this after every step. While no finger but thumb and
-        index touches (the precision grasp) it is section IV's two-contact linkage on
-        floats; with any other finger on the sphere it is :meth:`_tension_msg` (E^+).
-        A fingertip that does not touch is taken where it is now (``World.contacts()``
-        reports it as rendered before the last step); sigma is 0 then either way.
+        The same topics, fields and values; the bytes are built directly (rclpy would
+        first build and convert a Python object per Point and Vector3, ~0.4 ms for the
+        full state), and published as serialized messages.
         """
+        w, frame = self.world, self.p.frame_id
+        t = self.session.clock
+        sec = int(math.floor(t))
+        nsec = int((t - sec) * 1e9)
+        clock = cdr.Writer()
+        clock.u32(sec)           # builtin_interfaces/Time: int32 sec (>= 0 here), nanosec
+        clock.u32(nsec)
+        self.pub_clock.publish(clock.data())
+        effort = self._effort
+        for r, tau in zip(self._master_rows, w.torques):
+            effort[r] = float(tau)
+        if self._js_names is None:
+            names = cdr.Writer(b'')
+            names.strings(list(JOINTS))
+            self._js_names = names.data()
+        js = cdr.Writer()
+        js.stamp(sec, nsec, '')
+        js._align(4)                        # the names block was built from a 4-aligned start
+        js.buf += self._js_names
+        js.doubles(w.joint_positions().tolist())
+        js.doubles(w.joint_velocities().tolist())
+        js.doubles(effort)
+        self.pub_joints.publish(js.data())
+        if not full:
+            self.pub_tension.publish(self._tension_raw(sec, nsec, frame))
+            return
+        contacts = w.contacts()
+        for pub, (pos, orn) in ((self.pub_palm, w.palm_pose()),
+                                (self.pub_object, w.object_pose())):
+            msg = cdr.Writer()
+            msg.stamp(sec, nsec, frame)
+            msg.vec3(pos.tolist())
+            msg.buf += struct.pack('<4d', *orn.tolist())
+            pub.publish(msg.data())
+        cs = cdr.Writer()
+        cs.stamp(sec, nsec, frame)
+        cs.u32(len(contacts))
+        for c in contacts:
+            cs.string(c.finger)
+            cs.boolean(c.in_contact)
+            cs.boolean(c.sliding)
+            cs.vec3(c.point.tolist())
+            cs.vec3(c.proxy.tolist())
+            cs.vec3(c.normal.tolist())
+            cs.double(float(c.normal_force))
+            cs.vec3(c.friction_force.tolist())
+            cs.vec3(c.force.tolist())
+        ground = float(w.ground_force[2])
+        cs.boolean(ground > 0.0)
+        cs.double(ground)
+        self.pub_contacts.publish(cs.data())
+        self.pub_tension.publish(self._tension_raw(sec, nsec, frame))
+        ff = cdr.Writer()
+        ff.stamp(sec, nsec, frame)
+        ff.strings(list(FINGERS))
+        ff.doubles([float(self.p.feedback_gain * np.linalg.norm(c.force)) for c in contacts])
+        self.pub_forces.publish(ff.data())
+        if markers and self.pub_markers.get_subscription_count():
+            self.pub_markers.publish(self._markers(_stamp(t), frame, contacts))
+
+    def _tension_raw(self, sec, nsec, frame):
+        """Return :meth:`_tension_fast`'s GraspTension serialized (E^+ path: rclpy's)."""
+        if any(pr.in_contact for pr in self.world.proxies[2:]):
+            from rclpy.serialization import serialize_message
+            return serialize_message(self._tension_msg(_time(sec, nsec), frame,
+                                                       self.world.contacts()))
+        sig, e, f_ext = self._two_contact()
+        ex, ey, ez = e
+        m = cdr.Writer()
+        m.stamp(sec, nsec, frame)
+        m.strings(('thumb',))
+        m.strings(('index',))
+        m.doubles((sig,))
+        m.vec3s((e,))
+        m.vec3(f_ext)
+        m.strings(('thumb', 'index'))
+        m.vec3s(((sig * ex, sig * ey, sig * ez), (-sig * ex, -sig * ey, -sig * ez)))
+        return m.data()
+
+    def _two_contact(self):
+        """Thumb-index sigma, unit e12 and the external force from the proxies (floats)."""
         w = self.world
-        proxies = w.proxies
-        if any(pr.in_contact for pr in proxies[2:]):
-            return self._tension_msg(stamp, frame, w.contacts())
-        a, b = proxies[0], proxies[1]
-        pa = a.point if a.in_contact else w.fingertip_positions()[0].tolist()
-        pb = b.point if b.in_contact else w.fingertip_positions()[1].tolist()
+        a, b = w.proxies[0], w.proxies[1]
+        if a.in_contact and b.in_contact:
+            pa, pb = a.point, b.point
+        else:
+            tips = w.fingertip_positions()
+            pa = a.point if a.in_contact else tips[0].tolist()
+            pb = b.point if b.in_contact else tips[1].tolist()
         fa = a.force if a.in_contact else (0.0, 0.0, 0.0)
         fb = b.force if b.in_contact else (0.0, 0.0, 0.0)
         ex, ey, ez = pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]
@@ -419,7 +508,22 @@ class HandSim(Node):
         s1 = -(fa[0] * ex + fa[1] * ey + fa[2] * ez)
         s2 = fb[0] * ex + fb[1] * ey + fb[2] * ez
         sign = 1.0 if (s1 > 0 and s2 > 0) else -1.0 if (s1 < 0 and s2 < 0) else 0.0
-        sig = sign * min(abs(s1), abs(s2))
+        f_ext = (float(-fa[0] - fb[0]), float(-fa[1] - fb[1]), float(-fa[2] - fb[2]))
+        return sign * min(abs(s1), abs(s2)), (ex, ey, ez), f_ext
+
+    def _tension_fast(self, stamp, frame):
+        """Return the GraspTension of :meth:`_tension_msg`, from the proxies on floats.
+
+        The lock-step path runs this after every step. While no finger but thumb and
+        index touches (the precision grasp) it is section IV's two-contact linkage on
+        floats; with any other finger on the sphere it is :meth:`_tension_msg` (E^+).
+        A fingertip that does not touch is taken where it is now (``World.contacts()``
+        reports it as rendered before the last step); sigma is 0 then either way.
+        """
+        w = self.world
+        if any(pr.in_contact for pr in w.proxies[2:]):
+            return self._tension_msg(stamp, frame, w.contacts())
+        sig, (ex, ey, ez), f_ext = self._two_contact()
         msg = GraspTension()
         msg.header.stamp, msg.header.frame_id = stamp, frame
         msg.link_a, msg.link_b = ['thumb'], ['index']
@@ -428,8 +532,7 @@ class HandSim(Node):
         msg.finger_names = ['thumb', 'index']
         msg.internal_forces = [Vector3(x=sig * ex, y=sig * ey, z=sig * ez),
                                Vector3(x=-sig * ex, y=-sig * ey, z=-sig * ez)]
-        msg.external_force = Vector3(x=float(-fa[0] - fb[0]), y=float(-fa[1] - fb[1]),
-                                     z=float(-fa[2] - fb[2]))
+        msg.external_force = _vec(f_ext)
         return msg
 
     def _tension_msg(self, stamp, frame, contacts):
