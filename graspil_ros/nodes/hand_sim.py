@@ -193,7 +193,8 @@ class HandSim(Node):
         self._waitset = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, self.context.handle) \
             if p.lockstep else None
         self.create_subscription(JointState, '~/joint_targets', self._on_targets, qos.SENSOR)
-        self.create_subscription(PoseStamped, '~/palm_target', self._on_palm, qos.SENSOR)
+        self._sub_palm = self.create_subscription(PoseStamped, '~/palm_target', self._on_palm,
+                                                  qos.SENSOR)
         self.create_service(Trigger, '~/reset', self._srv_reset)
         self.create_service(SetObject, '~/set_object', self._srv_set_object)
         self.create_service(SetBool, '~/pause', self._srv_pause)
@@ -319,15 +320,26 @@ class HandSim(Node):
         """Lock-step: take and answer commands for up to LOCKSTEP_SLICE, then return.
 
         Each command is handled as :meth:`_on_commands` (one step, the state published)
-        as soon as it arrives: the tick waits on the commands subscription in an rcl wait
-        set, with no executor round per command. While no command comes for
+        as soon as it arrives, after any palm target that came before it: the tick waits
+        on the commands subscription in an rcl wait set, with no executor round per
+        command. While no command comes for
         LOCKSTEP_IDLE, the (frozen) state is republished at ``state_rate``, so that a
         controller sees the simulator alive.
         """
         end = start + LOCKSTEP_SLICE
         sub, ws = self._sub_commands, self._waitset
+        palm = self._sub_palm
         idle = max(self.p.command_timeout, LOCKSTEP_IDLE)
         while True:
+            while True:         # the palm target first: a controller sends it before the step
+                try:
+                    with palm.handle:
+                        info = palm.handle.take_message(palm.msg_type, False)
+                except Exception:  # noqa: BLE001
+                    return
+                if info is None:
+                    break
+                self._on_palm(info[0])
             while True:
                 try:
                     with sub.handle:
