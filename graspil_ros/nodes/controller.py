@@ -107,8 +107,9 @@ PARAMS = [
           read_only=True),
     Param('slice_time', 0.02, 'lockstep: s a tick keeps answering states before it returns '
           'to the executor', low=0.001, high=1.0),
-    Param('resend_after', 0.02, 'lockstep: s without an answer after which the last command '
-          'is sent again', low=0.001, high=1.0),
+    Param('resend_after', 0.1, 'lockstep: s without an answer after which the last command '
+          'is sent again (a lost command; a late answer would make a second step)',
+          low=0.001, high=1.0),
 ]
 
 _TYPES = {'joint_states': JointState, 'palm_pose': PoseStamped, 'object_pose': PoseStamped,
@@ -208,6 +209,7 @@ class Controller(Node):
         self._last_tick = None
         self.periods = []           # measured wall periods of the current reproduction
         self.ticks = 0
+        self.cycles = 0
         self._palm_tick = -10
         self.watchdog_trips = 0
         self.get_logger().info(f'ready: {p.rate:g} Hz on {ns}/commands; call ~/reproduce')
@@ -251,7 +253,9 @@ class Controller(Node):
             for key, data in list(self._raw.items()):
                 if data is None or data is self._parsed.get(key):
                     continue
-                every = _EVERY.get(key, 1)
+                # lock-step: poses and contacts come every state_rate step anyway, and the
+                # freshest one (of the state answered, on those steps) is taken
+                every = 1 if self._waitset is not None else _EVERY.get(key, 1)
                 if not force and every > 1:
                     if self.ticks - self._parsed_tick.get(key, -every) < every:
                         continue
@@ -349,6 +353,8 @@ class Controller(Node):
         period = None if self._last_tick is None else now - self._last_tick
         self._last_tick = now
         self.ticks += 1
+        if self._waitset is None:
+            self.cycles += 1        # one control period per tick (lock-step: per state)
         self._poll()
         s = self.session
         if s is None:
@@ -407,11 +413,11 @@ class Controller(Node):
             stamp = _raw_stamp(js) if js is not None else None
             if js is not None and stamp != self._answered and (
                     stamp is None or (tn is not None and _raw_stamp(tn) == stamp)
-                    or now - self.joint_wall > 0.002):
+                    or now - self.joint_wall > 0.01):
                 if self._answered is not None:
                     self.periods.append(now - self._sent_at)
                 self._answered = stamp
-                self.ticks += 1
+                self.cycles += 1
                 if self._control(s):
                     self._sent_at = now
             elif self._last_msg is not None and now - self._sent_at > p.resend_after:
@@ -430,6 +436,19 @@ class Controller(Node):
                 return
 
     def _publish(self, u, cmd):
+        # the palm target (100 Hz) goes out before the command: a lock-step simulator
+        # applies it to the step that the command triggers
+        if cmd is not None and self.cycles - self._palm_tick >= 10:
+            self._palm_tick = self.cycles
+            pose = PoseStamped()
+            pose.header.stamp = self.get_clock().now().to_msg()
+            pose.header.frame_id = 'world'
+            pos, quat = cmd.palm_position, cmd.palm_orientation
+            pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (
+                float(v) for v in pos)
+            o = pose.pose.orientation
+            o.x, o.y, o.z, o.w = (float(v) for v in quat)
+            self.pub_palm.publish(pose)
         msg = Float64MultiArray()
         msg.data = u.tolist() if hasattr(u, 'tolist') else [float(v) for v in u]
         s = self.session
@@ -440,17 +459,6 @@ class Controller(Node):
         else:
             self.pub_cmd.publish(msg)
         self._last_msg = msg
-        if cmd is not None and self.ticks - self._palm_tick >= 10:   # palm target at 100 Hz
-            self._palm_tick = self.ticks
-            pose = PoseStamped()
-            pose.header.stamp = self.get_clock().now().to_msg()
-            pose.header.frame_id = 'world'
-            pos, quat = cmd.palm_position, cmd.palm_orientation
-            pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (
-                float(v) for v in pos)
-            o = pose.pose.orientation
-            o.x, o.y, o.z, o.w = (float(v) for v in quat)
-            self.pub_palm.publish(pose)
 
     def _finish(self):
         s = self.session
