@@ -370,8 +370,11 @@ class Controller(Node):
                                           f'{self.p.watchdog_action} the hand')
             s.watchdog = True
             s.stale_time += period or 0.0
-            u = s.last_u if self.p.watchdog_action == 'hold' else np.zeros(len(ACTUATORS))
-            self._publish(u, None)
+            if self._waitset is None:
+                # (in lock-step a command would make a physics step: the simulator holds
+                # by itself while none comes)
+                u = s.last_u if self.p.watchdog_action == 'hold' else np.zeros(len(ACTUATORS))
+                self._publish(u, None)
             if s.stale_time > self.p.abort_after:
                 s.abort(f'the simulator state was older than {self.p.watchdog_timeout * 1e3:.0f}'
                         f' ms for {s.stale_time:.2f} s (is hand_sim running?)')
@@ -413,7 +416,7 @@ class Controller(Node):
             stamp = _raw_stamp(js) if js is not None else None
             if js is not None and stamp != self._answered and (
                     stamp is None or (tn is not None and _raw_stamp(tn) == stamp)
-                    or now - self.joint_wall > 0.01):
+                    or now - self.joint_wall > 0.05):
                 if self._answered is not None:
                     self.periods.append(now - self._sent_at)
                 self._answered = stamp
