@@ -331,20 +331,18 @@ class HandSim(Node):
         palm = self._sub_palm
         idle = max(self.p.command_timeout, LOCKSTEP_IDLE)
         while True:
-            while True:         # the palm target first: a controller sends it before the step
-                try:
-                    with palm.handle:
-                        info = palm.handle.take_message(palm.msg_type, False)
-                except Exception:  # noqa: BLE001
-                    return
-                if info is None:
-                    break
-                self._on_palm(info[0])
             while True:
                 try:
+                    # the palm target first: a controller sends it before the command
+                    while True:
+                        with palm.handle:
+                            target = palm.handle.take_message(palm.msg_type, False)
+                        if target is None:
+                            break
+                        self._on_palm(target[0])
                     with sub.handle:
                         info = sub.handle.take_message(sub.msg_type, False)
-                except Exception:  # noqa: BLE001 - handle destroyed at shutdown
+                except Exception:  # noqa: BLE001 - handles destroyed at shutdown
                     return
                 if info is None:
                     break
