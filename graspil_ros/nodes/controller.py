@@ -118,6 +118,9 @@ _TYPES = {'joint_states': JointState, 'palm_pose': PoseStamped, 'object_pose': P
 #: Ticks between two parses of a topic (1 = every new message).
 _EVERY = {'contacts': 4, 'palm_pose': 4, 'object_pose': 4}
 
+#: lock-step: the topics hand_sim publishes only with the full state (every state_rate step)
+_EACH_FULL_STATE = ('palm_pose', 'object_pose', 'contacts')
+
 #: s without simulator progress before a reproduction is given up
 _NO_PROGRESS_S = 10.0
 
@@ -421,6 +424,9 @@ class Controller(Node):
                     self.periods.append(now - self._sent_at)
                 self._answered = stamp
                 self.cycles += 1
+                # a pose or contacts message of this step may have come in after its
+                # subscription was read in this round: read them once more
+                self._poll(_EACH_FULL_STATE)
                 if self._control(s):
                     self._sent_at = now
             elif self._last_msg is not None and now - self._sent_at > p.resend_after:
