@@ -46,6 +46,8 @@ def main():
     """Run the benchmark; print a table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--runs', type=int, default=3)
+    ap.add_argument('--lockstep', action='store_true',
+                    help='hand_sim and controller in lock-step')
     ap.add_argument('--peer', type=float, default=None, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.peer is not None:
@@ -64,11 +66,13 @@ def main():
     pipeline.learn(demos, 'tension', n_states=4).save(f'{work}/tension.npz')
     rows = []
     with Graph(log_dir=f'{work}/logs') as g:
-        g.start('hand_sim', params={'state_rate': 1000.0, 'tick_period': 0.001,
-                                    'command_timeout': 0.01, 'marker_rate': 0.0},
-                wait_services=['/hand_sim/reset'])
+        from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
+        sim = LOCKSTEP_PARAMS if args.lockstep else {
+            'state_rate': 1000.0, 'tick_period': 0.001, 'command_timeout': 0.01,
+            'marker_rate': 0.0}
+        g.start('hand_sim', params=sim, wait_services=['/hand_sim/reset'])
         g.start('controller', params={'model_directory': work, 'bag_directory': work,
-                                      'record': False},
+                                      'record': False, 'lockstep': args.lockstep},
                 wait_services=['/controller/reproduce'])
         arrivals = []
         g.node.create_subscription(Float64MultiArray, '/hand_sim/commands',
@@ -77,7 +81,9 @@ def main():
             arrivals.clear()
             req = Reproduce.Request(model='tension', object_radius=0.04, object_mass=0.4,
                                     force_control=True, smoothing=0.0)
+            start = time.monotonic()
             res = g.call(Reproduce, '/controller/reproduce', req, timeout=180)
+            print(f'  {time.monotonic() - start:.1f} s wall', flush=True)
             m = re.search(r'control rate (\d+) Hz, period p50 ([\d.]+) ms, p99 ([\d.]+) ms',
                           res.message)
             a = np.diff(arrivals) if len(arrivals) > 10 else np.array([np.nan])
