@@ -8,7 +8,8 @@
    (motion + internal tension).
 3. ``/controller/reproduce`` reproduces it with force control on two objects: the
    demonstrated sphere and a larger, heavier one. Meanwhile (the lock-step loop keeps
-   about one core busy) ``fig7`` runs in a separate process.
+   about one core busy) ``fig7`` runs in a separate process, and ``table2`` from the end
+   of the first reproduction on.
 4. ``table2`` (mass and radius sweeps, force control ON and OFF, 2 worker processes): the
    ON/OFF comparison is this table's, not the DDS runs'. fig7 and table2 run the same
    core in-process on the same demonstrations, with the same number of HMM states.
@@ -197,7 +198,7 @@ def run(args):
         report['learned'] = learned
 
         progress.stage('reproducing through /controller/reproduce (force control on; '
-                       'fig7 runs meanwhile in its own process)')
+                       'fig7, then table2, run meanwhile in their own processes)')
         if not args.skip_experiments:
             experiments['fig7'] = _experiment_start('fig7', bags, out, args.n_states,
                                                     logs / 'experiments')
@@ -211,14 +212,22 @@ def run(args):
                          f"{row['max_sigma']:.2f} N, mean {row['mean_sigma']:.2f} N, "
                          f"dT {row['dt_ms']:.0f} ms ({row['wall_s']:.1f} s; "
                          f"{_rate(row['message'])})")
+            if not args.skip_experiments and 'table2' not in experiments:
+                # the lock-step loop keeps about one core busy: table2 starts now, its
+                # output is shown when the DDS runs are done
+                progress.say('starting table2 (20 attempts on 2 processes) meanwhile')
+                experiments['table2'] = _experiment_start(
+                    'table2', bags, out, args.n_states, logs / 'experiments', stream=True)
         interrupt_all(graph)
     report['reproductions'] = rows
 
     if not args.skip_experiments:
         progress.stage('Table II in-process (same core, 20 attempts on 2 processes)')
-        table2 = _experiment_start('table2', bags, out, args.n_states, logs / 'experiments',
-                                   stream=True)
-        report['table2'] = _experiment_finish('table2', table2, progress, stream=True)
+        if 'table2' not in experiments:
+            experiments['table2'] = _experiment_start(
+                'table2', bags, out, args.n_states, logs / 'experiments', stream=True)
+        report['table2'] = _experiment_finish('table2', experiments['table2'], progress,
+                                              stream=True)
         report['fig7'] = _experiment_finish('fig7', experiments['fig7'], progress)
         _say_fig7(report['fig7'], progress)
 
