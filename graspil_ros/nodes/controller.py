@@ -21,10 +21,21 @@ equals the measured wall period), never by the nominal 1 ms. Watchdog: when the 
 joint state is older than ``watchdog_timeout`` (50 ms) the trajectory clock stops and the
 hand is held (the last command is repeated) or zeroed (``watchdog_action``); after
 ``abort_after`` the reproduction fails with a message.
+
+Lock-step (``lockstep: true``, with hand_sim's ``lockstep``): the simulator makes one
+physics step per command, so the controller answers every new simulator state (a new
+joint_states stamp, with the tension of the same step) with exactly one command, at once:
+the 1 kHz tick runs a control slice that waits on the state subscriptions (an rcl wait set,
+no executor round per state) and handles state after state for up to ``slice_time``
+before it returns to the executor (services, diagnostics). The loop delay is then exactly
+one period, and the wall-clock rate is what the round trip allows (it can be above
+1 kHz: simulated time runs faster than the wall clock then). A command the simulator
+did not answer within ``resend_after`` is sent again.
 """
 
 import math
 from pathlib import Path
+import struct
 import threading
 import time
 
@@ -34,6 +45,7 @@ import numpy as np
 import rclpy
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
@@ -47,7 +59,7 @@ from graspil_ros.hand.layout import ACTUATORS, JOINTS
 from graspil_ros.reproduction.controller import ControllerParams, GraspController, HandState
 from graspil_ros.reproduction.metrics import MetricParams
 from graspil_ros.reproduction.session import ReproductionSession, resolve_model
-from graspil_ros.ros import qos
+from graspil_ros.ros import cdr, qos
 from graspil_ros.ros.params import declare, Param
 from graspil_ros.ros.run import run_node
 
@@ -90,6 +102,14 @@ PARAMS = [
           high=60.0),
     Param('service_timeout', 5.0, 's to wait for a simulator service', low=0.1, high=120.0),
     Param('diagnostics_period', 1.0, 's between /diagnostics reports', low=0.05, high=60.0),
+    Param('lockstep', False, 'true (with hand_sim lockstep): one command per new simulator '
+          'state, sent as soon as the state arrives; false: one command per timer tick',
+          read_only=True),
+    Param('slice_time', 0.02, 'lockstep: s a tick keeps answering states before it returns '
+          'to the executor', low=0.001, high=1.0),
+    Param('resend_after', 0.1, 'lockstep: s without an answer after which the last command '
+          'is sent again (a lost command; a late answer would make a second step)',
+          low=0.001, high=1.0),
 ]
 
 _TYPES = {'joint_states': JointState, 'palm_pose': PoseStamped, 'object_pose': PoseStamped,
@@ -97,6 +117,9 @@ _TYPES = {'joint_states': JointState, 'palm_pose': PoseStamped, 'object_pose': P
 
 #: Ticks between two parses of a topic (1 = every new message).
 _EVERY = {'contacts': 4, 'palm_pose': 4, 'object_pose': 4}
+
+#: lock-step: the topics hand_sim publishes only with the full state (every state_rate step)
+_EACH_FULL_STATE = ('palm_pose', 'object_pose', 'contacts')
 
 #: s without simulator progress before a reproduction is given up
 _NO_PROGRESS_S = 10.0
@@ -114,6 +137,20 @@ _BAG_TOPICS = {
 def _stamp(msg):
     s = msg.header.stamp
     return s.sec + s.nanosec * 1e-9
+
+
+_STAMP = struct.Struct('<iI')
+
+
+def _raw_stamp(data):
+    """header.stamp (sec, nanosec) of a serialized stamped message (little-endian CDR).
+
+    The 4-byte encapsulation header is followed by std_msgs/Header, whose first field is
+    the stamp. None for big-endian or short data (then the message is parsed instead).
+    """
+    if len(data) < 12 or data[1] != 1:
+        return None
+    return _STAMP.unpack_from(data, 4)
 
 
 class Controller(Node):
@@ -152,9 +189,16 @@ class Controller(Node):
                 msgtype, f'{ns}/{key}', lambda data: None, profile, raw=True)
         self._busy_lock = threading.Lock()
         self.service_thread = ServiceThread(self, ns)
+        self._waitset = None
+        self._answered = None        # raw stamp of the last state answered (lockstep)
+        self._sent_at = 0.0
+        self._last_msg = None
+        if p.lockstep:
+            self._waitset = _rclpy.WaitSet(2, 0, 0, 0, 0, 0, self.context.handle)
         self.create_timer(1.0 / p.rate, self._tick)
         self.create_timer(p.diagnostics_period, self._publish_diagnostics)
         self._index = None
+        self._names = None
         self.q = self.qd = None
         self.joint_wall = None
         self.joint_stamp = None
@@ -168,6 +212,7 @@ class Controller(Node):
         self._last_tick = None
         self.periods = []           # measured wall periods of the current reproduction
         self.ticks = 0
+        self.cycles = 0
         self._palm_tick = -10
         self.watchdog_trips = 0
         self.get_logger().info(f'ready: {p.rate:g} Hz on {ns}/commands; call ~/reproduce')
@@ -178,11 +223,13 @@ class Controller(Node):
     # simulator's rate as callbacks pulled the 1 kHz timer down to ~530 Hz (measured,
     # idle). The newest message of each topic is deserialized once, when a tick needs it;
     # the bag gets every received message's bytes as they are.
-    def _poll(self):
-        """Take every message waiting on the state subscriptions."""
+    def _poll(self, keys=None):
+        """Take every message waiting on the state subscriptions (or on ``keys``')."""
         now = time.monotonic()
         bag = self.session.bag if self.session is not None else None
-        for key, sub in self._subs.items():
+        subs = self._subs
+        for key in keys or subs:
+            sub = subs[key]
             while True:
                 try:
                     with sub.handle:
@@ -209,29 +256,59 @@ class Controller(Node):
             for key, data in list(self._raw.items()):
                 if data is None or data is self._parsed.get(key):
                     continue
-                every = _EVERY.get(key, 1)
+                # lock-step: poses and contacts come every state_rate step anyway, and the
+                # freshest one (of the state answered, on those steps) is taken
+                every = 1 if self._waitset is not None else _EVERY.get(key, 1)
                 if not force and every > 1:
                     if self.ticks - self._parsed_tick.get(key, -every) < every:
                         continue
                     self._parsed_tick[key] = self.ticks
                 self._parsed[key] = data
-                getattr(self, f'_parse_{key}')(deserialize_message(data, _TYPES[key]))
+                # the few fields needed, straight from the bytes; else the usual way
+                try:
+                    getattr(self, f'_fast_{key}')(data)
+                except cdr.CdrError:
+                    getattr(self, f'_parse_{key}')(deserialize_message(data, _TYPES[key]))
+
+    def _fast_joint_states(self, data):
+        stamp, names, pos, vel = cdr.joint_state(data)
+        self._set_joints(names, pos, vel, stamp)
+
+    def _fast_palm_pose(self, data):
+        p, o = cdr.pose_stamped(data)
+        self.palm = (np.array(p), np.array(o))
+
+    def _fast_object_pose(self, data):
+        self.object_position = np.array(cdr.pose_stamped(data)[0])
+
+    def _fast_contacts(self, data):
+        self.contacts = cdr.contact_state(data)
+
+    def _fast_tension(self, data):
+        self.tension = cdr.grasp_tension(data)
 
     def _parse_joint_states(self, msg):
-        if self._index is None or len(msg.name) != len(self._index or ()):
+        self._set_joints(list(msg.name), list(msg.position), list(msg.velocity),
+                         _stamp(msg))
+
+    def _set_joints(self, names, pos, vel, stamp):
+        if self._index is None or names is not self._names:
+            self._names = names
             try:
-                self._index = [list(msg.name).index(j) for j in JOINTS]
+                self._index = [names.index(j) for j in JOINTS]
             except ValueError:
                 self.get_logger().warning('joint_states without all 20 JOINTS; ignored',
                                           throttle_duration_sec=2.0)
                 self._index = None
                 return
-        pos = np.asarray(msg.position, float)
-        vel = np.asarray(msg.velocity, float) if len(msg.velocity) else np.zeros(len(pos))
-        if pos.size != len(self._index) or not np.all(np.isfinite(pos)):
+        if len(pos) != len(names):
             return
-        self.q, self.qd = pos[self._index], vel[self._index]
-        self.joint_stamp = _stamp(msg)
+        pos = np.array(pos)[self._index]
+        vel = np.array(vel)[self._index] if len(vel) == len(names) else np.zeros(len(pos))
+        if not np.all(np.isfinite(pos)):
+            return
+        self.q, self.qd = pos, vel
+        self.joint_stamp = stamp
 
     def _parse_palm_pose(self, msg):
         p, o = msg.pose.position, msg.pose.orientation
@@ -279,11 +356,13 @@ class Controller(Node):
         period = None if self._last_tick is None else now - self._last_tick
         self._last_tick = now
         self.ticks += 1
+        if self._waitset is None:
+            self.cycles += 1        # one control period per tick (lock-step: per state)
         self._poll()
         s = self.session
         if s is None:
             return
-        if period is not None:
+        if period is not None and self._waitset is None:
             self.periods.append(period)
         age = math.inf if self.joint_wall is None else now - self.joint_wall
         stale = age > self.p.watchdog_timeout
@@ -294,8 +373,11 @@ class Controller(Node):
                                           f'{self.p.watchdog_action} the hand')
             s.watchdog = True
             s.stale_time += period or 0.0
-            u = s.last_u if self.p.watchdog_action == 'hold' else np.zeros(len(ACTUATORS))
-            self._publish(u, None)
+            if self._waitset is None:
+                # (in lock-step a command would make a physics step: the simulator holds
+                # by itself while none comes)
+                u = s.last_u if self.p.watchdog_action == 'hold' else np.zeros(len(ACTUATORS))
+                self._publish(u, None)
             if s.stale_time > self.p.abort_after:
                 s.abort(f'the simulator state was older than {self.p.watchdog_timeout * 1e3:.0f}'
                         f' ms for {s.stale_time:.2f} s (is hand_sim running?)')
@@ -303,25 +385,70 @@ class Controller(Node):
             return
         s.watchdog = False
         s.stale_time = 0.0
+        if self._waitset is not None:
+            self._lockstep_slice(s, now)
+            return
+        self._control(s)
+
+    def _control(self, s):
+        """One control period from the newest state: compute, publish; True if sent."""
         self._refresh()
         state = self._state()
         if state is None:
-            return
+            return False
         cmd = s.tick(state, self.joint_stamp, self.object_position)
         if cmd is not None:
             self._publish(cmd.u, cmd)
         if s.done:
             self._finish()
+        return cmd is not None
+
+    def _lockstep_slice(self, s, start):
+        """Answer each new simulator state with one command for up to ``slice_time``."""
+        p = self.p
+        end = start + p.slice_time
+        subs = (self._subs['joint_states'], self._subs['tension'])
+        ws = self._waitset
+        first = True
+        while self.session is s and not s.done:
+            if not first:
+                self._poll()
+            first = False
+            now = time.monotonic()
+            js, tn = self._raw['joint_states'], self._raw['tension']
+            stamp = _raw_stamp(js) if js is not None else None
+            if js is not None and stamp != self._answered and (
+                    stamp is None or (tn is not None and _raw_stamp(tn) == stamp)
+                    or now - self.joint_wall > 0.05):
+                if self._answered is not None:
+                    self.periods.append(now - self._sent_at)
+                self._answered = stamp
+                self.cycles += 1
+                # a pose or contacts message of this step may have come in after its
+                # subscription was read in this round: read them once more
+                self._poll(_EACH_FULL_STATE)
+                if self._control(s):
+                    self._sent_at = now
+            elif self._last_msg is not None and now - self._sent_at > p.resend_after:
+                self.pub_cmd.publish(self._last_msg)       # lost on the way: once more
+                self._sent_at = now
+            now = time.monotonic()
+            if now >= end:
+                return
+            try:
+                with subs[0].handle, subs[1].handle:
+                    ws.clear_entities()
+                    ws.add_subscription(subs[0].handle)
+                    ws.add_subscription(subs[1].handle)
+                    ws.wait(int(min(end - now, p.resend_after) * 1e9))
+            except Exception:  # noqa: BLE001 - handles destroyed at shutdown
+                return
 
     def _publish(self, u, cmd):
-        msg = Float64MultiArray()
-        msg.data = [float(v) for v in u]
-        self.pub_cmd.publish(msg)
-        s = self.session
-        if s is not None and s.bag is not None:
-            s.write_bag('commands', serialize_message(msg))
-        if cmd is not None and self.ticks - self._palm_tick >= 10:   # palm target at 100 Hz
-            self._palm_tick = self.ticks
+        # the palm target (100 Hz) goes out before the command: a lock-step simulator
+        # applies it to the step that the command triggers
+        if cmd is not None and self.cycles - self._palm_tick >= 10:
+            self._palm_tick = self.cycles
             pose = PoseStamped()
             pose.header.stamp = self.get_clock().now().to_msg()
             pose.header.frame_id = 'world'
@@ -331,6 +458,16 @@ class Controller(Node):
             o = pose.pose.orientation
             o.x, o.y, o.z, o.w = (float(v) for v in quat)
             self.pub_palm.publish(pose)
+        msg = Float64MultiArray()
+        msg.data = u.tolist() if hasattr(u, 'tolist') else [float(v) for v in u]
+        s = self.session
+        if s is not None and s.bag is not None:
+            data = serialize_message(msg)          # serialized once: DDS and the bag
+            self.pub_cmd.publish(data)
+            s.write_bag('commands', data)
+        else:
+            self.pub_cmd.publish(msg)
+        self._last_msg = msg
 
     def _finish(self):
         s = self.session
@@ -413,6 +550,8 @@ class Controller(Node):
         session.event = threading.Event()
         self.periods = []
         self._last_tick = None
+        self._answered = None
+        self._last_msg = None
         self.get_logger().info(f'reproducing {path.name} ({mode}) on r = '
                                f'{request.object_radius} m, m = {request.object_mass} kg')
         self.session = session
