@@ -204,7 +204,6 @@ class World:
         self._bodies = []           # body id per group
         self._finger_body = []      # body id per finger
         self._finger_links = []     # per finger: link index of each of its 4 joints
-        self._gears = []
         self._links = {}            # JOINTS index -> (body, link)
         self._body_links = []       # per body: links of its movable joints (one read)
         self._body_rows = []        # per body: the JOINTS rows of those links
@@ -247,7 +246,6 @@ class World:
                         pb.changeConstraint(g, gearRatio=-j.ratio,
                                             maxForce=self.params.gear_max_force,
                                             erp=self.params.gear_erp, physicsClientId=c)
-                        self._gears.append(g)
                     links.append(by_name[j.name])
                     rows.append(i)
             self._body_links.append(links)
@@ -264,11 +262,10 @@ class World:
                  if kin.joints[i].master == JOINTS[i]]
         if order != [MASTER_JOINT[a] for a in ACTUATORS]:
             raise ValueError(f'actuated joints {order} are not in ACTUATORS order')
-        self._master_pos = [plan[6] for plan in self._torque_plan]
         # per body: a getter of its masters' entries from its joint-state lists (a tuple)
         self._master_get = [itemgetter(*pos) if len(pos) > 1 else
                             (lambda values, k=pos[0]: (values[k],)) if pos else
-                            (lambda values: ()) for pos in self._master_pos]
+                            (lambda values: ()) for *_, pos in self._torque_plan]
         self._coupling = kin.coupling
         self._max_torque = kin.max_torque.tolist()
         self._min_limit = min(self._max_torque)
