@@ -95,13 +95,21 @@ def test_watchdog_fails_the_reproduction_when_the_simulator_stops(ros_graph, mod
     _start(ros_graph, models, tmp_path, abort_after=0.3)
     client = ros_graph.node.create_client(Reproduce, '/controller/reproduce')
     assert ros_graph.spin_until(client.service_is_ready, 10)
+    from rclpy.qos import qos_profile_sensor_data
+    from std_msgs.msg import Float64MultiArray
+
+    commands = []
+    sub = ros_graph.node.create_subscription(Float64MultiArray, '/hand_sim/commands',
+                                             commands.append, qos_profile_sensor_data)
     future = client.call_async(_request())
-    assert ros_graph.spin_until(lambda: False, 1.5) is False   # reproduction under way
+    # the torque loop runs (not still resetting the simulator) before hand_sim dies
+    assert ros_graph.spin_until(lambda: len(commands) >= 100, 30), 'no commands streamed'
     ros_graph.processes[0].kill()                              # hand_sim dies
     assert ros_graph.spin_until(future.done, 30)
     res = future.result()
     assert not res.success and 'older than 50 ms' in res.message
     ros_graph.node.destroy_client(client)
+    ros_graph.node.destroy_subscription(sub)
 
 
 def test_lockstep_tension_message_equals_the_general_one(models):
