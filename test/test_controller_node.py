@@ -1,5 +1,6 @@
 """The controller node against the hand_sim node, separate processes over DDS."""
 
+from contextlib import contextmanager
 import math
 
 import pytest
@@ -112,10 +113,13 @@ def test_watchdog_fails_the_reproduction_when_the_simulator_stops(ros_graph, mod
     ros_graph.node.destroy_subscription(sub)
 
 
-def test_lockstep_tension_message_equals_the_general_one(models):
-    """hand_sim's per-step GraspTension (floats) is the one of World.tension()/contacts()."""
-    from builtin_interfaces.msg import Time
-    import numpy as np
+@contextmanager
+def _lockstep_hand_sim(models):
+    """An in-process lock-step HandSim node and the periods of a tension reproduction in it.
+
+    Yields ``(sim, periods)``; iterating ``periods`` gives ``(k, state)`` for every control
+    period and steps the world with the controller's command after the caller looked.
+    """
     import rclpy
 
     from graspil_ros.learning.model import SkillModel
@@ -133,9 +137,32 @@ def test_lockstep_tension_message_equals_the_general_one(models):
         ctl = GraspController(traj, world.kin, 'tension')
         a0, p0, q0 = ctl.start_posture()
         world.reset(palm_position=tuple(p0), palm_orientation=tuple(q0), q_act=a0)
+
+        def periods():
+            for k in range(int(traj.duration / world.dt)):
+                state = hand_state(world)
+                yield k, state
+                cmd = ctl.step(world.time, world.dt, state)
+                world.set_palm_target(cmd.palm_position.tolist(),
+                                      cmd.palm_orientation.tolist())
+                world.step(cmd.u.tolist())
+
+        yield sim, periods()
+        sim.close()
+        sim.destroy_node()
+    finally:
+        rclpy.shutdown()
+
+
+def test_lockstep_tension_message_equals_the_general_one(models):
+    """hand_sim's per-step GraspTension (floats) is the one of World.tension()/contacts()."""
+    from builtin_interfaces.msg import Time
+    import numpy as np
+
+    with _lockstep_hand_sim(models) as (sim, periods):
+        world = sim.world
         compared = 0
-        for k in range(int(traj.duration / world.dt)):
-            state = hand_state(world)
+        for k, state in periods:
             if k % 40 == 0:
                 fast = sim._tension_fast(Time(), 'world')
                 if all(state.touching):
@@ -156,15 +183,7 @@ def test_lockstep_tension_message_equals_the_general_one(models):
                     e = (tips[1] - tips[0]) / np.linalg.norm(tips[1] - tips[0])
                     assert list(fast.sigma) == [0.0]
                     assert np.allclose([fast.e12[0].x, fast.e12[0].y, fast.e12[0].z], e)
-            cmd = ctl.step(world.time, world.dt, state)
-            world.set_palm_target(cmd.palm_position.tolist(), cmd.palm_orientation.tolist())
-            world.step(cmd.u.tolist())
         assert compared > 5
-        sim.close()
-        sim.destroy_node()
-    finally:
-        rclpy.shutdown()
-
 
 def test_cdr_readers_match_rclpy_deserialization():
     """The controller's fast readers give the fields rclpy's deserializer gives."""
@@ -216,14 +235,7 @@ def test_cdr_readers_match_rclpy_deserialization():
 
 def test_lockstep_state_bytes_deserialize_to_the_usual_messages(models):
     """hand_sim's lock-step path publishes bytes that read back as the typed messages."""
-    import rclpy
     from rclpy.serialization import deserialize_message
-
-    from graspil_ros.learning.model import SkillModel
-    from graspil_ros.nodes.hand_sim import HandSim
-    from graspil_ros.reproduction.controller import GraspController
-    from graspil_ros.reproduction.runner import hand_state
-    from graspil_ros.reproduction.skill import SkillTrajectory
 
     def capture(sim):
         out = {}
@@ -233,18 +245,9 @@ def test_lockstep_state_bytes_deserialize_to_the_usual_messages(models):
                 key, deserialize_message(m, t) if isinstance(m, bytes) else m)
         return out
 
-    traj = SkillTrajectory.from_model(SkillModel.load(models / 'tension.npz'))
-    rclpy.init(args=['hand_sim', '--ros-args', '-p', 'lockstep:=true',
-                     '-p', 'object.friction:=1.5'])
-    try:
-        sim = HandSim()
-        world = sim.world
-        ctl = GraspController(traj, world.kin, 'tension')
-        a0, p0, q0 = ctl.start_posture()
-        world.reset(palm_position=tuple(p0), palm_orientation=tuple(q0), q_act=a0)
+    with _lockstep_hand_sim(models) as (sim, periods):
         held = 0
-        for k in range(int(traj.duration / world.dt)):
-            state = hand_state(world)
+        for k, state in periods:
             if k % 500 == 0 or (all(state.touching) and held < 2):
                 held += all(state.touching)
                 raw = capture(sim)
@@ -257,11 +260,4 @@ def test_lockstep_state_bytes_deserialize_to_the_usual_messages(models):
                                                      sim.p.frame_id)
                 for key, msg in typed.items():
                     assert str(raw[key]) == str(msg), key
-            cmd = ctl.step(world.time, world.dt, state)
-            world.set_palm_target(cmd.palm_position.tolist(), cmd.palm_orientation.tolist())
-            world.step(cmd.u.tolist())
         assert held >= 2                # compared while thumb and index held the sphere
-        sim.close()
-        sim.destroy_node()
-    finally:
-        rclpy.shutdown()

@@ -6,7 +6,8 @@ from graspil_ros.grasp.linkage import (
     grasp_description_matrix,
     links_of,
     virtual_linkage,
+    virtual_linkage_floats,
 )
 
 __all__ = ['Decomposition', 'decompose', 'grasp_description_matrix', 'links_of',
-           'virtual_linkage']
+           'virtual_linkage', 'virtual_linkage_floats']

@@ -20,6 +20,7 @@ have zero resultant, so the external force is untouched by the internal part.
 
 from dataclasses import dataclass
 from itertools import combinations
+import math
 
 import numpy as np
 
@@ -63,6 +64,25 @@ def virtual_linkage(p1, p2, f1, f2):
     return Decomposition(links=[(0, 1)], e12=e[None, :], sigma=np.array([sigma]),
                          external_force=F.sum(axis=0),
                          internal_forces=np.array([sigma * e, -sigma * e]))
+
+
+def virtual_linkage_floats(p1, p2, f1, f2):
+    """:func:`virtual_linkage`'s sigma and e12 on plain floats, for 1 kHz loops.
+
+    ``p1``, ``p2``: contact points; ``f1``, ``f2``: the forces on the object (3-sequences).
+    Points closer than 1 nm are first separated by 1 um along x (as ``World.tension``
+    does) instead of refused. Return ``(sigma, (ex, ey, ez))``.
+    """
+    ex, ey, ez = p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]
+    n = math.sqrt(ex * ex + ey * ey + ez * ez)
+    if n < 1e-9:
+        ex += 1e-6
+        n = math.sqrt(ex * ex + ey * ey + ez * ez)
+    ex, ey, ez = ex / n, ey / n, ez / n
+    a = f1[0] * ex + f1[1] * ey + f1[2] * ez
+    b = -(f2[0] * ex + f2[1] * ey + f2[2] * ez)
+    sign = 1.0 if (a > 0 and b > 0) else -1.0 if (a < 0 and b < 0) else 0.0
+    return sign * min(abs(a), abs(b)), (ex, ey, ez)
 
 
 def links_of(n):

@@ -33,7 +33,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from graspil_interfaces.msg import Contact, ContactState, FingertipForceCommand, GraspTension
 from graspil_interfaces.srv import SetObject
-from graspil_ros.grasp import decompose
+from graspil_ros.grasp import decompose, virtual_linkage_floats
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.ros import cdr, qos
 from graspil_ros.ros.params import declare, Param
@@ -508,18 +508,10 @@ class HandSim(Node):
             pb = b.point if b.in_contact else tips[1].tolist()
         fa = a.force if a.in_contact else (0.0, 0.0, 0.0)
         fb = b.force if b.in_contact else (0.0, 0.0, 0.0)
-        ex, ey, ez = pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]
-        n = math.sqrt(ex * ex + ey * ey + ez * ez)
-        if n < 1e-9:
-            ex += 1e-6
-            n = math.sqrt(ex * ex + ey * ey + ez * ez)
-        ex, ey, ez = ex / n, ey / n, ez / n
-        # forces on the object are the proxies' negatives
-        s1 = -(fa[0] * ex + fa[1] * ey + fa[2] * ez)
-        s2 = fb[0] * ex + fb[1] * ey + fb[2] * ez
-        sign = 1.0 if (s1 > 0 and s2 > 0) else -1.0 if (s1 < 0 and s2 < 0) else 0.0
-        f_ext = (float(-fa[0] - fb[0]), float(-fa[1] - fb[1]), float(-fa[2] - fb[2]))
-        return sign * min(abs(s1), abs(s2)), (ex, ey, ez), f_ext
+        # the proxies hold the forces on the fingertips; the object gets their negatives
+        f1, f2 = (-fa[0], -fa[1], -fa[2]), (-fb[0], -fb[1], -fb[2])
+        sigma, e12 = virtual_linkage_floats(pa, pb, f1, f2)
+        return sigma, e12, (float(f1[0] + f2[0]), float(f1[1] + f2[1]), float(f1[2] + f2[2]))
 
     def _tension_fast(self, stamp, frame):
         """Return the GraspTension of :meth:`_tension_msg`, from the proxies on floats.

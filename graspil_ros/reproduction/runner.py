@@ -22,11 +22,11 @@ and so do the figures).
 """
 
 from dataclasses import dataclass, field
-import math
 import time
 
 import numpy as np
 
+from graspil_ros.grasp import virtual_linkage_floats
 from graspil_ros.hand.layout import FINGERS, GRASP_FINGERS
 from graspil_ros.reproduction.controller import GraspController, HandState
 from graspil_ros.reproduction.metrics import evaluate, MetricParams
@@ -95,22 +95,12 @@ class Reproduction:
 
 
 def two_contact_tension(p1, p2, f1, f2):
-    """Section IV's two-contact virtual linkage on floats (as World.tension, thumb-index).
+    """Section IV's two-contact linkage as the controller wants it (thumb-index).
 
-    ``p1``, ``p2``: contact points; ``f1``, ``f2``: forces on the object (3-sequences).
-    Return ``(internal_forces (2, 3), sigma, e12 (3,))``; coincident points are separated
-    by 1 um along x first, as :meth:`World.tension` does.
+    ``f1``, ``f2``: forces on the object. Return ``(internal_forces (2, 3), sigma,
+    e12 (3,))`` of :func:`~graspil_ros.grasp.virtual_linkage_floats`.
     """
-    ex, ey, ez = p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]
-    n = math.sqrt(ex * ex + ey * ey + ez * ez)
-    if n < 1e-9:
-        ex += 1e-6
-        n = math.sqrt(ex * ex + ey * ey + ez * ez)
-    ex, ey, ez = ex / n, ey / n, ez / n
-    a = f1[0] * ex + f1[1] * ey + f1[2] * ez
-    b = -(f2[0] * ex + f2[1] * ey + f2[2] * ez)
-    sign = 1.0 if (a > 0 and b > 0) else -1.0 if (a < 0 and b < 0) else 0.0
-    s = sign * min(abs(a), abs(b))
+    s, (ex, ey, ez) = virtual_linkage_floats(p1, p2, f1, f2)
     return (np.array(((s * ex, s * ey, s * ez), (-s * ex, -s * ey, -s * ez))), s,
             np.array((ex, ey, ez)))
 

@@ -34,7 +34,7 @@ import tempfile
 import numpy as np
 import pybullet as pb
 
-from graspil_ros.grasp import decompose, virtual_linkage
+from graspil_ros.grasp import decompose, virtual_linkage, virtual_linkage_floats
 from graspil_ros.hand import kinematics
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.hand.urdf import fingers_urdf
@@ -693,13 +693,7 @@ class World:
         """
         if self._fk_at[f] == self.steps:
             return self._fk_val[f]
-        bi = self._finger_bi[f]
-        if self._asleep[bi]:
-            q, qd = self._frozen[bi], self._zeros[bi]
-        elif self._state_at[bi] == self.steps:
-            q, qd = self._state_q[bi], self._state_qd[bi]
-        else:
-            q, qd = self._body_state(bi)
+        q, qd = self._body_state(self._finger_bi[f])
         base = self._bases[f]
         if base is None:
             base = self._bases[f] = self._chains[f].base(self._palm_state[0], self._palm_cols)
@@ -727,16 +721,10 @@ class World:
         self._masters_step = self.steps
         qa, qda = [], []
         steps = self.steps
-        asleep, state_at = self._asleep, self._state_at
         for bi, get in enumerate(self._master_get):
-            if asleep[bi]:
-                qa += get(self._frozen[bi])
-                qda += get(self._zeros[bi])
-                continue
-            if state_at[bi] != steps:
-                self._body_state(bi)
-            qa += get(self._state_q[bi])
-            qda += get(self._state_qd[bi])
+            q, qd = self._body_state(bi)
+            qa += get(q)
+            qda += get(qd)
         self._qa, self._qda = qa, qda
         top = max(max(qda), -min(qda))
         if not top <= self.params.max_joint_speed:
@@ -873,19 +861,9 @@ class World:
         a, b = self.proxies[0], self.proxies[1]
         if not (a.in_contact and b.in_contact):
             return 0.0
-        pa, pb_ = a.point, b.point
-        ex, ey, ez = pb_[0] - pa[0], pb_[1] - pa[1], pb_[2] - pa[2]
-        n = math.sqrt(ex * ex + ey * ey + ez * ez)
-        if n < 1e-12:
-            return 0.0
         fa, fb = a.force, b.force      # forces on the fingertips: the object gets -f
-        s1 = -(fa[0] * ex + fa[1] * ey + fa[2] * ez) / n
-        s2 = (fb[0] * ex + fb[1] * ey + fb[2] * ez) / n
-        if s1 > 0 and s2 > 0:
-            return min(s1, s2)
-        if s1 < 0 and s2 < 0:
-            return -min(-s1, -s2)
-        return 0.0
+        return virtual_linkage_floats(a.point, b.point, (-fa[0], -fa[1], -fa[2]),
+                                      (-fb[0], -fb[1], -fb[2]))[0]
 
     def object_pose(self):
         """Sphere position (3,) and quaternion (x, y, z, w)."""
