@@ -1,27 +1,40 @@
-"""Per-step finger kinematics in plain Python floats: joint frames, fingertip, J^T.
+"""Per-step finger kinematics, compiled: joint frames, fingertip, velocity, J^T columns.
 
 The simulator needs, every 1 ms step and for every finger near the sphere, the fingertip
 point, its velocity and the Jacobian columns (for the rendered force and the controllers'
 ``J^T f``). Asking PyBullet for the link frames costs a request of a fixed ~9 us per finger
 (it copies the body's whole state); computing them from the joint angles the simulator
-reads anyway is cheaper, and numpy's per-call overhead on 3-vectors would cost more than
-the arithmetic (platform notes). So this is the kinematics of
-:meth:`graspil_ros.hand.kinematics.HandKinematics.fingertips` written out on tuples: the
-URDF's frames (joint 0 at ``xyz``/``rpy`` in the palm frame, joint k at ``(segment_{k-1},
-0, 0)`` of link k-1, the fingertip at ``(segment_3, 0, 0)`` of the distal link). Rotation
-matrices are kept as three column tuples (the link frame's x, y, z axes in the world);
+reads anyway is cheaper. :func:`chain_fk` is the kinematics of
+:meth:`graspil_ros.hand.kinematics.HandKinematics.fingertips` written out on scalars and
+compiled by numba (interpreted, it cost ~10 us per finger and step; compiled, well under
+1 us): the URDF's frames (joint 0 at ``xyz``/``rpy`` in the palm frame, joint k at
+``(segment_{k-1}, 0, 0)`` of link k-1, the fingertip at ``(segment_3, 0, 0)`` of the distal
+link). Rotations are three column 3-tuples (the link frame's x, y, z axes in the world);
 joints about +-x, +-y or +-z of their frame (every joint of the configured hand) take a
 short path, any other unit axis the Rodrigues formula.
+
+A finger is described by a float array ``spec`` (:attr:`FingerChain.spec`, shape (8, 6)):
+rows 0-3 one joint each ``(principal axis index or -1, sign, axis x, y, z, segment)``,
+row 4 ``(xyz of joint 0, n_head, tail_axis, tail_sign)``, rows 5-7 the columns of joint 0's
+``rpy`` rotation. :func:`chain_fk` writes a row of ``FK_WIDTH`` floats: the tip
+(``FK_TIP``), its velocity (``FK_VEL``), the 4 Jacobian columns (``FK_COLS``) and the 4
+joint origins (``FK_ORIGINS``). The palm is a row of ``PALM_WIDTH`` floats
+(:func:`palm_row`).
 """
 
 import math
 
+from numba import njit
+import numpy as np
+
 from graspil_ros.hand.kinematics import rpy_matrix
 
-
-def _columns(matrix):
-    """Column tuples (X, Y, Z) of a 3 x 3 array-like."""
-    return tuple(tuple(float(matrix[r][c]) for r in range(3)) for c in range(3))
+FK_WIDTH = 30
+FK_TIP, FK_VEL, FK_COLS, FK_ORIGINS = 0, 3, 6, 18
+#: the palm state row: position, the columns X, Y, Z of its rotation, velocity, angular
+#: velocity (world frame)
+PALM_POS, PALM_X, PALM_Y, PALM_Z, PALM_VEL, PALM_W = 0, 3, 6, 9, 12, 15
+PALM_WIDTH = 18
 
 
 def palm_columns(quaternion):
@@ -32,16 +45,8 @@ def palm_columns(quaternion):
             (2.0 * (x * z + y * w), 2.0 * (y * z - x * w), 1.0 - 2.0 * (x * x + y * y)))
 
 
-def _rotate(cols, v):
-    """``R @ v`` for R given by its columns."""
-    X, Y, Z = cols
-    a, b, c = v
-    return (X[0] * a + Y[0] * b + Z[0] * c, X[1] * a + Y[1] * b + Z[1] * c,
-            X[2] * a + Y[2] * b + Z[2] * c)
-
-
 class FingerChain:
-    """One finger's four joints; :meth:`evaluate` gives the world kinematics per step.
+    """One finger's four joints as a ``spec`` array for :func:`chain_fk`.
 
     The chain is split into a *head* (the first joints, any axes) and a *tail*: the longest
     run of last joints about one and the same principal axis (flexion: MCP, PIP, DIP about
@@ -49,29 +54,26 @@ class FingerChain:
     instead of a rotation matrix.
     """
 
-    __slots__ = ('rows', 'xyz', 'rot0', 'joints', 'n_head', 'tail_axis', 'tail_sign',
-                 'segments')
+    __slots__ = ('rows', 'joints', 'n_head', 'tail_axis', 'tail_sign', 'spec')
 
     def __init__(self, kin, finger):
         self.rows = kin.finger_joints(finger)
         first = kin.joints[self.rows[0]]
         if any(any(kin.joints[i].rpy) for i in self.rows[1:]):
             raise ValueError(f'{finger}: only the first joint of a finger may have an rpy')
-        self.xyz = tuple(float(v) for v in first.xyz)
-        self.rot0 = _columns(rpy_matrix(first.rpy))
+        spec = np.zeros((8, 6))
         self.joints = []        # (principal axis index or -1, sign, unit axis)
-        self.segments = []      # length of the link each joint moves
-        for i in self.rows:
+        for k, i in enumerate(self.rows):
             j = kin.joints[i]
             n = math.sqrt(sum(a * a for a in j.axis))
             if n < 1e-12:
                 raise ValueError(f'joint {j.name} has a zero axis')
             axis = tuple(a / n for a in j.axis)
-            nz = [k for k in range(3) if axis[k] != 0.0]
+            nz = [m for m in range(3) if axis[m] != 0.0]
             principal = nz[0] if len(nz) == 1 else -1
             sign = axis[principal] if principal >= 0 else 1.0
             self.joints.append((principal, sign, axis))
-            self.segments.append(float(j.segment))
+            spec[k] = (principal, sign, *axis, float(j.segment))
         last = self.joints[-1]
         n_head = len(self.joints) - 1
         while n_head > 0 and last[0] >= 0 and self.joints[n_head - 1][:2] == last[:2]:
@@ -80,12 +82,17 @@ class FingerChain:
             n_head = len(self.joints)
         self.n_head = n_head
         self.tail_axis, self.tail_sign = (last[0], last[1]) if n_head < 4 else (-1, 1.0)
+        spec[4] = (*(float(v) for v in first.xyz), n_head, self.tail_axis, self.tail_sign)
+        spec[5:8, :3] = np.asarray(rpy_matrix(first.rpy), float).T    # its columns
+        self.spec = spec
 
     def base(self, palm_position, palm_cols):
         """World position and columns of the finger's base frame (joint 0, before q)."""
-        o = _rotate(palm_cols, self.xyz)
+        s = self.spec.tolist()
+        X, Y, Z = (tuple(float(v) for v in col) for col in palm_cols)
+        o = _rot(X, Y, Z, *s[4][:3])
         p = palm_position
-        cols = tuple(_rotate(palm_cols, c) for c in self.rot0)
+        cols = tuple(_rot(X, Y, Z, *s[r][:3]) for r in (5, 6, 7))
         return (p[0] + o[0], p[1] + o[1], p[2] + o[2]), cols
 
     def evaluate(self, q, qd, base):
@@ -96,72 +103,23 @@ class FingerChain:
         the velocity is the finger's own (relative to a still palm). 3-tuples.
         """
         (ox, oy, oz), (X, Y, Z) = base
-        origins = []
-        axes = []
-        segs = self.segments
-        n_head = self.n_head
-        joints = self.joints
-        for k in range(n_head):
-            i, sign, axis = joints[k]
-            origins.append((ox, oy, oz))
-            angle = q[k]
-            if i >= 0:
-                axes.append((sign * X[0], sign * X[1], sign * X[2]) if i == 0 else
-                            (sign * Y[0], sign * Y[1], sign * Y[2]) if i == 1 else
-                            (sign * Z[0], sign * Z[1], sign * Z[2]))
-                if angle:
-                    t = sign * angle
-                    c, s = math.cos(t), math.sin(t)
-                    if i == 0:
-                        Y, Z = ((c * Y[0] + s * Z[0], c * Y[1] + s * Z[1], c * Y[2] + s * Z[2]),
-                                (c * Z[0] - s * Y[0], c * Z[1] - s * Y[1], c * Z[2] - s * Y[2]))
-                    elif i == 1:
-                        X, Z = ((c * X[0] - s * Z[0], c * X[1] - s * Z[1], c * X[2] - s * Z[2]),
-                                (s * X[0] + c * Z[0], s * X[1] + c * Z[1], s * X[2] + c * Z[2]))
-                    else:
-                        X, Y = ((c * X[0] + s * Y[0], c * X[1] + s * Y[1], c * X[2] + s * Y[2]),
-                                (c * Y[0] - s * X[0], c * Y[1] - s * X[1], c * Y[2] - s * X[2]))
-            else:
-                a = _rotate((X, Y, Z), axis)
-                axes.append(a)
-                if angle:
-                    X, Y, Z = (_rodrigues(a, angle, col) for col in (X, Y, Z))
-            seg = segs[k]
-            if seg:
-                ox += seg * X[0]
-                oy += seg * X[1]
-                oz += seg * X[2]
-        i = self.tail_axis
-        if n_head < 4:
-            # the tail turns the link x axis in the plane of X and U about A = sign * e_i:
-            # x(phi) = cos(phi) X + sin(phi) U with U = -Z (i = 1), Y (i = 2), 0 (i = 0)
-            sign = self.tail_sign
-            A = Y if i == 1 else Z if i == 2 else X
-            ax, ay, az = sign * A[0], sign * A[1], sign * A[2]
-            U = ((-Z[0], -Z[1], -Z[2]) if i == 1 else Y if i == 2 else (0.0, 0.0, 0.0))
-            phi = 0.0
-            for k in range(n_head, 4):
-                origins.append((ox, oy, oz))
-                axes.append((ax, ay, az))
-                phi += sign * q[k]
-                seg = segs[k]
-                c, s = math.cos(phi), math.sin(phi)
-                ox += seg * (c * X[0] + s * U[0])
-                oy += seg * (c * X[1] + s * U[1])
-                oz += seg * (c * X[2] + s * U[2])
-        cols = []
-        vx = vy = vz = 0.0
-        for (px, py, pz), (ax, ay, az), v in zip(origins, axes, qd):
-            rx, ry, rz = ox - px, oy - py, oz - pz
-            wx, wy, wz = ay * rz - az * ry, az * rx - ax * rz, ax * ry - ay * rx
-            cols.append((wx, wy, wz))
-            if v:
-                vx += v * wx
-                vy += v * wy
-                vz += v * wz
-        return (ox, oy, oz), (vx, vy, vz), cols, origins
+        out = np.empty(FK_WIDTH)
+        chain_fk_base(self.spec, ox, oy, oz, tuple(X), tuple(Y), tuple(Z),
+                      np.asarray(q, float), np.asarray(qd, float), out)
+        v = out.tolist()
+        return (tuple(v[0:3]), tuple(v[3:6]),
+                [tuple(v[FK_COLS + 3 * k:FK_COLS + 3 * k + 3]) for k in range(4)],
+                [tuple(v[FK_ORIGINS + 3 * k:FK_ORIGINS + 3 * k + 3]) for k in range(4)])
 
 
+@njit(cache=True)
+def _rot(X, Y, Z, a, b, c):
+    """``R @ (a, b, c)`` for R given by its columns X, Y, Z."""
+    return (X[0] * a + Y[0] * b + Z[0] * c, X[1] * a + Y[1] * b + Z[1] * c,
+            X[2] * a + Y[2] * b + Z[2] * c)
+
+
+@njit(cache=True)
 def _rodrigues(k, angle, v):
     """Rotate ``v`` by ``angle`` about the unit axis ``k`` (all in the world)."""
     c, s = math.cos(angle), math.sin(angle)
@@ -171,3 +129,117 @@ def _rodrigues(k, angle, v):
     return (vx * c + (ky * vz - kz * vy) * s + kx * d,
             vy * c + (kz * vx - kx * vz) * s + ky * d,
             vz * c + (kx * vy - ky * vx) * s + kz * d)
+
+
+@njit(cache=True)
+def chain_fk(spec, palm, q, qd, out):
+    """Finger kinematics in the world for the palm state row ``palm`` (``PALM_*``).
+
+    ``q``/``qd``: the finger's 4 joint angles and rates; writes the ``FK_WIDTH`` row
+    ``out``, whose velocity includes the palm's (``PALM_VEL``, ``PALM_W``; zero when still).
+    """
+    X0 = (palm[PALM_X], palm[PALM_X + 1], palm[PALM_X + 2])
+    Y0 = (palm[PALM_Y], palm[PALM_Y + 1], palm[PALM_Y + 2])
+    Z0 = (palm[PALM_Z], palm[PALM_Z + 1], palm[PALM_Z + 2])
+    o = _rot(X0, Y0, Z0, spec[4, 0], spec[4, 1], spec[4, 2])
+    X = _rot(X0, Y0, Z0, spec[5, 0], spec[5, 1], spec[5, 2])
+    Y = _rot(X0, Y0, Z0, spec[6, 0], spec[6, 1], spec[6, 2])
+    Z = _rot(X0, Y0, Z0, spec[7, 0], spec[7, 1], spec[7, 2])
+    px, py, pz = palm[PALM_POS], palm[PALM_POS + 1], palm[PALM_POS + 2]
+    chain_fk_base(spec, px + o[0], py + o[1], pz + o[2], X, Y, Z, q, qd, out)
+    # the palm's motion: v += v_palm + w_palm x (tip - palm)
+    sx, sy, sz = out[0] - px, out[1] - py, out[2] - pz
+    wx, wy, wz = palm[PALM_W], palm[PALM_W + 1], palm[PALM_W + 2]
+    out[3] += palm[PALM_VEL] + wy * sz - wz * sy
+    out[4] += palm[PALM_VEL + 1] + wz * sx - wx * sz
+    out[5] += palm[PALM_VEL + 2] + wx * sy - wy * sx
+
+
+def palm_row(position, orientation, velocity=(0.0, 0.0, 0.0), angular_velocity=(0.0, 0.0, 0.0)):
+    """Return the palm state row :func:`chain_fk` takes (``PALM_WIDTH`` floats)."""
+    return np.array([*position, *(v for col in palm_columns(orientation) for v in col),
+                     *velocity, *angular_velocity], float)
+
+
+@njit(cache=True)
+def chain_fk_base(spec, ox, oy, oz, X, Y, Z, q, qd, out):
+    """:func:`chain_fk` from the base frame (origin, columns X, Y, Z 3-tuples)."""
+    n_head = int(spec[4, 3])
+    for k in range(n_head):
+        i = int(spec[k, 0])
+        sign = spec[k, 1]
+        out[FK_ORIGINS + 3 * k] = ox
+        out[FK_ORIGINS + 3 * k + 1] = oy
+        out[FK_ORIGINS + 3 * k + 2] = oz
+        angle = q[k]
+        if i >= 0:
+            if i == 0:
+                a = (sign * X[0], sign * X[1], sign * X[2])
+            elif i == 1:
+                a = (sign * Y[0], sign * Y[1], sign * Y[2])
+            else:
+                a = (sign * Z[0], sign * Z[1], sign * Z[2])
+            if angle != 0.0:
+                t = sign * angle
+                c, s = math.cos(t), math.sin(t)
+                if i == 0:
+                    Y, Z = ((c * Y[0] + s * Z[0], c * Y[1] + s * Z[1], c * Y[2] + s * Z[2]),
+                            (c * Z[0] - s * Y[0], c * Z[1] - s * Y[1], c * Z[2] - s * Y[2]))
+                elif i == 1:
+                    X, Z = ((c * X[0] - s * Z[0], c * X[1] - s * Z[1], c * X[2] - s * Z[2]),
+                            (s * X[0] + c * Z[0], s * X[1] + c * Z[1], s * X[2] + c * Z[2]))
+                else:
+                    X, Y = ((c * X[0] + s * Y[0], c * X[1] + s * Y[1], c * X[2] + s * Y[2]),
+                            (c * Y[0] - s * X[0], c * Y[1] - s * X[1], c * Y[2] - s * X[2]))
+        else:
+            a = _rot(X, Y, Z, spec[k, 2], spec[k, 3], spec[k, 4])
+            if angle != 0.0:
+                X, Y, Z = (_rodrigues(a, angle, X), _rodrigues(a, angle, Y),
+                           _rodrigues(a, angle, Z))
+        out[FK_COLS + 3 * k] = a[0]      # the axis for now; the column below
+        out[FK_COLS + 3 * k + 1] = a[1]
+        out[FK_COLS + 3 * k + 2] = a[2]
+        seg = spec[k, 5]
+        ox += seg * X[0]
+        oy += seg * X[1]
+        oz += seg * X[2]
+    if n_head < 4:
+        # the tail turns the link x axis in the plane of X and U about A = sign * e_i:
+        # x(phi) = cos(phi) X + sin(phi) U with U = -Z (i = 1), Y (i = 2), 0 (i = 0)
+        i = int(spec[4, 4])
+        sign = spec[4, 5]
+        if i == 1:
+            A, U = Y, (-Z[0], -Z[1], -Z[2])
+        elif i == 2:
+            A, U = Z, Y
+        else:
+            A, U = X, (0.0, 0.0, 0.0)
+        phi = 0.0
+        for k in range(n_head, 4):
+            out[FK_ORIGINS + 3 * k] = ox
+            out[FK_ORIGINS + 3 * k + 1] = oy
+            out[FK_ORIGINS + 3 * k + 2] = oz
+            out[FK_COLS + 3 * k] = sign * A[0]
+            out[FK_COLS + 3 * k + 1] = sign * A[1]
+            out[FK_COLS + 3 * k + 2] = sign * A[2]
+            phi += sign * q[k]
+            seg = spec[k, 5]
+            c, s = math.cos(phi), math.sin(phi)
+            ox += seg * (c * X[0] + s * U[0])
+            oy += seg * (c * X[1] + s * U[1])
+            oz += seg * (c * X[2] + s * U[2])
+    vx = vy = vz = 0.0
+    for k in range(4):
+        j = FK_COLS + 3 * k
+        ax, ay, az = out[j], out[j + 1], out[j + 2]
+        rx = ox - out[FK_ORIGINS + 3 * k]
+        ry = oy - out[FK_ORIGINS + 3 * k + 1]
+        rz = oz - out[FK_ORIGINS + 3 * k + 2]
+        wx, wy, wz = ay * rz - az * ry, az * rx - ax * rz, ax * ry - ay * rx
+        out[j], out[j + 1], out[j + 2] = wx, wy, wz
+        v = qd[k]
+        vx += v * wx
+        vy += v * wy
+        vz += v * wz
+    out[0], out[1], out[2] = ox, oy, oz
+    out[3], out[4], out[5] = vx, vy, vz

@@ -34,13 +34,27 @@ import tempfile
 import numpy as np
 import pybullet as pb
 
-from graspil_ros.grasp import decompose, virtual_linkage, virtual_linkage_floats
+from graspil_ros.grasp import decompose, virtual_linkage
 from graspil_ros.hand import kinematics
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.hand.urdf import fingers_urdf
-from graspil_ros.sim.chain import FingerChain, palm_columns
-from graspil_ros.sim.haptics import ContactParams, ground_contact, Proxy
-from graspil_ros.sim.sphere import SphereBody
+from graspil_ros.sim.chain import FingerChain, FK_COLS, FK_ORIGINS, FK_WIDTH, palm_row, PALM_VEL
+from graspil_ros.sim.contact_step import (
+    FELL_THROUGH,
+    finger_jacobian_transpose,
+    finger_kinematics,
+    O_MU,
+    OBJ_WIDTH,
+    pair_sigma,
+    render_contacts,
+    TOO_FAST,
+)
+from graspil_ros.sim.haptics import (
+    ContactParams,
+    Proxy,
+    PROXY_WIDTH,
+)
+from graspil_ros.sim.sphere import B_VEL, SphereBody
 
 #: Palm facing the ground, fingers along world +x (180 degrees about x).
 PALM_DOWN = (1.0, 0.0, 0.0, 0.0)
@@ -159,8 +173,9 @@ class World:
         self._cid = pb.connect(pb.DIRECT)
         self._build_scene()
         self._sphere = None
+        self._px = np.zeros((len(FINGERS), PROXY_WIDTH))    # proxy state rows
+        self.proxies = [Proxy(f, self._px[i]) for i, f in enumerate(FINGERS)]
         self._make_sphere()
-        self.proxies = [Proxy(f) for f in FINGERS]
         self.reset(palm_position, palm_orientation, q_act)
 
     # -- building ---------------------------------------------------------------------
@@ -285,11 +300,9 @@ class World:
             rows = self._body_rows[self._finger_bi[f]]
             self._finger_cols.append([rows.index(i) if i in rows else -1
                                       for i in kin.finger_joints(finger)])
-        # per finger: (joint k in the finger, actuator column, ratio) of the coupling
-        self._finger_coupling = [
-            [(k, col, float(kin.coupling[4 * f + k, col])) for k in range(4)
-             for col in range(len(ACTUATORS)) if kin.coupling[4 * f + k, col] != 0.0]
-            for f in range(len(FINGERS))]
+        # per finger: its 4 rows of the joint coupling (20 x 9)
+        self._finger_coupling = np.ascontiguousarray(
+            np.asarray(kin.coupling, float).reshape(len(FINGERS), 4, len(ACTUATORS)))
         self._finger_index = {f: i for i, f in enumerate(FINGERS)}
         nb = len(self._bodies)
         self._sleep_steps = max(int(round(self.params.sleep_after / self.dt)), 1)
@@ -303,6 +316,24 @@ class World:
                                   if can]
         #: recent (step, body index, asleep) changes, oldest first (bench and tests)
         self.sleep_events = deque(maxlen=1000)
+        # the state arrays of the compiled contact step (sim/contact_step.py)
+        nf = len(FINGERS)
+        self._specs = np.stack([chain.spec for chain in self._chains])
+        self._Q, self._QD = np.zeros((nf, 4)), np.zeros((nf, 4))   # joint states per finger
+        self._fk_rows = np.zeros((nf, FK_WIDTH))          # kinematics per finger, and its step
+        self._fk_at = np.full(nf, -1, np.int64)
+        self._tip_rows = np.zeros((nf, 3))           # fingertips as last rendered, and when
+        self._tips_at = np.full(nf, -10, np.int64)
+        self._next_check = np.zeros(nf, np.int64)    # step to look at a far fingertip again
+        self._finger_bi_arr = np.array(self._finger_bi, np.int64)
+        self._finger_cols_arr = np.array(self._finger_cols, np.int64)
+        self._ext = np.zeros((nb, max(len(links) for links in self._body_links)))
+        self._touched = np.zeros(nb, np.bool_)
+        self._ground = np.zeros(3)
+        self._cp = self.contact_params.array()
+        # per body: the fingers it carries (rows of Q) and their pickers from its reads
+        self._body_fingers = [[f for f in range(nf) if self._finger_bi[f] == bi]
+                              for bi in range(nb)]
 
     def _make_sphere(self):
         """Make the sphere: a :class:`SphereBody` the world integrates, a PyBullet visual."""
@@ -316,6 +347,11 @@ class World:
         self._sphere = pb.createMultiBody(0, -1, vis, [0, 0, r], physicsClientId=c)
         self._ball = SphereBody(m, r, self.params.gravity)
         self._ball_drawn = None
+        obj = np.zeros(OBJ_WIDTH)
+        obj[:] = (r, self.kin.fingertip_radius, self.obj.friction, self.obj.stiffness,
+                  self.obj.damping, m, self._ball.inertia, self.params.gravity,
+                  self.params.max_object_speed)
+        self._obj = obj
 
     # -- episode ----------------------------------------------------------------------
     def reset(self, palm_position=None, palm_orientation=PALM_DOWN, q_act=None,
@@ -365,9 +401,8 @@ class World:
         self.steps = 0
         self.torques = [0.0] * len(ACTUATORS)
         self.saturated = 0
-        self.ground_force = (0.0, 0.0, mg)
-        self._tips = [None] * len(FINGERS)
-        self._tips_at = [-10] * len(FINGERS)   # step at which _tips[f] was rendered
+        self._ground[:] = (0.0, 0.0, mg)
+        self._tips_at[:] = -10
         self.invalidate()
         self.sleep_events.clear()
         self._read_joints()
@@ -387,16 +422,15 @@ class World:
         self._state_at = [-1] * nb          # step of each body's joint-state read
         self._state_q = [None] * nb
         self._state_qd = [None] * nb
-        self._fk_at = [-1] * len(FINGERS)   # step of each finger's kinematics
-        self._fk_val = [None] * len(FINGERS)
-        self._next_check = [0] * len(FINGERS)
+        self._fk_at[:] = -1
+        self._next_check[:] = 0
 
     def _set_palm_state(self, position, orientation, velocity):
         """Note the palm's pose and velocity (the finger bases move with it)."""
         self._palm_state = (position, orientation)
-        self._palm_cols = palm_columns(orientation)
         self._palm_vel = velocity
-        self._bases = [None] * len(FINGERS)     # finger base frames, computed when needed
+        self._palm_row = palm_row(position, orientation, *velocity)
+        self._fk_at[:] = -1
 
     def sync_bodies(self):
         """Put every finger body's PyBullet base on the palm (for rendering and reads).
@@ -467,7 +501,10 @@ class World:
         for bi in self._falling_asleep:
             states = pb.getJointStates(self._bodies[bi], self._body_links[bi],
                                        physicsClientId=self._cid)
-            self._frozen[bi] = [*map(_POS, states), 0.0]
+            q = self._frozen[bi] = [*map(_POS, states), 0.0]
+            for f in self._body_fingers[bi]:
+                self._Q[f] = self._finger_pick[f](q)
+                self._QD[f] = 0.0
             self._asleep[bi] = True
             self._sleep_orn = self._palm_state[1]
         self._falling_asleep = []
@@ -491,6 +528,7 @@ class World:
         if not math.isfinite(mu) or mu < 0:
             raise ValueError(f'friction must be >= 0, got {mu}')
         self.obj.friction = float(mu)
+        self._obj[O_MU] = self.obj.friction
 
     def set_palm_target(self, position, orientation=PALM_DOWN):
         """Move the palm's constraint target (the tracker pose); the palm follows."""
@@ -532,102 +570,50 @@ class World:
                     self.saturated += 1
                     tau = clipped
         self.torques = tau
-        ball = self._ball
-        centre, orn = ball.position, ball.orientation
-        lin, ang = ball.velocity, ball.angular_velocity
-        obj = self.obj
-        radius = obj.radius
-        p = self.contact_params
-        r_tip = self.kin.fingertip_radius
-        rho = radius + r_tip
-        fx = fy = fz = tx = ty = tz = 0.0
         steps = self.steps
-        next_check = self._next_check
-        proxies = self.proxies
-        rendered = None         # per body index: joint torques J^T f of the rendered forces
-        for f in range(5):
-            proxy = proxies[f]
-            if not proxy.in_contact and steps < next_check[f]:
-                continue
-            tip, tip_vel, cols = self._fk(f)[:3]
-            self._tips[f] = tip
-            self._tips_at[f] = steps
-            if not proxy.in_contact:
-                dx, dy, dz = tip[0] - centre[0], tip[1] - centre[1], tip[2] - centre[2]
-                gap = math.sqrt(dx * dx + dy * dy + dz * dz) - rho
-                if gap > 0.0:
-                    # far away: look again when it could have closed the gap at 2 m/s
-                    next_check[f] = steps + min(int(gap / (2.0 * self.dt)), 50)
-                    if proxy.penetration or proxy.force[0]:
-                        proxy.release(tip)
-                    proxy.proxy = tip
-                    continue
-            if proxy.update(tip, tip_vel, centre, orn, lin, ang, radius, r_tip, obj.friction,
-                            p):
-                if proxy.penetration > p.max_penetration:
-                    raise SimulationDivergedError(
-                        f'{proxy.name} fingertip {proxy.penetration * 1e3:.1f} mm deep in '
-                        'the sphere', self.time)
-                frc = proxy.force
-                f0, f1, f2 = frc
-                bi = self._finger_bi[f]
-                if self._asleep[bi]:
-                    self._wake(bi)
-                # the force on the fingertip as joint torques J^T f (a fixed-base chain)
-                if rendered is None:
-                    rendered = {}
-                ext = rendered.get(bi)
-                if ext is None:
-                    ext = rendered[bi] = [0.0] * len(self._body_links[bi])
-                for k, (wx, wy, wz) in zip(self._finger_cols[f], cols):
-                    if k >= 0:
-                        ext[k] += wx * f0 + wy * f1 + wz * f2
-                pt = proxy.point
-                rx, ry, rz = pt[0] - centre[0], pt[1] - centre[1], pt[2] - centre[2]
-                fx -= f0
-                fy -= f1
-                fz -= f2
-                tx -= ry * f2 - rz * f1
-                ty -= rz * f0 - rx * f2
-                tz -= rx * f1 - ry * f0
-            else:
-                next_check[f] = steps + 1
-        g = ground_contact(centre, lin, ang, radius, obj.stiffness, obj.damping, p)
-        if g is not None:
-            fx += g[0]
-            fy += g[1]
-            fz += g[2]
-            # the tangential ground force acts at (0, 0, -R) from the centre
-            tx += radius * g[1]
-            ty -= radius * g[0]
-            self.ground_force = g
-        else:
-            self.ground_force = (0.0, 0.0, 0.0)
+        asleep = self._asleep
+        state_at = self._state_at
+        for bi in range(len(asleep)):   # the awake fingers' joint states, now
+            if not asleep[bi] and state_at[bi] != steps:
+                self._body_state(bi)
+        ext, touched = self._ext, self._touched
+        code = render_contacts(self._specs, self._Q, self._QD, self._palm_row, self._fk_rows,
+                               self._fk_at, self._tip_rows, self._tips_at, self._next_check,
+                               self._px, self._ball.state, self._obj, self._cp, steps,
+                               self.dt, self._finger_bi_arr, self._finger_cols_arr, ext,
+                               touched, self._ground)
+        if code >= 0:
+            proxy = self.proxies[code]
+            raise SimulationDivergedError(
+                f'{proxy.name} fingertip {proxy.penetration * 1e3:.1f} mm deep in the sphere',
+                self.time)
         wt = self.params.wake_torque
         for bi, body, links, a, b, can, pos in self._torque_plan:
+            hit = touched[bi]
+            if hit and asleep[bi]:
+                self._wake(bi)
             part = tau[a:b]
             if can:     # a changed command wakes a sleeping body; an unchanged one is moot
                 for x, y in zip(part, self._calm_tau[bi]):
                     if x - y > wt or y - x > wt:
                         self._calm_tau[bi] = part
                         self._calm_since[bi] = steps
-                        if self._asleep[bi]:
+                        if asleep[bi]:
                             self._wake(bi)
                         break
                 else:
-                    if self._asleep[bi]:
+                    if asleep[bi]:
                         continue
-            ext = rendered.get(bi) if rendered else None
-            if ext is not None:
+            if hit:     # plus the rendered force's J^T f
+                forces = ext[bi, :len(self._body_links[bi])].tolist()
                 for k, v in zip(pos, part):
-                    ext[k] += v
+                    forces[k] += v
                 pb.setJointMotorControlArray(body, self._body_links[bi], pb.TORQUE_CONTROL,
-                                             forces=ext, physicsClientId=c)
+                                             forces=forces, physicsClientId=c)
             elif any(part):     # TORQUE_CONTROL lasts one step: zero needs no call
                 pb.setJointMotorControlArray(body, links, pb.TORQUE_CONTROL, forces=part,
                                              physicsClientId=c)
         pb.stepSimulation(physicsClientId=c)
-        ball.step((fx, fy, fz), (tx, ty, tz), self.dt)
         self.steps = steps = steps + 1
         self.time = steps * self.dt
         if self._falling_asleep:
@@ -649,15 +635,14 @@ class World:
                     self._turn_bodies(porn)
             elif self._palm_moving:
                 self._palm_vel = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+                self._palm_row[PALM_VEL:] = 0.0
                 self._palm_moving = False
         if steps % self.params.check_every == 0:
             self._read_masters()   # joint limits and runaway speeds, also when nobody reads
-        lin = ball.velocity
-        v2 = lin[0] * lin[0] + lin[1] * lin[1] + lin[2] * lin[2]
-        if not v2 <= self.params.max_object_speed ** 2:
-            raise SimulationDivergedError(f'sphere speed {math.sqrt(v2) if v2 == v2 else v2} m/s',
-                                          self.time)
-        if ball.position[2] < -radius:
+        if code == TOO_FAST:
+            v = self._ball.state[B_VEL:B_VEL + 3]
+            raise SimulationDivergedError(f'sphere speed {math.sqrt(v @ v)} m/s', self.time)
+        if code == FELL_THROUGH:
             raise SimulationDivergedError('the sphere fell through the ground', self.time)
 
     def _turn_bodies(self, orientation):
@@ -674,15 +659,22 @@ class World:
         self._body_pose = pose
 
     def _body_state(self, bi):
-        """Joint positions and velocities (lists) of body ``bi``'s movable joints, now."""
+        """Joint positions and velocities (lists) of body ``bi``'s movable joints, now.
+
+        Also writes its fingers' rows of ``_Q``/``_QD`` (what the compiled step reads).
+        """
         if self._asleep[bi]:
             return self._frozen[bi], self._zeros[bi]
         if self._state_at[bi] != self.steps:
             states = pb.getJointStates(self._bodies[bi], self._body_links[bi],
                                        physicsClientId=self._cid)
-            self._state_q[bi] = [*map(_POS, states), 0.0]
-            self._state_qd[bi] = [*map(_VEL, states), 0.0]
+            q = self._state_q[bi] = [*map(_POS, states), 0.0]
+            qd = self._state_qd[bi] = [*map(_VEL, states), 0.0]
             self._state_at[bi] = self.steps
+            for f in self._body_fingers[bi]:
+                pick = self._finger_pick[f]
+                self._Q[f] = pick(q)
+                self._QD[f] = pick(qd)
         return self._state_q[bi], self._state_qd[bi]
 
     def _fk(self, f):
@@ -691,24 +683,14 @@ class World:
         World frame, 3-tuples; the velocity includes the palm's motion; the 4 columns are
         ``axis_k x (tip - origin_k)`` (the held joints' too).
         """
-        if self._fk_at[f] == self.steps:
-            return self._fk_val[f]
-        q, qd = self._body_state(self._finger_bi[f])
-        base = self._bases[f]
-        if base is None:
-            base = self._bases[f] = self._chains[f].base(self._palm_state[0], self._palm_cols)
-        pick = self._finger_pick[f]
-        tip, (vx, vy, vz), cols, origins = self._chains[f].evaluate(pick(q), pick(qd), base)
-        if self._palm_moving:
-            palm_pos = self._palm_state[0]
-            (pvx, pvy, pvz), (wx, wy, wz) = self._palm_vel
-            sx, sy, sz = tip[0] - palm_pos[0], tip[1] - palm_pos[1], tip[2] - palm_pos[2]
-            vx += pvx + wy * sz - wz * sy
-            vy += pvy + wz * sx - wx * sz
-            vz += pvz + wx * sy - wy * sx
-        val = self._fk_val[f] = (tip, (vx, vy, vz), cols, origins)
-        self._fk_at[f] = self.steps
-        return val
+        if self._fk_at[f] != self.steps:
+            self._body_state(self._finger_bi[f])
+            finger_kinematics(self._specs, f, self._Q, self._QD, self._palm_row, self._fk_rows,
+                              self._fk_at, self.steps)
+        v = self._fk_rows[f].tolist()
+        return (tuple(v[0:3]), tuple(v[3:6]),
+                [tuple(v[FK_COLS + 3 * k:FK_COLS + 3 * k + 3]) for k in range(4)],
+                [tuple(v[FK_ORIGINS + 3 * k:FK_ORIGINS + 3 * k + 3]) for k in range(4)])
 
     def _read_masters(self):
         """Read the 9 actuated joints, enforce their limits and check for runaway speeds.
@@ -845,25 +827,25 @@ class World:
         The cheap form of ``world.jacobian(finger).T @ force`` for per-step controllers.
         """
         f = self._finger_index[finger]
-        cols = self._fk(f)[2]
+        if self._fk_at[f] != self.steps:
+            self._body_state(self._finger_bi[f])
+            finger_kinematics(self._specs, f, self._Q, self._QD, self._palm_row,
+                              self._fk_rows, self._fk_at, self.steps)
         fx, fy, fz = force
-        out = [0.0] * 9
-        for k, col, ratio in self._finger_coupling[f]:
-            wx, wy, wz = cols[k]
-            out[col] += ratio * (wx * fx + wy * fy + wz * fz)
-        return out
+        return finger_jacobian_transpose(self._fk_rows, f, self._finger_coupling, float(fx),
+                                         float(fy), float(fz)).tolist()
 
     def sigma(self):
         """Thumb-index internal tension (N) by the two-contact virtual linkage, fast.
 
         Same value as ``tension().sigma[0]``; 0 unless both fingertips touch.
         """
-        a, b = self.proxies[0], self.proxies[1]
-        if not (a.in_contact and b.in_contact):
-            return 0.0
-        fa, fb = a.force, b.force      # forces on the fingertips: the object gets -f
-        return virtual_linkage_floats(a.point, b.point, (-fa[0], -fa[1], -fa[2]),
-                                      (-fb[0], -fb[1], -fb[2]))[0]
+        return pair_sigma(self._px, 0, 1)
+
+    @property
+    def ground_force(self):
+        """The ground's force (3-tuple, N) on the sphere in the last step."""
+        return tuple(self._ground.tolist())
 
     def object_pose(self):
         """Sphere position (3,) and quaternion (x, y, z, w)."""
@@ -893,7 +875,7 @@ class World:
         # fingertips rendered in the last step are current (they ran before the step, so
         # they match the proxies); the others are read fresh
         last = self.steps - 1
-        tips = [np.array(self._tips[f]) if self._tips_at[f] == last
+        tips = [self._tip_rows[f].copy() if self._tips_at[f] == last
                 else np.array(self._fk(f)[0]) for f in range(len(FINGERS))]
         for proxy, tip in zip(self.proxies, tips):
             on = proxy.in_contact

@@ -1,0 +1,169 @@
+"""One step of the world's contact rendering, compiled: every fingertip, the ground, the sphere.
+
+:func:`render_contacts` is the part of :meth:`graspil_ros.sim.world.World.step` between
+reading the finger joints and handing torques to PyBullet, run as one numba call on the
+world's state arrays (a 1 kHz loop of a few hundred float operations, where interpreted
+Python cost ~5x the PyBullet calls around it):
+
+1. for each fingertip that touches the sphere, or may have reached it since it was last
+   looked at, the finger's kinematics (:func:`graspil_ros.sim.chain.chain_fk`, cached per
+   step in ``fk``/``fk_at`` for the controllers' Jacobians) and its god-object proxy
+   (:func:`graspil_ros.sim.haptics.render_proxy`); a fingertip farther than it can travel
+   at 2 m/s is looked at again only when it could have closed the gap;
+2. the rendered force on a touching fingertip as joint torques ``J^T f`` of its body (exact
+   for a fixed-base chain), and its reaction with its moment on the sphere;
+3. the sphere-ground spring-damper (:func:`graspil_ros.sim.haptics.ground_force`);
+4. the sphere's integration (:func:`graspil_ros.sim.sphere.sphere_step`).
+
+:func:`finger_jacobian_transpose` and :func:`pair_sigma` are the per-step reads the
+controllers make of the same arrays (``J^T f`` of one fingertip; the thumb-index tension).
+
+The arrays and their layouts are the world's (``World._build_scene``); ``obj`` is
+``O_*``-indexed.
+"""
+
+import math
+
+from numba import njit
+import numpy as np
+
+from graspil_ros.grasp import virtual_linkage_floats
+from graspil_ros.sim.chain import chain_fk, FK_COLS
+from graspil_ros.sim.haptics import (
+    ground_force,
+    MAX_PENETRATION,
+    P_FORCE,
+    P_IN_CONTACT,
+    P_PENETRATION,
+    P_POINT,
+    P_PROXY,
+    release,
+    render_proxy,
+)
+from graspil_ros.sim.sphere import B_POS, B_VEL, sphere_step
+
+_virtual_linkage = njit(cache=True)(virtual_linkage_floats)
+
+# the object row: sphere and fingertip constants
+O_RADIUS, O_R_TIP, O_MU, O_C_S, O_D_S, O_MASS, O_INERTIA, O_GRAVITY, O_MAX_SPEED = range(9)
+OBJ_WIDTH = 9
+#: render_contacts' codes besides a finger index (a fingertip too deep in the sphere)
+OK, TOO_FAST, FELL_THROUGH = -1, -2, -3
+
+
+@njit(cache=True)
+def finger_kinematics(specs, f, Q, QD, palm, fk, fk_at, steps):
+    """Finger ``f``'s kinematics row ``fk[f]`` at step ``steps`` (computed once per step)."""
+    if fk_at[f] != steps:
+        chain_fk(specs[f], palm, Q[f], QD[f], fk[f])
+        fk_at[f] = steps
+
+
+@njit(cache=True)
+def render_contacts(specs, Q, QD, palm, fk, fk_at, tips, tips_at, next_check, proxies, ball,
+                    obj, cp, steps, dt, finger_body, finger_cols, ext, touched, ground):
+    """Render every contact of one step and integrate the sphere; return a code.
+
+    ``Q``/``QD`` (5, 4): current joint states per finger; ``ext`` (bodies, links): written
+    with each touched body's ``J^T f`` joint torques, ``touched`` (bodies,) which bodies
+    got any; ``ground`` (3,): the ground's force on the sphere. The code is ``OK``, a
+    finger index (its fingertip is deeper than ``max_penetration``; nothing integrated),
+    ``TOO_FAST`` or ``FELL_THROUGH`` (the sphere after the integration).
+    """
+    radius, r_tip, mu = obj[O_RADIUS], obj[O_R_TIP], obj[O_MU]
+    rho = radius + r_tip
+    cx, cy, cz = ball[B_POS], ball[B_POS + 1], ball[B_POS + 2]
+    ext[:] = 0.0
+    touched[:] = False
+    fx = fy = fz = tx = ty = tz = 0.0
+    for f in range(len(proxies)):
+        s = proxies[f]
+        in_contact = s[P_IN_CONTACT] != 0.0
+        if not in_contact and steps < next_check[f]:
+            continue
+        finger_kinematics(specs, f, Q, QD, palm, fk, fk_at, steps)
+        k = fk[f]
+        px, py, pz = k[0], k[1], k[2]
+        tips[f, 0], tips[f, 1], tips[f, 2] = px, py, pz
+        tips_at[f] = steps
+        if not in_contact:
+            dx, dy, dz = px - cx, py - cy, pz - cz
+            gap = math.sqrt(dx * dx + dy * dy + dz * dz) - rho
+            if gap > 0.0:
+                # far away: look again when it could have closed the gap at 2 m/s
+                next_check[f] = steps + min(int(gap / (2.0 * dt)), 50)
+                if s[P_PENETRATION] != 0.0 or s[P_FORCE] != 0.0:
+                    release(s, px, py, pz)
+                s[P_PROXY], s[P_PROXY + 1], s[P_PROXY + 2] = px, py, pz
+                continue
+        if render_proxy(s, px, py, pz, k[3], k[4], k[5], ball, radius, r_tip, mu, cp):
+            if s[P_PENETRATION] > cp[MAX_PENETRATION]:
+                return f
+            f0, f1, f2 = s[P_FORCE], s[P_FORCE + 1], s[P_FORCE + 2]
+            bi = finger_body[f]
+            touched[bi] = True
+            # the force on the fingertip as joint torques J^T f (a fixed-base chain)
+            for j in range(4):
+                col = finger_cols[f, j]
+                if col >= 0:
+                    c = FK_COLS + 3 * j
+                    ext[bi, col] += k[c] * f0 + k[c + 1] * f1 + k[c + 2] * f2
+            rx, ry, rz = s[P_POINT] - cx, s[P_POINT + 1] - cy, s[P_POINT + 2] - cz
+            fx -= f0
+            fy -= f1
+            fz -= f2
+            tx -= ry * f2 - rz * f1
+            ty -= rz * f0 - rx * f2
+            tz -= rx * f1 - ry * f0
+        else:
+            next_check[f] = steps + 1
+    gx, gy, gz, touching = ground_force(ball, radius, obj[O_C_S], obj[O_D_S], cp)
+    ground[0], ground[1], ground[2] = gx, gy, gz
+    if touching:
+        fx += gx
+        fy += gy
+        fz += gz
+        # the tangential ground force acts at (0, 0, -R) from the centre
+        tx += radius * gy
+        ty -= radius * gx
+    sphere_step(ball, fx, fy, fz, tx, ty, tz, dt, obj[O_MASS], obj[O_INERTIA], obj[O_GRAVITY])
+    vx, vy, vz = ball[B_VEL], ball[B_VEL + 1], ball[B_VEL + 2]
+    if not vx * vx + vy * vy + vz * vz <= obj[O_MAX_SPEED] ** 2:
+        return TOO_FAST
+    if ball[B_POS + 2] < -radius:
+        return FELL_THROUGH
+    return OK
+
+
+@njit(cache=True)
+def finger_jacobian_transpose(fk, f, coupling, fx, fy, fz):
+    """Actuator torques (9,) ``J_act^T f`` of a force at finger ``f``'s tip.
+
+    ``fk``: the kinematics rows (current for ``f``); ``coupling`` (5, 4, 9): the rows of
+    the 20 x 9 joint coupling per finger.
+    """
+    c = coupling[f]
+    out = np.zeros(c.shape[1])
+    for k in range(4):
+        j = FK_COLS + 3 * k
+        t = fk[f, j] * fx + fk[f, j + 1] * fy + fk[f, j + 2] * fz
+        for col in range(c.shape[1]):
+            r = c[k, col]
+            if r != 0.0:
+                out[col] += r * t
+    return out
+
+
+@njit(cache=True)
+def pair_sigma(proxies, a, b):
+    """Return the internal tension (N) between fingers ``a`` and ``b`` (virtual linkage).
+
+    0 unless both touch; the forces on the object are the negated fingertip forces.
+    """
+    s, t = proxies[a], proxies[b]
+    if s[P_IN_CONTACT] == 0.0 or t[P_IN_CONTACT] == 0.0:
+        return 0.0
+    return _virtual_linkage((s[P_POINT], s[P_POINT + 1], s[P_POINT + 2]),
+                            (t[P_POINT], t[P_POINT + 1], t[P_POINT + 2]),
+                            (-s[P_FORCE], -s[P_FORCE + 1], -s[P_FORCE + 2]),
+                            (-t[P_FORCE], -t[P_FORCE + 1], -t[P_FORCE + 2]))[0]
