@@ -1,7 +1,7 @@
 """Compile the simulator's numba code into its cache: ``python -m graspil_ros.sim.compile``.
 
 The per-step code of :mod:`~graspil_ros.sim.chain`, :mod:`~graspil_ros.sim.haptics`,
-:mod:`~graspil_ros.sim.sphere` and :mod:`~graspil_ros.sim.contact_step` is compiled on its
+:mod:`~graspil_ros.sim.sphere` and :mod:`~graspil_ros.sim.kernels` is compiled on its
 first call (about 5 s in all) and cached next to its source in ``__pycache__``; later
 processes load it in well under a second. ``make setup`` runs this module for the installed
 package and for the checkout, so no node, test or demo pays the first compilation.

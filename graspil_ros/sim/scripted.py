@@ -166,14 +166,10 @@ class ScriptedGrasp:
         kp, kd = self.kp, self.kd
         tau = [kp[k] * (qd_[k] - q[k]) - kd[k] * qd[k] for k in range(9)]
         if self.phase != 'close':
-            thumb, index = world.proxies[0], world.proxies[1]
-            if thumb.in_contact and index.in_contact:
-                a, b = thumb.point, index.point
-                ex, ey, ez = b[0] - a[0], b[1] - a[1], b[2] - a[2]
-                n = (ex * ex + ey * ey + ez * ez) ** 0.5
-                sigma = world.sigma()
+            sigma, (ex, ey, ez) = world.virtual_link()
+            if ex or ey or ez:      # both fingertips touch
                 self._integral += self.ki * (self.sigma_d - sigma) * world.dt
-                sc = (self.sigma_d + self._integral) / n
+                sc = self.sigma_d + self._integral
                 ta = world.jacobian_transpose('thumb', (sc * ex, sc * ey, sc * ez))
                 tb = world.jacobian_transpose('index', (-sc * ex, -sc * ey, -sc * ez))
                 tau = [tau[k] + ta[k] + tb[k] for k in range(9)]

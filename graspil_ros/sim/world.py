@@ -27,7 +27,7 @@ A step that diverges (deep penetration, runaway speed, NaN) raises
 from collections import deque
 from dataclasses import dataclass, field, replace
 import math
-from operator import gt, itemgetter, lt
+from operator import itemgetter
 import os
 import tempfile
 
@@ -39,20 +39,21 @@ from graspil_ros.hand import kinematics
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.hand.urdf import fingers_urdf
 from graspil_ros.sim.chain import FingerChain, FK_COLS, FK_ORIGINS, FK_WIDTH, palm_row, PALM_VEL
-from graspil_ros.sim.contact_step import (
+from graspil_ros.sim.haptics import (
+    ContactParams,
+    Proxy,
+    PROXY_WIDTH,
+)
+from graspil_ros.sim.kernels import (
     FELL_THROUGH,
     finger_jacobian_transpose,
     finger_kinematics,
     O_MU,
     OBJ_WIDTH,
-    pair_sigma,
+    pair_link,
+    read_masters,
     render_contacts,
     TOO_FAST,
-)
-from graspil_ros.sim.haptics import (
-    ContactParams,
-    Proxy,
-    PROXY_WIDTH,
 )
 from graspil_ros.sim.sphere import B_VEL, SphereBody
 
@@ -277,10 +278,6 @@ class World:
                  if kin.joints[i].master == JOINTS[i]]
         if order != [MASTER_JOINT[a] for a in ACTUATORS]:
             raise ValueError(f'actuated joints {order} are not in ACTUATORS order')
-        # per body: a getter of its masters' entries from its joint-state lists (a tuple)
-        self._master_get = [itemgetter(*pos) if len(pos) > 1 else
-                            (lambda values, k=pos[0]: (values[k],)) if pos else
-                            (lambda values: ()) for *_, pos in self._torque_plan]
         self._coupling = kin.coupling
         self._max_torque = kin.max_torque.tolist()
         self._min_limit = min(self._max_torque)
@@ -289,8 +286,11 @@ class World:
                              for r in self._master_rows]
         self._limit_on = [0] * len(ACTUATORS)
         self._limits_engaged = False
-        self._lower = [lo for lo, _ in self._limit_pairs]
-        self._upper = [hi for _, hi in self._limit_pairs]
+        self._lower = np.array([lo for lo, _ in self._limit_pairs], float)
+        self._upper = np.array([hi for _, hi in self._limit_pairs], float)
+        # (finger, joint) of each master in the per-finger rows Q / QD (JOINTS: 4 per finger)
+        self._master_fj = np.array([divmod(r, 4) for r in self._master_rows], np.int64)
+        self._qa_arr, self._qda_arr = np.zeros(len(ACTUATORS)), np.zeros(len(ACTUATORS))
         self._master_where = [self._links[r] for r in self._master_rows]
         # per finger: its chain, its body and where its 4 joints sit in the body's reads
         self._chains = [FingerChain(kin, f) for f in FINGERS]
@@ -316,7 +316,7 @@ class World:
                                   if can]
         #: recent (step, body index, asleep) changes, oldest first (bench and tests)
         self.sleep_events = deque(maxlen=1000)
-        # the state arrays of the compiled contact step (sim/contact_step.py)
+        # the state arrays of the compiled contact step (sim/kernels.py)
         nf = len(FINGERS)
         self._specs = np.stack([chain.spec for chain in self._chains])
         self._Q, self._QD = np.zeros((nf, 4)), np.zeros((nf, 4))   # joint states per finger
@@ -700,18 +700,20 @@ class World:
         """
         if self._masters_step == self.steps:
             return
-        self._masters_step = self.steps
-        qa, qda = [], []
-        steps = self.steps
-        for bi, get in enumerate(self._master_get):
-            q, qd = self._body_state(bi)
-            qa += get(q)
-            qda += get(qd)
-        self._qa, self._qda = qa, qda
-        top = max(max(qda), -min(qda))
-        if not top <= self.params.max_joint_speed:
-            raise SimulationDivergedError(f'joint speed {top:.1f} rad/s', self.time)
-        if self._limits_engaged or any(map(gt, qa, self._upper)) or any(map(lt, qa, self._lower)):
+        self._masters_step = steps = self.steps
+        asleep, state_at = self._asleep, self._state_at
+        for bi in range(len(asleep)):
+            if not asleep[bi] and state_at[bi] != steps:
+                self._body_state(bi)
+        top, bad, beyond = read_masters(self._Q, self._QD, self._master_fj, self._lower,
+                                        self._upper, self.params.max_joint_speed,
+                                        self._qa_arr, self._qda_arr)
+        if bad:
+            raise SimulationDivergedError(
+                f'joint speed {top if top > self.params.max_joint_speed else math.nan:.1f} '
+                'rad/s', self.time)
+        if self._limits_engaged or beyond:
+            qa = self._qa_arr.tolist()
             on = self._limit_on
             for k, (lo, hi) in enumerate(self._limit_pairs):
                 x = qa[k]
@@ -724,7 +726,7 @@ class World:
             self._limits_engaged = any(on)
         if self._sleep_candidates and steps % self.params.check_every == 0:
             s = self.params.sleep_speed
-            asleep = self._asleep
+            qda = self._qda_arr.tolist()
             for bi, a, b in self._sleep_candidates:
                 if asleep[bi]:
                     continue
@@ -787,17 +789,17 @@ class World:
     def actuator_positions(self):
         """Positions (9,) of the actuators' master joints (ACTUATORS order)."""
         self._read_masters()
-        return np.array(self._qa)
+        return self._qa_arr.copy()
 
     def actuator_velocities(self):
         """Velocities (9,) of the actuators' master joints."""
         self._read_masters()
-        return np.array(self._qda)
+        return self._qda_arr.copy()
 
     def actuator_state_lists(self):
         """Master positions and velocities as two Python lists (the cheapest read)."""
         self._read_masters()
-        return list(self._qa), list(self._qda)
+        return self._qa_arr.tolist(), self._qda_arr.tolist()
 
     def fingertip_positions(self):
         """Fingertip points (5, 3) in FINGERS order, current."""
@@ -827,20 +829,30 @@ class World:
         The cheap form of ``world.jacobian(finger).T @ force`` for per-step controllers.
         """
         f = self._finger_index[finger]
-        if self._fk_at[f] != self.steps:
-            self._body_state(self._finger_bi[f])
-            finger_kinematics(self._specs, f, self._Q, self._QD, self._palm_row,
-                              self._fk_rows, self._fk_at, self.steps)
+        bi = self._finger_bi[f]
+        if self._state_at[bi] != self.steps and not self._asleep[bi]:
+            self._body_state(bi)
         fx, fy, fz = force
-        return finger_jacobian_transpose(self._fk_rows, f, self._finger_coupling, float(fx),
-                                         float(fy), float(fz)).tolist()
+        return finger_jacobian_transpose(self._specs, f, self._Q, self._QD, self._palm_row,
+                                         self._fk_rows, self._fk_at, self.steps,
+                                         self._finger_coupling, float(fx), float(fy),
+                                         float(fz)).tolist()
 
     def sigma(self):
         """Thumb-index internal tension (N) by the two-contact virtual linkage, fast.
 
         Same value as ``tension().sigma[0]``; 0 unless both fingertips touch.
         """
-        return pair_sigma(self._px, 0, 1)
+        return pair_link(self._px, 0, 1)[0]
+
+    def virtual_link(self):
+        """Thumb-index ``(sigma, e12)``: the tension (N) and the unit vector thumb -> index.
+
+        The virtual linkage of the two contacts (``sigma`` as :meth:`sigma`); ``(0.0, (0.0,
+        0.0, 0.0))`` unless both fingertips touch.
+        """
+        sigma, ex, ey, ez = pair_link(self._px, 0, 1)
+        return sigma, (ex, ey, ez)
 
     @property
     def ground_force(self):

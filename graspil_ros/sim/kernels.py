@@ -1,9 +1,9 @@
-"""One step of the world's contact rendering, compiled: every fingertip, the ground, the sphere.
+"""The world's per-step code, compiled: the contacts of one step, and the controllers' reads.
 
 :func:`render_contacts` is the part of :meth:`graspil_ros.sim.world.World.step` between
 reading the finger joints and handing torques to PyBullet, run as one numba call on the
 world's state arrays (a 1 kHz loop of a few hundred float operations, where interpreted
-Python cost ~5x the PyBullet calls around it):
+Python cost ~2x the PyBullet calls around it):
 
 1. for each fingertip that touches the sphere, or may have reached it since it was last
    looked at, the finger's kinematics (:func:`graspil_ros.sim.chain.chain_fk`, cached per
@@ -15,10 +15,10 @@ Python cost ~5x the PyBullet calls around it):
 3. the sphere-ground spring-damper (:func:`graspil_ros.sim.haptics.ground_force`);
 4. the sphere's integration (:func:`graspil_ros.sim.sphere.sphere_step`).
 
-:func:`finger_jacobian_transpose` and :func:`pair_sigma` are the per-step reads the
-controllers make of the same arrays (``J^T f`` of one fingertip; the thumb-index tension).
-
-The arrays and their layouts are the world's (``World._build_scene``); ``obj`` is
+The reads a controller makes every step work on the same arrays: :func:`read_masters` (the
+9 actuated joints, their limits and speeds), :func:`finger_jacobian_transpose` (``J^T f``
+of one fingertip) and :func:`pair_link` (the thumb-index tension and its direction). The
+arrays and their layouts are the world's (``World._build_scene``); ``obj`` is
 ``O_*``-indexed.
 """
 
@@ -136,12 +136,13 @@ def render_contacts(specs, Q, QD, palm, fk, fk_at, tips, tips_at, next_check, pr
 
 
 @njit(cache=True)
-def finger_jacobian_transpose(fk, f, coupling, fx, fy, fz):
-    """Actuator torques (9,) ``J_act^T f`` of a force at finger ``f``'s tip.
+def finger_jacobian_transpose(specs, f, Q, QD, palm, fk, fk_at, steps, coupling, fx, fy, fz):
+    """Actuator torques (9,) ``J_act^T f`` of a force at finger ``f``'s tip, at ``steps``.
 
-    ``fk``: the kinematics rows (current for ``f``); ``coupling`` (5, 4, 9): the rows of
-    the 20 x 9 joint coupling per finger.
+    The finger's kinematics as :func:`finger_kinematics`; ``coupling`` (5, 4, 9): the rows
+    of the 20 x 9 joint coupling per finger.
     """
+    finger_kinematics(specs, f, Q, QD, palm, fk, fk_at, steps)
     c = coupling[f]
     out = np.zeros(c.shape[1])
     for k in range(4):
@@ -155,15 +156,41 @@ def finger_jacobian_transpose(fk, f, coupling, fx, fy, fz):
 
 
 @njit(cache=True)
-def pair_sigma(proxies, a, b):
-    """Return the internal tension (N) between fingers ``a`` and ``b`` (virtual linkage).
+def pair_link(proxies, a, b):
+    """Return the virtual link of fingers ``a`` and ``b``: ``(sigma, ex, ey, ez)``.
 
-    0 unless both touch; the forces on the object are the negated fingertip forces.
+    sigma (N) and the unit vector e12 from a's contact to b's by the virtual linkage (the
+    forces on the object are the negated fingertip forces); all 0 unless both touch.
     """
     s, t = proxies[a], proxies[b]
     if s[P_IN_CONTACT] == 0.0 or t[P_IN_CONTACT] == 0.0:
-        return 0.0
-    return _virtual_linkage((s[P_POINT], s[P_POINT + 1], s[P_POINT + 2]),
-                            (t[P_POINT], t[P_POINT + 1], t[P_POINT + 2]),
-                            (-s[P_FORCE], -s[P_FORCE + 1], -s[P_FORCE + 2]),
-                            (-t[P_FORCE], -t[P_FORCE + 1], -t[P_FORCE + 2]))[0]
+        return 0.0, 0.0, 0.0, 0.0
+    sigma, e = _virtual_linkage((s[P_POINT], s[P_POINT + 1], s[P_POINT + 2]),
+                                (t[P_POINT], t[P_POINT + 1], t[P_POINT + 2]),
+                                (-s[P_FORCE], -s[P_FORCE + 1], -s[P_FORCE + 2]),
+                                (-t[P_FORCE], -t[P_FORCE + 1], -t[P_FORCE + 2]))
+    return sigma, e[0], e[1], e[2]
+
+
+@njit(cache=True)
+def read_masters(Q, QD, where, lower, upper, max_speed, qa, qda):
+    """Gather the actuated (master) joints into ``qa``/``qda`` and check them.
+
+    ``where`` (9, 2): (finger, joint) of each master in ``Q``/``QD``. Return ``(top, bad,
+    beyond)``: the largest speed (rad/s), whether one is faster than ``max_speed`` or not
+    finite, and whether a position lies outside ``lower``/``upper``.
+    """
+    top = 0.0
+    bad = beyond = False
+    for k in range(where.shape[0]):
+        f, j = where[k, 0], where[k, 1]
+        x, v = Q[f, j], QD[f, j]
+        qa[k] = x
+        qda[k] = v
+        if not abs(v) <= max_speed:
+            bad = True
+        if abs(v) > top:
+            top = abs(v)
+        if x > upper[k] or x < lower[k]:
+            beyond = True
+    return top, bad, beyond
