@@ -149,9 +149,13 @@ def _plot(trace, result, path):
     a.set_xlabel('sim time (s)')
     a.legend()
     a.set_title('scripted grasp: close, squeeze, lift, hold')
-    b.bar(['full grasp', 'bare stepSimulation'], [result['rtf'], result['floor_rtf']])
+    b.bar(['full grasp', 'bare step,\nsame sleep', 'bare step,\nall awake'],
+          [result['rtf'], result['floor_rtf'], result['floor_awake_rtf']],
+          color=['C0', 'C7', 'C7'])
+    b.axhline(10.0, ls='--', c='C3', label='target rtf 10')
     b.set_ylabel('real-time factor')
-    b.set_title(f"ratio {result['ratio']:.2f}")
+    b.legend()
+    b.set_title(f"ratio {result['ratio']:.2f} (all awake: {result['ratio_awake']:.2f})")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     print(f'plot: {path}')

@@ -1,11 +1,16 @@
-"""The simulator's per-step parts in plain floats, against independent references.
+"""The simulator's compiled per-step parts, against independent references.
 
 ``sim/chain.py`` (finger kinematics) against the numpy kinematics of ``hand/kinematics.py``
 and finite differences; ``sim/sphere.py`` (the free sphere) against PyBullet integrating
-the same body under the same forces.
+the same body under the same forces; the compiled world against the same source run by the
+interpreter (``NUMBA_DISABLE_JIT=1``) in another process.
 """
 
 from dataclasses import replace
+import json
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pybullet as pb
@@ -113,3 +118,33 @@ def test_sphere_body_refuses_bad_parameters():
     ball = SphereBody(0.4, 0.04)
     with pytest.raises(ValueError, match='quaternion'):
         ball.reset((0, 0, 0), orientation=(0, 0, 0, 0))
+
+
+_GRASP_TRACE = """
+import json
+from graspil_ros.sim import ObjectParams, World
+from graspil_ros.sim.scripted import run_scripted_grasp
+world = World(ObjectParams(radius=0.04, mass=0.40, friction=1.0))
+r = run_scripted_grasp(world, sigma_d=3.2, lift_height=0.10, hold_time=0.3, every=10)
+print(json.dumps({'sigma': r.sigma.tolist(), 'z': r.object_z.tolist(), 'steps': r.steps,
+                  'q': world.joint_positions().tolist(),
+                  'tips': world.fingertip_positions().tolist(), 'held': r.held}))
+"""
+
+
+def _grasp_trace(jit):
+    env = dict(os.environ)
+    if not jit:
+        env['NUMBA_DISABLE_JIT'] = '1'
+    out = subprocess.run([sys.executable, '-c', _GRASP_TRACE], env=env, check=True,
+                         capture_output=True, text=True, timeout=300).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def test_the_compiled_world_computes_what_its_python_source_says():
+    compiled, interpreted = _grasp_trace(True), _grasp_trace(False)
+    assert compiled['held'] and interpreted['held']
+    assert compiled['steps'] == interpreted['steps']
+    for key in ('sigma', 'z', 'q', 'tips'):
+        np.testing.assert_allclose(compiled[key], interpreted[key], rtol=0, atol=1e-9,
+                                   err_msg=key)
