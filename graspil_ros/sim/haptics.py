@@ -162,6 +162,15 @@ def release(s, tx, ty, tz):
 
 
 @njit(cache=True)
+def _spring(cx, cy, cz, rho, u, tipx, tipy, tipz):
+    """Spring from the fingertip to the proxy at ``centre + rho u``: (ex, ey, ez, depth)."""
+    ex = cx + rho * u[0] - tipx
+    ey = cy + rho * u[1] - tipy
+    ez = cz + rho * u[2] - tipz
+    return ex, ey, ez, ex * u[0] + ey * u[1] + ez * u[2]
+
+
+@njit(cache=True)
 def render_proxy(s, tipx, tipy, tipz, tvx, tvy, tvz, ball, radius, r_tip, mu_s, cp):
     """Render one step of proxy row ``s``; return True while in contact.
 
@@ -187,11 +196,7 @@ def render_proxy(s, tipx, tipy, tipz, tvx, tvy, tvz, ball, radius, r_tip, mu_s, 
         s[P_SLIDING] = 0.0
     else:
         u = _quat_rotate(orn, (s[P_U_LOCAL], s[P_U_LOCAL + 1], s[P_U_LOCAL + 2]))
-    # spring from fingertip to proxy
-    ex = cx + rho * u[0] - tipx
-    ey = cy + rho * u[1] - tipy
-    ez = cz + rho * u[2] - tipz
-    dn = ex * u[0] + ey * u[1] + ez * u[2]
+    ex, ey, ez, dn = _spring(cx, cy, cz, rho, u, tipx, tipy, tipz)
     if dn <= 0.0:
         return release(s, tipx, tipy, tipz)
     tx, ty, tz = ex - dn * u[0], ey - dn * u[1], ez - dn * u[2]
@@ -209,10 +214,7 @@ def render_proxy(s, tipx, tipy, tipz, tvx, tvy, tvz, ball, radius, r_tip, mu_s, 
             gz = dz + dn * u[2] + k * tz
             g = math.sqrt(gx * gx + gy * gy + gz * gz)
             u = (gx / g, gy / g, gz / g)
-            ex = cx + rho * u[0] - tipx
-            ey = cy + rho * u[1] - tipy
-            ez = cz + rho * u[2] - tipz
-            dn = ex * u[0] + ey * u[1] + ez * u[2]
+            ex, ey, ez, dn = _spring(cx, cy, cz, rho, u, tipx, tipy, tipz)
             if dn <= 0.0:
                 return release(s, tipx, tipy, tipz)
             tx, ty, tz = ex - dn * u[0], ey - dn * u[1], ez - dn * u[2]

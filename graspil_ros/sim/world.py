@@ -307,17 +307,19 @@ class World:
         nb = len(self._bodies)
         self._sleep_steps = max(int(round(self.params.sleep_after / self.dt)), 1)
         self._asleep = [False] * nb
-        self._frozen = [None] * nb          # per sleeping body: its joint positions
         # joint-state lists carry a trailing 0.0: index -1 reads a held joint as 0
-        self._zeros = [[0.0] * (len(links) + 1) for links in self._body_links]
         self._finger_pick = [itemgetter(*where) for where in self._finger_cols]
         self._falling_asleep = []           # bodies sent to sleep in this step
         self._sleep_candidates = [(bi, a, b) for bi, _, _, a, b, can, _ in self._torque_plan
                                   if can]
         #: recent (step, body index, asleep) changes, oldest first (bench and tests)
         self.sleep_events = deque(maxlen=1000)
-        # the state arrays of the compiled contact step (sim/kernels.py)
+        # the state arrays of the compiled contact step (sim/kernels.py); Q / QD hold the
+        # joints per finger, so flattened they are in JOINTS order
         nf = len(FINGERS)
+        if [kin.finger_joints(f) for f in FINGERS] != [list(range(4 * i, 4 * i + 4))
+                                                       for i in range(nf)]:
+            raise ValueError('JOINTS must list each finger as 4 joints in a row, FINGERS order')
         self._specs = np.stack([chain.spec for chain in self._chains])
         self._Q, self._QD = np.zeros((nf, 4)), np.zeros((nf, 4))   # joint states per finger
         self._fk_rows = np.zeros((nf, FK_WIDTH))          # kinematics per finger, and its step
@@ -420,8 +422,6 @@ class World:
         self._calm_tau = [(math.inf,) * (b - a) for _, _, _, a, b, _, _ in self._torque_plan]
         self._joints_step = self._masters_step = -1
         self._state_at = [-1] * nb          # step of each body's joint-state read
-        self._state_q = [None] * nb
-        self._state_qd = [None] * nb
         self._fk_at[:] = -1
         self._next_check[:] = 0
 
@@ -430,7 +430,6 @@ class World:
         self._palm_state = (position, orientation)
         self._palm_vel = velocity
         self._palm_row = palm_row(position, orientation, *velocity)
-        self._fk_at[:] = -1
 
     def sync_bodies(self):
         """Put every finger body's PyBullet base on the palm (for rendering and reads).
@@ -501,7 +500,7 @@ class World:
         for bi in self._falling_asleep:
             states = pb.getJointStates(self._bodies[bi], self._body_links[bi],
                                        physicsClientId=self._cid)
-            q = self._frozen[bi] = [*map(_POS, states), 0.0]
+            q = [*map(_POS, states), 0.0]
             for f in self._body_fingers[bi]:
                 self._Q[f] = self._finger_pick[f](q)
                 self._QD[f] = 0.0
@@ -575,7 +574,7 @@ class World:
         state_at = self._state_at
         for bi in range(len(asleep)):   # the awake fingers' joint states, now
             if not asleep[bi] and state_at[bi] != steps:
-                self._body_state(bi)
+                self._read_body(bi)
         ext, touched = self._ext, self._touched
         code = render_contacts(self._specs, self._Q, self._QD, self._palm_row, self._fk_rows,
                                self._fk_at, self._tip_rows, self._tips_at, self._next_check,
@@ -658,24 +657,23 @@ class World:
                     self._wake(bi)
         self._body_pose = pose
 
-    def _body_state(self, bi):
-        """Joint positions and velocities (lists) of body ``bi``'s movable joints, now.
+    def _read_body(self, bi):
+        """Bring body ``bi``'s fingers' rows of ``_Q``/``_QD`` to now (one read per step).
 
-        Also writes its fingers' rows of ``_Q``/``_QD`` (what the compiled step reads).
+        The rows are each finger's 4 joints (JOINTS order; a held joint reads 0); a sleeping
+        body's hold its frozen positions and zero velocities.
         """
-        if self._asleep[bi]:
-            return self._frozen[bi], self._zeros[bi]
-        if self._state_at[bi] != self.steps:
-            states = pb.getJointStates(self._bodies[bi], self._body_links[bi],
-                                       physicsClientId=self._cid)
-            q = self._state_q[bi] = [*map(_POS, states), 0.0]
-            qd = self._state_qd[bi] = [*map(_VEL, states), 0.0]
-            self._state_at[bi] = self.steps
-            for f in self._body_fingers[bi]:
-                pick = self._finger_pick[f]
-                self._Q[f] = pick(q)
-                self._QD[f] = pick(qd)
-        return self._state_q[bi], self._state_qd[bi]
+        if self._state_at[bi] == self.steps or self._asleep[bi]:
+            return
+        states = pb.getJointStates(self._bodies[bi], self._body_links[bi],
+                                   physicsClientId=self._cid)
+        q = [*map(_POS, states), 0.0]     # index -1 picks a held joint's 0
+        qd = [*map(_VEL, states), 0.0]
+        self._state_at[bi] = self.steps
+        for f in self._body_fingers[bi]:
+            pick = self._finger_pick[f]
+            self._Q[f] = pick(q)
+            self._QD[f] = pick(qd)
 
     def _fk(self, f):
         """Finger ``f`` now: (tip, tip velocity, Jacobian columns, joint origins).
@@ -684,7 +682,7 @@ class World:
         ``axis_k x (tip - origin_k)`` (the held joints' too).
         """
         if self._fk_at[f] != self.steps:
-            self._body_state(self._finger_bi[f])
+            self._read_body(self._finger_bi[f])
             finger_kinematics(self._specs, f, self._Q, self._QD, self._palm_row, self._fk_rows,
                               self._fk_at, self.steps)
         v = self._fk_rows[f].tolist()
@@ -704,7 +702,7 @@ class World:
         asleep, state_at = self._asleep, self._state_at
         for bi in range(len(asleep)):
             if not asleep[bi] and state_at[bi] != steps:
-                self._body_state(bi)
+                self._read_body(bi)
         top, bad, beyond = read_masters(self._Q, self._QD, self._master_fj, self._lower,
                                         self._upper, self.params.max_joint_speed,
                                         self._qa_arr, self._qda_arr)
@@ -739,19 +737,12 @@ class World:
                     self._calm_since[bi] = self.steps
 
     def _read_joints(self):
-        """Read all 20 joint states (at most once per step); held joints read 0."""
+        """Take all 20 joint states (at most once per step) from the per-finger rows."""
         self._read_masters()
         if self._joints_step == self.steps:
             return
         self._joints_step = self.steps
-        q, qd = [0.0] * len(JOINTS), [0.0] * len(JOINTS)
-        for bi, rows in enumerate(self._body_rows):
-            qs, qds = self._body_state(bi)
-            for i, x, v in zip(rows, qs, qds):
-                q[i] = x
-                qd[i] = v
-        self._q, self._qd = q, qd
-        self._q_np = None
+        self._q_np = (self._Q.flatten(), self._QD.flatten())   # copies, in JOINTS order
 
     def _set_limit(self, k, state, err):
         """Engage (state +-1, ``err`` past the limit) or release (0) a joint-limit motor."""
@@ -774,8 +765,6 @@ class World:
     # -- state ------------------------------------------------------------------------
     def _arrays(self):
         self._read_joints()
-        if self._q_np is None:
-            self._q_np = (np.array(self._q), np.array(self._qd))
         return self._q_np
 
     def joint_positions(self):
@@ -829,9 +818,7 @@ class World:
         The cheap form of ``world.jacobian(finger).T @ force`` for per-step controllers.
         """
         f = self._finger_index[finger]
-        bi = self._finger_bi[f]
-        if self._state_at[bi] != self.steps and not self._asleep[bi]:
-            self._body_state(bi)
+        self._read_body(self._finger_bi[f])
         fx, fy, fz = force
         return finger_jacobian_transpose(self._specs, f, self._Q, self._QD, self._palm_row,
                                          self._fk_rows, self._fk_at, self.steps,
