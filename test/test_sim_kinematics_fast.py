@@ -1,6 +1,6 @@
 """The simulator's compiled per-step parts, against independent references.
 
-``sim/chain.py`` (finger kinematics) against the numpy kinematics of ``hand/kinematics.py``
+``hand/chain.py`` (finger kinematics) against the numpy kinematics of ``hand/kinematics.py``
 and finite differences; ``sim/sphere.py`` (the free sphere) against PyBullet integrating
 the same body under the same forces; the compiled world against the same source run by the
 interpreter (``NUMBA_DISABLE_JIT=1``) in another process.
@@ -17,8 +17,8 @@ import pybullet as pb
 import pytest
 
 from graspil_ros.hand import kinematics
+from graspil_ros.hand.chain import FingerChain, palm_columns
 from graspil_ros.hand.layout import FINGERS
-from graspil_ros.sim.chain import FingerChain, palm_columns
 from graspil_ros.sim.sphere import SphereBody
 
 

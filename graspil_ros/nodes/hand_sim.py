@@ -34,6 +34,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from graspil_interfaces.msg import Contact, ContactState, FingertipForceCommand, GraspTension
 from graspil_interfaces.srv import SetObject
 from graspil_ros.grasp import decompose, virtual_linkage_floats
+from graspil_ros.hand.chain import palm_columns
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.ros import cdr, qos
 from graspil_ros.ros.params import declare, Param
@@ -584,7 +585,7 @@ class HandSim(Node):
         ppos, porn = w.palm_pose()
         sx, sy, sz = w.kin.palm_size
         m = marker('palm', 0, Marker.CUBE, (0.55, 0.57, 0.62, 1.0), (sx, sy, sz))
-        R = np.array(_quat_matrix(porn))
+        R = np.array(palm_columns(porn)).T      # columns -> matrix
         m.pose = _pose(stamp, frame, ppos + R @ np.array([sx / 2, 0, 0]), porn).pose
         bones = marker('fingers', 0, Marker.LINE_LIST, (0.8, 0.8, 0.84, 1.0), (0.012, 0, 0))
         joints = marker('joints', 0, Marker.SPHERE_LIST, (0.3, 0.3, 0.35, 1.0),
@@ -643,13 +644,6 @@ class HandSim(Node):
     def close(self):
         """Disconnect PyBullet."""
         self.world.close()
-
-
-def _quat_matrix(q):
-    x, y, z, w = q
-    return [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
 
 
 def main(args=None):

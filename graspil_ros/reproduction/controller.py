@@ -17,9 +17,10 @@ target is the learned palm pose. The same object runs in-process (:mod:`.runner`
 the controller node.
 
 Cost per period: numpy where it pays (the 20-joint PD law and the 20 x 9 C^T products),
-Python floats for the two fingers' kinematic chains, the 6 components of the PI law and
-``J^T F`` (each joint's column ``z x r`` times F, never forming the 3 x 20 Jacobian), where
-numpy's per-call overhead on 3-vectors would dominate. ``C a_d`` with ``a_d`` the rest
+the compiled finger chains of :mod:`graspil_ros.hand.chain` for thumb and index (tip and
+Jacobian columns), and Python floats for the 6 components of the PI law and ``J^T F``
+(each joint's column times F, never forming the 3 x 20 Jacobian), where numpy's per-call
+overhead on 3-vectors would dominate. ``C a_d`` with ``a_d`` the rest
 posture plus the learned angles is evaluated as ``C a_rest + (C S) x`` (``S`` selects the
 learned columns of the sampled row ``x``): the same product, one call.
 """
@@ -32,8 +33,9 @@ import numpy as np
 from graspil_ros.control.actuation import saturate
 from graspil_ros.control.pd import PDController
 from graspil_ros.control.tension import TensionPI
+from graspil_ros.hand.chain import palm_row
 from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS, GRASP_FINGERS, JOINTS
-from graspil_ros.reproduction.fingers import FingerKinematics, quat_matrix
+from graspil_ros.reproduction.fingers import FingerKinematics
 
 CONTROL_MODES = ('position', 'tension', 'fingertip_forces')
 
@@ -232,12 +234,10 @@ class GraspController:
     def _force_torques(self, x, dt, state):
         """Equation (5) for thumb and index and C^T J^T F, on floats; see the module doc."""
         traj = self.trajectory
-        q = state.q.tolist() if hasattr(state.q, 'tolist') else list(state.q)
-        palm = tuple(float(v) for v in state.palm_position)
-        R = quat_matrix(state.palm_orientation)
+        palm = palm_row(state.palm_position, state.palm_orientation)
         fingers = self.fingers
-        tip0, j0 = fingers.chain(GRASP_FINGERS[0], q, palm, R)
-        tip1, j1 = fingers.chain(GRASP_FINGERS[1], q, palm, R)
+        tip0, j0, rows0 = fingers.tip_and_columns(GRASP_FINGERS[0], state.q, palm)
+        tip1, j1, rows1 = fingers.tip_and_columns(GRASP_FINGERS[1], state.q, palm)
         self.last_tips = (state, np.array((tip0, tip1)), None)
         # the actual unit vector between the contact points (the virtual link) while both
         # touch, else between the fingertips
@@ -269,9 +269,10 @@ class GraspController:
         F = self.pi.finger_forces6(f_des, f_act, touching, dt)
         uf = [0.0] * len(ACTUATORS)
         coupled = self._coupled
-        for tip, joints, force in ((tip0, j0, F[:3]), (tip1, j1, F[3:])):
-            for i, tau in fingers.jt_force(tip, joints, force):   # J^T F, joint i
-                for a, c in coupled[i]:                          # C^T
+        for cols, rows, (fx, fy, fz) in ((j0, rows0, F[:3]), (j1, rows1, F[3:])):
+            for (wx, wy, wz), i in zip(cols, rows.tolist()):
+                tau = wx * fx + wy * fy + wz * fz            # J^T F, joint i
+                for a, c in coupled[i]:                      # C^T
                     uf[a] += c * tau
         g = self.pi.ki
         acc = self.pi._integral

@@ -1,6 +1,6 @@
 """Compile the simulator's numba code into its cache: ``python -m graspil_ros.sim.compile``.
 
-The per-step code of :mod:`~graspil_ros.sim.chain`, :mod:`~graspil_ros.sim.haptics`,
+The per-step code of :mod:`~graspil_ros.hand.chain`, :mod:`~graspil_ros.sim.haptics`,
 :mod:`~graspil_ros.sim.sphere` and :mod:`~graspil_ros.sim.kernels` is compiled on its
 first call (about 5 s in all) and cached next to its source in ``__pycache__``; later
 processes load it in well under a second. ``make setup`` runs this module for the installed
@@ -13,7 +13,7 @@ import time
 
 def compile_all():
     """Call every compiled function once with the types the simulator uses."""
-    from graspil_ros.sim.chain import FingerChain, palm_columns
+    from graspil_ros.hand.chain import FingerChain, palm_columns
     from graspil_ros.sim.haptics import ContactParams, ground_contact, Proxy
     from graspil_ros.sim.sphere import SphereBody
     from graspil_ros.sim.world import ObjectParams, World

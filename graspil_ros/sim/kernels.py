@@ -6,7 +6,7 @@ world's state arrays (a 1 kHz loop of a few hundred float operations, where inte
 Python cost ~2x the PyBullet calls around it):
 
 1. for each fingertip that touches the sphere, or may have reached it since it was last
-   looked at, the finger's kinematics (:func:`graspil_ros.sim.chain.chain_fk`, cached per
+   looked at, the finger's kinematics (:func:`graspil_ros.hand.chain.chain_fk`, cached per
    step in ``fk``/``fk_at`` for the controllers' Jacobians) and its god-object proxy
    (:func:`graspil_ros.sim.haptics.render_proxy`); a fingertip farther than it can travel
    at 2 m/s is looked at again only when it could have closed the gap;
@@ -28,7 +28,7 @@ from numba import njit
 import numpy as np
 
 from graspil_ros.grasp import virtual_linkage_floats
-from graspil_ros.sim.chain import chain_fk, FK_COLS
+from graspil_ros.hand.chain import chain_fk, FK_COLS
 from graspil_ros.sim.haptics import (
     ground_force,
     MAX_PENETRATION,

@@ -36,9 +36,9 @@ import pybullet as pb
 
 from graspil_ros.grasp import decompose, virtual_linkage
 from graspil_ros.hand import kinematics
+from graspil_ros.hand.chain import FingerChain, FK_COLS, FK_ORIGINS, FK_WIDTH, palm_row, PALM_VEL
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.hand.urdf import fingers_urdf
-from graspil_ros.sim.chain import FingerChain, FK_COLS, FK_ORIGINS, FK_WIDTH, palm_row, PALM_VEL
 from graspil_ros.sim.haptics import (
     ContactParams,
     Proxy,
@@ -216,7 +216,7 @@ class World:
         if set(sleep) - set(FINGERS):
             raise ValueError(f'sleep_fingers {sleep} names unknown fingers; use {FINGERS}')
         # fingers: fixed-base multibodies (a group of fingers each); the world computes
-        # their kinematics itself (sim/chain.py) from the joint states it reads
+        # their kinematics itself (hand/chain.py) from the joint states it reads
         self._bodies = []           # body id per group
         self._finger_body = []      # body id per finger
         self._finger_links = []     # per finger: link index of each of its 4 joints
@@ -803,7 +803,7 @@ class World:
 
         (3, 9) w.r.t. the actuators (``actuated=True``, i.e. ``J_all @ coupling``) or (3, 20)
         w.r.t. all JOINTS. Column k is ``axis_k x (tip - origin_k)`` with each joint's axis
-        and origin at the current state (:mod:`graspil_ros.sim.chain`, computed once per
+        and origin at the current state (:mod:`graspil_ros.hand.chain`, computed once per
         finger and step and shared with the contact rendering); the held joints (coupling
         ratio 0) have their column too.
         """

@@ -2,9 +2,10 @@
 
 The simulator needs, every 1 ms step and for every finger near the sphere, the fingertip
 point, its velocity and the Jacobian columns (for the rendered force and the controllers'
-``J^T f``). Asking PyBullet for the link frames costs a request of a fixed ~9 us per finger
-(it copies the body's whole state); computing them from the joint angles the simulator
-reads anyway is cheaper. :func:`chain_fk` is the kinematics of
+``J^T f``), and so does the reproduction controller for thumb and index, in its own process
+(:mod:`graspil_ros.reproduction.fingers`). Asking PyBullet for the link frames costs a
+request of a fixed ~9 us per finger (it copies the body's whole state); computing them from
+the joint angles the simulator reads anyway is cheaper. :func:`chain_fk` is the kinematics of
 :meth:`graspil_ros.hand.kinematics.HandKinematics.fingertips` written out on scalars and
 compiled by numba (interpreted, it cost ~10 us per finger and step; compiled, well under
 1 us): the URDF's frames (joint 0 at ``xyz``/``rpy`` in the palm frame, joint k at
@@ -156,9 +157,17 @@ def chain_fk(spec, palm, q, qd, out):
 
 
 def palm_row(position, orientation, velocity=(0.0, 0.0, 0.0), angular_velocity=(0.0, 0.0, 0.0)):
-    """Return the palm state row :func:`chain_fk` takes (``PALM_WIDTH`` floats)."""
-    return np.array([*position, *(v for col in palm_columns(orientation) for v in col),
-                     *velocity, *angular_velocity], float)
+    """Return the palm state row :func:`chain_fk` takes (``PALM_WIDTH`` floats).
+
+    ``orientation``: a quaternion (x, y, z, w), normalised here (a zero one is refused).
+    """
+    x, y, z, w = (float(v) for v in orientation)
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    if not n > 0.0:
+        raise ValueError(f'the palm orientation must be a non-zero quaternion, got {orientation}')
+    cols = palm_columns((x / n, y / n, z / n, w / n))
+    return np.array([*position, *cols[0], *cols[1], *cols[2], *velocity, *angular_velocity],
+                    float)
 
 
 @njit(cache=True)
