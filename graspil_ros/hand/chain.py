@@ -89,12 +89,10 @@ class FingerChain:
 
     def base(self, palm_position, palm_cols):
         """World position and columns of the finger's base frame (joint 0, before q)."""
-        s = self.spec.tolist()
         X, Y, Z = (tuple(float(v) for v in col) for col in palm_cols)
-        o = _rot(X, Y, Z, *s[4][:3])
-        p = palm_position
-        cols = tuple(_rot(X, Y, Z, *s[r][:3]) for r in (5, 6, 7))
-        return (p[0] + o[0], p[1] + o[1], p[2] + o[2]), cols
+        px, py, pz = (float(v) for v in palm_position)
+        origin, X, Y, Z = base_frame(self.spec, px, py, pz, X, Y, Z)
+        return origin, (X, Y, Z)
 
     def evaluate(self, q, qd, base):
         """Return (tip, tip velocity, Jacobian columns, joint origins) in the world.
@@ -107,10 +105,15 @@ class FingerChain:
         out = np.empty(FK_WIDTH)
         chain_fk_base(self.spec, ox, oy, oz, tuple(X), tuple(Y), tuple(Z),
                       np.asarray(q, float), np.asarray(qd, float), out)
-        v = out.tolist()
-        return (tuple(v[0:3]), tuple(v[3:6]),
-                [tuple(v[FK_COLS + 3 * k:FK_COLS + 3 * k + 3]) for k in range(4)],
-                [tuple(v[FK_ORIGINS + 3 * k:FK_ORIGINS + 3 * k + 3]) for k in range(4)])
+        return fk_tuples(out)
+
+
+def fk_tuples(row):
+    """Return a ``FK_WIDTH`` row as ``(tip, velocity, [4 columns], [4 joint origins])``."""
+    v = row.tolist()
+    return (tuple(v[FK_TIP:FK_TIP + 3]), tuple(v[FK_VEL:FK_VEL + 3]),
+            [tuple(v[FK_COLS + 3 * k:FK_COLS + 3 * k + 3]) for k in range(4)],
+            [tuple(v[FK_ORIGINS + 3 * k:FK_ORIGINS + 3 * k + 3]) for k in range(4)])
 
 
 @njit(cache=True)
@@ -118,6 +121,19 @@ def _rot(X, Y, Z, a, b, c):
     """``R @ (a, b, c)`` for R given by its columns X, Y, Z."""
     return (X[0] * a + Y[0] * b + Z[0] * c, X[1] * a + Y[1] * b + Z[1] * c,
             X[2] * a + Y[2] * b + Z[2] * c)
+
+
+@njit(cache=True)
+def base_frame(spec, px, py, pz, X0, Y0, Z0):
+    """Return the finger's base frame (joint 0, before q) as ``((ox, oy, oz), X, Y, Z)``.
+
+    The palm at ``(px, py, pz)`` with columns X0, Y0, Z0; the result in the world (3-tuples).
+    """
+    o = _rot(X0, Y0, Z0, spec[4, 0], spec[4, 1], spec[4, 2])
+    return ((px + o[0], py + o[1], pz + o[2]),
+            _rot(X0, Y0, Z0, spec[5, 0], spec[5, 1], spec[5, 2]),
+            _rot(X0, Y0, Z0, spec[6, 0], spec[6, 1], spec[6, 2]),
+            _rot(X0, Y0, Z0, spec[7, 0], spec[7, 1], spec[7, 2]))
 
 
 @njit(cache=True)
@@ -139,15 +155,12 @@ def chain_fk(spec, palm, q, qd, out):
     ``q``/``qd``: the finger's 4 joint angles and rates; writes the ``FK_WIDTH`` row
     ``out``, whose velocity includes the palm's (``PALM_VEL``, ``PALM_W``; zero when still).
     """
-    X0 = (palm[PALM_X], palm[PALM_X + 1], palm[PALM_X + 2])
-    Y0 = (palm[PALM_Y], palm[PALM_Y + 1], palm[PALM_Y + 2])
-    Z0 = (palm[PALM_Z], palm[PALM_Z + 1], palm[PALM_Z + 2])
-    o = _rot(X0, Y0, Z0, spec[4, 0], spec[4, 1], spec[4, 2])
-    X = _rot(X0, Y0, Z0, spec[5, 0], spec[5, 1], spec[5, 2])
-    Y = _rot(X0, Y0, Z0, spec[6, 0], spec[6, 1], spec[6, 2])
-    Z = _rot(X0, Y0, Z0, spec[7, 0], spec[7, 1], spec[7, 2])
     px, py, pz = palm[PALM_POS], palm[PALM_POS + 1], palm[PALM_POS + 2]
-    chain_fk_base(spec, px + o[0], py + o[1], pz + o[2], X, Y, Z, q, qd, out)
+    (ox, oy, oz), X, Y, Z = base_frame(
+        spec, px, py, pz, (palm[PALM_X], palm[PALM_X + 1], palm[PALM_X + 2]),
+        (palm[PALM_Y], palm[PALM_Y + 1], palm[PALM_Y + 2]),
+        (palm[PALM_Z], palm[PALM_Z + 1], palm[PALM_Z + 2]))
+    chain_fk_base(spec, ox, oy, oz, X, Y, Z, q, qd, out)
     # the palm's motion: v += v_palm + w_palm x (tip - palm)
     sx, sy, sz = out[0] - px, out[1] - py, out[2] - pz
     wx, wy, wz = palm[PALM_W], palm[PALM_W + 1], palm[PALM_W + 2]

@@ -10,7 +10,7 @@ through the same compiled finger chains (:mod:`graspil_ros.hand.chain`). A revol
 
 import numpy as np
 
-from graspil_ros.hand.chain import chain_fk, FingerChain, FK_COLS, FK_WIDTH, palm_row
+from graspil_ros.hand.chain import chain_fk, FingerChain, fk_tuples, FK_WIDTH, palm_row
 
 
 class FingerKinematics:
@@ -37,9 +37,8 @@ class FingerKinematics:
         spec, rows = self._chains[finger]
         out = self._out
         chain_fk(spec, palm, np.asarray(q, float)[rows], self._still, out)
-        v = out.tolist()
-        return (tuple(v[0:3]), [tuple(v[FK_COLS + 3 * k:FK_COLS + 3 * k + 3]) for k in range(4)],
-                rows)
+        tip, _, cols, _ = fk_tuples(out)
+        return tip, cols, rows
 
     def tip_and_jacobian(self, finger, q, palm_position, palm_orientation):
         """Return ``(tip (3,), J (3, 20))`` of ``finger`` in the world.

@@ -70,11 +70,6 @@ def quat_rotate(q, v):
 _quat_rotate = njit(cache=True)(quat_rotate)
 
 
-def quat_rotate_inverse(q, v):
-    """Rotate ``v`` by the inverse (conjugate) of unit quaternion ``q``."""
-    return quat_rotate((-q[0], -q[1], -q[2], q[3]), v)
-
-
 def _field(offset, size=3):
     if size == 1:
         return property(lambda self: float(self.state[offset]))
@@ -138,14 +133,20 @@ class Proxy:
         radius; ``r_tip``: fingertip pad radius; ``mu_s``: static friction coefficient;
         ``p``: :class:`ContactParams`.
         """
-        ball = np.empty(BALL_WIDTH)
-        ball[B_POS:B_POS + 3] = centre
-        ball[B_ORN:B_ORN + 4] = orn
-        ball[B_VEL:B_VEL + 3] = lin_vel
-        ball[B_W:B_W + 3] = ang_vel
+        ball = _ball_row(centre, orn, lin_vel, ang_vel)
         return render_proxy(self.state, float(tip[0]), float(tip[1]), float(tip[2]),
                             float(tip_vel[0]), float(tip_vel[1]), float(tip_vel[2]), ball,
                             float(radius), float(r_tip), float(mu_s), p.array())
+
+
+def _ball_row(centre, orn, lin_vel, ang_vel):
+    """Return a sphere state row (``BALL_WIDTH``) from its four parts (Python wrappers)."""
+    ball = np.empty(BALL_WIDTH)
+    ball[B_POS:B_POS + 3] = centre
+    ball[B_ORN:B_ORN + 4] = orn
+    ball[B_VEL:B_VEL + 3] = lin_vel
+    ball[B_W:B_W + 3] = ang_vel
+    return ball
 
 
 @njit(cache=True)
@@ -253,10 +254,7 @@ def ground_contact(centre, lin_vel, ang_vel, radius, c_s, d_s, p):
     Normal: ``c_s * depth - d_s * v_z`` (never pulling). Tangential: ``-ground_damping *``
     the contact point's velocity, clamped at ``mu_ground`` times the normal force.
     """
-    ball = np.zeros(BALL_WIDTH)
-    ball[B_POS:B_POS + 3] = centre
-    ball[B_VEL:B_VEL + 3] = lin_vel
-    ball[B_W:B_W + 3] = ang_vel
+    ball = _ball_row(centre, (0.0, 0.0, 0.0, 1.0), lin_vel, ang_vel)
     fx, fy, fz, touching = ground_force(ball, float(radius), float(c_s), float(d_s), p.array())
     return (fx, fy, fz) if touching else None
 

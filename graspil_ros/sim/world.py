@@ -36,7 +36,7 @@ import pybullet as pb
 
 from graspil_ros.grasp import decompose, virtual_linkage
 from graspil_ros.hand import kinematics
-from graspil_ros.hand.chain import FingerChain, FK_COLS, FK_ORIGINS, FK_WIDTH, palm_row, PALM_VEL
+from graspil_ros.hand.chain import FingerChain, fk_tuples, FK_WIDTH, palm_row, PALM_VEL
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.hand.urdf import fingers_urdf
 from graspil_ros.sim.haptics import (
@@ -293,7 +293,6 @@ class World:
         self._qa_arr, self._qda_arr = np.zeros(len(ACTUATORS)), np.zeros(len(ACTUATORS))
         self._master_where = [self._links[r] for r in self._master_rows]
         # per finger: its chain, its body and where its 4 joints sit in the body's reads
-        self._chains = [FingerChain(kin, f) for f in FINGERS]
         self._finger_bi = [self._bodies.index(b) for b in self._finger_body]
         self._finger_cols = []      # per finger, per joint: index into the body read or -1
         for f, finger in enumerate(FINGERS):
@@ -320,7 +319,7 @@ class World:
         if [kin.finger_joints(f) for f in FINGERS] != [list(range(4 * i, 4 * i + 4))
                                                        for i in range(nf)]:
             raise ValueError('JOINTS must list each finger as 4 joints in a row, FINGERS order')
-        self._specs = np.stack([chain.spec for chain in self._chains])
+        self._specs = np.stack([FingerChain(kin, f).spec for f in FINGERS])
         self._Q, self._QD = np.zeros((nf, 4)), np.zeros((nf, 4))   # joint states per finger
         self._fk_rows = np.zeros((nf, FK_WIDTH))          # kinematics per finger, and its step
         self._fk_at = np.full(nf, -1, np.int64)
@@ -428,7 +427,6 @@ class World:
     def _set_palm_state(self, position, orientation, velocity):
         """Note the palm's pose and velocity (the finger bases move with it)."""
         self._palm_state = (position, orientation)
-        self._palm_vel = velocity
         self._palm_row = palm_row(position, orientation, *velocity)
 
     def sync_bodies(self):
@@ -570,11 +568,8 @@ class World:
                     tau = clipped
         self.torques = tau
         steps = self.steps
+        self._read_awake()
         asleep = self._asleep
-        state_at = self._state_at
-        for bi in range(len(asleep)):   # the awake fingers' joint states, now
-            if not asleep[bi] and state_at[bi] != steps:
-                self._read_body(bi)
         ext, touched = self._ext, self._touched
         code = render_contacts(self._specs, self._Q, self._QD, self._palm_row, self._fk_rows,
                                self._fk_at, self._tip_rows, self._tips_at, self._next_check,
@@ -633,7 +628,6 @@ class World:
                 if turn > 1e-9:
                     self._turn_bodies(porn)
             elif self._palm_moving:
-                self._palm_vel = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
                 self._palm_row[PALM_VEL:] = 0.0
                 self._palm_moving = False
         if steps % self.params.check_every == 0:
@@ -675,6 +669,13 @@ class World:
             self._Q[f] = pick(q)
             self._QD[f] = pick(qd)
 
+    def _read_awake(self):
+        """Bring every awake body's rows of ``_Q``/``_QD`` to now."""
+        asleep, state_at, steps = self._asleep, self._state_at, self.steps
+        for bi in range(len(asleep)):
+            if not asleep[bi] and state_at[bi] != steps:
+                self._read_body(bi)
+
     def _fk(self, f):
         """Finger ``f`` now: (tip, tip velocity, Jacobian columns, joint origins).
 
@@ -685,10 +686,7 @@ class World:
             self._read_body(self._finger_bi[f])
             finger_kinematics(self._specs, f, self._Q, self._QD, self._palm_row, self._fk_rows,
                               self._fk_at, self.steps)
-        v = self._fk_rows[f].tolist()
-        return (tuple(v[0:3]), tuple(v[3:6]),
-                [tuple(v[FK_COLS + 3 * k:FK_COLS + 3 * k + 3]) for k in range(4)],
-                [tuple(v[FK_ORIGINS + 3 * k:FK_ORIGINS + 3 * k + 3]) for k in range(4)])
+        return fk_tuples(self._fk_rows[f])
 
     def _read_masters(self):
         """Read the 9 actuated joints, enforce their limits and check for runaway speeds.
@@ -699,10 +697,8 @@ class World:
         if self._masters_step == self.steps:
             return
         self._masters_step = steps = self.steps
-        asleep, state_at = self._asleep, self._state_at
-        for bi in range(len(asleep)):
-            if not asleep[bi] and state_at[bi] != steps:
-                self._read_body(bi)
+        self._read_awake()
+        asleep = self._asleep
         top, bad, beyond = read_masters(self._Q, self._QD, self._master_fj, self._lower,
                                         self._upper, self.params.max_joint_speed,
                                         self._qa_arr, self._qda_arr)
