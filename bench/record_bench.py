@@ -9,8 +9,9 @@ sequence number (in ``header.stamp.sec``); after each run the bag is read back a
 sequence number of every topic is checked (missing, duplicated). A run is lossless when
 nothing is missing.
 
-The peer, measured in the same run on the same machine, is the same recorder with
-``batch_take:=false``: one rclpy executor callback per message, i.e. what a plain rclpy
+The peer, measured in the same run on the same machine, is the same recorder on rclpy's
+SingleThreadedExecutor (``executor:=single``, the fallback of ``ros/run.py``; ours runs on
+the EventsExecutor): one rclpy executor callback per message, as a plain rclpy
 raw-subscription recorder does. The ratio of the two lossless rates is reported.
 
     .venv/bin/python bench/record_bench.py --json bench_out/record.json \\
@@ -133,13 +134,13 @@ def run_rate(graph, pubs, hz, seconds, out_dir, tag):
             'per_topic': per_topic}
 
 
-def sweep(rates, seconds, batch_take, tag, depth, storage):
-    """Start a recorder (batch_take on or off) and run every rate; return the runs."""
+def sweep(rates, seconds, executor, tag, depth, storage):
+    """Start a recorder on ``executor`` and run every rate; return the runs."""
     runs = []
     with tempfile.TemporaryDirectory(prefix='graspil_bench_') as tmp, \
             Graph(log_dir=Path(tmp) / 'logs') as graph:
         graph.start('recorder', params={
-            'output_dir': str(Path(tmp) / 'bags'), 'batch_take': batch_take,
+            'output_dir': str(Path(tmp) / 'bags'), 'executor': executor,
             'qos_depth': depth, 'storage': storage, 'recover_on_start': False},
             wait_services=['/recorder/start'])
         qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
@@ -200,15 +201,14 @@ def main(argv=None):
     parser.add_argument('--no-peer', action='store_true', help='skip the peer measurement')
     args = parser.parse_args(argv)
     rates = sorted(float(r) for r in args.rates.split(','))
-    ours = sweep(rates, args.seconds, True, 'recorder', args.depth, args.storage)
-    peer = [] if args.no_peer else sweep(rates, args.seconds, False, 'peer', args.depth,
+    ours = sweep(rates, args.seconds, 'events', 'recorder', args.depth, args.storage)
+    peer = [] if args.no_peer else sweep(rates, args.seconds, 'single', 'peer', args.depth,
                                          args.storage)
     result = {'lossless_hz': lossless_hz(ours), 'topics': len(DEFAULT_TOPICS),
               'seconds': args.seconds, 'storage': args.storage, 'runs': ours}
     if peer:
-        result['peer'] = {'name': 'same recorder, batch_take=false (one rclpy callback '
-                                  'per message)', 'lossless_hz': lossless_hz(peer),
-                          'runs': peer}
+        result['peer'] = {'name': 'same recorder, executor=single (SingleThreadedExecutor)',
+                          'lossless_hz': lossless_hz(peer), 'runs': peer}
         result['ratio'] = (result['lossless_hz'] / result['peer']['lossless_hz']
                            if result['peer']['lossless_hz'] else None)
     target = 1000.0 * len(DEFAULT_TOPICS)

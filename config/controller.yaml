@@ -25,5 +25,4 @@ controller:
     service_timeout: 5.0        # s to wait for a simulator service
     diagnostics_period: 1.0     # s
     lockstep: false             # true (with hand_sim lockstep): one command per new state, at once
-    slice_time: 0.02            # s, lockstep: a tick answers states this long, then the executor runs
     resend_after: 0.1           # s, lockstep: unanswered (lost) command sent again

@@ -17,5 +17,4 @@ recorder:
     discovery_period: 0.5
     min_free_space: 50.0
     recover_on_start: true
-    batch_take: true
     diagnostics_period: 1.0

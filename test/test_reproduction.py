@@ -258,7 +258,9 @@ def test_grasp_actuator_columns_are_the_learned_joints():
 
 def test_hand_state_from_the_proxies_equals_the_world_contacts_and_tension(quick_skills):
     """The runner's fast reads give what World.contacts() and World.tension() report."""
-    from graspil_ros.reproduction.runner import hand_state, two_contact_tension
+    from graspil_ros.grasp import two_contact_tension
+    from graspil_ros.reproduction.runner import hand_state
+    from graspil_ros.sim.grasp_state import tension_report
 
     _, trajs = quick_skills
     traj = trajs['tension']
@@ -280,6 +282,14 @@ def test_hand_state_from_the_proxies_equals_the_world_contacts_and_tension(quick
                     assert state.e12 == pytest.approx(dec.e12[0], abs=1e-12)
                     assert state.internal_forces == pytest.approx(dec.internal_forces,
                                                                   abs=1e-12)
+                    # hand_sim's GraspTension: the same linkage
+                    rep = tension_report(world)
+                    assert rep.sigma == pytest.approx([state.sigma], abs=1e-12)
+                    assert rep.e12[0] == pytest.approx(dec.e12[0], abs=1e-12)
+                    assert rep.internal_forces == pytest.approx(dec.internal_forces,
+                                                                abs=1e-12)
+                    assert rep.external_force == pytest.approx(dec.external_force,
+                                                               abs=1e-12)
                     checked += 1
             cmd = ctl.step(world.time, world.dt, state)
             world.set_palm_target(cmd.palm_position.tolist(), cmd.palm_orientation.tolist())

@@ -5,9 +5,10 @@ from graspil_ros.grasp.linkage import (
     Decomposition,
     grasp_description_matrix,
     links_of,
+    two_contact_tension,
     virtual_linkage,
     virtual_linkage_floats,
 )
 
 __all__ = ['Decomposition', 'decompose', 'grasp_description_matrix', 'links_of',
-           'virtual_linkage', 'virtual_linkage_floats']
+           'two_contact_tension', 'virtual_linkage', 'virtual_linkage_floats']

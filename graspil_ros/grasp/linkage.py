@@ -54,13 +54,16 @@ def _unit(v, what):
 
 
 def virtual_linkage(p1, p2, f1, f2):
-    """Two-contact decomposition of section IV; return a :class:`Decomposition`."""
+    """Two-contact decomposition of section IV; return a :class:`Decomposition`.
+
+    Validates its input (finite (3,) points and forces, distinct points) and evaluates
+    :func:`virtual_linkage_floats`, the one implementation of the two-contact rule.
+    """
     P, F = _check([p1, p2], [f1, f2])
-    e = _unit(P[1] - P[0], 'virtual_linkage')
-    a, b = float(F[0] @ e), float(-(F[1] @ e))
-    mag = min(abs(a), abs(b))
-    sign = 1.0 if (a > 0 and b > 0) else -1.0 if (a < 0 and b < 0) else 0.0
-    sigma = sign * mag
+    _unit(P[1] - P[0], 'virtual_linkage')
+    sigma, e = virtual_linkage_floats(P[0].tolist(), P[1].tolist(), F[0].tolist(),
+                                      F[1].tolist())
+    e = np.array(e)
     return Decomposition(links=[(0, 1)], e12=e[None, :], sigma=np.array([sigma]),
                          external_force=F.sum(axis=0),
                          internal_forces=np.array([sigma * e, -sigma * e]))
@@ -83,6 +86,17 @@ def virtual_linkage_floats(p1, p2, f1, f2):
     b = -(f2[0] * ex + f2[1] * ey + f2[2] * ez)
     sign = 1.0 if (a > 0 and b > 0) else -1.0 if (a < 0 and b < 0) else 0.0
     return sign * min(abs(a), abs(b)), (ex, ey, ez)
+
+
+def two_contact_tension(p1, p2, f1, f2):
+    """:func:`virtual_linkage_floats` with the internal forces, as the controller takes it.
+
+    ``f1``, ``f2``: forces on the object. Return ``(internal_forces (2, 3), sigma,
+    e12 (3,))``.
+    """
+    s, (ex, ey, ez) = virtual_linkage_floats(p1, p2, f1, f2)
+    return (np.array(((s * ex, s * ey, s * ez), (-s * ex, -s * ey, -s * ez))), s,
+            np.array((ex, ey, ez)))
 
 
 def links_of(n):

@@ -59,6 +59,9 @@ def transport_config(p):
 class DeviceNodeMixin:
     """Reader thread + guard condition + diagnostics timer for an rclpy Node."""
 
+    #: rclpy's EventsExecutor cannot run guard conditions (ros/run.py)
+    EXECUTOR = 'single'
+
     def start_device(self, link, device_label, configure=None, periodic=None,
                      expect_data=True, read_timeout=0.02):
         """Start the reader thread and the diagnostics timer."""

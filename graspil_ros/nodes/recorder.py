@@ -31,7 +31,6 @@ import shutil
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.qos import (
     DurabilityPolicy,
@@ -70,7 +69,8 @@ DEFAULT_TOPICS = (
 PARAMS = [
     Param('output_dir', 'bags', 'directory that receives one bag directory per '
           'demonstration (created if missing; ~ is expanded)'),
-    Param('topics', list(DEFAULT_TOPICS), 'absolute names of the topics to record'),
+    Param('topics', list(DEFAULT_TOPICS), 'absolute names of the topics to record (set '
+          'live: new topics are subscribed at once, the next bag records the list)'),
     Param('storage', 'mcap', 'rosbag2 storage plugin', choices=tuple(STORAGES)),
     Param('compression', 'none', 'zstd: MCAP chunk compression (sqlite3: per message)',
           choices=COMPRESSIONS),
@@ -78,14 +78,13 @@ PARAMS = [
           low=0.05, high=1.0),
     Param('fsync', False, 'also fsync at every flush (survives power loss, slower)'),
     Param('qos_depth', 1000, 'history depth of the recording subscriptions', low=1,
-          high=1000000),
+          high=1000000, read_only=True),
     Param('discovery_period', 0.5, 's between looks for configured topics that have not '
           'appeared yet', low=0.05, high=10.0),
     Param('min_free_space', 50.0, 'MB that must be free in output_dir for ~/start',
           low=0.0),
-    Param('recover_on_start', True, 'recover incomplete bags in output_dir at start-up'),
-    Param('batch_take', True, 'take every waiting message of every topic in one callback '
-          '(false: one executor callback per message, as plain rclpy does)'),
+    Param('recover_on_start', True, 'recover incomplete bags in output_dir at start-up',
+          read_only=True),
     Param('diagnostics_period', 1.0, 's between /diagnostics reports', low=0.1,
           high=60.0),
 ]
@@ -126,6 +125,13 @@ def adapted_qos(offered, depth):
         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 
 
+def _check(p):
+    """Cross-field check of the recorder's parameters: an error text or None."""
+    if p.storage not in STORAGES or p.compression not in COMPRESSIONS:
+        return check_storage(p.storage, p.compression)
+    return None
+
+
 class _Topic:
     """A subscribed topic."""
 
@@ -142,7 +148,7 @@ class Recorder(Node):
 
     def __init__(self):
         super().__init__('recorder')
-        self.p = declare(self, PARAMS)
+        self.p = declare(self, PARAMS, validate=_check, apply=self._apply)
         self._topics = {}
         self._writer = None
         self._failure = None          # text of a write failure of the running bag
@@ -151,14 +157,15 @@ class Recorder(Node):
         self._request_meta = {}
         self._split_index = 1
         self._last_skipped = {}
-        self.add_on_set_parameters_callback(self._on_set_parameters)
         self.create_service(StartRecording, '~/start', self._on_start)
         self.create_service(StopRecording, '~/stop', self._on_stop)
         self.create_service(Trigger, '~/split', self._on_split)
         self._diag = self.create_publisher(DiagnosticArray, '/diagnostics', RELIABLE)
-        self.create_timer(self.p.flush_period, self._flush)
-        self.create_timer(self.p.discovery_period, self._discover)
-        self.create_timer(self.p.diagnostics_period, self._publish_diagnostics)
+        self._period_timers = {'flush_period': self.create_timer(self.p.flush_period, self._flush),
+                        'discovery_period': self.create_timer(self.p.discovery_period,
+                                                              self._discover),
+                        'diagnostics_period': self.create_timer(self.p.diagnostics_period,
+                                                                self._publish_diagnostics)}
         if self.p.recover_on_start:
             self._recover_incomplete()
         self._discover()
@@ -167,18 +174,12 @@ class Recorder(Node):
             f'({self.p.storage}, compression {self.p.compression}); call ~/start')
 
     # -- parameters -------------------------------------------------------------------
-    def _on_set_parameters(self, params):
-        for param in params:
-            if param.name == 'storage' and param.value not in STORAGES:
-                return SetParametersResult(successful=False, reason=check_storage(param.value))
-            if param.name == 'compression' and param.value not in COMPRESSIONS:
-                return SetParametersResult(
-                    successful=False, reason=check_storage('mcap', param.value))
-        for param in params:
-            if param.name in ('storage', 'compression', 'output_dir', 'min_free_space',
-                              'fsync'):
-                setattr(self.p, param.name, param.value)
-        return SetParametersResult(successful=True)
+    def _apply(self, names):
+        """Live parameters: re-time the timers; the rest is read where it is used."""
+        for name in names & set(self._period_timers):
+            self._period_timers[name].timer_period_ns = int(getattr(self.p, name) * 1e9)
+        if 'topics' in names:
+            self._discover()
 
     def _output_dir(self):
         return Path(os.path.expanduser(self.p.output_dir))
@@ -223,37 +224,22 @@ class Recorder(Node):
             self.get_logger().error(str(err))
 
     # -- messages ---------------------------------------------------------------------
-    def _on_message(self, topic, raw, info):
-        self._store(self._topics[topic], raw, info)
-        if self.p.batch_take:
-            self._drain()
+    def _on_message(self, topic, raw):
+        # the bag's receive time is taken here: rclpy's EventsExecutor (ros/run.py) cannot
+        # hand a callback the MessageInfo with the middleware's received_timestamp (a
+        # two-argument callback raises SystemError in these wheels); the difference is
+        # the executor's dispatch delay
+        self._store(self._topics[topic], raw, time.time_ns())
 
-    def _store(self, entry, raw, info):
+    def _store(self, entry, raw, stamp):
         entry.received += 1
         writer = self._writer
         if writer is None or entry.name not in writer.topics:
             return
-        stamp = info.get('received_timestamp') or time.time_ns()
         try:
             writer.write(entry.name, stamp, raw)
         except BagError as err:
             self._fail(str(err))
-
-    def _drain(self):
-        """Take every message waiting on any subscription (one executor wake, many msgs)."""
-        for _ in range(64):
-            took = 0
-            for entry in list(self._topics.values()):
-                sub = entry.sub
-                with sub.handle:
-                    while True:
-                        got = sub.handle.take_message(sub.msg_type, True)
-                        if got is None:
-                            break
-                        self._store(entry, got[0], got[1])
-                        took += 1
-            if not took:
-                return
 
     def _flush(self):
         if self._writer is None:
@@ -356,8 +342,6 @@ class Recorder(Node):
 
     def _close_writer(self):
         writer = self._writer
-        if self.p.batch_take:
-            self._drain()            # what already arrived belongs to this bag
         self._writer = None
         writer.close()
         return writer

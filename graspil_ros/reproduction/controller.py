@@ -122,42 +122,25 @@ class GraspController:
         if mode == 'fingertip_forces' and trajectory.force_columns is None:
             raise ValueError(f'per-finger force control needs force_thumb/force_index; this '
                              f'trajectory is {trajectory.mode!r}')
-        self.params = params or ControllerParams()
-        err = self.params.check()
-        if err:
-            raise ValueError(err)
         self.trajectory = trajectory
         self.kin = kin
         self.mode = mode
         self.fingers = FingerKinematics(kin)
         self.C = np.asarray(kin.coupling, float)
-        p = self.params
         grasp = np.array([ACTUATORS.index(a) for a in GRASP_ACTUATORS])
-        is_grasp_joint = np.abs(self.C[:, grasp]).sum(axis=1) > 0
-        is_grasp_joint |= np.array([j.startswith(GRASP_FINGERS) for j in JOINTS])
-        kp = np.where(is_grasp_joint, p.kp, p.kp_rest)
-        kd = np.where(is_grasp_joint, p.kd, p.kd_rest)
-        self.pd = PDController(kp, kd)
-        self.pi = TensionPI(ki=p.ki, kp=p.force_gain, integral_limit=p.integral_limit)
-        self.limits = (np.asarray(p.torque_limits, float) if p.torque_limits is not None
-                       else np.asarray(kin.max_torque, float))
         self.grasp_idx = grasp
-        self.a_rest = np.zeros(len(ACTUATORS))
-        for name, v in p.rest_posture.items():
-            self.a_rest[ACTUATORS.index(name)] = v
         self.saturated_steps = 0
         self.saturated_counts = np.zeros(len(ACTUATORS), dtype=int)
         self.last_tips = (None, None, None)
         # precomputed for step(): a_d = a_base + S x, q_d = C a_d = q_base + (C S) x
         n_act = len(ACTUATORS)
-        self._a_base = self.a_rest.copy()
-        self._a_base[grasp] = 0.0
         S = np.zeros((n_act, len(trajectory.names)))
         S[grasp, trajectory.joint_columns] = 1.0
         self._S = S
         self._CS = self.C @ S
-        self._q_base = self.C @ self._a_base
         self._CT = np.ascontiguousarray(self.C.T)
+        self.pi = None
+        self.set_params(params or ControllerParams())
         # C^T on the thumb and index joint torques: (actuator, ratio) per joint
         self._coupled = [[(a, float(c)) for a, c in enumerate(row) if c != 0]
                          for row in self.C]
@@ -166,6 +149,35 @@ class GraspController:
         self._zero3 = np.zeros(3)
         self._pos_cols = list(trajectory.palm_position_columns)
         self._orn_cols = list(trajectory.palm_orientation_columns)
+
+    def set_params(self, params):
+        """Take new gains and limits (also while running: the force integral is kept).
+
+        Raises ValueError (``params.check()``'s text) and changes nothing when they are bad.
+        """
+        err = params.check()
+        if err:
+            raise ValueError(err)
+        self.params = p = params
+        grasp = self.grasp_idx
+        is_grasp_joint = np.abs(self.C[:, grasp]).sum(axis=1) > 0
+        is_grasp_joint |= np.array([j.startswith(GRASP_FINGERS) for j in JOINTS])
+        kp = np.where(is_grasp_joint, p.kp, p.kp_rest)
+        kd = np.where(is_grasp_joint, p.kd, p.kd_rest)
+        self.pd = PDController(kp, kd)
+        if self.pi is None:
+            self.pi = TensionPI(ki=p.ki, kp=p.force_gain, integral_limit=p.integral_limit)
+        else:
+            self.pi.ki, self.pi.kp = float(p.ki), float(p.force_gain)
+            self.pi.integral_limit = p.integral_limit
+        self.limits = (np.asarray(p.torque_limits, float) if p.torque_limits is not None
+                       else np.asarray(self.kin.max_torque, float))
+        self.a_rest = np.zeros(len(ACTUATORS))
+        for name, v in p.rest_posture.items():
+            self.a_rest[ACTUATORS.index(name)] = v
+        self._a_base = self.a_rest.copy()
+        self._a_base[grasp] = 0.0
+        self._q_base = self.C @ self._a_base
 
     def reset(self):
         """Start a new reproduction: integral off, counters zero."""

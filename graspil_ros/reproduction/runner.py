@@ -26,10 +26,10 @@ import time
 
 import numpy as np
 
-from graspil_ros.grasp import virtual_linkage_floats
 from graspil_ros.hand.layout import FINGERS, GRASP_FINGERS
 from graspil_ros.reproduction.controller import GraspController, HandState
 from graspil_ros.reproduction.metrics import evaluate, MetricParams
+from graspil_ros.sim.grasp_state import thumb_index
 from graspil_ros.sim.world import ObjectParams, SimulationDiverged, World
 
 _FI = [FINGERS.index(f) for f in GRASP_FINGERS]
@@ -94,37 +94,21 @@ class Reproduction:
         return d
 
 
-def two_contact_tension(p1, p2, f1, f2):
-    """Section IV's two-contact linkage as the controller wants it (thumb-index).
-
-    ``f1``, ``f2``: forces on the object. Return ``(internal_forces (2, 3), sigma,
-    e12 (3,))`` of :func:`~graspil_ros.grasp.virtual_linkage_floats`.
-    """
-    s, (ex, ey, ez) = virtual_linkage_floats(p1, p2, f1, f2)
-    return (np.array(((s * ex, s * ey, s * ez), (-s * ex, -s * ey, -s * ez))), s,
-            np.array((ex, ey, ez)))
-
-
 def hand_state(world, controller=None):
     """Build the controller's :class:`HandState` from a World.
 
-    Thumb and index contacts are read from the World's proxies (what
-    :meth:`World.contacts` reports for them, without building all five fingers' records).
+    Thumb and index contacts and their linkage are :func:`graspil_ros.sim.grasp_state.
+    thumb_index` (what :meth:`World.contacts` reports for them, without building all five
+    fingers' records).
     """
     palm_p, palm_q = world.palm_pose()
-    a, b = world.proxies[_FI[0]], world.proxies[_FI[1]]
-    touching = (a.in_contact, b.in_contact)
-    fa = a.force if touching[0] else (0.0, 0.0, 0.0)
-    fb = b.force if touching[1] else (0.0, 0.0, 0.0)
-    fa = (-fa[0], -fa[1], -fa[2])           # the proxies hold the force on the fingertip
-    fb = (-fb[0], -fb[1], -fb[2])
-    f_int, sigma, e12 = None, 0.0, None
-    if touching[0] and touching[1]:
-        f_int, sigma, e12 = two_contact_tension(a.point, b.point, fa, fb)
+    ti = thumb_index(world)
+    both = ti.touching[0] and ti.touching[1]
     return HandState(q=world.joint_positions(), qd=world.joint_velocities(),
-                     palm_position=palm_p, palm_orientation=palm_q, touching=touching,
-                     contact_forces=np.array((fa, fb)), internal_forces=f_int, sigma=sigma,
-                     e12=e12)
+                     palm_position=palm_p, palm_orientation=palm_q, touching=ti.touching,
+                     contact_forces=np.array(ti.forces),
+                     internal_forces=ti.internal_forces if both else None,
+                     sigma=ti.sigma if both else 0.0, e12=np.array(ti.e12) if both else None)
 
 
 def reproduce(trajectory, obj, mode='tension', params=None, hold=1.5, world=None,

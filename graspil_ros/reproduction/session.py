@@ -5,7 +5,10 @@ the :class:`~.controller.GraspController` of the learned skill, an *approach* ph
 only) that moves the hand from the simulator's reset posture to the skill's start posture
 in ``approach_time``, the trajectory clock (advanced by the measured simulation time
 between ticks), the time series the metrics are computed from, the bag being written and
-the final result. :func:`resolve_model` finds and loads a model by name or path.
+the final result. :func:`resolve_model` finds and loads a model by name or path,
+:func:`check_request` and :func:`control_mode` say what is wrong with a request,
+:class:`Watchdog` decides what a period does when the state is stale, and :class:`Pacer`
+decides when the lock-step controller answers (one command per new simulator state).
 """
 
 from datetime import datetime, timezone
@@ -44,6 +47,137 @@ def resolve_model(name, directory):
     hint = f'known models in {directory}: {", ".join(known)}' if known else \
         f"no models in {directory}; call the learner's ~/learn first"
     raise FileNotFoundError(f'unknown model {name!r}; {hint}')
+
+
+def check_request(radius, mass, smoothing):
+    """Return an error text for a bad reproduction request, or ''."""
+    for name, v in (('object_radius', radius), ('object_mass', mass)):
+        if not (math.isfinite(v) and v > 0):
+            return f'{name} must be a finite number > 0, got {v}'
+    if not (math.isfinite(smoothing) and smoothing >= 0):
+        return f'smoothing must be >= 0 (0 = the model default), got {smoothing}'
+    return ''
+
+
+def control_mode(model, force_control, model_name=''):
+    """Return the control mode a model allows: ``(mode, error)``; mode None when refused.
+
+    Force control uses the learned tension (``sigma``) or, for a per-finger model, the
+    learned fingertip forces; a motion-only model takes position control only.
+    """
+    if not force_control:
+        return 'position', ''
+    names = list(model.dimension_names_)
+    if 'sigma' in names:
+        return 'tension', ''
+    if 'force_thumb' in names:
+        return 'fingertip_forces', ''
+    return None, (f'model {model_name!r} learned motion only (kinematic); call with '
+                  'force_control=false')
+
+
+def plan(request, directory):
+    """Check a Reproduce request and load its model: return ``(model, path, mode)``.
+
+    Raises ValueError / FileNotFoundError with a message saying what to change.
+    """
+    error = check_request(request.object_radius, request.object_mass, request.smoothing)
+    if error:
+        raise ValueError(error)
+    model, path = resolve_model(request.model, directory)
+    mode, error = control_mode(model, request.force_control, request.model)
+    if error:
+        raise ValueError(error)
+    return model, path, mode
+
+
+class Watchdog:
+    """What one control period does, given the age of the newest joint state.
+
+    ``timeout`` (s): an older state trips the watchdog; ``action``: ``hold`` (repeat the
+    last command) or ``zero`` (command 0 N m); ``abort_after`` (s of stale state): the
+    reproduction fails (each period counts at most ``timeout`` towards it). In lock-step
+    nothing is sent while stale (a command would make a
+    physics step; the simulator holds by itself).
+    """
+
+    ACTIONS = ('hold', 'zero')
+
+    def __init__(self, timeout, action, abort_after, lockstep=False):
+        if action not in self.ACTIONS:
+            raise ValueError(f'watchdog_action is {action!r}; use one of {list(self.ACTIONS)}')
+        self.timeout, self.action, self.abort_after = timeout, action, abort_after
+        self.lockstep = lockstep
+        self.trips = 0
+
+    def decide(self, session, age, period):
+        """Return ``(what, message)`` for this period and update ``session``'s stale time.
+
+        ``what``: ``'control'`` (state fresh), ``'hold'`` / ``'zero'`` (publish the last
+        command / zeros), ``'wait'`` (stale in lock-step: send nothing) or ``'abort'``
+        (the session is aborted with ``message``). ``message`` is non-empty when the
+        watchdog trips (log it).
+        """
+        if age <= self.timeout:
+            session.watchdog = False
+            session.stale_time = 0.0
+            return 'control', ''
+        message = ''
+        if not session.watchdog:
+            self.trips += 1
+            message = f'watchdog: joint state {age * 1e3:.0f} ms old; {self.action} the hand'
+        session.watchdog = True
+        # a period counts at most ``timeout``: after this process itself was starved (a
+        # loaded machine), the timer runs before the states waiting in its queue
+        session.stale_time += min(period or 0.0, self.timeout)
+        if session.stale_time > self.abort_after:
+            session.abort(f'the simulator state was older than {self.timeout * 1e3:.0f} ms '
+                          f'for {session.stale_time:.2f} s (is hand_sim running?)')
+            return 'abort', message
+        return ('wait' if self.lockstep else self.action), message
+
+
+class Pacer:
+    """Lock-step: answer each new simulator state once; resend a command that got lost.
+
+    A state is complete when the joint state and the tension of the same step (equal
+    stamps) have come; a joint state whose tension is ``tension_wait`` s late is taken
+    alone. A command the simulator did not answer within ``resend_after`` s is sent again
+    (a late answer would make a second step, so not sooner).
+    """
+
+    def __init__(self, resend_after, tension_wait=0.05):
+        self.resend_after = resend_after
+        self.tension_wait = tension_wait
+        self.answered = None
+        self.sent_at = None
+        self.periods = []
+
+    def reset(self):
+        """Start a reproduction."""
+        self.answered = None
+        self.sent_at = None
+        self.periods = []
+
+    def due(self, joint_stamp, tension_stamp, joint_age):
+        """Return True if the state of ``joint_stamp`` is complete and not yet answered."""
+        if joint_stamp is None or joint_stamp == self.answered:
+            return False
+        return tension_stamp == joint_stamp or joint_age > self.tension_wait
+
+    def answer(self, joint_stamp, now):
+        """Note that the state of ``joint_stamp`` is answered at ``now`` (monotonic s)."""
+        if self.answered is not None and self.sent_at is not None:
+            self.periods.append(now - self.sent_at)
+        self.answered = joint_stamp
+        self.sent_at = now
+
+    def resend_due(self, now):
+        """Return True if the last command is ``resend_after`` unanswered (then: sent)."""
+        if self.sent_at is None or now - self.sent_at <= self.resend_after:
+            return False
+        self.sent_at = now
+        return True
 
 
 def approach_trajectory(a_from, palm_from, trajectory, duration, rate=100.0):
@@ -151,13 +285,17 @@ class ReproductionSession:
             self.bag = None
 
     # -- control --------------------------------------------------------------------------
-    def on_state(self, state, stamp):
-        """Note a new joint state (nothing to do; the tick reads the newest state)."""
-        return None
+    def set_gains(self, gains):
+        """Take new :class:`~.controller.ControllerParams` while running (live parameters).
 
-    def set_object_position(self, position):
-        """Note the newest sphere position."""
-        self._object = np.asarray(position, float)
+        Raises ValueError and changes nothing when they are bad.
+        """
+        err = gains.check()
+        if err:
+            raise ValueError(err)
+        for ctl in (self.ctl, self.approach):
+            if ctl is not None:
+                ctl.set_params(gains)
 
     def tick(self, state, stamp, object_position=None):
         """One control period: return the Command to publish (or None)."""
@@ -205,6 +343,23 @@ class ReproductionSession:
         log.normal_force.append((0.0, 0.0))
         log.u.append(cmd.u)
         log.saturated.append(cmd.saturated)
+
+    def wait(self, progress, finish, stall=10.0, poll=0.5):
+        """Block until the reproduction is done (``self.event``); return ``self.result``.
+
+        The simulator may run slower than the wall clock (lock-step, a loaded machine): the
+        reproduction is given up (aborted, then ``finish()``) only when ``progress()`` (the
+        newest simulator stamp) has not changed for ``stall`` s, never after a fixed time.
+        """
+        last, changed = None, time.monotonic()
+        while not self.event.wait(poll):
+            now = progress()
+            if now != last:
+                last, changed = now, time.monotonic()
+            elif time.monotonic() - changed > stall:
+                self.abort(f'the simulator time stopped for {stall:.0f} s')
+                finish()
+        return self.result
 
     def abort(self, reason):
         """End the reproduction as failed with ``reason``."""

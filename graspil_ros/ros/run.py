@@ -1,27 +1,98 @@
-"""``main()`` plumbing shared by every node: init, spin, clean shutdown, exit code."""
+"""``main()`` plumbing shared by every node: one executor choice, spin, clean shutdown.
 
+Every node runs on the executor that :func:`make_executor` builds: rclpy's
+``rclpy.experimental.EventsExecutor`` (the C++ events executor, in these Jazzy wheels) by
+default, ``SingleThreadedExecutor`` as the fallback (``--ros-args -p executor:=single``,
+or ``GRASPIL_EXECUTOR=single`` in the environment). ``bench/controller_bench.py`` measures
+both on the nodes' own ping-pong pattern (two processes, JointState against
+Float64MultiArray): the events executor answers more round trips per second. rclpy's
+MultiThreadedExecutor is not offered: it collapses to tens of Hz next to a ~1 kHz
+subscription (see the platform notes).
+
+:func:`spin` always spins with a timeout: measured here, ``EventsExecutor.spin()`` (and
+``spin_until_future_complete`` without a timeout) in a process that only answers
+subscriptions never ran a callback, while the same executor spun in bounded slices did.
+
+Limits of the EventsExecutor in these wheels (checked here): a subscription callback that
+takes the MessageInfo (two arguments) raises ``SystemError``, and a node with a guard
+condition raises ``RuntimeError: Guard conditions not supported``. The device drivers
+hand records from their reader thread through a guard condition, so their class says
+``EXECUTOR = 'single'``; the recorder takes its receive stamps itself.
+"""
+
+import os
 import sys
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.task import Future
+
+#: executor names accepted by :func:`make_executor` (first = default)
+EXECUTORS = ('events', 'single')
+
+#: s per spin slice (the loop re-checks shutdown in between; callbacks run meanwhile)
+SLICE = 0.5
+
+
+def executor_name(node=None):
+    """Return the executor name (``executor`` parameter, class ``EXECUTOR``, environment).
+
+    The ``executor`` parameter wins; its default is the node class's ``EXECUTOR``, else
+    GRASPIL_EXECUTOR, else ``events``.
+
+    Raises ValueError for an unknown name.
+    """
+    name = os.environ.get('GRASPIL_EXECUTOR', EXECUTORS[0])
+    # a node whose entities the events executor cannot run says so (class attribute)
+    name = getattr(node, 'EXECUTOR', None) or name
+    if node is not None:
+        from rcl_interfaces.msg import ParameterDescriptor
+
+        if not node.has_parameter('executor'):
+            node.declare_parameter('executor', name, ParameterDescriptor(
+                description='executor of this node: events (rclpy.experimental.'
+                'EventsExecutor) or single (SingleThreadedExecutor, the fallback)',
+                read_only=True, additional_constraints='one of: ' + ', '.join(EXECUTORS)))
+        name = node.get_parameter('executor').value
+    if name not in EXECUTORS:
+        raise ValueError(f'executor is {name!r}; use one of {list(EXECUTORS)}')
+    return name
+
+
+def make_executor(name=None, context=None):
+    """Build the executor ``name`` (``events`` or ``single``; default from the environment)."""
+    name = name or executor_name()
+    if name == 'events':
+        from rclpy.experimental import EventsExecutor
+
+        return EventsExecutor(context=context)
+    if name == 'single':
+        return SingleThreadedExecutor(context=context)
+    raise ValueError(f'executor is {name!r}; use one of {list(EXECUTORS)}')
+
+
+def spin(executor, context=None, until=None):
+    """Spin ``executor`` in bounded slices until shutdown (or until ``until`` is done)."""
+    done = until if until is not None else Future()
+    while rclpy.ok(context=context) and not done.done():
+        executor.spin_until_future_complete(done, timeout_sec=SLICE)
 
 
 def run_node(factory, args=None):
     """Create the node with ``factory()`` and spin it until Ctrl-C or shutdown.
 
-    A SingleThreadedExecutor is used on purpose: rclpy's MultiThreadedExecutor collapses
-    to tens of Hz next to a ~1 kHz subscription (see the platform notes). A ValueError
-    raised while the node is built (a bad parameter) is printed as one line and gives
-    exit code 2, so ``ros2 run`` users see what to change.
+    A ValueError raised while the node is built (a bad parameter) is printed as one line
+    and gives exit code 2, so ``ros2 run`` users see what to change.
     """
     rclpy.init(args=sys.argv if args is None else args)
     node = None
+    executor = None
     code = 0
     try:
         node = factory()
-        executor = SingleThreadedExecutor()
+        executor = make_executor(executor_name(node))
         executor.add_node(node)
-        executor.spin()
+        spin(executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ValueError as error:
@@ -32,6 +103,10 @@ def run_node(factory, args=None):
             close = getattr(node, 'close', None)
             if close:
                 close()
+            if executor is not None:
+                executor.remove_node(node)
             node.destroy_node()
+        if executor is not None:
+            executor.shutdown(timeout_sec=1.0)
         rclpy.try_shutdown()
     return code

@@ -1,0 +1,131 @@
+"""The controller's measured state from the simulator's messages (no ROS in here).
+
+The controller node receives ``sensor_msgs/JointState``, ``geometry_msgs/PoseStamped``
+(palm, sphere), ``graspil_interfaces/ContactState`` and ``graspil_interfaces/GraspTension``
+and calls :class:`StateFromMessages` with them; it builds the
+:class:`~.controller.HandState` of each control period. Any object with the message's
+attribute names works (rclpy messages, rosbags' generated classes).
+
+Sign conventions, as the simulator publishes them:
+
+* ``Contact.force`` is the force *on the fingertip*; the object gets its negative, and
+  :class:`HandState.contact_forces` holds the forces on the object;
+* ``GraspTension.sigma[0]`` / ``e12[0]`` are the thumb-index link (thumb -> index),
+  ``internal_forces`` follow ``finger_names``; sigma is taken only while thumb and index
+  both touch (0 otherwise, as the two-contact min-rule gives).
+"""
+
+import math
+
+import numpy as np
+
+from graspil_ros.hand.layout import JOINTS
+from graspil_ros.reproduction.controller import HandState
+
+GRASP_PAIR = ('thumb', 'index')
+
+
+def stamp_of(msg):
+    """``header.stamp`` of a stamped message as (sec, nanosec)."""
+    s = msg.header.stamp
+    return (int(s.sec), int(s.nanosec))
+
+
+def seconds(stamp):
+    """Return a (sec, nanosec) stamp in seconds."""
+    return stamp[0] + stamp[1] * 1e-9
+
+
+class StateFromMessages:
+    """Keep the newest decoded state messages; build :class:`HandState` from them."""
+
+    def __init__(self):
+        self._names = None
+        self._index = None
+        self.q = self.qd = None
+        self.joint_stamp = None          # (sec, nanosec) of the newest valid joint state
+        self.palm = None
+        self.object_position = None
+        self.touching = (False, False)
+        self.contact_forces = np.zeros((2, 3))
+        self.tension = None
+        self.rejected = 0
+        self.rejected_reason = ''
+
+    def _reject(self, reason):
+        self.rejected += 1
+        self.rejected_reason = reason
+        return reason
+
+    def joint_states(self, msg):
+        """Take a JointState (any joint order, the 20 JOINTS among them); return an error or ''.
+
+        Positions with NaN or inf, or a position / velocity list of the wrong length, are
+        refused (counted; the previous state stays).
+        """
+        names = list(msg.name)
+        if names != self._names:
+            try:
+                index = [names.index(j) for j in JOINTS]
+            except ValueError:
+                return self._reject('joint_states without all 20 JOINTS')
+            self._names, self._index = names, index
+        pos = np.asarray(msg.position, float)
+        vel = np.asarray(msg.velocity, float)
+        if pos.shape != (len(names),):
+            return self._reject(f'joint_states has {pos.size} positions for {len(names)} names')
+        pos = pos[self._index]
+        vel = vel[self._index] if vel.shape == (len(names),) else np.zeros(len(JOINTS))
+        if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(vel))):
+            return self._reject('joint_states holds NaN or inf')
+        self.q, self.qd = pos, vel
+        self.joint_stamp = stamp_of(msg)
+        return ''
+
+    def palm_pose(self, msg):
+        """Take the palm PoseStamped."""
+        p, o = msg.pose.position, msg.pose.orientation
+        self.palm = (np.array((p.x, p.y, p.z)), np.array((o.x, o.y, o.z, o.w)))
+
+    def object_pose(self, msg):
+        """Take the sphere PoseStamped."""
+        p = msg.pose.position
+        self.object_position = np.array((p.x, p.y, p.z))
+
+    def contacts(self, msg):
+        """Take a ContactState: thumb and index touching, and their forces on the object."""
+        touching = [False, False]
+        forces = np.zeros((2, 3))
+        for c in msg.contacts:
+            if c.finger in GRASP_PAIR and c.in_contact:
+                k = GRASP_PAIR.index(c.finger)
+                touching[k] = True
+                # the message has the force on the fingertip; the object gets its negative
+                forces[k] = (-c.force.x, -c.force.y, -c.force.z)
+        self.touching = tuple(touching)
+        self.contact_forces = forces
+
+    def grasp_tension(self, msg):
+        """Take a GraspTension."""
+        self.tension = msg
+
+    def hand_state(self):
+        """Return the :class:`HandState` of the newest messages (None before joints and palm)."""
+        if self.q is None or self.palm is None:
+            return None
+        f_int, sigma, e12 = None, 0.0, None
+        t = self.tension
+        if t is not None and len(t.sigma) and all(self.touching):
+            sigma = float(t.sigma[0])
+            if not math.isfinite(sigma):
+                sigma = 0.0
+            if len(t.e12):
+                e12 = np.array((t.e12[0].x, t.e12[0].y, t.e12[0].z))
+            names = list(t.finger_names)
+            if all(n in names for n in GRASP_PAIR) and len(t.internal_forces) == len(names):
+                f = [t.internal_forces[names.index(n)] for n in GRASP_PAIR]
+                f_int = np.array([[v.x, v.y, v.z] for v in f])
+        return HandState(q=self.q, qd=self.qd, palm_position=self.palm[0],
+                         palm_orientation=self.palm[1], touching=self.touching,
+                         contact_forces=self.contact_forces, internal_forces=f_int,
+                         sigma=sigma, e12=e12)
