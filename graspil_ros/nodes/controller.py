@@ -585,7 +585,8 @@ class Controller(Node):
                       'reproducing' if running else 'idle')
         values = {'ticks': self.ticks, 'watchdog_trips': self.watchdog_trips}
         if running:
-            values.update(t=f'{s.t:.3f}', phase=s.phase, saturated_periods=s.saturated_periods)
+            values.update(t=f'{s.t:.3f}', end=f'{s.end_time:.3f}', phase=s.phase,
+                          saturated_periods=s.saturated_periods)
         st.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
         msg = DiagnosticArray()
         msg.header.stamp = self.get_clock().now().to_msg()
