@@ -8,7 +8,7 @@ CONSTRAINTS := -c requirements/constraints.txt
 DEMO_OUT ?= demo_out
 PYTEST_ARGS ?=
 
-PKG_SOURCES := $(shell find graspil_ros config resource -type f -not -name '*.pyc' -not -path '*/__pycache__/*' 2>/dev/null) setup.py setup.cfg package.xml
+PKG_SOURCES := $(shell find graspil_ros config launch resource -type f -not -name '*.pyc' -not -path '*/__pycache__/*' 2>/dev/null) setup.py setup.cfg package.xml
 IFACE_SOURCES := $(shell find msg_defs -type f 2>/dev/null)
 
 .PHONY: setup test lint demo bench-deps clean distclean

@@ -46,6 +46,11 @@ data_files = [
     ('share/' + PACKAGE, ['package.xml']),
     ('share/' + PACKAGE + '/config', sorted(str(p.relative_to(HERE))
                                            for p in (HERE / 'config').glob('*.yaml'))),
+    # the named graphs of `graspil launch` and the same graphs for `ros2 launch`
+    ('share/' + PACKAGE + '/config/launch', sorted(
+        str(p.relative_to(HERE)) for p in (HERE / 'config' / 'launch').glob('*.yaml'))),
+    ('share/' + PACKAGE + '/launch', sorted(
+        str(p.relative_to(HERE)) for p in (HERE / 'launch').glob('*.launch.py'))),
 ]
 if 'COLCON' not in os.environ:
     data_files.append(('lib/' + PACKAGE, ros2_run_wrappers(NODES)))

@@ -2,39 +2,88 @@
 
 A command module defines ``NAME`` (the subcommand, e.g. ``'record-demos'``), ``HELP``,
 ``add_arguments(parser)`` and ``run(args) -> int``. Adding a module adds a subcommand.
+
+Commands are loaded lazily: ``NAME`` and ``HELP`` are read from each module's source
+(no import), and only the module of the command being run is imported. ``graspil --help``
+and ``graspil bag info`` therefore never import rclpy, PyBullet or numba.
 """
 
 import argparse
+import ast
 import importlib
+import importlib.util
+from pathlib import Path
 import pkgutil
 import sys
 
 from graspil_ros import __version__, commands
 
 
-def _command_modules():
+def _constants(module_name):
+    """``NAME`` and ``HELP`` of a command module, read from its source without importing it."""
+    spec = importlib.util.find_spec(module_name)
+    origin = getattr(spec, 'origin', None)
+    if origin and origin.endswith('.py') and Path(origin).is_file():
+        found = {}
+        for node in ast.parse(Path(origin).read_text()).body:
+            if (isinstance(node, ast.Assign) and len(node.targets) == 1
+                    and isinstance(node.targets[0], ast.Name)
+                    and node.targets[0].id in ('NAME', 'HELP')):
+                try:
+                    found[node.targets[0].id] = ast.literal_eval(node.value)
+                except ValueError:
+                    break
+        if set(found) == {'NAME', 'HELP'}:
+            return found['NAME'], found['HELP']
+    module = importlib.import_module(module_name)     # not plain constants: import it
+    return module.NAME, module.HELP
+
+
+def command_table():
+    """``{NAME: (HELP, module name)}`` of every command module, sorted by module name."""
+    table = {}
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda i: i.name):
         if not info.name.startswith('_'):
-            yield importlib.import_module(f'{commands.__name__}.{info.name}')
+            module_name = f'{commands.__name__}.{info.name}'
+            name, help_text = _constants(module_name)
+            table[name] = (help_text, module_name)
+    return table
 
 
-def build_parser():
-    """Parser with every discovered subcommand."""
+def _chosen(argv, names):
+    """Return the subcommand named in ``argv`` (its first word that is not an option)."""
+    for word in argv:
+        if not word.startswith('-'):
+            return word if word in names else None
+    return None
+
+
+def build_parser(argv=None):
+    """Build the parser with every subcommand.
+
+    Only the one named in ``argv`` gets its options (its module is imported); the others
+    carry their help text.
+    """
     parser = argparse.ArgumentParser(
         prog='graspil', description='Imitation learning of grasping skills from motion '
         'and force data (graspil_ros command line).')
     parser.add_argument('--version', action='version', version=f'graspil_ros {__version__}')
     sub = parser.add_subparsers(dest='command', metavar='COMMAND')
-    for module in _command_modules():
-        p = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP)
-        module.add_arguments(p)
-        p.set_defaults(_run=module.run)
+    table = command_table()
+    chosen = _chosen(list(sys.argv[1:] if argv is None else argv), table)
+    for name, (help_text, module_name) in table.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        if name == chosen:
+            module = importlib.import_module(module_name)
+            module.add_arguments(p)
+            p.set_defaults(_run=module.run)
     return parser
 
 
 def main(argv=None):
     """Entry point of the ``graspil`` console script."""
-    parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     if not getattr(args, '_run', None):
         parser.print_help()

@@ -14,25 +14,24 @@ related torques"); Jacobians w.r.t. the actuators are ``J @ C``.
 
 from dataclasses import dataclass
 from pathlib import Path
-import sys
 
 import numpy as np
 import yaml
 
+from graspil_ros import share
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 
 CONFIG_NAME = 'hand_kinematics.yaml'
 
 
 def config_path(name=CONFIG_NAME):
-    """Path of a config file: the source tree's next to this package, else the installed one."""
-    candidates = (Path(__file__).resolve().parents[2] / 'config' / name,
-                  Path(sys.prefix) / 'share' / 'graspil_ros' / 'config' / name)
-    for path in candidates:
-        if path.exists():
-            return path
-    raise FileNotFoundError(f'{name} not found in {[str(c) for c in candidates]}; '
-                            'run `make setup`')
+    """Return the path of a config file.
+
+    The source tree's next to this package, else the installed one (through the ament
+    index, :func:`graspil_ros.share.config_path`).
+    """
+    here = Path(__file__).resolve().parents[2] / 'config' / name
+    return here if here.exists() else share.config_path(name)
 
 
 @dataclass(frozen=True)

@@ -10,11 +10,11 @@ pose keeps the nominal values.
 
 from dataclasses import dataclass, field
 from pathlib import Path
-import sys
 
 import numpy as np
 import yaml
 
+from graspil_ros import share
 from graspil_ros.devices.cyberglove import SENSORS_22
 
 FORMAT = 'graspil-glove-calibration-1'
@@ -24,12 +24,7 @@ _MIN_SPREAD = 0.02       # normalised units two poses must differ by to fit a ga
 
 def default_calibration_path():
     """Return the installed ``config/calibration_default.yaml`` (or the source tree's)."""
-    here = Path(__file__).resolve().parents[2] / 'config' / 'calibration_default.yaml'
-    for path in (Path(sys.prefix) / 'share' / 'graspil_ros' / 'config'
-                 / 'calibration_default.yaml', here):
-        if path.exists():
-            return path
-    raise FileNotFoundError('config/calibration_default.yaml is not installed; run make setup')
+    return share.config_path('calibration_default.yaml')
 
 
 @dataclass

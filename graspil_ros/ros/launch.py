@@ -18,36 +18,40 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
+
+from graspil_ros import share
 
 PACKAGE = 'graspil_ros'
 _LOCK_DIR = Path(tempfile.gettempdir()) / 'graspil_ros_domains'
 
 
 def prefix():
-    """Return the install prefix (the venv with the PyPI wheels, or a colcon install space)."""
-    return Path(sys.prefix)
+    """Return the install prefix of graspil_ros.
+
+    The venv with the PyPI wheels, or a colcon install space: the first prefix on
+    AMENT_PREFIX_PATH that registers the package.
+    """
+    found = share.package_prefixes(PACKAGE)
+    return found[0] if found else Path(sys.prefix)
 
 
 def node_executable(name):
-    """Path of the ``ros2 run graspil_ros <name>`` executable."""
-    path = prefix() / 'lib' / PACKAGE / name
-    if not path.exists():
-        raise FileNotFoundError(f'no executable {path}; run `make setup` (unknown node {name!r}?)')
+    """Path of the ``ros2 run graspil_ros <name>`` executable (through the ament index)."""
+    path = share.executable(name)
+    if path is None:
+        raise FileNotFoundError(f'no executable {prefix() / "lib" / PACKAGE / name}; run '
+                                f'`make setup` (unknown node {name!r}?)')
     return path
 
 
 def config_file(name):
-    """Installed ``config/<name>.yaml``, falling back to the source tree's."""
-    for base in (prefix() / 'share' / PACKAGE / 'config',
-                 Path(__file__).resolve().parents[2] / 'config'):
-        path = base / f'{name}.yaml'
-        if path.exists():
-            return path
-    return None
+    """Installed ``config/<name>.yaml``, falling back to the source tree's (or None)."""
+    return share.find_share_file(PACKAGE, f'config/{name}.yaml')
 
 
 class DomainLease:
@@ -95,17 +99,45 @@ def ros_environment(domain_id, base=None):
     return env
 
 
-class NodeProcess:
-    """One node in its own OS process, its stdout and stderr in a log file."""
+def inherited_environment(base=None):
+    """Return the environment for a node process of a user's graph.
 
-    def __init__(self, name, command, env, log_path):
+    The caller's ROS_DOMAIN_ID and discovery settings are kept (other terminals must reach
+    the nodes); output is unbuffered.
+    """
+    env = dict(os.environ if base is None else base)
+    env.update({'PYTHONUNBUFFERED': '1', 'RCUTILS_LOGGING_BUFFERED_STREAM': '0'})
+    return env
+
+
+class NodeProcess:
+    """One node in its own OS process, its stdout and stderr in a log file.
+
+    With ``echo`` (a callable taking the process name and one line of text), every line the
+    process prints also goes to ``echo`` as it comes, as ``ros2 launch`` shows each node's
+    output prefixed with its name.
+    """
+
+    def __init__(self, name, command, env, log_path, echo=None):
         self.name = name
         self.command = [str(c) for c in command]
         self.log_path = Path(log_path)
         self._log = open(self.log_path, 'wb')
+        self._reader = None
         self.popen = subprocess.Popen(
-            self.command, env=env, stdout=self._log, stderr=subprocess.STDOUT,
-            stdin=subprocess.DEVNULL, start_new_session=True)
+            self.command, env=env, stdout=subprocess.PIPE if echo else self._log,
+            stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
+        if echo:
+            self._reader = threading.Thread(target=self._pump, args=(echo,), daemon=True,
+                                            name=f'echo-{name}')
+            self._reader.start()
+
+    def _pump(self, echo):
+        for line in iter(self.popen.stdout.readline, b''):
+            self._log.write(line)
+            self._log.flush()
+            echo(self.name, line.decode(errors='replace').rstrip('\n'))
+        self.popen.stdout.close()
 
     @property
     def pid(self):
@@ -143,6 +175,8 @@ class NodeProcess:
                 self.popen.wait(wait)
             except subprocess.TimeoutExpired:
                 continue
+        if self._reader is not None:
+            self._reader.join(5.0)
         self._log.close()
         return self.popen.returncode
 
@@ -150,16 +184,30 @@ class NodeProcess:
 class Graph:
     """Node processes on one isolated domain, and a probe node to wait on and talk to."""
 
-    def __init__(self, log_dir=None, domain_id=None, probe_name='graspil_probe'):
+    def __init__(self, log_dir=None, domain_id=None, probe_name='graspil_probe',
+                 isolated=True, echo=None):
+        """Create the probe node; ``isolated`` picks the domain.
+
+        ``isolated`` (tests, the demo): a leased domain, discovery on loopback. Otherwise
+        (``graspil launch``) the caller's ROS_DOMAIN_ID and discovery settings, so that
+        other terminals reach the nodes. ``echo`` goes to every :class:`NodeProcess`.
+        """
         self._lease = None
-        if domain_id is None:
-            self._lease = isolated_domain()
-            domain_id = self._lease.domain_id
+        self.echo = echo
+        if isolated:
+            if domain_id is None:
+                self._lease = isolated_domain()
+                domain_id = self._lease.domain_id
+            self.env = ros_environment(domain_id)
+            os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+        else:
+            if domain_id is None:
+                domain_id = int(os.environ.get('ROS_DOMAIN_ID') or 0)
+            self.env = inherited_environment()
+            self.env['ROS_DOMAIN_ID'] = str(domain_id)
         self.domain_id = domain_id
         self.log_dir = Path(log_dir or tempfile.mkdtemp(prefix='graspil_logs_'))
         self.log_dir.mkdir(parents=True, exist_ok=True)
-        self.env = ros_environment(domain_id)
-        os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node(probe_name, context=self.context)
@@ -169,32 +217,39 @@ class Graph:
 
     # -- processes --------------------------------------------------------------------
     def start(self, node, *, name=None, params=None, params_file='default', ros_args=(),
-              args=(), wait_topics=(), wait_services=(), timeout=30.0):
+              args=(), wait_topics=(), wait_services=(), timeout=30.0, remaps=None,
+              label=None):
         """Start ``node`` (a graspil node name or a command list) and wait until it is up.
 
-        ``params_file='default'`` passes the node's ``config/<node>.yaml``; ``params`` are
-        ``-p name:=value`` overrides; ``name`` remaps the node name. Readiness is the
-        appearance of every name in ``wait_topics`` and ``wait_services``.
+        ``params_file='default'`` passes the node's ``config/<node>.yaml`` (a list passes
+        several files, in order); ``params`` are ``-p name:=value`` overrides; ``remaps``
+        ``{from: to}`` are ``-r from:=to``; ``name`` remaps the node name. Readiness is the
+        appearance of every name in ``wait_topics`` and ``wait_services``. ``label`` names
+        the process in logs (default: the node name).
         """
         if isinstance(node, (list, tuple)):
-            command, label = list(node), name or Path(str(node[-1])).stem
+            command, label = list(node), label or name or Path(str(node[-1])).stem
         else:
-            command, label = [node_executable(node)], name or node
+            command, label = [node_executable(node)], label or name or node
             if params_file == 'default':
                 params_file = config_file(node)
         command += list(args)
         rargs = []
         if name:
             rargs += ['-r', f'__node:={name}']
-        if params_file and params_file != 'default':
-            rargs += ['--params-file', str(params_file)]
+        files = params_file if isinstance(params_file, (list, tuple)) else [params_file]
+        for path in files:
+            if path and path != 'default':
+                rargs += ['--params-file', str(path)]
         for key, value in (params or {}).items():
             rargs += ['-p', f'{key}:={_param_text(value)}']
+        for source, target in (remaps or {}).items():
+            rargs += ['-r', f'{source}:={target}']
         rargs += list(ros_args)
         if rargs:
             command += ['--ros-args', *rargs]
         log_path = self.log_dir / f'{label}-{len(self.processes)}.log'
-        proc = NodeProcess(label, command, self.env, log_path)
+        proc = NodeProcess(label, command, self.env, log_path, echo=self.echo)
         self.processes.append(proc)
         self.wait_for(topics=wait_topics, services=wait_services, timeout=timeout,
                       watch=[proc])
@@ -250,6 +305,24 @@ class Graph:
             parts.append(f'----- {proc.name} (pid {proc.pid}): {" ".join(proc.command)}\n'
                          f'{proc.log()}')
         return '\n'.join(parts)
+
+    def interrupt_all(self, timeout=5.0):
+        """SIGINT every process at once (as Ctrl-C in each) and wait for them together.
+
+        At most ``timeout`` s; :meth:`shutdown` then escalates on any still running.
+        """
+        for proc in self.processes:
+            if proc.alive():
+                try:
+                    os.killpg(proc.popen.pid, signal.SIGINT)
+                except ProcessLookupError:
+                    pass
+        deadline = time.monotonic() + timeout
+        for proc in self.processes:
+            try:
+                proc.popen.wait(max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                pass
 
     def shutdown(self):
         """Stop every process, then the probe node, then release the domain."""

@@ -1,0 +1,118 @@
+"""``graspil reproduce MODEL --radius M --mass KG``: call the controller's ``~/reproduce``.
+
+As ``ros2 service call /controller/reproduce graspil_interfaces/srv/Reproduce "{model: ...,
+object_radius: ..., object_mass: ..., force_control: true}"`` on a ROS install. While the
+reproduction runs, its phase and simulated time are printed from the controller's
+``/diagnostics``; at the end the result table. Exit 0 only when the sphere was lifted and held.
+"""
+
+NAME = 'reproduce'
+HELP = ('reproduce a learned skill on a sphere through the controller node '
+        '(/controller/reproduce); exit 0 when the sphere is held')
+SERVICE = '/controller/reproduce'
+
+
+def add_arguments(parser):
+    """Register the options of ``graspil reproduce``."""
+    from graspil_ros.commands._client import add_timeout
+    parser.add_argument('model', help="model name (in the controller's model_directory) or "
+                        'path of a .npz the learner saved')
+    parser.add_argument('--radius', type=float, required=True, metavar='M',
+                        help='sphere radius, m')
+    parser.add_argument('--mass', type=float, required=True, metavar='KG',
+                        help='sphere mass, kg')
+    parser.add_argument('--no-force-control', dest='force_control', action='store_false',
+                        help='PD position control only (default: PD + PI internal tension)')
+    parser.add_argument('--smoothing', type=float, default=0.0, metavar='E',
+                        help='GMR smoothing factor epsilon (default 0: the model default)')
+    add_timeout(parser)
+
+
+class Progress:
+    """The controller's phase and simulated time, from its /diagnostics status."""
+
+    def __init__(self, session, out):
+        from diagnostic_msgs.msg import DiagnosticArray
+        self.out = out
+        self.tty = out.isatty()
+        self.last = None
+        self.shown = False
+        session.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 10)
+
+    def _on_diag(self, msg):
+        for status in msg.status:
+            if status.name != 'controller':
+                continue
+            values = {kv.key: kv.value for kv in status.values}
+            if 'phase' not in values:
+                continue
+            text = f"  {values['phase']:8s} t = {float(values['t']):6.2f} s"
+            if 'end' in values:
+                text += f" of {float(values['end']):.2f} s"
+            if status.message != 'reproducing':
+                text += f'  ({status.message})'
+            if text != self.last:
+                self.last = text
+                self.shown = True
+                self.out.write(('\r' + text) if self.tty else text + '\n')
+                self.out.flush()
+
+    def finish(self):
+        """End the progress line."""
+        if self.shown and self.tty:
+            self.out.write('\n')
+            self.out.flush()
+
+
+def table(request, res):
+    """Return the result as a small table (text lines)."""
+    def num(v, scale=1.0, digits=2):
+        return '-' if v != v else f'{v * scale:.{digits}f}'     # NaN -> '-'
+    rows = [('model', request.model),
+            ('sphere', f'r = {request.object_radius:g} m, m = {request.object_mass:g} kg'),
+            ('force control', 'ON (PD + PI tension)' if request.force_control else
+             'OFF (PD position only)'),
+            ('held', 'yes' if res.success else 'NO'),
+            ('max sigma', f'{num(res.max_sigma)} N'),
+            ('mean sigma', f'{num(res.mean_sigma)} N (steady state)'),
+            ('Delta T', f'{num(res.contact_dt, 1000.0, 0)} ms (first contacts of thumb and '
+             'index)'),
+            ('bag', res.bag_path or '-'),
+            ('message', res.message)]
+    width = max(len(k) for k, _ in rows)
+    return [f'{k:{width}s}  {v}' for k, v in rows]
+
+
+def run(args):
+    """Call the controller; return 0 when the sphere was held."""
+    import sys
+
+    from graspil_interfaces.srv import Reproduce
+    from graspil_ros.commands._client import ClientError, fail, Session
+    from graspil_ros.commands.learn import local_path
+    for name in ('radius', 'mass'):
+        v = getattr(args, name)
+        if not (v > 0 and v != float('inf')):
+            return fail(f'--{name} must be a finite number > 0, got {v}')
+    if not args.smoothing >= 0:
+        return fail(f'--smoothing must be >= 0, got {args.smoothing}')
+    model = local_path(args.model) if args.model.endswith('.npz') else args.model
+    request = Reproduce.Request(model=model, object_radius=args.radius,
+                                object_mass=args.mass, force_control=args.force_control,
+                                smoothing=float(args.smoothing))
+    print(f'reproducing {model} on r = {args.radius:g} m, m = {args.mass:g} kg, force '
+          f"control {'ON' if args.force_control else 'OFF'} through {SERVICE} ...",
+          flush=True)
+    try:
+        with Session() as session:
+            progress = Progress(session, sys.stdout)
+            try:
+                res = session.call(Reproduce, SERVICE, request, args.timeout)
+            finally:
+                progress.finish()
+    except ClientError as error:
+        return fail(str(error))
+    print('\n'.join(table(request, res)))
+    if not res.success:
+        return fail(f'the sphere was not held: {res.message}')
+    return 0
