@@ -35,7 +35,7 @@ class Progress:
         from diagnostic_msgs.msg import DiagnosticArray
         self.out = out
         self.tty = out.isatty()
-        self.last = None
+        self.last = None        # (phase, t) of the last line printed
         self.shown = False
         session.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 10)
 
@@ -51,11 +51,17 @@ class Progress:
                 text += f" of {float(values['end']):.2f} s"
             if status.message != 'reproducing':
                 text += f'  ({status.message})'
-            if text != self.last:
-                self.last = text
-                self.shown = True
-                self.out.write(('\r' + text) if self.tty else text + '\n')
-                self.out.flush()
+            t = float(values['t'])
+            if self.tty:            # one line, rewritten
+                self.out.write('\r' + text)
+            elif (self.last is None or values['phase'] != self.last[0]
+                  or t >= self.last[1] + 1.0):    # a log: a line per phase and sim second
+                self.last = (values['phase'], t)
+                self.out.write(text + '\n')
+            else:
+                continue
+            self.shown = True
+            self.out.flush()
 
     def finish(self):
         """End the progress line."""

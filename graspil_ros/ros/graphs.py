@@ -257,6 +257,7 @@ class Launcher:
         self._lock = threading.Lock()
         self.graph = None
         self.reported = set()
+        self.failed = False         # a process exited with an error before the stop
 
     def say(self, label, text):
         """Print one line behind ``[label]``."""
@@ -284,6 +285,7 @@ class Launcher:
                      + '; Ctrl-C stops it')
             code = self._supervise()
         except KeyboardInterrupt as stop:
+            self._report_exits()
             self.say('launch', f'{stop or "SIGINT"}: stopping every process')
         except (GraphError, RuntimeError, TimeoutError, FileNotFoundError) as error:
             self.say('launch', f'ERROR: {error}')
@@ -292,7 +294,8 @@ class Launcher:
             for s in previous:                # a second Ctrl-C must not cut the clean-up
                 signal.signal(s, signal.SIG_IGN)
             if self.graph is not None:
-                self._report_exits()
+                if code == 0 and self.failed:
+                    code = 1
                 self.graph.interrupt_all()
                 self.graph.shutdown()
                 left = [p for p in self.graph.processes if p.alive()]
@@ -334,24 +337,21 @@ class Launcher:
             time.sleep(0.02)
 
     def _report_exits(self):
-        failed = False
         for p in self.graph.processes:
             if p.pid not in self.reported and not p.alive():
                 self.reported.add(p.pid)
                 rc = p.popen.returncode
-                failed |= rc != 0
+                self.failed |= rc != 0
                 self.say('launch', f'{"ERROR: " if rc else ""}{p.name} (pid {p.pid}) '
                          f'{"died" if rc else "exited"} with exit code {rc}'
                          + (f'; its log: {p.log_path}' if rc else ''))
-        return failed
 
     def _supervise(self):
-        failed = False
         while True:
-            failed |= self._report_exits()
+            self._report_exits()
             if not any(p.alive() for p in self.graph.processes):
                 self.say('launch', 'no process left running')
-                return 1 if failed else 0
+                return 1 if self.failed else 0
             time.sleep(0.2)
 
 
