@@ -149,4 +149,4 @@ def test_export_refuses_what_is_not_a_bag(tmp_path, capsys):
     empty = tmp_path / 'empty'
     os.makedirs(empty)
     assert main(['export', str(empty), '--format', 'csv', '--out', str(tmp_path / 'o')]) == 2
-    assert 'neither a bag' in capsys.readouterr().out
+    assert 'no rosbag2 bags' in capsys.readouterr().out

@@ -24,7 +24,7 @@ IMPORT_TO_DEPEND = {
     'scipy': 'python3-scipy', 'yaml': 'python3-yaml', 'serial': 'python3-serial',
     'can': 'python3-can', 'matplotlib': 'python3-matplotlib',
     'pybullet': 'python3-pybullet-pip', 'rosbags': 'python3-rosbags-pip',
-    'numba': 'python3-numba',
+    'numba': 'python3-numba', 'mcap': 'python3-mcap-pip', 'zstandard': 'python3-zstandard',
 }
 
 

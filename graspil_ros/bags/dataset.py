@@ -32,6 +32,7 @@ import numpy as np
 from rosbags.highlevel import AnyReader
 
 from graspil_ros import __version__
+from graspil_ros.bags.discovery import BagPathError, find_bags
 from graspil_ros.bags.parquet import hf_features_metadata, write_table
 from graspil_ros.bags.recover import ensure_readable, RecoverError
 from graspil_ros.bags.typestore import typestore
@@ -49,31 +50,21 @@ class ExportError(Exception):
 
 
 def find_bag_dirs(paths):
-    """Bag directories among ``paths`` (bags, or directories holding bags), recovered."""
-    found = []
-    for entry in paths:
-        path = Path(entry).expanduser()
-        if not path.exists():
-            raise ExportError(f'{path} does not exist')
-        if path.is_file() and path.suffix in ('.mcap', '.db3'):
-            path = path.parent
-        candidates = [path] if _is_bag(path) else sorted(
-            p for p in path.iterdir() if p.is_dir() and _is_bag(p))
-        if not candidates:
-            raise ExportError(f'{path} is neither a bag nor a directory of bags')
-        found += candidates
-    bags = list(dict.fromkeys(p.resolve() for p in found))
+    """Bag directories among ``paths`` (bags, or directories holding bags), recovered.
+
+    :func:`graspil_ros.bags.discovery.find_bags` with incomplete bags included: each is
+    made readable (:func:`graspil_ros.bags.recover.ensure_readable`) before export.
+    """
+    try:
+        bags = find_bags(paths, complete=False)
+    except BagPathError as err:
+        raise ExportError(str(err)) from None
     for bag in bags:
         try:
             ensure_readable(bag)
         except RecoverError as err:
             raise ExportError(str(err)) from err
     return bags
-
-
-def _is_bag(path):
-    return path.is_dir() and ((path / 'metadata.yaml').exists()
-                              or any(path.glob('*.mcap')) or any(path.glob('*.db3')))
 
 
 def _check_out(out):

@@ -6,20 +6,21 @@ section and footer. Because the recorder flushes at least once per second
 (:meth:`graspil_ros.bags.writer.BagWriter.flush`: the MCAP chunk being filled is written
 whole; the sqlite3 transaction is committed), everything up to the last flush is on disk.
 
-:func:`recover`:
+:func:`recover` reads what is readable with a library reader and re-issues it, in file
+order, to rosbags' :class:`~rosbags.rosbag2.Writer`, which writes a complete storage file
+(for MCAP with summary, chunk indexes and statistics) and ``metadata.yaml`` (rosbag2
+version 9) with the demonstration metadata of the sidecar in ``custom_data``; both replace
+the damaged bag's files, ``metadata.yaml`` last. The sidecar is marked ``status:
+recovered``.
 
-* MCAP: walks the records from the start and keeps every complete chunk (each is checked
-  to decompress to its stated size); a torn last record is dropped. The schemas, channels
-  (with their offered QoS) and messages of those chunks are re-issued, in file order, to
-  rosbags' MCAP writer, which writes a complete file with summary, chunk indexes and
-  statistics; it replaces the damaged file. (A footer without summary is not enough:
-  messages of different topics arrive slightly out of receive-time order, and readers
-  refuse unindexed files that are not sorted.)
+* MCAP: the ``mcap`` package's :class:`~mcap.stream_reader.StreamReader` walks the records
+  from the start; a chunk's messages are taken only once the whole chunk was read and
+  decompressed, so a torn last record (or a chunk that does not decompress) ends the
+  recovery there and is dropped. (A footer without summary would not do: messages of
+  different topics arrive slightly out of receive-time order, and readers refuse
+  unindexed files that are not sorted.)
 * sqlite3: opening the database rolls back an interrupted transaction; the committed
-  messages stay.
-* Both: writes ``metadata.yaml`` (rosbag2 version 9, the same fields rosbags writes) from
-  what is in the file, with the demonstration metadata of the sidecar in ``custom_data``,
-  and marks the sidecar ``status: recovered``.
+  messages stay and are read with the standard library's sqlite3.
 
 A complete bag is left untouched. Recovery never deletes a readable message.
 """
@@ -29,19 +30,26 @@ import os
 from pathlib import Path
 import shutil
 import sqlite3
-import struct
 
-from rosbags.rosbag2 import Writer
+from mcap.exceptions import McapError
+from mcap.records import Channel, Chunk, Header, Message, Schema
+from mcap.stream_reader import StreamReader
+from rosbags.rosbag2 import Writer, WriterError
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode, StoragePlugin
-from rosbags.rosbag2.metadata import dump_qos_v9, parse_qos
-from rosbags.rosbag2.storage_mcap import decompress, get_qos, McapReader
+from rosbags.rosbag2.metadata import parse_qos
 import yaml
+import zstandard
 
+from graspil_ros.bags.discovery import is_complete, storage_files
 from graspil_ros.bags.typestore import typestore
 from graspil_ros.bags.writer import custom_data, read_sidecar, SIDECAR, write_yaml_atomic
 
-MAGIC = b'\x89MCAP0\r\n'
-_OP_HEADER, _OP_FOOTER, _OP_CHUNK, _OP_DATA_END = 0x01, 0x02, 0x06, 0x0F
+__all__ = ['ensure_readable', 'is_complete', 'recover', 'Recovery', 'RecoverError',
+           'storage_file']
+
+PLUGINS = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
+#: Directory inside the bag where the recovered bag is written before it replaces the files.
+WORK_DIR = '.recovering'
 
 
 class RecoverError(Exception):
@@ -59,23 +67,16 @@ class Recovery:
     truncated_bytes: int = 0  # bytes of a torn last record that were cut off
 
 
-def is_complete(bag):
-    """Return True if ``bag`` has its metadata.yaml (it was closed or already recovered)."""
-    return (Path(bag) / 'metadata.yaml').exists()
-
-
 def storage_file(bag):
     """Return (storage name, path) of the single storage file of ``bag``."""
     bag = Path(bag)
-    mcaps = sorted(bag.glob('*.mcap'))
-    dbs = sorted(bag.glob('*.db3'))
-    if mcaps and not dbs:
-        return 'mcap', mcaps[0]
-    if dbs and not mcaps:
-        return 'sqlite3', dbs[0]
-    if not mcaps and not dbs:
+    files = storage_files(bag)
+    kinds = {p.suffix for p in files}
+    if not files:
         raise RecoverError(f'{bag} holds no .mcap or .db3 file; it is not a rosbag2 bag')
-    raise RecoverError(f'{bag} holds both .mcap and .db3 files; recover it by hand')
+    if len(kinds) > 1:
+        raise RecoverError(f'{bag} holds both .mcap and .db3 files; recover it by hand')
+    return ('mcap' if kinds == {'.mcap'} else 'sqlite3'), files[0]
 
 
 def recover(bag):
@@ -98,20 +99,21 @@ def _recover(bag):
             sidecar['status'] = 'complete'
             write_yaml_atomic(bag / SIDECAR, sidecar)
         return Recovery(bag, storage, False, _metadata_count(bag))
-    if storage == 'mcap':
-        cut = repair_mcap(path)
-        topics, start, end = _mcap_contents(path)
-    else:
-        cut = 0
-        topics, start, end = _sqlite_contents(path)
     sidecar = read_sidecar(bag)
-    count = sum(t['message_count'] for t in topics)
-    sidecar.update({'status': 'recovered', 'message_count': count,
-                    'duration': round(max(0, end - start) * 1e-9, 6) if count else 0.0,
-                    'topics': {t['name']: t['message_count'] for t in topics}})
-    _write_metadata(bag, storage, path, topics, start, end, sidecar)
+    work = bag / WORK_DIR
+    shutil.rmtree(work, ignore_errors=True)
+    # rosbags names the storage file after its directory: <work>/<stem>/<stem>.<ext>
+    target = work / path.stem
+    try:
+        rewrite = _rewrite_mcap if storage == 'mcap' else _rewrite_sqlite
+        counts, span, cut = rewrite(path, target, sidecar)
+        os.replace(target / path.name, path)
+        os.replace(target / 'metadata.yaml', bag / 'metadata.yaml')   # complete from here
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    count = sum(counts.values())
     if sidecar.get('name'):
-        write_yaml_atomic(bag / SIDECAR, sidecar)
+        write_yaml_atomic(bag / SIDECAR, _recovered_sidecar(sidecar, counts, span))
     return Recovery(bag, storage, True, count, cut)
 
 
@@ -121,228 +123,173 @@ def ensure_readable(bag):
     return Path(bag)
 
 
-# -- MCAP ----------------------------------------------------------------------------
-def _records(f, size):
-    """Yield (offset, opcode, length) of the complete records after the magic."""
-    pos = len(MAGIC)
-    while pos + 9 <= size:
-        f.seek(pos)
-        head = f.read(9)
-        op, length = head[0], struct.unpack_from('<Q', head, 1)[0]
-        if pos + 9 + length > size:
+# -- writing the recovered bag --------------------------------------------------------------
+class _Rewriter:
+    """The recovered bag being written: rosbags' Writer fed the readable records."""
+
+    def __init__(self, target, storage, compression):
+        self.writer = Writer(target, version=9, storage_plugin=PLUGINS[storage])
+        if compression:
+            mode = CompressionMode.STORAGE if storage == 'mcap' else CompressionMode.MESSAGE
+            self.writer.set_compression(mode, CompressionFormat.ZSTD)
+        self.writer.open()
+        self.connections = {}   # storage's topic / channel id -> rosbags Connection
+        self.counts = {}        # topic -> messages written
+        self.span = [None, None]  # first and last receive time, ns
+
+    def add(self, key, topic, msgtype, msgdef, digest, encoding, qos):
+        """Register the topic with storage id ``key``."""
+        self.connections[key] = self.writer.add_connection(
+            topic, msgtype, msgdef=msgdef, rihs01=digest or _hash(msgtype) or 'RIHS01_',
+            serialization_format=encoding, offered_qos_profiles=qos)
+        self.counts.setdefault(topic, 0)
+
+    def write(self, key, log_time, data):
+        """Write one message of storage id ``key``; messages of unknown ids are skipped."""
+        conn = self.connections.get(key)
+        if conn is None:
             return
-        yield pos, op, length
-        pos += 9 + length
+        self.writer.write(conn, log_time, data)
+        self.counts[conn.topic] += 1
+        first, last = self.span
+        self.span = [log_time if first is None else min(first, log_time),
+                     log_time if last is None else max(last, log_time)]
+
+    def close(self, sidecar):
+        """Write the storage file's index and metadata.yaml (with the sidecar's custom_data)."""
+        if sidecar:
+            for key, value in custom_data(_recovered_sidecar(sidecar, self.counts,
+                                                             self.span)).items():
+                self.writer.set_custom_data(key, value)
+        self.writer.close()
+        return self.counts, self.span
+
+    def abort(self):
+        self.writer.abort()
 
 
-def _chunk_records(f, offset, length):
-    """Return the decompressed records of the chunk at ``offset``, or None if torn."""
-    f.seek(offset + 9)
-    rec = f.read(length)
+def _recovered_sidecar(sidecar, counts, span):
+    """Return the sidecar of a recovered bag: status, counts and duration from the file."""
+    count = sum(counts.values())
+    first, last = span
+    return {**sidecar, 'status': 'recovered', 'message_count': count,
+            'duration': round((last - first) * 1e-9, 6) if count else 0.0,
+            'topics': dict(counts)}
+
+
+def _rewrite(target, storage, compression, sidecar, feed):
+    """Run ``feed(rewriter)`` into a new bag at ``target``; return (counts, span, result)."""
     try:
-        _, _, uncompressed, _crc = struct.unpack_from('<QQQI', rec, 0)
-        (clen,) = struct.unpack_from('<I', rec, 28)
-        compression = rec[32:32 + clen].decode()
-        (size,) = struct.unpack_from('<Q', rec, 32 + clen)
-        data = rec[40 + clen:40 + clen + size]
-        if len(data) != size:
-            return None
-        return decompress(data, compression, uncompressed, _crc), compression
-    except Exception:  # noqa: BLE001 - any parse failure means a torn chunk
-        return None
+        out = _Rewriter(target, storage, compression)
+    except (OSError, WriterError) as err:
+        raise RecoverError(f'cannot write the recovered bag {target}: {err}') from err
+    try:
+        result = feed(out)
+        counts, span = out.close(sidecar)
+    except BaseException:
+        out.abort()
+        raise
+    return counts, span, result
 
 
-def _inner(data):
-    """Yield (opcode, content) of the records inside a decompressed chunk."""
-    pos = 0
-    while pos + 9 <= len(data):
-        op = data[pos]
-        (length,) = struct.unpack_from('<Q', data, pos + 1)
-        content = data[pos + 9:pos + 9 + length]
-        if len(content) != length:
-            return
-        yield op, content
-        pos += 9 + length
+# -- MCAP ---------------------------------------------------------------------------------
+def _rewrite_mcap(path, target, sidecar):
+    """Re-issue the readable records of MCAP file ``path`` into a new bag at ``target``.
 
-
-def _string(buf, pos):
-    (n,) = struct.unpack_from('<I', buf, pos)
-    return buf[pos + 4:pos + 4 + n].decode(), pos + 4 + n
-
-
-def repair_mcap(path):
-    """Rewrite an MCAP file that lost its summary into a complete, indexed one.
-
-    Every complete record is kept, in file order; a torn last record is dropped. The
-    result is written with rosbags' MCAP writer (so it has the full index, chunk and
-    statistics records) and replaces the file. Return the number of bytes dropped.
+    Return (messages per topic, [first, last] receive time in ns, bytes dropped).
     """
     path = Path(path)
     size = path.stat().st_size
-    with open(path, 'rb') as f:
-        if f.read(len(MAGIC)) != MAGIC:
-            raise RecoverError(f'{path} does not start with the MCAP magic; it is not MCAP '
-                               'or was destroyed')
-        if size >= 2 * len(MAGIC) + 9 + 20:
-            f.seek(size - len(MAGIC))
-            if f.read(len(MAGIC)) == MAGIC:
-                return 0                                 # closed properly
-        tmp = path.parent / f'.{path.stem}.recovering'
-        if tmp.exists():
-            shutil.rmtree(tmp)
-        writer = Writer(tmp, version=9, storage_plugin=StoragePlugin.MCAP)
-        state = {'schemas': {}, 'connections': {}, 'compressed': None}
-        end = len(MAGIC)
-        header = False
-        try:
-            for offset, op, length in _records(f, size):
-                if op == _OP_HEADER:
-                    header = True
-                elif op in (_OP_DATA_END, _OP_FOOTER):
-                    break
-                elif op == _OP_CHUNK:
-                    got = _chunk_records(f, offset, length)
-                    if got is None:
-                        break
-                    data, compression = got
-                    if state['compressed'] is None:
-                        state['compressed'] = compression
-                        if compression:
-                            writer.set_compression(CompressionMode.STORAGE,
-                                                   CompressionFormat.ZSTD)
-                        writer.open()
-                    for inner_op, content in _inner(data):
-                        _replay(writer, state, inner_op, content)
-                end = offset + 9 + length
+    compressed = _mcap_compressed(path)
+    schemas = {}
+
+    def feed(out):
+        with open(path, 'rb') as f:
+            end = 0
+            header = False
+            reader = StreamReader(f, validate_crcs=True)
+            try:
+                for record in reader.records:
+                    if isinstance(record, Header):
+                        header = True
+                    elif isinstance(record, Schema):
+                        schemas[record.id] = (record.name, record.data.decode())
+                    elif isinstance(record, Channel):
+                        msgtype, msgdef = schemas.get(record.schema_id, ('', ''))
+                        qos = parse_qos(record.metadata.get('offered_qos_profiles', ''))
+                        out.add(record.id, record.topic, msgtype, msgdef, '',
+                                record.message_encoding, qos)
+                    elif isinstance(record, Message):
+                        out.write(record.channel_id, record.log_time, record.data)
+                    end = f.tell()        # a record (or a whole chunk's) was read whole
+            except McapError as err:
+                if not header and end == 0:
+                    raise RecoverError(f'{path} does not start with an MCAP header; it is '
+                                       f'not MCAP or was destroyed ({err})') from None
+            except Exception:  # noqa: BLE001, S110 - a torn or corrupt tail ends the data
+                pass
             if not header:
                 raise RecoverError(f'{path} has no complete MCAP header record')
-            if state['compressed'] is None:
-                writer.open()
-            writer.close()
-        except BaseException:
-            if writer.storage is not None:
-                writer.abort()
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise
-    os.replace(tmp / f'{tmp.name}.mcap', path)
-    shutil.rmtree(tmp, ignore_errors=True)
-    return size - end
+            return size - end
+
+    counts, span, cut = _rewrite(target, 'mcap', compressed, sidecar, feed)
+    return counts, span, cut
 
 
-def _replay(writer, state, op, content):
-    """Re-issue one schema / channel / message record of a chunk to ``writer``."""
-    if op == 0x03:
-        (sid,) = struct.unpack_from('<H', content, 0)
-        name, pos = _string(content, 2)
-        _encoding, pos = _string(content, pos)
-        data, _ = _string(content, pos)
-        state['schemas'][sid] = (name, data)
-    elif op == 0x04:
-        cid, sid = struct.unpack_from('<HH', content, 0)
-        topic, pos = _string(content, 4)
-        encoding, pos = _string(content, pos)
-        (mlen,) = struct.unpack_from('<I', content, pos)
-        metadata = content[pos + 4:pos + 4 + mlen]
-        msgtype, msgdef = state['schemas'].get(sid, ('', ''))
-        state['connections'][cid] = writer.add_connection(
-            topic, msgtype, msgdef=msgdef, rihs01=_hash(typestore(), msgtype, '') or 'RIHS01_',
-            serialization_format=encoding, offered_qos_profiles=get_qos(metadata))
-    elif op == 0x05:
-        cid, _seq, log_time = struct.unpack_from('<HIQ', content, 0)
-        conn = state['connections'].get(cid)
-        if conn is not None:
-            writer.write(conn, log_time, content[22:])
+def _mcap_compressed(path):
+    """Tell whether the first chunk of MCAP file ``path`` is compressed (the recording's mode)."""
+    with open(path, 'rb') as f:
+        try:
+            for record in StreamReader(f, emit_chunks=True).records:
+                if isinstance(record, Chunk):
+                    return bool(record.compression)
+        except Exception:  # noqa: BLE001 - a torn file: no complete chunk, no compression
+            return False
+    return False
 
 
-def _mcap_contents(path):
-    reader = McapReader(Path(path))
-    reader.open()
-    try:
-        store = typestore()
-        topics = []
-        for conn in reader.connections:
-            topics.append({
-                'name': conn.topic, 'type': conn.msgtype,
-                'serialization_format': conn.ext.serialization_format,
-                'offered_qos_profiles': dump_qos_v9(conn.ext.offered_qos_profiles),
-                'type_description_hash': _hash(store, conn.msgtype, conn.digest),
-                'message_count': conn.msgcount,
-            })
-        meta = reader.metadata
-        start = meta.start_time if meta.message_count else 0
-        end = meta.end_time - 1 if meta.message_count else 0
-        return topics, start, end
-    finally:
-        reader.close()
-
-
-def _hash(store, msgtype, digest):
-    if digest:
-        return digest
-    try:
-        return store.hash_rihs01(msgtype)
-    except Exception:  # noqa: BLE001 - an unknown type has no hash to offer
-        return ''
-
-
-# -- sqlite3 ---------------------------------------------------------------------------
-def _sqlite_contents(path):
+# -- sqlite3 ---------------------------------------------------------------------------------
+def _rewrite_sqlite(path, target, sidecar):
+    """Re-issue the committed messages of sqlite3 file ``path`` into a new bag at ``target``."""
+    compressed = sidecar.get('compression') == 'zstd'
     try:
         conn = sqlite3.connect(f'file:{path}', uri=True)
     except sqlite3.Error as err:
         raise RecoverError(f'cannot open {path}: {err}') from err
+
+    def feed(out):
+        try:
+            defs = {t: (d, h) for t, d, h in conn.execute(
+                'SELECT topic_type, encoded_message_definition, type_description_hash '
+                'FROM message_definitions')}
+            for tid, name, msgtype, fmt, qos, digest in conn.execute(
+                    'SELECT id, name, type, serialization_format, offered_qos_profiles, '
+                    'type_description_hash FROM topics ORDER BY id'):
+                msgdef, _ = defs.get(msgtype, ('', ''))
+                out.add(tid, name, msgtype, msgdef, digest, fmt, parse_qos(qos))
+            unzip = zstandard.ZstdDecompressor() if compressed else None
+            for tid, stamp, data in conn.execute(
+                    'SELECT topic_id, timestamp, data FROM messages ORDER BY id'):
+                out.write(tid, stamp, unzip.decompress(data) if unzip else data)
+        except sqlite3.Error as err:
+            raise RecoverError(f'{path} is not a readable rosbag2 sqlite3 database: '
+                               f'{err}') from err
+        return 0
+
     try:
-        rows = conn.execute('SELECT id, name, type, serialization_format, '
-                            'offered_qos_profiles, type_description_hash FROM topics '
-                            'ORDER BY id').fetchall()
-        counts = dict(conn.execute('SELECT topic_id, COUNT(*) FROM messages '
-                                   'GROUP BY topic_id').fetchall())
-        start, end = conn.execute('SELECT MIN(timestamp), MAX(timestamp) '
-                                  'FROM messages').fetchone()
-    except sqlite3.Error as err:
-        raise RecoverError(f'{path} is not a readable rosbag2 sqlite3 database: {err}') from err
+        return _rewrite(target, 'sqlite3', compressed, sidecar, feed)
     finally:
         conn.close()
-    topics = [{
-        'name': name, 'type': msgtype, 'serialization_format': fmt,
-        'offered_qos_profiles': dump_qos_v9(parse_qos(qos)),
-        'type_description_hash': digest, 'message_count': int(counts.get(tid, 0)),
-    } for tid, name, msgtype, fmt, qos, digest in rows]
-    return topics, int(start or 0), int(end or 0)
+
+
+def _hash(msgtype):
+    try:
+        return typestore().hash_rihs01(msgtype)
+    except Exception:  # noqa: BLE001 - an unknown type has no hash to offer
+        return ''
 
 
 # -- metadata.yaml -----------------------------------------------------------------------
 def _metadata_count(bag):
     info = yaml.safe_load((Path(bag) / 'metadata.yaml').read_text())
     return int(info['rosbag2_bagfile_information'].get('message_count', 0))
-
-
-def _write_metadata(bag, storage, path, topics, start, end, sidecar):
-    count = sum(t['message_count'] for t in topics)
-    duration = max(0, end - start) if count else 0
-    message_mode = storage == 'sqlite3' and sidecar.get('compression') == 'zstd'
-    custom = custom_data(sidecar) if sidecar else None
-    info = {
-        'version': 9,
-        'storage_identifier': storage,
-        'relative_file_paths': [path.name],
-        'duration': {'nanoseconds': duration},
-        'starting_time': {'nanoseconds_since_epoch': start},
-        'message_count': count,
-        'topics_with_message_count': [{
-            'topic_metadata': {k: t[k] for k in (
-                'name', 'type', 'serialization_format', 'offered_qos_profiles',
-                'type_description_hash')},
-            'message_count': t['message_count'],
-        } for t in topics],
-        'compression_format': 'zstd' if message_mode else '',
-        'compression_mode': 'message' if message_mode else '',
-        'files': [{'path': path.name, 'starting_time': {'nanoseconds_since_epoch': start},
-                   'duration': {'nanoseconds': duration}, 'message_count': count}],
-        'custom_data': custom or None,
-        'ros_distro': 'rosbags',
-    }
-    tmp = Path(bag) / 'metadata.yaml.tmp'
-    tmp.write_text(yaml.safe_dump({'rosbag2_bagfile_information': info},
-                                  default_flow_style=False))
-    os.replace(tmp, Path(bag) / 'metadata.yaml')

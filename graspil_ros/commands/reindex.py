@@ -4,8 +4,7 @@ The counterpart of ``ros2 bag reindex`` for bags the recorder left without metad
 (SIGKILL, power loss): see :mod:`graspil_ros.bags.recover`. Complete bags are untouched.
 """
 
-from pathlib import Path
-
+from graspil_ros.bags.discovery import BagPathError, find_bags
 from graspil_ros.bags.recover import recover, RecoverError
 
 NAME = 'reindex'
@@ -22,9 +21,12 @@ def run(args):
     """Recover every bag named; print one line per bag."""
     code = 0
     for entry in args.bags:
-        path = Path(entry)
-        bags = [path] if any(path.glob('*.mcap')) or any(path.glob('*.db3')) else sorted(
-            p for p in path.iterdir() if p.is_dir()) if path.is_dir() else [path]
+        try:
+            bags = find_bags([entry], complete=False)
+        except BagPathError as err:
+            print(err)
+            code = 2
+            continue
         for bag in bags:
             try:
                 result = recover(bag)

@@ -38,6 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
+from graspil_ros.bags import discovery
 from graspil_ros.demos.vector import dimensions, MODES
 from graspil_ros.hand.layout import GRASP_ACTUATORS, GRASP_FINGERS, MASTER_JOINT
 
@@ -59,9 +60,6 @@ NEEDED = {
     'tension': (JOINT_STATES, TENSION, PALM_POSE),
     'fingertip_forces': (JOINT_STATES, CONTACTS, PALM_POSE),
 }
-
-_STORAGE_SUFFIXES = ('.mcap', '.db3')
-
 
 class DemonstrationError(ValueError):
     """A bag cannot be used as a demonstration; the message says why and what to do."""
@@ -98,64 +96,25 @@ class Demonstrations:
 
 
 # -- finding bags -------------------------------------------------------------------------
-def _is_bag_dir(path):
-    return path.is_dir() and (path / 'metadata.yaml').is_file()
-
-
 def bag_root(path):
     """Return the rosbag2 directory of ``path`` (a bag directory or its storage file)."""
-    path = Path(path).expanduser()
-    if not path.exists():
-        raise DemonstrationError(f'{path}: no such bag file or directory; check the path')
-    if _is_bag_dir(path):
-        return path
-    if path.is_file() and path.suffix in _STORAGE_SUFFIXES and _is_bag_dir(path.parent):
-        return path.parent
-    if path.is_file():
-        raise DemonstrationError(f'{path}: not a rosbag2 bag (a bag is a directory with a '
-                                 'metadata.yaml, or its .mcap/.db3 file); give the bag '
-                                 'directory')
-    if _is_incomplete_bag(path):
-        raise DemonstrationError(f'{path}: an incomplete bag (a storage file but no '
-                                 'metadata.yaml): it is still being recorded, or its recorder '
-                                 'died; wait for ~/stop or recover it (graspil_ros.bags.recover)')
-    raise DemonstrationError(f'{path}: a directory without metadata.yaml, so not a bag')
-
-
-def _is_incomplete_bag(path):
-    return (path.is_dir() and not _is_bag_dir(path)
-            and any(p.suffix in _STORAGE_SUFFIXES for p in path.iterdir()))
+    try:
+        return discovery.bag_root(path)
+    except discovery.BagPathError as err:
+        raise DemonstrationError(str(err)) from None
 
 
 def find_bags(paths_or_dirs, skipped=None):
-    """Expand bag paths and directories of bags into a sorted-per-entry list of bags.
+    """Expand bag paths and directories of bags into a list of complete bags.
 
-    In a directory of bags, incomplete bags (still recording, or crashed) are left out;
-    their paths are appended to ``skipped`` if a list is given.
+    :func:`graspil_ros.bags.discovery.find_bags`: in a directory of bags, incomplete bags
+    (still recording, or crashed) are left out; their paths are appended to ``skipped`` if a
+    list is given.
     """
-    if isinstance(paths_or_dirs, (str, Path)):
-        paths_or_dirs = [paths_or_dirs]
-    found = []
-    for entry in paths_or_dirs:
-        path = Path(entry).expanduser()
-        if not path.exists():
-            raise DemonstrationError(f'{path}: no such bag file or directory; check the path')
-        if path.is_dir() and not _is_bag_dir(path) and not _is_incomplete_bag(path):
-            children = sorted(path.iterdir())
-            bags = [p for p in children if _is_bag_dir(p)]
-            if skipped is not None:
-                skipped += [p for p in children if _is_incomplete_bag(p)]
-            if not bags:
-                raise DemonstrationError(f'{path}: no rosbag2 bags in this directory (no '
-                                         'subdirectory has a metadata.yaml); record '
-                                         'demonstrations into it or name the bags')
-            found += bags
-        else:
-            found.append(bag_root(path))
-    unique = list(dict.fromkeys(p.resolve() for p in found))
-    if not unique:
-        raise DemonstrationError('no bags given; name demonstration bags or a directory')
-    return unique
+    try:
+        return discovery.find_bags(paths_or_dirs, skipped=skipped)
+    except discovery.BagPathError as err:
+        raise DemonstrationError(str(err)) from None
 
 
 # -- raw-message helpers -------------------------------------------------------------------

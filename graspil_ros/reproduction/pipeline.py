@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from graspil_ros.bags import discovery
 from graspil_ros.demos.vector import dimensions
 from graspil_ros.learning.model import SkillModel
 from graspil_ros.reproduction import demonstrate
@@ -25,14 +26,17 @@ SOURCES = ('auto', 'bags', 'simulated', 'synthetic')
 
 
 def find_bags(directory):
-    """Complete bag directories (holding a metadata.yaml) under ``directory``, sorted.
+    """Complete bag directories at any depth under ``directory`` ([] if it holds none).
 
-    A bag still being recorded (no metadata.yaml yet) is left out.
+    :func:`graspil_ros.bags.discovery.find_bags`; a bag still being recorded (no
+    metadata.yaml yet) is left out.
     """
-    root = Path(directory)
-    if not root.is_dir():
+    if not Path(directory).is_dir():
         return []
-    return sorted({p.parent for p in root.rglob('metadata.yaml')})
+    try:
+        return discovery.find_bags([directory], recursive=True)
+    except discovery.BagPathError:
+        return []
 
 
 class Demonstrations:
