@@ -25,6 +25,7 @@ IMPORT_TO_DEPEND = {
     'can': 'python3-can', 'matplotlib': 'python3-matplotlib',
     'pybullet': 'python3-pybullet-pip', 'rosbags': 'python3-rosbags-pip',
     'numba': 'python3-numba', 'mcap': 'python3-mcap-pip', 'zstandard': 'python3-zstandard',
+    'pyarrow': 'python3-pyarrow-pip',
 }
 
 
