@@ -25,12 +25,13 @@ import numpy as np
 from rosbags.highlevel import AnyReader
 
 from graspil_ros import __version__
-from graspil_ros.bags import lerobot
 from graspil_ros.bags.discovery import BagPathError, find_bags, STORAGE_SUFFIXES
-from graspil_ros.bags.lerobot import DEFAULT_TASK
 from graspil_ros.bags.recover import ensure_readable, RecoverError
 from graspil_ros.bags.typestore import typestore
 from graspil_ros.bags.writer import read_sidecar
+
+DEFAULT_TASK = ('two-finger precision grasp of a sphere with thumb and index: reach, '
+                'grasp, lift and hold')
 
 
 class ExportError(Exception):
@@ -188,11 +189,12 @@ def export_lerobot(bags, out, fps=50, task=DEFAULT_TASK, robot_type='elumotion_h
 
     Return the dataset path. ``out`` must be new or empty, unless ``overwrite``.
     """
+    from graspil_ros.bags import lerobot  # pyarrow: only when exporting
     bag_dirs = find_bag_dirs(bags)
 
     def write(target):
         try:
-            return lerobot.export(bag_dirs, target, fps=fps, task=task, robot_type=robot_type)
+            return lerobot.export(bag_dirs, target, task, fps=fps, robot_type=robot_type)
         except lerobot.LeRobotExportError as err:
             raise ExportError(str(err)) from None
     return _into(out, overwrite, write)

@@ -61,8 +61,6 @@ DATA_FILE_SIZE_IN_MB = 100         # a new data file past this size
 DATA_PATH = 'data/chunk-{chunk_index:03d}/file-{file_index:03d}.parquet'
 EPISODES_PATH = 'meta/episodes/chunk-{chunk_index:03d}/file-{file_index:03d}.parquet'
 QUANTILES = (0.01, 0.10, 0.50, 0.90, 0.99)
-DEFAULT_TASK = ('two-finger precision grasp of a sphere with thumb and index: reach, '
-                'grasp, lift and hold')
 
 JOINT_STATES = '/hand_sim/joint_states'
 TENSION = '/hand_sim/tension'
@@ -259,9 +257,10 @@ def _constant_dims(arrays, names):
                   if constant[i]}
 
 
-def export(bags, out, fps=50, task=DEFAULT_TASK, robot_type='elumotion_hand_sim'):
+def export(bags, out, task, fps=50, robot_type='elumotion_hand_sim'):
     """Write ``bags`` (bag directories) as a LeRobot v3.0 dataset in directory ``out``.
 
+    ``task`` is the task text of every episode; ``fps`` a whole number of frames per s.
     ``out`` must exist and be empty (the caller checks). Return ``out``.
     """
     if not float(fps).is_integer() or fps <= 0:
