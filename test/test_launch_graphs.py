@@ -255,4 +255,4 @@ def test_bag_info_prints_what_ros2_bag_info_does_and_our_metadata():
     assert 'object_radius: 0.04' in text
     bad = subprocess.run([sys.executable, '-m', 'graspil_ros.cli', 'bag', 'info',
                           str(ROOT / 'config')], capture_output=True, text=True, cwd=ROOT)
-    assert bad.returncode == 1 and 'not a rosbag2 bag directory' in bad.stderr
+    assert bad.returncode == 1 and 'without metadata.yaml, so not a bag' in bad.stderr

@@ -7,7 +7,6 @@ object, software versions, status) from the bag's ``graspil.yaml``.
 """
 
 from datetime import datetime, timezone
-from pathlib import Path
 
 NAME = 'bag'
 HELP = 'inspect a rosbag2 bag: graspil bag info BAG (as ros2 bag info, plus our metadata)'
@@ -19,7 +18,7 @@ def add_arguments(parser):
     sub = parser.add_subparsers(dest='action', metavar='ACTION', required=True)
     info = sub.add_parser('info', help='print topics, types, counts, duration, storage and '
                           'the metadata of a bag')
-    info.add_argument('bag', help='bag directory (with metadata.yaml)')
+    info.add_argument('bag', help='bag directory (with metadata.yaml), or its storage file')
 
 
 def _size(n):
@@ -50,13 +49,10 @@ def info_lines(bag):
     from rosbags.rosbag2.errors import ReaderError
     import yaml
 
+    from graspil_ros.bags.discovery import bag_root
     from graspil_ros.bags.writer import read_sidecar
-    bag = Path(bag)
+    bag = bag_root(bag)         # BagPathError (a ValueError) says what is wrong and what to do
     meta_path = bag / 'metadata.yaml'
-    if not bag.is_dir() or not meta_path.exists():
-        raise ValueError(f'{bag} is not a rosbag2 bag directory (no metadata.yaml)' + (
-            '; if its recorder was killed, `graspil reindex BAG` recovers it'
-            if bag.is_dir() and (any(bag.glob('*.mcap')) or any(bag.glob('*.db3'))) else ''))
     info = (yaml.safe_load(meta_path.read_text()) or {}).get(
         'rosbag2_bagfile_information', {})
     try:
