@@ -39,7 +39,8 @@ def local_path(text):
 def run(args):
     """Call the learner; return 0 when it learned a model."""
     from graspil_interfaces.srv import Learn
-    from graspil_ros.commands._client import ClientError, fail, Session
+    from graspil_ros.commands._client import fail
+    from graspil_ros.ros.client import ClientError, Session
     if args.states < 0:
         return fail(f'--states must be >= 0, got {args.states}')
     if not args.smoothing >= 0:

@@ -33,7 +33,8 @@ def add_arguments(parser):
 
 def run(args):
     """Call the recorder; return 0 on success."""
-    from graspil_ros.commands._client import ClientError, fail, Session, trigger
+    from graspil_ros.commands._client import fail, trigger
+    from graspil_ros.ros.client import ClientError, Session
     node = '/' + args.node.strip('/')
     if args.action == 'split':
         return trigger(f'{node}/split', args.timeout)

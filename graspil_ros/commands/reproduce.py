@@ -94,8 +94,9 @@ def run(args):
     import sys
 
     from graspil_interfaces.srv import Reproduce
-    from graspil_ros.commands._client import ClientError, fail, Session
+    from graspil_ros.commands._client import fail
     from graspil_ros.commands.learn import local_path
+    from graspil_ros.ros.client import ClientError, Session
     for name in ('radius', 'mass'):
         v = getattr(args, name)
         if not (v > 0 and v != float('inf')):

@@ -1,0 +1,105 @@
+"""A service client for command-line tools: wait for a service, call it, say what is missing.
+
+One short-lived rclpy context on the caller's ROS_DOMAIN_ID (and discovery settings): wait
+up to a timeout for the service, and when it does not appear name the node that serves it
+and how to start it. Used by the ``graspil`` client commands (learn, reproduce, record,
+calibrate), which import it only when they run.
+"""
+
+import os
+import time
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+
+#: service -> (node that serves it, the graph that starts it)
+PROVIDERS = {
+    '/learner/learn': ('learner', 'reproduce'),
+    '/controller/reproduce': ('controller', 'reproduce'),
+    '/recorder/start': ('recorder', 'teleop'),
+    '/recorder/stop': ('recorder', 'teleop'),
+    '/recorder/split': ('recorder', 'teleop'),
+}
+
+
+class ClientError(RuntimeError):
+    """The service is missing, went away, or the call was refused."""
+
+
+def start_hint(service):
+    """How to start the node that serves ``service``."""
+    node, graph = PROVIDERS.get(service, (service.strip('/').split('/')[0], None))
+    if node == 'hand_mapper':
+        graph = 'teleop'
+    how = [f'`graspil launch {graph}`' if graph else None,
+           f'`ros2 launch graspil_ros {graph}.launch.py`' if graph else None,
+           f'`ros2 run graspil_ros {node}` (venv: .venv/lib/graspil_ros/{node})']
+    return f'start the {node} node: ' + ', or '.join(h for h in how if h)
+
+
+class Session:
+    """An rclpy context and node to call services and listen to topics from the CLI."""
+
+    def __init__(self):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)     # own context: no rclpy signal handlers
+        self.node = rclpy.create_node(f'graspil_cli_{os.getpid()}', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def spin_until(self, predicate, timeout=None, period=0.05, tick=None):
+        """Spin until ``predicate()``; return False after ``timeout`` s (None = never)."""
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while not predicate():
+            if deadline is not None and time.monotonic() > deadline:
+                return False
+            self.executor.spin_once(timeout_sec=period)
+            if tick:
+                tick()
+        return True
+
+    def call(self, srv_type, service, request, timeout, tick=None):
+        """Wait up to ``timeout`` s for ``service``, call it and return the response.
+
+        Raise ClientError naming the node to start when the service does not appear, or
+        when its server goes away before it answers. ``tick`` runs between spins (progress).
+        """
+        client = self.node.create_client(srv_type, service)
+        try:
+            if not self.spin_until(client.service_is_ready, timeout):
+                raise ClientError(f'no service {service} after {timeout:g} s '
+                                  f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); '
+                                  f'{start_hint(service)}')
+            future = client.call_async(request)
+            gone_since = None
+
+            def done():
+                nonlocal gone_since
+                if future.done():
+                    return True
+                if client.service_is_ready():
+                    gone_since = None
+                elif gone_since is None:
+                    gone_since = time.monotonic()
+                elif time.monotonic() - gone_since > 3.0:
+                    raise ClientError(f'the server of {service} went away before it '
+                                      'answered (see its log)')
+                return False
+
+            self.spin_until(done, None, tick=tick)
+            return future.result()
+        finally:
+            self.node.destroy_client(client)
+
+    def close(self):
+        """Destroy the node and the context."""
+        self.executor.shutdown()
+        self.node.destroy_node()
+        if self.context.ok():
+            rclpy.shutdown(context=self.context)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
