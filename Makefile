@@ -14,7 +14,7 @@ IFACE_SOURCES := $(shell find msg_defs -type f 2>/dev/null)
 .PHONY: setup test lint demo bench-deps clean distclean
 .DEFAULT_GOAL := setup
 
-setup: $(VENV)/.stamp-package
+setup: $(VENV)/.stamp-package $(VENV)/.stamp-xvfb
 
 $(VENV)/.stamp-venv:
 	@tools/check_prereqs.sh $(PYTHON)
@@ -41,6 +41,10 @@ $(VENV)/.stamp-package: $(VENV)/.stamp-interfaces $(PKG_SOURCES)
 	@# the demo) and for this checkout (tests import it from here)
 	cd / && $(abspath $(PY)) -m graspil_ros.sim.compile
 	$(PY) -m graspil_ros.sim.compile
+	@touch $@
+
+$(VENV)/.stamp-xvfb: $(VENV)/.stamp-venv tools/install_xvfb.sh
+	@tools/install_xvfb.sh
 	@touch $@
 
 lint: setup

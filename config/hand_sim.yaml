@@ -13,6 +13,8 @@ hand_sim:
     step_count: 1               # steps per ~/step call
     start_paused: false
     frame_id: world
+    gui: false                  # true: PyBullet's OpenGL viewer (needs a display; xvfb-run headless)
+    gui_rate: 30.0              # Hz of wall time the viewer draws at
     feedback_gain: 1.0          # CyberGrasp force = gain * |rendered fingertip force|
     object:
       radius: 0.04              # m (paper: 0.036-0.060)

@@ -41,6 +41,7 @@ from graspil_ros.ros.params import declare, Param
 from graspil_ros.ros.run import run_node
 from graspil_ros.sim.haptics import ContactParams
 from graspil_ros.sim.session import SessionParams, SimSession
+from graspil_ros.sim.viewer import LiveView
 from graspil_ros.sim.world import ObjectParams, SimulationDivergedError, World, WorldParams
 
 _KP = SessionParams.kp
@@ -71,6 +72,10 @@ PARAMS = [
           high=100000),
     Param('start_paused', False, 'start paused (use ~/pause and ~/step)'),
     Param('frame_id', 'world', 'frame of every pose, point and marker'),
+    Param('gui', False, "open PyBullet's OpenGL viewer onto the simulation (needs a display; "
+          'sim/viewer.py)', read_only=True),
+    Param('gui_rate', 30.0, 'Hz of wall time the viewer draws at', low=1.0, high=120.0,
+          read_only=True),
     Param('feedback_gain', 1.0, 'scale from rendered fingertip force to the CyberGrasp '
           'command', low=0.0, high=10.0),
     Param('object.radius', 0.04, 'sphere radius, m', low=1e-4, high=1.0),
@@ -200,6 +205,7 @@ class HandSim(Node):
         self.create_service(SetObject, '~/set_object', self._srv_set_object)
         self.create_service(SetBool, '~/pause', self._srv_pause)
         self.create_service(Trigger, '~/step', self._srv_step)
+        self.view = LiveView(self.world, rate=p.gui_rate) if p.gui else None
         self.create_timer(p.tick_period if p.realtime else 0.0, self._tick)
         self.create_timer(p.diagnostics_period, self._publish_diagnostics)
         self._publish_state(markers=True)
@@ -297,6 +303,8 @@ class HandSim(Node):
 
     def _tick(self):
         wall = time.monotonic()
+        if self.view is not None:
+            self.view.update(self.world, wall)       # never blocks: drawn by another process
         if self.p.lockstep:
             self._lockstep_slice(wall)
             return
@@ -642,7 +650,9 @@ class HandSim(Node):
         self.pub_diag.publish(arr)
 
     def close(self):
-        """Disconnect PyBullet."""
+        """Close the viewer and disconnect PyBullet."""
+        if self.view is not None:
+            self.view.close()
         self.world.close()
 
 
