@@ -37,10 +37,12 @@ $(VENV)/.stamp-package: $(VENV)/.stamp-interfaces $(PKG_SOURCES)
 	@echo "setup: installing graspil_ros into $(VENV)"
 	$(PIP) install --no-deps --no-build-isolation --force-reinstall .
 	@rm -rf build/lib build/bdist* graspil_ros.egg-info
-	@# compile the simulator's numba code into its cache, for the installed copy (nodes,
-	@# the demo) and for this checkout (tests import it from here)
+	@# compile the simulator's and the learning core's numba code into their caches, for
+	@# the installed copy (nodes, the demo) and for this checkout (tests import it from here)
 	cd / && $(abspath $(PY)) -m graspil_ros.sim.compile
 	$(PY) -m graspil_ros.sim.compile
+	cd / && $(abspath $(PY)) -m graspil_ros.learning.compile
+	$(PY) -m graspil_ros.learning.compile
 	@touch $@
 
 lint: setup

@@ -325,36 +325,127 @@ class Moments:
         self.spread = float(np.einsum('ij,ij->i', self.Xc, self.Xc).max())
 
 
-def m_step(batch, est, means, covars, scale, reg_covar, moments=None, min_weight=1e-8):
-    """Maximise the expected log-likelihood; return ``(startprob, stay, means, covars)``."""
+@dataclass
+class Statistics:
+    """Sufficient statistics of one E-step for the M-step (moments of centred samples)."""
+
+    start: np.ndarray        # (K,) responsibilities of the first samples
+    stay: np.ndarray         # (K,) expected i -> i transitions
+    move: np.ndarray         # (K-1,) expected i -> i+1 transitions
+    weight: np.ndarray       # (K,) sum of responsibilities
+    first: np.ndarray        # (K, D) sum of gamma (x - center)
+    second: np.ndarray       # (K, D, D) sum of gamma (x - center)(x - center)'
+
+
+def statistics(batch, est, moments):
+    """:class:`Statistics` of ``est`` over ``batch`` (numpy reference)."""
     T, E, K = est.gamma.shape
-    moments = moments or Moments(batch)
     D = moments.Xc.shape[1]
     G = est.gamma.reshape(T * E, K)
-    startprob = est.gamma[0].sum(axis=0)
-    startprob = startprob / startprob.sum()
-    weight = G.sum(axis=0)
-    total = est.stay + np.append(est.move, 0.0)
+    return Statistics(est.gamma[0].sum(axis=0), est.stay, est.move, G.sum(axis=0),
+                      G.T @ moments.Xc, (G.T @ moments.outer).reshape(K, D, D))
+
+
+def maximise(stats, means, covars, center, scale, reg_covar, min_weight=1e-8):
+    """M-step from :class:`Statistics`: return ``(startprob, stay, means, covars)``.
+
+    ``center`` (D,) is the point the moments are taken about; a state whose weight is at
+    most ``min_weight`` keeps its ``means``/``covars``.
+    """
+    K = len(stats.weight)
+    startprob = stats.start / stats.start.sum()
+    total = stats.stay + np.append(stats.move, 0.0)
     stay = np.ones(K)
     ok = total[:-1] > 0
-    stay[:-1][ok] = est.stay[:-1][ok] / total[:-1][ok]
-    first = G.T @ moments.Xc                     # (K, D)
-    second = (G.T @ moments.outer).reshape(K, D, D)
+    stay[:-1][ok] = stats.stay[:-1][ok] / total[:-1][ok]
     new_means = means.copy()
     new_covars = covars.copy()
     for k in range(K):
-        if weight[k] <= min_weight:
+        if stats.weight[k] <= min_weight:
             continue
-        mu_c = first[k] / weight[k]
-        cov = second[k] / weight[k] - np.outer(mu_c, mu_c)
+        mu_c = stats.first[k] / stats.weight[k]
+        cov = stats.second[k] / stats.weight[k] - np.outer(mu_c, mu_c)
         cov = 0.5 * (cov + cov.T)
-        new_means[k] = mu_c + moments.center
+        new_means[k] = mu_c + center
         new_covars[k] = floor_covariance(cov, scale, reg_covar)
     return startprob, stay, new_means, new_covars
 
 
+def m_step(batch, est, means, covars, scale, reg_covar, moments=None, min_weight=1e-8):
+    """Maximise the expected log-likelihood; return ``(startprob, stay, means, covars)``."""
+    moments = moments or Moments(batch)
+    return maximise(statistics(batch, est, moments), means, covars, moments.center, scale,
+                    reg_covar, min_weight)
+
+
+class CompiledEStep:
+    """The compiled E-step (:mod:`.kernels`) over fixed demonstrations, work arrays kept.
+
+    ``sequences`` is a list of (T_e, D) arrays. :meth:`run` returns ``(log-likelihood,
+    Statistics)``; :meth:`estep` the :class:`EStep` (time-major, padded like
+    :func:`forward_backward`'s) of the last run. A demonstration whose scaled pass
+    underflows is redone by :func:`_forward_backward_log`, as in the reference.
+    """
+
+    def __init__(self, sequences):
+        seqs = [np.asarray(s, dtype=float) for s in sequences]
+        self.lengths = np.array([len(s) for s in seqs])
+        self.starts = np.concatenate([[0], np.cumsum(self.lengths)]).astype(np.int64)
+        X = np.concatenate(seqs)
+        self.center = X.mean(axis=0)
+        self.Xc = np.ascontiguousarray(X - self.center)
+        self.scale = covariance_scale(X)
+        self.n_samples = len(X)
+
+    def run(self, startprob, stay, means, covars):
+        from graspil_ros.learning import kernels
+
+        N, D = self.Xc.shape
+        K, E = len(stay), len(self.lengths)
+        if getattr(self, 'gamma', None) is None or self.gamma.shape[1] != K:
+            self.logb = np.empty((N, K))
+            self.gamma = np.empty((N, K))
+        stay_n, move_n = np.empty((E, K)), np.empty((E, K - 1))
+        per_demo, bad = np.empty(E), np.zeros(E, dtype=np.bool_)
+        weight, first, second = np.empty(K), np.empty((K, D)), np.empty((K, D, D))
+        startprob = np.ascontiguousarray(startprob, dtype=float)
+        stay = np.ascontiguousarray(stay, dtype=float)
+        mc = np.ascontiguousarray(np.asarray(means, dtype=float) - self.center)
+        covars = np.ascontiguousarray(covars, dtype=float)
+        with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+            kernels.e_step_stats(self.Xc, self.starts, startprob, stay, mc, covars, self.logb,
+                                 self.gamma, stay_n, move_n, per_demo, bad, weight, first,
+                                 second)
+            for e in np.flatnonzero(bad):
+                a, b = self.starts[e], self.starts[e + 1]
+                g, stay_n[e], move_n[e], per_demo[e] = _forward_backward_log(
+                    self.logb[a:b], startprob, stay)
+                self.gamma[a:b] = g
+                xe = self.Xc[a:b]
+                weight += g.sum(axis=0)
+                first += g.T @ xe
+                second += np.einsum('tk,ti,tj->kij', g, xe, xe)
+        self.per_demo = per_demo
+        self.stay_n, self.move_n = stay_n.sum(axis=0), move_n.sum(axis=0)
+        stats = Statistics(self.gamma[self.starts[:-1]].sum(axis=0), self.stay_n,
+                           self.move_n, weight, first, second)
+        return float(per_demo.sum()), stats
+
+    def estep(self):
+        """The last run as an :class:`EStep` (gamma (Tmax, E, K), zero on padding)."""
+        E, K = len(self.lengths), self.gamma.shape[1]
+        gamma = np.zeros((int(self.lengths.max()), E, K))
+        for e in range(E):
+            gamma[:self.lengths[e], e] = self.gamma[self.starts[e]:self.starts[e + 1]]
+        return EStep(gamma, self.stay_n.copy(), self.move_n.copy(),
+                     float(self.per_demo.sum()), self.per_demo.copy())
+
+
+BACKENDS = ('compiled', 'numpy')
+
+
 def baum_welch(sequences, startprob, transmat, means, covars, n_iter=100, tol=1e-4,
-               reg_covar=1e-6, callback=None):
+               reg_covar=1e-6, callback=None, backend='compiled'):
     """Fit a left-right HMM to ``sequences`` (list of (T_e, D)) from the given start.
 
     Runs at most ``n_iter`` EM iterations; stops early when the log-likelihood improves by
@@ -362,36 +453,55 @@ def baum_welch(sequences, startprob, transmat, means, covars, n_iter=100, tol=1e
     ``callback(iteration, log_likelihood)`` is called after every E-step. A last E-step
     with the final parameters gives ``final`` (its log-likelihood is that of the returned
     parameters). ``history[i]`` is the log-likelihood of the parameters before M-step i.
+    ``backend``: ``'compiled'`` (:mod:`.kernels`, the default) or ``'numpy'`` (the
+    reference the compiled one is tested against).
     """
-    batch = sequences if isinstance(sequences, Batch) else Batch.from_list(sequences)
+    if backend not in BACKENDS:
+        raise ValueError(f'unknown backend {backend!r}; use one of {list(BACKENDS)}')
+    batch = sequences if isinstance(sequences, Batch) else None
+    if batch is not None and backend == 'compiled':
+        sequences = [batch.X[:n, e] for e, n in enumerate(batch.lengths)]
     check_left_right(transmat)
     startprob = np.asarray(startprob, dtype=float).copy()
     stay = np.diag(np.asarray(transmat, dtype=float)).copy()
     means = np.asarray(means, dtype=float).copy()
     covars = np.asarray(covars, dtype=float).copy()
-    scale = covariance_scale(batch.X[batch.mask])
-    moments = Moments(batch)
-    n_samples = int(batch.lengths.sum())
+    if backend == 'compiled':
+        engine = CompiledEStep(sequences)
+        scale, center, n_samples = engine.scale, engine.center, engine.n_samples
+
+        def estep():
+            return engine.run(startprob, stay, means, covars)
+    else:
+        batch = batch or Batch.from_list(sequences)
+        scale = covariance_scale(batch.X[batch.mask])
+        moments = Moments(batch)
+        center, n_samples = moments.center, int(batch.lengths.sum())
+
+        def estep():
+            est = e_step(batch, startprob, stay, means, covars, moments)
+            estep.last = est
+            return est.log_likelihood, statistics(batch, est, moments)
     history = []
     converged = False
     it = 0
-    est = None
+    ll = None
     for it in range(1, n_iter + 1):
-        est = e_step(batch, startprob, stay, means, covars, moments)
-        history.append(est.log_likelihood)
+        ll, stats = estep()
+        history.append(ll)
         if callback is not None:
-            callback(it, est.log_likelihood)
+            callback(it, ll)
         if (tol > 0 and len(history) >= 2
                 and history[-1] - history[-2] < tol * n_samples):
             converged = True
             break
-        startprob, stay, means, covars = m_step(batch, est, means, covars, scale,
-                                                reg_covar, moments)
-    else:
-        est = None
-    if est is None:
-        est = e_step(batch, startprob, stay, means, covars, moments)
-    if not np.isfinite(est.log_likelihood):
+        startprob, stay, means, covars = maximise(stats, means, covars, center, scale,
+                                                  reg_covar)
+        ll = None
+    if ll is None:
+        ll, _ = estep()
+    if not np.isfinite(ll):
         raise ValueError('the HMM log-likelihood is not finite; check the data for outliers')
+    est = engine.estep() if backend == 'compiled' else estep.last
     return FitResult(startprob, bidiagonal(stay), means, covars, history, it, converged,
                      est)

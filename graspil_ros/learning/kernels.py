@@ -1,0 +1,308 @@
+"""The learning core's hot loops, compiled with numba: the left-right E-step, DTW, GMR.
+
+Plain Python compiled by ``@njit(cache=True)`` (``make setup`` fills the cache through
+:mod:`graspil_ros.learning.compile`). The numpy implementations in :mod:`.hmm`,
+:mod:`.alignment` and :mod:`.gmr` stay the reference; the tests compare the two.
+
+Left-right E-step (:func:`e_step_stats`), on the concatenation ``X`` (N, D) of all
+demonstrations (``starts`` (E + 1,) their offsets), centred by the caller:
+
+1. emission log-densities of every sample under the K full-covariance Gaussians, from one
+   inverse Cholesky factor per state (``log N = c_k - |L_k^-1 x - L_k^-1 mu_k|^2 / 2``),
+   computed over blocks of :data:`BLOCK` samples with the samples in the inner loop, so
+   that loop is elementwise and vectorises;
+2. per demonstration, a scaled forward-backward (Rabiner's scaling; per sample the largest
+   log-density taken out before exponentiation) on the upper bidiagonal transition matrix:
+   each step touches only the diagonal (``stay``) and the first superdiagonal
+   (``1 - stay``), O(K) per sample instead of O(K^2);
+3. the sufficient statistics of the M-step: start counts, expected i -> i and i -> i+1
+   transitions, and per state the responsibility, first and second moments (the second
+   moments' lower triangle, mirrored at the end).
+
+A demonstration whose forward sum underflows is flagged (``bad``) and left to the caller
+(the log-space pass of :mod:`.hmm`); its statistics are then not included.
+"""
+
+import math
+
+from numba import njit
+import numpy as np
+
+LOG_2PI = math.log(2.0 * math.pi)
+#: Samples per block in the emission and statistics loops (fits the L1 cache with D = 13).
+BLOCK = 64
+#: Forward/backward values below this are set to 0 (they are normalised to sum 1 per
+#: sample, so this changes them by less than 1e-300 relative; the products of such values
+#: would be subnormal floats, each operation on which costs ~100 normal ones).
+TINY = 1e-300
+
+
+@njit(cache=True)
+def inverse_cholesky(cov):
+    """``(L^-1, sum log diag L)`` of the Cholesky factor ``L`` of ``cov`` (D, D)."""
+    D = cov.shape[0]
+    L = np.linalg.cholesky(cov)
+    inv = np.zeros((D, D))
+    logdet = 0.0
+    for i in range(D):
+        logdet += math.log(L[i, i])
+        inv[i, i] = 1.0 / L[i, i]
+        for j in range(i):
+            s = 0.0
+            for m in range(j, i):
+                s += L[i, m] * inv[m, j]
+            inv[i, j] = -s / L[i, i]
+    return inv, logdet
+
+
+@njit(cache=True)
+def log_densities(X, means, covars, out):
+    """Write the log-densities of the rows of ``X`` (N, D) under K Gaussians into ``out``.
+
+    ``means`` (K, D), ``covars`` (K, D, D) full, ``out`` (N, K). Raises if a covariance is
+    not positive definite.
+    """
+    N, D = X.shape
+    K = means.shape[0]
+    inv = np.empty((K, D, D))
+    off = np.empty((K, D))
+    const = np.empty(K)
+    for k in range(K):
+        Li, logdet = inverse_cholesky(covars[k])
+        inv[k] = Li
+        for i in range(D):
+            s = 0.0
+            for j in range(i + 1):
+                s += Li[i, j] * means[k, j]
+            off[k, i] = s
+        const[k] = -0.5 * D * LOG_2PI - logdet
+    xt = np.empty((D, BLOCK))
+    y = np.empty(BLOCK)
+    q = np.empty(BLOCK)
+    for s0 in range(0, N, BLOCK):
+        b = min(BLOCK, N - s0)
+        for n in range(b):
+            for j in range(D):
+                xt[j, n] = X[s0 + n, j]
+        for k in range(K):
+            for n in range(b):
+                q[n] = 0.0
+            for i in range(D):
+                o = off[k, i]
+                for n in range(b):
+                    y[n] = -o
+                for j in range(i + 1):
+                    c = inv[k, i, j]
+                    for n in range(b):
+                        y[n] += c * xt[j, n]
+                for n in range(b):
+                    q[n] += y[n] * y[n]
+            for n in range(b):
+                out[s0 + n, k] = const[k] - 0.5 * q[n]
+
+
+@njit(cache=True)
+def _flush(v):
+    """``v``, or 0 below :data:`TINY` (keeps subnormal floats, ~100x slower, out)."""
+    return v if v >= TINY else 0.0
+
+
+@njit(cache=True)
+def forward_backward(logb, starts, startprob, stay, gamma, stay_n, move_n, per_demo, bad):
+    """Scaled forward-backward on the bidiagonal chain, every demonstration in turn.
+
+    ``logb`` (N, K) emission log-densities; ``starts`` (E + 1,); ``startprob`` (K,);
+    ``stay`` (K,) the transition matrix's diagonal. Writes ``gamma`` (N, K), the expected
+    transitions of each demonstration ``stay_n`` (E, K) and ``move_n`` (E, K - 1), its
+    log-likelihood ``per_demo`` (E,) and ``bad`` (E,) where the scaled pass underflowed
+    (then that demonstration's outputs are zero).
+    """
+    N, K = logb.shape
+    E = len(starts) - 1
+    b = np.empty((N, K))
+    alpha = np.empty((N, K))
+    beta = np.empty((N, K))
+    scale = np.empty(N)
+    move = np.empty(K)
+    nb = np.empty(K)
+    for k in range(K - 1):
+        move[k] = 1.0 - stay[k]
+    move[K - 1] = 0.0
+    for e in range(E):
+        a0, a1 = starts[e], starts[e + 1]
+        bad[e] = False
+        ll = 0.0
+        for t in range(a0, a1):
+            peak = logb[t, 0]
+            for k in range(1, K):
+                if logb[t, k] > peak:
+                    peak = logb[t, k]
+            for k in range(K):
+                d = logb[t, k] - peak
+                b[t, k] = _flush(math.exp(d)) if d > -700.0 else 0.0
+            ll += peak
+        # forward
+        c = 0.0
+        for k in range(K):
+            alpha[a0, k] = startprob[k] * b[a0, k]
+            c += alpha[a0, k]
+        ok = c > 0.0 and c < math.inf
+        if ok:
+            scale[a0] = c
+            ll += math.log(c)
+            for k in range(K):
+                alpha[a0, k] = _flush(alpha[a0, k] / c)
+        t = a0 + 1
+        while ok and t < a1:
+            c = 0.0
+            prev = 0.0
+            for k in range(K):
+                cur = alpha[t - 1, k]
+                v = (cur * stay[k] + prev) * b[t, k]
+                prev = cur * move[k]
+                alpha[t, k] = v
+                c += v
+            if not (c > 0.0 and c < math.inf):
+                ok = False
+                break
+            scale[t] = c
+            ll += math.log(c)
+            inv_c = 1.0 / c
+            for k in range(K):
+                alpha[t, k] = _flush(alpha[t, k] * inv_c)
+            t += 1
+        for k in range(K):
+            stay_n[e, k] = 0.0
+        for k in range(K - 1):
+            move_n[e, k] = 0.0
+        if not ok or not math.isfinite(ll):
+            bad[e] = True
+            per_demo[e] = 0.0
+            for t in range(a0, a1):
+                for k in range(K):
+                    gamma[t, k] = 0.0
+            continue
+        per_demo[e] = ll
+        # backward, each step normalised to sum 1 (scaling by the forward's c_{t+1},
+        # Rabiner's way, overflows for states the data rules out on long demonstrations;
+        # gamma and the transitions are normalised per sample, so the scale is free)
+        for k in range(K):
+            beta[a1 - 1, k] = 1.0 / K
+        for t in range(a1 - 2, a0 - 1, -1):
+            nxt = beta[t + 1, 0] * b[t + 1, 0]
+            tot = 0.0
+            for k in range(K):
+                cur = nxt
+                if k + 1 < K:
+                    nxt = beta[t + 1, k + 1] * b[t + 1, k + 1]
+                    v = stay[k] * cur + move[k] * nxt
+                else:
+                    v = stay[k] * cur
+                beta[t, k] = v
+                tot += v
+            if not tot > 0.0:
+                ok = False
+                break
+            inv_c = 1.0 / tot
+            for k in range(K):
+                beta[t, k] = _flush(beta[t, k] * inv_c)
+        if not ok:
+            bad[e] = True
+        # posteriors and expected transitions, each normalised per sample
+        for t in range(a0, a1 if ok else a0):
+            g = 0.0
+            for k in range(K):
+                v = alpha[t, k] * beta[t, k]
+                gamma[t, k] = v
+                g += v
+            if not g > 0.0:
+                bad[e] = True
+                break
+            for k in range(K):
+                gamma[t, k] /= g
+            if t + 1 < a1:
+                z = 0.0
+                for k in range(K):
+                    v = b[t + 1, k] * beta[t + 1, k]
+                    nb[k] = v
+                    z += alpha[t, k] * stay[k] * v
+                    if k > 0:
+                        z += alpha[t, k - 1] * move[k - 1] * v
+                if not z > 0.0:
+                    bad[e] = True
+                    break
+                inv_z = 1.0 / z
+                for k in range(K):
+                    stay_n[e, k] += alpha[t, k] * stay[k] * nb[k] * inv_z
+                for k in range(K - 1):
+                    move_n[e, k] += alpha[t, k] * move[k] * nb[k + 1] * inv_z
+        if bad[e]:
+            per_demo[e] = 0.0
+            for t in range(a0, a1):
+                for k in range(K):
+                    gamma[t, k] = 0.0
+            for k in range(K):
+                stay_n[e, k] = 0.0
+            for k in range(K - 1):
+                move_n[e, k] = 0.0
+
+
+@njit(cache=True, fastmath={'reassoc', 'contract', 'nsz'})
+def moments(X, gamma, weight, first, second):
+    """Accumulate per state ``sum g``, ``sum g x`` and ``sum g x x'`` of ``X`` (N, D).
+
+    ``gamma`` (N, K); outputs ``weight`` (K,), ``first`` (K, D), ``second`` (K, D, D),
+    overwritten. The sums over samples are reassociated (vectorised), which changes them
+    by rounding only.
+    """
+    N, D = X.shape
+    K = gamma.shape[1]
+    weight[:] = 0.0
+    first[:] = 0.0
+    second[:] = 0.0
+    xt = np.empty((D, BLOCK))
+    wx = np.empty(BLOCK)
+    w = np.empty(BLOCK)
+    for s0 in range(0, N, BLOCK):
+        nb = min(BLOCK, N - s0)
+        for n in range(nb):
+            for j in range(D):
+                xt[j, n] = X[s0 + n, j]
+        for k in range(K):
+            tot = 0.0
+            for n in range(nb):
+                w[n] = gamma[s0 + n, k]
+                tot += w[n]
+            if tot == 0.0:
+                continue
+            weight[k] += tot
+            for i in range(D):
+                acc = 0.0
+                for n in range(nb):
+                    v = w[n] * xt[i, n]
+                    wx[n] = v
+                    acc += v
+                first[k, i] += acc
+                for j in range(i + 1):
+                    acc = 0.0
+                    for n in range(nb):
+                        acc += wx[n] * xt[j, n]
+                    second[k, i, j] += acc
+    for k in range(K):
+        for i in range(D):
+            for j in range(i):
+                second[k, j, i] = second[k, i, j]
+
+
+@njit(cache=True)
+def e_step_stats(X, starts, startprob, stay, means, covars, logb, gamma, stay_n, move_n,
+                 per_demo, bad, weight, first, second):
+    """One E-step with its sufficient statistics (module docstring); returns nothing.
+
+    Work arrays ``logb`` and outputs ``gamma`` (N, K); ``stay_n`` (E, K), ``move_n``
+    (E, K - 1), ``per_demo``, ``bad`` (E,); ``weight`` (K,), ``first`` (K, D), ``second``
+    (K, D, D) the moments over the demonstrations not flagged ``bad``.
+    """
+    log_densities(X, means, covars, logb)
+    forward_backward(logb, starts, startprob, stay, gamma, stay_n, move_n, per_demo, bad)
+    moments(X, gamma, weight, first, second)
