@@ -183,46 +183,64 @@ _EXTRACT = {JOINT_STATES: _joint_values, TENSION: _tension_values,
 
 # -- loading -------------------------------------------------------------------------------
 def _read_raw(path, topics):
-    """Return the reader's typestore and per topic ``(stamps_ns, bag_ns, raws)``."""
+    """Return the decoding typestore and per topic ``(stamps_ns, bag_ns, raws)``.
+
+    The bag is opened with rosbags' rosbag2 ``Reader`` and decoded with our typestore when
+    every needed connection's recorded type hash (RIHS01) equals ours: the usual case, and
+    ~2x faster than ``AnyReader``, which parses every message definition stored in the bag
+    into a new typestore on each open. A bag recorded with other definitions of a needed
+    type (or without hashes) is read through ``AnyReader`` with the bag's own definitions.
+    """
     from rosbags.highlevel import AnyReader
+    from rosbags.rosbag2 import Reader
 
     from graspil_ros.bags.typestore import typestore
 
     store = typestore()
     try:
+        with Reader(path) as reader:
+            ours = all(c.digest == store.hash_rihs01(c.msgtype)
+                       for c in reader.connections
+                       if c.topic in topics and c.msgtype == TYPES[c.topic])
+            if ours:
+                return (store,) + _read_connections(path, reader, topics)
         with AnyReader([path], default_typestore=store) as reader:
-            conns = {}
-            for c in reader.connections:
-                if c.topic in topics:
-                    if c.msgtype != TYPES[c.topic]:
-                        raise DemonstrationError(f'{path}: {c.topic} has type {c.msgtype}, '
-                                                 f'expected {TYPES[c.topic]}')
-                    conns.setdefault(c.topic, []).append(c)
-            counts = {t: sum(c.msgcount for c in conns.get(t, [])) for t in topics}
-            missing = [t for t in topics if counts[t] == 0]
-            if len(missing) == len(topics):
-                raise DemonstrationError(
-                    f'{path}: no demonstration in this bag: none of {list(topics)} has '
-                    'messages; record the simulator topics while demonstrating')
-            if missing:
-                raise DemonstrationError(
-                    f'{path}: the bag has no messages on {missing[0]} ({TYPES[missing[0]]}),'
-                    ' which this mode needs; record that topic or choose another mode')
-            data = {t: ([], [], []) for t in topics}
-            wanted = [c for cs in conns.values() for c in cs]
-            for conn, bag_ns, raw in reader.messages(connections=wanted):
-                raw = bytes(raw)
-                stamps, bags, raws = data[conn.topic]
-                stamps.append(_stamp(raw))
-                bags.append(bag_ns)
-                raws.append(raw)
+            return (reader.typestore,) + _read_connections(path, reader, topics)
     except DemonstrationError:
         raise
     except Exception as error:  # rosbags raises many kinds for damaged files
         raise DemonstrationError(f'{path}: cannot read this bag ({type(error).__name__}: '
                                  f'{error}); re-record it or remove it from the request'
                                  ) from None
-    return store, data, counts
+
+
+def _read_connections(path, reader, topics):
+    conns = {}
+    for c in reader.connections:
+        if c.topic in topics:
+            if c.msgtype != TYPES[c.topic]:
+                raise DemonstrationError(f'{path}: {c.topic} has type {c.msgtype}, '
+                                         f'expected {TYPES[c.topic]}')
+            conns.setdefault(c.topic, []).append(c)
+    counts = {t: sum(c.msgcount for c in conns.get(t, [])) for t in topics}
+    missing = [t for t in topics if counts[t] == 0]
+    if len(missing) == len(topics):
+        raise DemonstrationError(
+            f'{path}: no demonstration in this bag: none of {list(topics)} has '
+            'messages; record the simulator topics while demonstrating')
+    if missing:
+        raise DemonstrationError(
+            f'{path}: the bag has no messages on {missing[0]} ({TYPES[missing[0]]}),'
+            ' which this mode needs; record that topic or choose another mode')
+    data = {t: ([], [], []) for t in topics}
+    wanted = [c for cs in conns.values() for c in cs]
+    for conn, bag_ns, raw in reader.messages(connections=wanted):
+        raw = bytes(raw)
+        stamps, bags, raws = data[conn.topic]
+        stamps.append(_stamp(raw))
+        bags.append(bag_ns)
+        raws.append(raw)
+    return data, counts
 
 
 def load_demonstration(path, mode, rate_hz=100.0):

@@ -70,7 +70,7 @@ def projection(values, types=None):
     return z
 
 
-def dtw(a, b, window=None):
+def dtw(a, b, window=None, backend='compiled'):
     """Dynamic time warping of the 1-D sequences ``a`` (n) and ``b`` (m).
 
     Returns ``(cost, path)``: the smallest cumulative absolute difference over monotone
@@ -79,13 +79,25 @@ def dtw(a, b, window=None):
     Sakoe-Chiba band). One row at a time: with ``u_j = c_ij + min(D_i-1,j-1, D_i-1,j)``
     the in-row recurrence ``D_ij = min(u_j, c_ij + D_i,j-1)`` is
     ``D_i = S + cummin(u - S)`` with ``S`` the running sum of the row's costs, so the
-    Python loop has n iterations of a few vector operations.
+    Python loop has n iterations of a few vector operations. That is the numpy reference
+    (``backend='numpy'``); the default runs the plain recurrence compiled
+    (:func:`graspil_ros.learning.kernels.dtw_accumulate`, about 10x faster here).
     """
     a = np.asarray(a, dtype=float).ravel()
     b = np.asarray(b, dtype=float).ravel()
     n, m = len(a), len(b)
     if n == 0 or m == 0:
         raise ValueError('dtw needs two non-empty sequences')
+    if backend == 'compiled':
+        from graspil_ros.learning import kernels
+
+        acc = np.empty((n, m))
+        big = kernels.dtw_accumulate(a, b, -1.0 if window is None else float(window), acc)
+        if window is not None and acc[-1, -1] >= big:
+            raise ValueError('dtw window too narrow: no warping path fits in the band')
+        return float(acc[-1, -1]), kernels.dtw_backtrack(acc)
+    if backend != 'numpy':
+        raise ValueError(f"unknown backend {backend!r}; use 'compiled' or 'numpy'")
     cost = np.abs(a[:, None] - b[None, :])
     big = None
     if window is not None:

@@ -1,4 +1,4 @@
-"""Compile the learning core's numba code into its cache: ``python -m graspil_ros.learning.compile``.
+"""Compile the learning core's numba code: ``python -m graspil_ros.learning.compile``.
 
 The kernels of :mod:`graspil_ros.learning.kernels` are compiled on their first call (tens
 of seconds on a busy machine) and cached next to their source in ``__pycache__``; later

@@ -12,6 +12,10 @@ Beyond the paper, :func:`regress` also returns the covariance of x(t) under the 
 ``sum_k h_k (C_k + x_k x_k^T) - x x^T`` with ``C_k = ss - st tt^-1 ts`` the conditional
 covariance of state k (epsilon enters only the weights), and :func:`derivatives` gives
 the exact first and second time derivatives of the mean.
+
+:func:`regress` runs the compiled kernel :func:`graspil_ros.learning.kernels.gmr_regress`
+(one pass over the times, the mixture covariance summed as ``sum_k h_k (C_k + d_k d_k')``,
+``d_k = x_k - x``); ``backend='numpy'`` runs the numpy reference the tests compare it to.
 """
 
 import numpy as np
@@ -39,8 +43,39 @@ def weights(t, means, covars, smoothing=1.0):
     return h / h.sum(axis=1, keepdims=True)
 
 
-def regress(t, means, covars, smoothing=1.0, return_cov=False):
+BACKENDS = ('compiled', 'numpy')
+
+
+def regress(t, means, covars, smoothing=1.0, return_cov=False, backend='compiled'):
     """Mean (len(t), D) of x given t, and its covariance (len(t), D, D) if asked.
+
+    ``backend``: ``'compiled'`` (default) or ``'numpy'`` (:func:`regress_reference`).
+    """
+    if backend == 'numpy':
+        return regress_reference(t, means, covars, smoothing, return_cov)
+    if backend != 'compiled':
+        raise ValueError(f'unknown backend {backend!r}; use one of {list(BACKENDS)}')
+    if not smoothing > 0:
+        raise ValueError(f'smoothing must be > 0, got {smoothing}')
+    from graspil_ros.learning.kernels import gmr_regress
+
+    t = np.ascontiguousarray(np.atleast_1d(np.asarray(t, dtype=float)))
+    t_mu, tt, s_mu, slope = _parts(means, covars)
+    covars = np.asarray(covars, dtype=float)
+    a = np.ascontiguousarray(s_mu - slope * t_mu[:, None])
+    st = covars[:, 1:, 0]
+    cond = np.ascontiguousarray(covars[:, 1:, 1:] - st[:, :, None] * st[:, None, :]
+                                / tt[:, None, None])
+    K, D = a.shape
+    x = np.empty((len(t), D))
+    cov = np.empty((len(t), D, D) if return_cov else (0, D, D))
+    gmr_regress(t, np.ascontiguousarray(t_mu), np.ascontiguousarray(smoothing * tt), a,
+                np.ascontiguousarray(slope), cond, x, cov, return_cov)
+    return (x, cov) if return_cov else x
+
+
+def regress_reference(t, means, covars, smoothing=1.0, return_cov=False):
+    """Compute :func:`regress` in numpy (the reference).
 
     With ``x_k(t) = a_k + s_k t`` (``a_k = s_mu - s_k t_mu``) the mean is
     ``h @ a + (h t) @ s`` and the second moment

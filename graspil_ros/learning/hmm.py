@@ -398,6 +398,7 @@ class CompiledEStep:
         self.n_samples = len(X)
 
     def run(self, startprob, stay, means, covars):
+        """E-step at these parameters: ``(log-likelihood, Statistics)``."""
         from graspil_ros.learning import kernels
 
         N, D = self.Xc.shape
@@ -432,7 +433,7 @@ class CompiledEStep:
         return float(per_demo.sum()), stats
 
     def estep(self):
-        """The last run as an :class:`EStep` (gamma (Tmax, E, K), zero on padding)."""
+        """Return the last run as an :class:`EStep` (gamma (Tmax, E, K), zero on padding)."""
         E, K = len(self.lengths), self.gamma.shape[1]
         gamma = np.zeros((int(self.lengths.max()), E, K))
         for e in range(E):

@@ -306,3 +306,132 @@ def e_step_stats(X, starts, startprob, stay, means, covars, logb, gamma, stay_n,
     log_densities(X, means, covars, logb)
     forward_backward(logb, starts, startprob, stay, gamma, stay_n, move_n, per_demo, bad)
     moments(X, gamma, weight, first, second)
+
+
+# -- dynamic time warping ------------------------------------------------------------------
+@njit(cache=True)
+def dtw_accumulate(a, b, window, acc):
+    """Fill ``acc`` (n, m) with the cumulative DTW cost of ``a`` (n,) and ``b`` (m,).
+
+    Steps (1, 0), (0, 1), (1, 1), cost ``|a_i - b_j|``; ``window`` (float) < 0 means no band,
+    else cells with ``|i - j (n-1)/(m-1)| > max(window, 1)`` cost the returned ``big``
+    (0 without a band), as in :func:`graspil_ros.learning.alignment.dtw`.
+    """
+    n, m = len(a), len(b)
+    big = 0.0
+    if window >= 0:
+        amax, amin, bmax, bmin = a.max(), a.min(), b.max(), b.min()
+        big = (max(abs(amax - bmin), abs(bmax - amin)) + 1.0) * (n + m) * 4.0
+    w = max(window, 1.0)
+    ratio = (n - 1) / max(m - 1, 1)
+    for i in range(n):
+        for j in range(m):
+            c = abs(a[i] - b[j])
+            if window >= 0 and abs(i - j * ratio) > w:
+                c = big
+            if i == 0:
+                acc[i, j] = c if j == 0 else c + acc[i, j - 1]
+            elif j == 0:
+                acc[i, j] = c + acc[i - 1, j]
+            else:
+                best = acc[i - 1, j - 1]
+                if acc[i - 1, j] < best:
+                    best = acc[i - 1, j]
+                if acc[i, j - 1] < best:
+                    best = acc[i, j - 1]
+                acc[i, j] = c + best
+    return big
+
+
+@njit(cache=True)
+def dtw_backtrack(acc):
+    """Return the warping path (L, 2) to the last cell of ``acc``; ties: diagonal, up, left."""
+    n, m = acc.shape
+    path = np.empty((n + m, 2), dtype=np.int64)
+    i, j = n - 1, m - 1
+    L = 0
+    path[L, 0], path[L, 1] = i, j
+    L += 1
+    while i > 0 or j > 0:
+        if i == 0:
+            j -= 1
+        elif j == 0:
+            i -= 1
+        else:
+            d, u, left = acc[i - 1, j - 1], acc[i - 1, j], acc[i, j - 1]
+            if d <= u and d <= left:
+                i, j = i - 1, j - 1
+            elif u <= left:
+                i -= 1
+            else:
+                j -= 1
+        path[L, 0], path[L, 1] = i, j
+        L += 1
+    return path[:L][::-1].copy()
+
+
+# -- Gaussian mixture regression -----------------------------------------------------------
+@njit(cache=True)
+def gmr_regress(t, t_mu, var, a, slope, cond, x, cov, want_cov):
+    """GMR at times ``t`` (n,): writes the mean ``x`` (n, D) and, if ``want_cov``, ``cov``.
+
+    Per state k: temporal mean ``t_mu[k]``, weight variance ``var[k]`` (epsilon tt), the
+    line ``a[k] + slope[k] t`` (K, D) and the conditional covariance ``cond[k]`` (D, D).
+    ``cov[n] = sum_k h_k (cond_k + d_k d_k')`` with ``d_k = x_k(t) - x(t)`` (the mixture's
+    covariance), the lower triangle summed over blocks of :data:`BLOCK` times (the times
+    in the inner loop), then mirrored.
+    """
+    n = len(t)
+    K, D = a.shape
+    h = np.empty((K, BLOCK))
+    xb = np.empty((D, BLOCK))
+    d = np.empty((K, D, BLOCK))
+    acc = np.empty(BLOCK)
+    lognorm = np.empty(K)
+    for k in range(K):
+        lognorm[k] = -0.5 * math.log(2.0 * math.pi * var[k])
+    for s0 in range(0, n, BLOCK):
+        nb = min(BLOCK, n - s0)
+        for m in range(nb):
+            tm = t[s0 + m]
+            top = -math.inf
+            for k in range(K):
+                dt = tm - t_mu[k]
+                v = -0.5 * dt * dt / var[k] + lognorm[k]
+                h[k, m] = v
+                if v > top:
+                    top = v
+            tot = 0.0
+            for k in range(K):
+                v = math.exp(h[k, m] - top)
+                h[k, m] = v
+                tot += v
+            for k in range(K):
+                h[k, m] /= tot
+        for i in range(D):
+            for m in range(nb):
+                xb[i, m] = 0.0
+            for k in range(K):
+                ak, sk = a[k, i], slope[k, i]
+                for m in range(nb):
+                    xb[i, m] += h[k, m] * (ak + sk * t[s0 + m])
+            for m in range(nb):
+                x[s0 + m, i] = xb[i, m]
+        if not want_cov:
+            continue
+        for k in range(K):
+            for i in range(D):
+                ak, sk = a[k, i], slope[k, i]
+                for m in range(nb):
+                    d[k, i, m] = ak + sk * t[s0 + m] - xb[i, m]
+        for i in range(D):
+            for j in range(i + 1):
+                for m in range(nb):
+                    acc[m] = 0.0
+                for k in range(K):
+                    c = cond[k, i, j]
+                    for m in range(nb):
+                        acc[m] += h[k, m] * (c + d[k, i, m] * d[k, j, m])
+                for m in range(nb):
+                    cov[s0 + m, i, j] = acc[m]
+                    cov[s0 + m, j, i] = acc[m]
