@@ -15,7 +15,8 @@ the 1 kHz physics; across a pipe it cannot.
   one. It never blocks: a slow window only draws fewer frames.
 * :func:`serve` (the drawing process): opens the window (mouse to turn and zoom), makes a
   visual-only copy of each shape, a small red sphere per proxy and an arrow (debug line)
-  per contact - the force the finger applies to the sphere, 1 N = ``force_scale`` m -
+  per contact - the force the finger applies to the sphere, drawn outside it and ending at
+  the contact point, 1 N = ``force_scale`` m -
   and applies each frame it reads.
 
 No pickle: the scene is JSON, frames are raw float64 arrays with a length prefix. Needs a
@@ -41,7 +42,7 @@ FORCE_RGB = (1.0, 0.75, 0.0)
 _CONTACT_WIDTH = 10          # per proxy in a frame: in_contact, proxy (3), point (3), force (3)
 
 
-class ViewerError(RuntimeError):
+class ViewerError(ValueError):
     """The live view cannot be opened or has been closed; the text says why."""
 
 
@@ -238,7 +239,7 @@ class Mirror:
         self.proxies = [pb.createMultiBody(0, -1, vis, [0, 0, -1], physicsClientId=c)
                         for _ in range(scene['proxies'])]
         # the first addUserDebugLine waits for the window; replacing one later does not
-        self.arrows = [pb.addUserDebugLine([0, 0, -1], [0, 0, -1], FORCE_RGB, 3.0,
+        self.arrows = [pb.addUserDebugLine([0, 0, -1], [0, 0, -1], FORCE_RGB, 4.0,
                                            physicsClientId=c) for _ in self.proxies]
         self.scale = scene['force_scale']
         self.size = 7 * len(self.copies) + _CONTACT_WIDTH * len(self.proxies)
@@ -255,11 +256,12 @@ class Mirror:
         rows = values[7 * len(self.copies):].reshape(-1, _CONTACT_WIDTH)
         for marker, arrow, row in zip(self.proxies, self.arrows, rows):
             on, proxy, point, force = row[0] > 0.5, row[1:4], row[4:7], row[7:10]
-            start = point if on else np.array([0.0, 0.0, -1.0])
-            end = point - self.scale * force if on else start
+            # the arrow pushes on the sphere from outside and ends at the contact
+            end = point if on else np.array([0.0, 0.0, -1.0])
+            start = point + self.scale * force if on else end
             pb.resetBasePositionAndOrientation(marker, (proxy if on else start).tolist(),
                                                [0, 0, 0, 1], physicsClientId=c)
-            pb.addUserDebugLine(start.tolist(), end.tolist(), FORCE_RGB, 3.0,
+            pb.addUserDebugLine(start.tolist(), end.tolist(), FORCE_RGB, 4.0,
                                 replaceItemUniqueId=arrow, physicsClientId=c)
 
 
