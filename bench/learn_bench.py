@@ -238,6 +238,7 @@ def time_bags():
     import ruamel.yaml.main
 
     from graspil_ros.bags.typestore import typestore
+    from graspil_ros.demos import fields
 
     loading.warm_up()
     store = typestore()
@@ -266,23 +267,38 @@ def time_bags():
         for msgtype, raw in raws:
             store.deserialize_cdr(raw, msgtype)
 
+    def read_fields():
+        for msgtype, raw in raws:
+            fields.READERS[msgtype](raw)
+
     def load_all():
         for b in bags:
             loading.load_demonstration(b, 'tension')
+
+    def load_all_rosbags():
+        loading.FIELD_READERS = False
+        try:
+            load_all()
+        finally:
+            loading.FIELD_READERS = True
 
     out = {'load': load(), 'bags': len(bags),
            'yaml_c_parser': ruamel.yaml.main.CParser is not None}
     for key, fn in (('open_reader', open_reader), ('open_anyreader', open_any),
                     ('open_and_iterate', iterate), ('deserialise', deserialise),
-                    ('load_demonstration', load_all)):
+                    ('fields', read_fields), ('load_demonstration', load_all),
+                    ('load_demonstration_rosbags_deserialise', load_all_rosbags)):
         out[f'{key}_ms_per_bag'] = 1e3 * best_of(fn, 3)[0] / len(bags)
     out['messages_per_bag'] = len(raws) / len(bags)
     print(f'bags: {len(bags)} shipped bags, {out["messages_per_bag"]:.0f} needed messages '
           f'each; per bag: rosbags Reader open {out["open_reader_ms_per_bag"]:.1f} ms '
           f'(AnyReader {out["open_anyreader_ms_per_bag"]:.1f} ms), open + iterate '
-          f'{out["open_and_iterate_ms_per_bag"]:.1f} ms, deserialise '
-          f'{out["deserialise_ms_per_bag"]:.1f} ms, load_demonstration '
-          f'{out["load_demonstration_ms_per_bag"]:.1f} ms (C YAML parser '
+          f'{out["open_and_iterate_ms_per_bag"]:.1f} ms, deserialise with rosbags '
+          f'{out["deserialise_ms_per_bag"]:.1f} ms or read the needed fields '
+          f'{out["fields_ms_per_bag"]:.1f} ms; load_demonstration '
+          f'{out["load_demonstration_ms_per_bag"]:.1f} ms ('
+          f'{out["load_demonstration_rosbags_deserialise_ms_per_bag"]:.1f} ms deserialising '
+          f'with rosbags) (C YAML parser '
           f'{"on" if out["yaml_c_parser"] else "OFF"}; load {out["load"]})', flush=True)
     return out
 

@@ -27,7 +27,10 @@ messages that bracket a sample of the output clock are deserialised (linear
 interpolation needs no others, so the result is identical). The skipped messages are
 still checked for NaN/inf values: the bytes of every 8-byte-aligned word are screened for
 the IEEE-754 all-ones exponent, and any message that might hold one is deserialised and
-checked like the others.
+checked like the others. Bags whose recorded type hashes equal ours are opened with
+rosbags' rosbag2 ``Reader`` and their needed fields read by :mod:`graspil_ros.demos.fields`
+(the rest through ``AnyReader`` and rosbags' deserialisation); ``bench/learn_bench.py``
+times both.
 
 Everything that can be wrong with a bag raises :class:`DemonstrationError` (a
 ValueError) whose message names the bag and says what to change.
@@ -39,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from graspil_ros.bags import discovery
+from graspil_ros.demos import fields
 from graspil_ros.demos.vector import dimensions, MODES
 from graspil_ros.hand.layout import GRASP_ACTUATORS, GRASP_FINGERS, MASTER_JOINT
 
@@ -182,6 +186,23 @@ _EXTRACT = {JOINT_STATES: _joint_values, TENSION: _tension_values,
 
 
 # -- loading -------------------------------------------------------------------------------
+#: Read the needed fields straight from the bytes (:mod:`graspil_ros.demos.fields`) when
+#: the bag's definitions are ours; False deserialises every message with rosbags.
+FIELD_READERS = True
+
+
+def _deserialize(store, raw, msgtype):
+    """Decode one message: :mod:`.fields` when ``store`` is ours, else rosbags."""
+    from graspil_ros.bags.typestore import typestore
+
+    if FIELD_READERS and store is typestore() and msgtype in fields.READERS:
+        try:
+            return fields.READERS[msgtype](raw)
+        except fields.FieldError:
+            pass
+    return store.deserialize_cdr(raw, msgtype)
+
+
 def _read_raw(path, topics):
     """Return the decoding typestore and per topic ``(stamps_ns, bag_ns, raws)``.
 
@@ -281,9 +302,9 @@ def load_demonstration(path, mode, rate_hz=100.0):
         for i in np.setdiff1d(np.arange(len(clock)), used):
             raw = raws[order[i]]
             if _maybe_nonfinite(raw):
-                values = _EXTRACT[t](store.deserialize_cdr(raw, TYPES[t]), path)
+                values = _EXTRACT[t](_deserialize(store, raw, TYPES[t]), path)
                 _check_finite(values, t, (clock[i] - start) / 1e9, path)
-        values = np.asarray([_EXTRACT[t](store.deserialize_cdr(raws[order[i]], TYPES[t]), path)
+        values = np.asarray([_EXTRACT[t](_deserialize(store, raws[order[i]], TYPES[t]), path)
                              for i in used], dtype=float)
         bad = ~np.isfinite(values).all(axis=1)
         if bad.any():

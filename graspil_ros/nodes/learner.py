@@ -19,6 +19,7 @@ from rclpy.node import Node
 from graspil_interfaces.msg import SkillTrajectory
 from graspil_interfaces.srv import Learn
 from graspil_ros.demos.loading import warm_up
+from graspil_ros.learning.compile import compile_all
 from graspil_ros.learning.model import SELECTIONS
 from graspil_ros.learning.pipeline import learn, LearnError, Settings
 from graspil_ros.ros.params import declare, Param
@@ -61,6 +62,7 @@ class Learner(Node):
             raise ValueError(f'auto_min_states {self.p.auto_min_states} > auto_max_states '
                              f'{self.p.auto_max_states}')
         warm_up()  # typestore and deserialisers now, not in the first request
+        compile_all()  # and the learning kernels' numba code (from its cache)
         self.publisher = self.create_publisher(SkillTrajectory, '~/trajectory', LATCHED)
         self.create_service(Learn, '~/learn', self._on_learn)
         self.get_logger().info(f'ready: models go to {self.p.model_directory}; call ~/learn')
