@@ -96,12 +96,30 @@ def _guard(reader):
     return read
 
 
+_LAST = {}     # reader -> (offset, bytes, value) of the last string block it decoded
+
+
+def _cached_strings(w, key):
+    """``w.strings()``, reusing the last decoded list when its bytes repeat at this offset.
+
+    A publisher's joint and link names do not change between messages.
+    """
+    at, block, value = _LAST.get(key, (None, b'', None))
+    start = w.o
+    if start == at and w.b[start:start + len(block)] == block:
+        w.o = start + len(block)
+        return value
+    value = w.strings()
+    _LAST[key] = (start, w.b[start:w.o], value)
+    return value
+
+
 @_guard
 def joint_state(data):
     """``name`` (list) and ``position`` (tuple) of a sensor_msgs/JointState."""
     w = _Walk(data)
     w.header()
-    names = w.strings()
+    names = _cached_strings(w, 'joint_state')
     return SimpleNamespace(name=names, position=w.doubles())
 
 
@@ -110,8 +128,8 @@ def grasp_tension(data):
     """``link_a``, ``link_b`` (lists) and ``sigma`` (tuple) of a GraspTension."""
     w = _Walk(data)
     w.header()
-    link_a = w.strings()
-    link_b = w.strings()
+    link_a = _cached_strings(w, 'link_a')
+    link_b = _cached_strings(w, 'link_b')
     return SimpleNamespace(link_a=link_a, link_b=link_b, sigma=w.doubles())
 
 

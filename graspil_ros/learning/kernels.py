@@ -35,6 +35,8 @@ BLOCK = 64
 #: sample, so this changes them by less than 1e-300 relative; the products of such values
 #: would be subnormal floats, each operation on which costs ~100 normal ones).
 TINY = 1e-300
+#: Times per block in the GMR kernel (its 91 x GMR_BLOCK accumulators stay in L1).
+GMR_BLOCK = 32
 
 
 @njit(cache=True)
@@ -378,20 +380,22 @@ def gmr_regress(t, t_mu, var, a, slope, cond, x, cov, want_cov):
     Per state k: temporal mean ``t_mu[k]``, weight variance ``var[k]`` (epsilon tt), the
     line ``a[k] + slope[k] t`` (K, D) and the conditional covariance ``cond[k]`` (D, D).
     ``cov[n] = sum_k h_k (cond_k + d_k d_k')`` with ``d_k = x_k(t) - x(t)`` (the mixture's
-    covariance), the lower triangle summed over blocks of :data:`BLOCK` times (the times
-    in the inner loop), then mirrored.
+    covariance), the lower triangle summed over blocks of :data:`GMR_BLOCK` times (the times
+    in the inner loop; a state whose weights underflow to 0 over a block is skipped), then
+    mirrored.
     """
     n = len(t)
     K, D = a.shape
-    h = np.empty((K, BLOCK))
-    xb = np.empty((D, BLOCK))
-    d = np.empty((K, D, BLOCK))
-    acc = np.empty(BLOCK)
+    h = np.empty((K, GMR_BLOCK))
+    xb = np.empty((D, GMR_BLOCK))
+    d = np.empty((D, GMR_BLOCK))
+    hd = np.empty((D, GMR_BLOCK))
+    acc = np.empty((D * (D + 1) // 2, GMR_BLOCK))
     lognorm = np.empty(K)
     for k in range(K):
         lognorm[k] = -0.5 * math.log(2.0 * math.pi * var[k])
-    for s0 in range(0, n, BLOCK):
-        nb = min(BLOCK, n - s0)
+    for s0 in range(0, n, GMR_BLOCK):
+        nb = min(GMR_BLOCK, n - s0)
         for m in range(nb):
             tm = t[s0 + m]
             top = -math.inf
@@ -419,19 +423,31 @@ def gmr_regress(t, t_mu, var, a, slope, cond, x, cov, want_cov):
                 x[s0 + m, i] = xb[i, m]
         if not want_cov:
             continue
+        for p in range(D * (D + 1) // 2):
+            for m in range(nb):
+                acc[p, m] = 0.0
         for k in range(K):
+            peak = 0.0
+            for m in range(nb):
+                peak = max(peak, h[k, m])
+            if peak == 0.0:          # the state's weight underflowed for the whole block
+                continue
             for i in range(D):
                 ak, sk = a[k, i], slope[k, i]
                 for m in range(nb):
-                    d[k, i, m] = ak + sk * t[s0 + m] - xb[i, m]
-        for i in range(D):
-            for j in range(i + 1):
-                for m in range(nb):
-                    acc[m] = 0.0
-                for k in range(K):
+                    d[i, m] = ak + sk * t[s0 + m] - xb[i, m]
+                    hd[i, m] = h[k, m] * d[i, m]
+            p = 0
+            for i in range(D):
+                for j in range(i + 1):
                     c = cond[k, i, j]
                     for m in range(nb):
-                        acc[m] += h[k, m] * (c + d[k, i, m] * d[k, j, m])
-                for m in range(nb):
-                    cov[s0 + m, i, j] = acc[m]
-                    cov[s0 + m, j, i] = acc[m]
+                        acc[p, m] += h[k, m] * c + hd[i, m] * d[j, m]
+                    p += 1
+        for m in range(nb):
+            p = 0
+            for i in range(D):
+                for j in range(i + 1):
+                    cov[s0 + m, i, j] = acc[p, m]
+                    cov[s0 + m, j, i] = acc[p, m]
+                    p += 1
