@@ -131,8 +131,9 @@ def crossing_analysis(model, demos, smoothing=SMOOTHING):
         c = np.array([ct[j] for ct in times])
         k = int(np.abs(t_mu - c.mean()).argmin())
         window = np.abs(t - c.mean()) <= quarter
+        falling = model.derivatives(c.mean(), 1.0)[1][0, 0] < 0
         rows.append({'crossing_times': c.tolist(), 'spread_s': float(np.ptp(c)),
-                     'direction': 'down' if j % 2 == 0 else 'up', 'state': k,
+                     'direction': 'down' if falling else 'up', 'state': k,
                      'state_t_mu': float(t_mu[k]), 'state_t_std': float(np.sqrt(tt[k])),
                      'state_slope': float(slope[k]),
                      'max_abs_xdot': {str(e): float(np.abs(d[window]).max())
