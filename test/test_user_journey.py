@@ -127,7 +127,7 @@ def test_reproduce_journey_learn_reproduce_report_a_death_and_stop_all(domain_en
         assert Path(model).name == 'mine.npz' and (tmp_path / 'models' / 'mine.npz').exists()
         assert 'states: 5, demonstrations: 4' in out
         rc, out, err = graspil('reproduce', 'mine', '--radius', 0.04, '--mass', 0.24,
-                               env=domain_env, cwd=tmp_path)
+                               '--plot', 'result.png', env=domain_env, cwd=tmp_path)
         assert re.search(r'^  approach t = +-?\d', out, re.M), out      # progress
         assert re.search(r'^  skill +t = +\d+\.\d\d s of \d+\.\d\d s', out, re.M), out
         held = re.search(r'^held +(yes|NO)$', out, re.M).group(1)
@@ -136,6 +136,8 @@ def test_reproduce_journey_learn_reproduce_report_a_death_and_stop_all(domain_en
         assert re.search(r'^max sigma +\d+\.\d\d N$', out, re.M)
         bag = re.search(r'^bag +(.*)$', out, re.M).group(1)
         assert Path(bag).parent == tmp_path / 'reproductions'
+        assert f'plot: {tmp_path / "result.png"}' in out
+        assert (tmp_path / 'result.png').read_bytes()[:4] == b'\x89PNG'
         # every node's output behind its name
         assert re.search(r'^\[learner\] .*learned 5 states', launcher.text(), re.M)
         assert re.search(r'^\[controller\] .*reproduction done', launcher.text(), re.M)

@@ -18,7 +18,8 @@ def add_arguments(parser):
     sub = parser.add_subparsers(dest='action', metavar='ACTION', required=True)
     info = sub.add_parser('info', help='print topics, types, counts, duration, storage and '
                           'the metadata of a bag')
-    info.add_argument('bag', help='bag directory (with metadata.yaml), or its storage file')
+    info.add_argument('bags', nargs='+', metavar='BAG',
+                      help='bag directory (with metadata.yaml), or its storage file')
 
 
 def _size(n):
@@ -102,12 +103,17 @@ def info_lines(bag):
 
 
 def run(args):
-    """Print the bag's information; return 1 for something that is not a readable bag."""
+    """Print each bag's information; return 1 if one is not a readable bag."""
     import sys
-    try:
-        lines = info_lines(args.bag)
-    except ValueError as error:
-        print(f'graspil bag info: {error}', file=sys.stderr)
-        return 1
-    print('\n'.join(lines))
-    return 0
+    code = 0
+    for i, bag in enumerate(args.bags):
+        try:
+            lines = info_lines(bag)
+        except ValueError as error:
+            print(f'graspil bag info: {error}', file=sys.stderr)
+            code = 1
+            continue
+        if len(args.bags) > 1:
+            print(('\n' if i else '') + f'{bag}:')
+        print('\n'.join(lines))
+    return code

@@ -6,6 +6,8 @@ reproduction runs, its phase and simulated time are printed from the controller'
 ``/diagnostics``; at the end the result table. Exit 0 only when the sphere was lifted and held.
 """
 
+from pathlib import Path
+
 NAME = 'reproduce'
 HELP = ('reproduce a learned skill on a sphere through the controller node '
         '(/controller/reproduce); exit 0 when the sphere is held')
@@ -25,6 +27,9 @@ def add_arguments(parser):
                         help='PD position control only (default: PD + PI internal tension)')
     parser.add_argument('--smoothing', type=float, default=0.0, metavar='E',
                         help='GMR smoothing factor epsilon (default 0: the model default)')
+    parser.add_argument('--plot', metavar='PNG', default=None,
+                        help='also plot the tension and the sphere height over time from '
+                        "the reproduction's bag")
     add_timeout(parser)
 
 
@@ -89,6 +94,42 @@ def table(request, res):
     return [f'{k:{width}s}  {v}' for k, v in rows]
 
 
+def trace(bag):
+    """Read the tension and the sphere height over simulated time from a reproduction bag."""
+    import numpy as np
+    from rosbags.highlevel import AnyReader
+
+    from graspil_ros.bags.typestore import typestore
+    topics = {'/hand_sim/tension': [], '/hand_sim/object_pose': []}
+    with AnyReader([Path(bag)], default_typestore=typestore()) as reader:
+        conns = [c for c in reader.connections if c.topic in topics]
+        for conn, _, raw in reader.messages(connections=conns):
+            msg = reader.deserialize(raw, conn.msgtype)
+            t = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+            value = (msg.sigma[0] if len(msg.sigma) else float('nan')) \
+                if conn.topic == '/hand_sim/tension' else msg.pose.position.z
+            topics[conn.topic].append((t, value))
+    rows = [np.asarray(sorted(v), float).reshape(-1, 2) for v in topics.values()]
+    t0 = min((r[0, 0] for r in rows if len(r)), default=0.0)
+    return {'t_sigma': rows[0][:, 0] - t0, 'sigma': rows[0][:, 1],
+            't_z': rows[1][:, 0] - t0, 'z': rows[1][:, 1]}
+
+
+def plot(res, path):
+    """Write the plot of the reproduction ``res`` (its bag) to ``path``."""
+    import sys
+
+    from graspil_ros.report import figures
+    if not res.bag_path:
+        print('no plot: the controller wrote no bag of this reproduction', file=sys.stderr)
+        return
+    title = (f"{'held' if res.success else 'NOT held'}: max sigma {res.max_sigma:.2f} N, "
+             f'mean sigma {res.mean_sigma:.2f} N, Delta T {res.contact_dt * 1000:.0f} ms\n'
+             f'{Path(res.bag_path).name}')
+    figures.reproduction(trace(res.bag_path), title, path)
+    print(f'plot: {Path(path).resolve()}')
+
+
 def run(args):
     """Call the controller; return 0 when the sphere was held."""
     import sys
@@ -120,6 +161,8 @@ def run(args):
     except ClientError as error:
         return fail(str(error))
     print('\n'.join(table(request, res)))
+    if args.plot:
+        plot(res, args.plot)
     if not res.success:
         return fail(f'the sphere was not held: {res.message}')
     return 0

@@ -87,3 +87,24 @@ def reproductions(rows, path):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def reproduction(trace, result, path):
+    """Plot one reproduction over time: tension and sphere height (``reproduce --plot``).
+
+    ``trace`` has ``t_sigma``, ``sigma`` (N), ``t_z``, ``z`` (m), times in s of simulated time
+    from the first message; ``result`` is the text of the title (held or not, the figures).
+    """
+    plt = _pyplot()
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 4.6), sharex=True)
+    ax1.plot(trace['t_sigma'], trace['sigma'], lw=1.0)
+    ax1.set_ylabel('tension sigma [N]')
+    ax1.grid(alpha=0.3)
+    ax2.plot(trace['t_z'], np.asarray(trace['z']) * 100.0, lw=1.0, color='tab:green')
+    ax2.set_ylabel('sphere centre height [cm]')
+    ax2.set_xlabel('simulated time [s]')
+    ax2.grid(alpha=0.3)
+    fig.suptitle(result, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
