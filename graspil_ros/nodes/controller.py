@@ -315,7 +315,8 @@ class Controller(Node):
                   'rejected_states': self.state.rejected,
                   'last_rejection': self.state.rejected_reason}
         if s is not None:
-            values.update(t=f'{s.t:.3f}', phase=s.phase, saturated_periods=s.saturated_periods)
+            values.update(t=f'{s.t:.3f}', end=f'{s.end_time:.3f}', phase=s.phase,
+                          saturated_periods=s.saturated_periods)
         st.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
         msg = DiagnosticArray(status=[st])
         msg.header.stamp = self.get_clock().now().to_msg()

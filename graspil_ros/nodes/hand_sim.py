@@ -42,6 +42,7 @@ from graspil_ros.ros.params import HAND_SIM as PARAMS
 from graspil_ros.ros.run import run_node
 from graspil_ros.sim.grasp_state import tension_report
 from graspil_ros.sim.session import SessionParams, SimSession
+from graspil_ros.sim.viewer import LiveView
 from graspil_ros.sim.world import ObjectParams, SimulationDivergedError
 
 #: Parameters for torque control from another process (controller, tests, demo):
@@ -93,6 +94,7 @@ class HandSim(Node):
         self.create_service(SetObject, '~/set_object', self._srv_set_object)
         self.create_service(SetBool, '~/pause', self._srv_pause)
         self.create_service(Trigger, '~/step', self._srv_step)
+        self.view = LiveView(self.world, rate=p.gui_rate) if p.gui else None
         self.timer = self.create_timer(self._tick_period(), self._tick)
         self.diag_timer = self.create_timer(p.diagnostics_period, self._publish_diagnostics)
         self._publish_state(markers=True)
@@ -220,6 +222,8 @@ class HandSim(Node):
 
     def _tick(self):
         wall = time.monotonic()
+        if self.view is not None:
+            self.view.update(self.world, wall)       # never blocks: drawn by another process
         if not self.p.lockstep:
             n = self.session.steps_due(wall)
             if n:
@@ -315,7 +319,9 @@ class HandSim(Node):
         self.pub_diag.publish(arr)
 
     def close(self):
-        """Disconnect PyBullet."""
+        """Close the viewer and disconnect PyBullet."""
+        if self.view is not None:
+            self.view.close()
         self.world.close()
 
 

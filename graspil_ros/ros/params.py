@@ -289,6 +289,10 @@ HAND_SIM = [
           high=100000),
     Param('start_paused', False, 'start paused (use ~/pause and ~/step)', read_only=True),
     Param('frame_id', 'world', 'frame of every pose, point and marker'),
+    Param('gui', False, "open PyBullet's OpenGL viewer onto the simulation (needs a display; "
+          'sim/viewer.py)', read_only=True),
+    Param('gui_rate', 30.0, 'Hz of wall time the viewer draws at', low=1.0, high=120.0,
+          read_only=True),
     Param('feedback_gain', 1.0, 'scale from rendered fingertip force to the CyberGrasp '
           'command', low=0.0, high=10.0),
     Param('object.radius', 0.04, 'sphere radius, m (set live: the world is reset)', low=1e-4,
