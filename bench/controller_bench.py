@@ -1,17 +1,33 @@
-"""Benchmark: the controller's achieved rate and period jitter over DDS (run by hand).
+"""Benchmark: the reproduction over DDS, lock-step and free-running, against a ping-pong floor.
 
-Starts hand_sim and controller as separate processes on an isolated domain, learns a quick
-tension skill from simulated demonstrations, calls ``/controller/reproduce`` ``--runs``
-times and reports the control rate and the p50 / p99 of the measured periods that the
-controller itself measured (every tick measures its period), plus the rate at which the
-commands arrived in a third process. Peer, measured in the same run and conditions (the
-simulator running in another process): a bare rclpy node with a 1 kHz timer and nothing
-else (``--peer``), the ceiling for any Python controller on this machine.
+Everything runs in one invocation, as separate processes on an isolated domain:
 
-    .venv/bin/python bench/controller_bench.py [--runs 3]
+* **lock-step**: hand_sim ``lockstep`` (one physics step per command) and the controller
+  ``lockstep`` (one command per new state, in the subscription callback); the rate is the
+  answered states per wall second (simulated time runs at this rate x 1 ms), p99 the
+  99th percentile of the time between two answers;
+* **free-running**: hand_sim on the wall clock (1 kHz steps, state published every step)
+  and the controller on its 1 kHz timer; the rate and p99 period are the controller's own
+  measured tick periods;
+* **floor**: a bare two-process ping-pong with the same message types (Float64MultiArray of
+  9 efforts out, a 20-joint JointState back), the same QoS and the same executor
+  (``ros/run.py``'s EventsExecutor), and beside it the SingleThreadedExecutor: the most
+  round trips per second any lock-step loop on these processes could make;
+* **codec**: rclpy's serialization against the codec rosbags generates from the ``.msg``
+  for the per-step messages (``ros/codec.py`` uses the generated one only where rclpy is
+  >= 1.5x slower).
+
+Every reproduction is the same learned tension skill on the 4.0 cm / 0.40 kg sphere;
+``held`` is the reproduction's success (lifted and held to the end). The machine load
+(``/proc/loadavg``) is recorded before and after.
+
+    .venv/bin/python bench/controller_bench.py --json bench_out/controller.json [--runs 3]
 """
 
 import argparse
+import json
+import os
+from pathlib import Path
 import re
 import subprocess
 import sys
@@ -20,89 +36,273 @@ import time
 
 import numpy as np
 
+_RATE = re.compile(r'control rate (\d+) Hz, period p50 ([\d.]+) ms, p99 ([\d.]+) ms')
 
-def peer(seconds):
-    """Run a bare 1 kHz rclpy timer for ``seconds``; print its rate and jitter."""
+
+def _load():
+    return Path('/proc/loadavg').read_text().split()[:3]
+
+
+# -- the floor: a bare ping-pong ----------------------------------------------------------
+def echo(executor):
+    """Answer every Float64MultiArray on ``bench/cmd`` with a JointState on ``bench/js``."""
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Float64MultiArray
+
+    from graspil_ros.hand.layout import JOINTS
+    from graspil_ros.ros import qos
+    from graspil_ros.ros.run import make_executor, spin
 
     rclpy.init()
-    node = rclpy.create_node('bench_peer_timer')
-    stamps = []
-    node.create_timer(0.001, lambda: stamps.append(time.monotonic()))
-    ex = SingleThreadedExecutor()
+    node = rclpy.create_node('bench_echo')
+    pub = node.create_publisher(JointState, 'bench/js', qos.SENSOR)
+    js = JointState(name=list(JOINTS))
+
+    def on_cmd(msg):
+        js.position = [msg.data[0]] * len(JOINTS)
+        js.velocity = js.effort = [0.0] * len(JOINTS)
+        pub.publish(js)
+
+    node.create_subscription(Float64MultiArray, 'bench/cmd', on_cmd, qos.COMMANDS)
+    ex = make_executor(executor)
     ex.add_node(node)
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        ex.spin_once(timeout_sec=0.01)
-    p = np.diff(stamps)
-    print(f'PEER {1.0 / p.mean():.1f} {np.percentile(p, 50) * 1e3:.3f} '
-          f'{np.percentile(p, 99) * 1e3:.3f}')
-    node.destroy_node()
-    rclpy.shutdown()
+    try:
+        spin(ex)
+    except KeyboardInterrupt:
+        pass
+
+
+def drive(executor, seconds):
+    """Ping-pong with :func:`echo` for ``seconds``; print ``FLOOR <round trips/s>``."""
+    import rclpy
+    from rclpy.task import Future
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Float64MultiArray
+
+    from graspil_ros.ros import qos
+    from graspil_ros.ros.run import make_executor
+
+    rclpy.init()
+    node = rclpy.create_node('bench_drive')
+    pub = node.create_publisher(Float64MultiArray, 'bench/cmd', qos.COMMANDS)
+    msg = Float64MultiArray(data=[0.0] * 9)
+    state = {'n': 0, 't0': None, 'sent': 0.0}
+    done = Future()
+
+    def send():
+        msg.data[0] = float(state['n'])
+        state['sent'] = time.monotonic()
+        pub.publish(msg)
+
+    def on_js(m):
+        if float(m.position[0]) != float(state['n']):
+            return                                   # a late answer to a resent ping
+        state['n'] += 1
+        now = time.monotonic()
+        if state['n'] == 200:
+            state['t0'] = now
+        elif state['t0'] is not None and now - state['t0'] >= seconds:
+            done.set_result((state['n'] - 200) / (now - state['t0']))
+            return
+        send()
+
+    node.create_subscription(JointState, 'bench/js', on_js, qos.SENSOR)
+    # best effort: a lost ping is sent again after 50 ms (and at the start, until matched)
+    node.create_timer(0.05, lambda: send() if time.monotonic() - state['sent'] > 0.05
+                      else None)
+    ex = make_executor(executor)
+    ex.add_node(node)
+    deadline = time.monotonic() + seconds + 30
+    while not done.done() and time.monotonic() < deadline:
+        ex.spin_until_future_complete(done, timeout_sec=0.5)
+    print(f'FLOOR {done.result() if done.done() else float("nan")}')
+
+
+def floor(env, executor, seconds):
+    """Round trips per second of the two-process ping-pong on ``executor``."""
+    e = subprocess.Popen([sys.executable, __file__, '--echo', executor], env=env)
+    try:
+        out = subprocess.run([sys.executable, __file__, '--drive', executor,
+                              '--seconds', str(seconds)], env=env, capture_output=True,
+                             text=True, timeout=seconds + 60).stdout
+    finally:
+        e.terminate()
+        e.wait(10)
+    return float(out.split('FLOOR')[1].split()[0])
+
+
+# -- the codec ---------------------------------------------------------------------------
+def codec_table(n=2000, repeats=5):
+    """Time per message (us): rclpy against the generated codec, build + encode / decode."""
+    from geometry_msgs.msg import Point, Vector3
+    from rclpy.serialization import deserialize_message, serialize_message
+
+    from graspil_interfaces.msg import Contact, ContactState, GraspTension
+    from graspil_ros.hand.layout import FINGERS
+    from graspil_ros.ros import codec
+
+    g = codec.generated_types()
+
+    def best(f):
+        out = []
+        for _ in range(repeats):
+            t = time.perf_counter()
+            for _ in range(n):
+                f()
+            out.append((time.perf_counter() - t) / n * 1e6)
+        return min(out)
+
+    v = (0.1, 0.2, 0.3)
+
+    def rclpy_contacts():
+        cs = ContactState(contacts=[Contact(
+            finger=f, in_contact=True, point=Point(x=v[0], y=v[1], z=v[2]),
+            proxy_position=Point(x=v[0], y=v[1], z=v[2]), normal=Vector3(x=v[0], y=v[1], z=v[2]),
+            normal_force=1.0, friction_force=Vector3(x=v[0], y=v[1], z=v[2]),
+            force=Vector3(x=v[0], y=v[1], z=v[2])) for f in FINGERS], ground_force=1.0)
+        return serialize_message(cs)
+
+    P, V = g['geometry_msgs/msg/Point'], g['geometry_msgs/msg/Vector3']
+    enc = codec.encoder(ContactState, generated=True)
+
+    def generated_contacts():
+        return enc(g['graspil_interfaces/msg/ContactState'](
+            header=g['std_msgs/msg/Header'](stamp=g['builtin_interfaces/msg/Time'](
+                sec=0, nanosec=0), frame_id='world'),
+            contacts=[g['graspil_interfaces/msg/Contact'](
+                finger=f, in_contact=True, sliding=False, point=P(*v), proxy_position=P(*v),
+                normal=V(*v), normal_force=1.0, friction_force=V(*v), force=V(*v))
+                for f in FINGERS], object_on_ground=False, ground_force=1.0))
+
+    def rclpy_tension():
+        return serialize_message(GraspTension(
+            link_a=['thumb'], link_b=['index'], sigma=[1.0], e12=[Vector3(x=1.0)],
+            finger_names=['thumb', 'index'], internal_forces=[Vector3(x=1.0), Vector3(x=-1.0)],
+            external_force=Vector3(z=1.0)))
+
+    data_cs, data_t = rclpy_contacts(), rclpy_tension()
+    rows = {
+        'ContactState encode': (best(rclpy_contacts), best(generated_contacts)),
+        'ContactState decode': (
+            best(lambda: deserialize_message(data_cs, ContactState)),
+            best(lambda: codec.decoder(ContactState, generated=True)(data_cs))),
+        'GraspTension decode': (
+            best(lambda: deserialize_message(data_t, GraspTension)),
+            best(lambda: codec.decoder(GraspTension, generated=True)(data_t))),
+    }
+    return {k: {'rclpy_us': round(a, 1), 'generated_us': round(b, 1),
+                'rclpy_over_generated': round(a / b, 2)} for k, (a, b) in rows.items()}
+
+
+# -- the reproductions ---------------------------------------------------------------------
+def reproductions(work, runs, lockstep):
+    """Reproduce ``runs`` times; return [(rate, p50_ms, p99_ms, held, message)]."""
+    from graspil_interfaces.srv import Reproduce
+    from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
+    from graspil_ros.ros.launch import Graph
+
+    sim = LOCKSTEP_PARAMS if lockstep else {
+        'state_rate': 1000.0, 'tick_period': 0.001, 'command_timeout': 0.01,
+        'marker_rate': 0.0}
+    out = []
+    with Graph(log_dir=f'{work}/logs_{"lockstep" if lockstep else "free"}') as g:
+        g.start('hand_sim', params=sim, wait_services=['/hand_sim/reset'])
+        g.start('controller', params={'model_directory': work, 'bag_directory': work,
+                                      'record': False, 'lockstep': lockstep},
+                wait_services=['/controller/reproduce'])
+        for k in range(runs):
+            req = Reproduce.Request(model='tension', object_radius=0.04, object_mass=0.4,
+                                    force_control=True, smoothing=0.0)
+            start = time.monotonic()
+            res = g.call(Reproduce, '/controller/reproduce', req, timeout=300)
+            m = _RATE.search(res.message)
+            row = (float(m.group(1)), float(m.group(2)), float(m.group(3))) if m else (
+                float('nan'),) * 3
+            out.append(row + (bool(res.success), res.message))
+            print(f'  {"lock-step" if lockstep else "free-running"} run {k + 1}: '
+                  f'{time.monotonic() - start:.1f} s wall; {res.message}', flush=True)
+    return out
+
+
+def _summary(rows, rate_key):
+    r = np.array([row[:3] for row in rows], float)
+    return {rate_key: float(np.nanmedian(r[:, 0])), 'p99_ms': float(np.nanmedian(r[:, 2])),
+            'held': all(row[3] for row in rows),
+            'range': {rate_key: [float(np.nanmin(r[:, 0])), float(np.nanmax(r[:, 0]))],
+                      'p99_ms': [float(np.nanmin(r[:, 2])), float(np.nanmax(r[:, 2]))]},
+            'held_runs': f'{sum(row[3] for row in rows)}/{len(rows)}',
+            'runs': [{rate_key: row[0], 'p50_ms': row[1], 'p99_ms': row[2], 'held': row[3]}
+                     for row in rows]}
 
 
 def main():
-    """Run the benchmark; print a table."""
+    """Run the benchmark; print a table and write the JSON."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--runs', type=int, default=3)
-    ap.add_argument('--lockstep', action='store_true',
-                    help='hand_sim and controller in lock-step')
-    ap.add_argument('--peer', type=float, default=None, help=argparse.SUPPRESS)
+    ap.add_argument('--json', metavar='PATH', help='write the results as JSON')
+    ap.add_argument('--runs', type=int, default=3, help='reproductions per mode (default 3)')
+    ap.add_argument('--floor-seconds', type=float, default=5.0)
+    ap.add_argument('--echo', help=argparse.SUPPRESS)
+    ap.add_argument('--drive', help=argparse.SUPPRESS)
+    ap.add_argument('--seconds', type=float, default=5.0, help=argparse.SUPPRESS)
     args = ap.parse_args()
-    if args.peer is not None:
-        return peer(args.peer)
+    if args.echo:
+        return echo(args.echo)
+    if args.drive:
+        return drive(args.drive, args.seconds)
 
-    from std_msgs.msg import Float64MultiArray
-
-    from graspil_interfaces.srv import Reproduce
     from graspil_ros.reproduction import pipeline
-    from graspil_ros.ros import qos
-    from graspil_ros.ros.launch import Graph
+    from graspil_ros.ros.launch import isolated_domain, ros_environment
 
+    load_before = _load()
     work = tempfile.mkdtemp(prefix='controller_bench_')
     print('learning a quick tension skill from 2 simulated demonstrations ...', flush=True)
     demos = pipeline.demonstration_vectors('simulated', n=2, seed=3, scale=0.6)
     pipeline.learn(demos, 'tension', n_states=4).save(f'{work}/tension.npz')
-    rows = []
-    with Graph(log_dir=f'{work}/logs') as g:
-        from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
-        sim = LOCKSTEP_PARAMS if args.lockstep else {
-            'state_rate': 1000.0, 'tick_period': 0.001, 'command_timeout': 0.01,
-            'marker_rate': 0.0}
-        g.start('hand_sim', params=sim, wait_services=['/hand_sim/reset'])
-        g.start('controller', params={'model_directory': work, 'bag_directory': work,
-                                      'record': False, 'lockstep': args.lockstep},
-                wait_services=['/controller/reproduce'])
-        arrivals = []
-        g.node.create_subscription(Float64MultiArray, '/hand_sim/commands',
-                                   lambda m: arrivals.append(time.monotonic()), qos.COMMANDS)
-        for k in range(args.runs):
-            arrivals.clear()
-            req = Reproduce.Request(model='tension', object_radius=0.04, object_mass=0.4,
-                                    force_control=True, smoothing=0.0)
-            start = time.monotonic()
-            res = g.call(Reproduce, '/controller/reproduce', req, timeout=180)
-            print(f'  {time.monotonic() - start:.1f} s wall', flush=True)
-            m = re.search(r'control rate (\d+) Hz, period p50 ([\d.]+) ms, p99 ([\d.]+) ms',
-                          res.message)
-            a = np.diff(arrivals) if len(arrivals) > 10 else np.array([np.nan])
-            rows.append((float(m.group(1)), float(m.group(2)), float(m.group(3)),
-                         1.0 / np.nanmean(a), res.success))
-            print(f'run {k + 1}: {res.message}', flush=True)
-        # the peer runs while the simulator still runs in its process
-        out = subprocess.run([sys.executable, __file__, '--peer', '5'], env=g.env,
-                             capture_output=True, text=True, timeout=60).stdout
-        p = [float(v) for v in out.split('PEER')[1].split()]
-    r = np.array([row[:4] for row in rows])
+    print('codec: rclpy against the generated codec ...', flush=True)
+    codec = codec_table()
+    lease = isolated_domain()
+    try:
+        env = ros_environment(lease.domain_id, dict(os.environ))
+        floors = {ex: floor(env, ex, args.floor_seconds) for ex in ('events', 'single')}
+    finally:
+        lease.release()
+    print(f'floor: {floors}', flush=True)
+    lock = reproductions(work, args.runs, lockstep=True)
+    free = reproductions(work, args.runs, lockstep=False)
+    result = {
+        'lockstep': _summary(lock, 'states_per_s'),
+        'free_running': _summary(free, 'hz'),
+        'floor': {'round_trips_per_s': floors['events'],
+                  'single_threaded_round_trips_per_s': floors['single'],
+                  'executor': 'events (rclpy.experimental.EventsExecutor)',
+                  'messages': 'Float64MultiArray (9) -> JointState (20 joints)'},
+        'codec': codec,
+        'sphere': {'radius_m': 0.04, 'mass_kg': 0.40},
+        'load': {'before': load_before, 'after': _load()},
+        'command': ' '.join([Path(sys.executable).name] + sys.argv),
+    }
+    result['lockstep']['ratio_to_floor'] = (result['lockstep']['states_per_s']
+                                            / floors['events'])
+    targets = (result['lockstep']['states_per_s'] >= 1000
+               and result['lockstep']['p99_ms'] <= 2.0 and result['lockstep']['held'],
+               result['free_running']['hz'] >= 950
+               and result['free_running']['p99_ms'] <= 3.0 and result['free_running']['held'])
+    result['targets_met'] = {'lockstep': targets[0], 'free_running': targets[1]}
     print()
-    print(f'{"":<32}{"rate Hz":>10}{"p50 ms":>9}{"p99 ms":>9}')
-    print(f'{"controller (its own periods)":<32}{r[:, 0].mean():>10.1f}{r[:, 1].mean():>9.3f}'
-          f'{r[:, 2].mean():>9.3f}')
-    print(f'{"commands arriving at a probe":<32}{r[:, 3].mean():>10.1f}')
-    print(f'{"peer: bare rclpy 1 kHz timer":<32}{p[0]:>10.1f}{p[1]:>9.3f}{p[2]:>9.3f}')
-    print(f'ratio controller / peer rate: {r[:, 0].mean() / p[0]:.3f}; reproductions '
-          f'successful: {sum(row[4] for row in rows)}/{len(rows)}')
+    print(f'{"":<28}{"rate":>10}{"p99 ms":>9}{"held":>7}')
+    print(f'{"lock-step (states/s)":<28}{result["lockstep"]["states_per_s"]:>10.0f}'
+          f'{result["lockstep"]["p99_ms"]:>9.2f}{result["lockstep"]["held_runs"]:>7}')
+    print(f'{"free-running (Hz)":<28}{result["free_running"]["hz"]:>10.0f}'
+          f'{result["free_running"]["p99_ms"]:>9.2f}{result["free_running"]["held_runs"]:>7}')
+    print(f'{"floor ping-pong (events)":<28}{floors["events"]:>10.0f}')
+    print(f'{"floor ping-pong (single)":<28}{floors["single"]:>10.0f}')
+    print(f'lock-step / floor: {result["lockstep"]["ratio_to_floor"]:.2f}; load before '
+          f'{" ".join(load_before)}, after {" ".join(result["load"]["after"])}; '
+          f'targets met: {result["targets_met"]}')
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(result, indent=2))
     return 0
 
 

@@ -141,6 +141,8 @@ class _Topic:
         self.sub = sub
         self.offered = offered
         self.received = 0
+        self.last_ns = None          # receive time of the newest message, ns
+        self.max_gap = 0.0           # s, longest time between two messages while recording
 
 
 class Recorder(Node):
@@ -236,6 +238,9 @@ class Recorder(Node):
         writer = self._writer
         if writer is None or entry.name not in writer.topics:
             return
+        if entry.last_ns is not None:
+            entry.max_gap = max(entry.max_gap, (stamp - entry.last_ns) * 1e-9)
+        entry.last_ns = stamp
         try:
             writer.write(entry.name, stamp, raw)
         except BagError as err:
@@ -284,6 +289,8 @@ class Recorder(Node):
                     'object_radius': float(request.object_radius),
                     'object_mass': float(request.object_mass)}
         metadata.update({k: v for k, v in meta.items() if k not in metadata})
+        for entry in self._topics.values():
+            entry.last_ns, entry.max_gap = None, 0.0
         ok, text = self._open(name, storage, compression, metadata)
         response.success = ok
         response.message = text
@@ -428,6 +435,9 @@ class Recorder(Node):
             values.update(bag=str(self._writer.path),
                           messages=str(self._writer.message_count),
                           duration=f'{self._writer.duration:.3f}')
+            # the longest silence of each topic in this bag (a link down, a stalled node)
+            values.update({f'max_gap_s {t}': f'{e.max_gap:.3f}'
+                           for t, e in sorted(self._topics.items())})
         elif self._failure:
             status.level = DiagnosticStatus.ERROR
             status.message = self._failure
