@@ -29,6 +29,7 @@ import json
 import os
 from pathlib import Path
 import re
+import signal
 import subprocess
 import sys
 import tempfile
@@ -47,6 +48,7 @@ def _load():
 def echo(executor):
     """Answer every Float64MultiArray on ``bench/cmd`` with a JointState on ``bench/js``."""
     import rclpy
+    from rclpy.executors import ExternalShutdownException
     from sensor_msgs.msg import JointState
     from std_msgs.msg import Float64MultiArray
 
@@ -69,7 +71,7 @@ def echo(executor):
     ex.add_node(node)
     try:
         spin(ex)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ExternalShutdownException):
         pass
 
 
@@ -127,8 +129,12 @@ def floor(env, executor, seconds):
                               '--seconds', str(seconds)], env=env, capture_output=True,
                              text=True, timeout=seconds + 60).stdout
     finally:
-        e.terminate()
-        e.wait(10)
+        e.send_signal(signal.SIGINT)
+        try:
+            e.wait(10)
+        except subprocess.TimeoutExpired:
+            e.kill()
+            e.wait(10)
     return float(out.split('FLOOR')[1].split()[0])
 
 

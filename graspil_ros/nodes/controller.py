@@ -18,7 +18,7 @@ from pathlib import Path
 import threading
 import time
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 import numpy as np
 from rclpy.node import Node
@@ -37,6 +37,8 @@ from graspil_ros.reproduction.metrics import MetricParams
 from graspil_ros.reproduction.session import Pacer, plan, ReproductionSession, Watchdog
 from graspil_ros.ros import codec, qos
 from graspil_ros.ros.blocking import BlockingServices, wait
+from graspil_ros.ros.diagnostics import publish_status
+from graspil_ros.ros.markers import pose
 from graspil_ros.ros.params import CONTROLLER as PARAMS
 from graspil_ros.ros.params import controller_gains as gains
 from graspil_ros.ros.params import declare, GAINS
@@ -200,13 +202,8 @@ class Controller(Node):
         # applies it to the step that the command triggers
         if cmd is not None and self.cycles - self._palm_cycle >= 10:
             self._palm_cycle = self.cycles
-            pose = PoseStamped()
-            pose.header.stamp = self.get_clock().now().to_msg()
-            pose.header.frame_id = 'world'
-            pos, o = pose.pose.position, pose.pose.orientation
-            pos.x, pos.y, pos.z = (float(v) for v in cmd.palm_position)
-            o.x, o.y, o.z, o.w = (float(v) for v in cmd.palm_orientation)
-            self.pub_palm.publish(pose)
+            self.pub_palm.publish(pose(self.get_clock().now().to_msg(), 'world',
+                                       cmd.palm_position, cmd.palm_orientation))
         msg = Float64MultiArray(data=[float(v) for v in u])
         s = self.session
         if s is not None and s.bag is not None:
@@ -306,21 +303,15 @@ class Controller(Node):
     def _publish_diagnostics(self):
         s = self.session
         stale = s is not None and s.watchdog
-        st = DiagnosticStatus(name='controller', hardware_id='graspil_ros',
-                              level=DiagnosticStatus.WARN if stale else DiagnosticStatus.OK,
-                              message='watchdog: state stale' if stale else
-                              'reproducing' if s is not None else 'idle')
         values = {'ticks': self.ticks, 'cycles': self.cycles,
-                  'watchdog_trips': self.watchdog.trips,
-                  'rejected_states': self.state.rejected,
+                  'watchdog_trips': self.watchdog.trips, 'rejected_states': self.state.rejected,
                   'last_rejection': self.state.rejected_reason}
         if s is not None:
             values.update(t=f'{s.t:.3f}', end=f'{s.end_time:.3f}', phase=s.phase,
                           saturated_periods=s.saturated_periods)
-        st.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
-        msg = DiagnosticArray(status=[st])
-        msg.header.stamp = self.get_clock().now().to_msg()
-        self.pub_diag.publish(msg)
+        publish_status(self, self.pub_diag, 'controller', 'graspil_ros', stale,
+                       'watchdog: state stale' if stale else
+                       'reproducing' if s is not None else 'idle', values)
 
     def close(self):
         """Stop commanding (zero torques once) and the service thread at shutdown."""

@@ -16,7 +16,7 @@ import math
 import time
 
 from builtin_interfaces.msg import Time
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 import numpy as np
 from rclpy.node import Node
@@ -29,8 +29,10 @@ from visualization_msgs.msg import MarkerArray
 from graspil_interfaces.msg import ContactState, FingertipForceCommand, GraspTension
 from graspil_interfaces.srv import SetObject
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
-from graspil_ros.ros import codec, qos
-from graspil_ros.ros.markers import pose, vector, world_markers
+from graspil_ros.ros import qos
+from graspil_ros.ros.diagnostics import publish_status
+from graspil_ros.ros.markers import pose, world_markers
+from graspil_ros.ros.messages import contact_state, grasp_tension
 from graspil_ros.ros.params import (
     declare,
     hand_sim_check,
@@ -42,6 +44,7 @@ from graspil_ros.ros.params import HAND_SIM as PARAMS
 from graspil_ros.ros.run import run_node
 from graspil_ros.sim.grasp_state import tension_report
 from graspil_ros.sim.session import SessionParams, SimSession
+from graspil_ros.sim.status import SimStatus
 from graspil_ros.sim.viewer import LiveView
 from graspil_ros.sim.world import ObjectParams, SimulationDivergedError
 
@@ -71,9 +74,7 @@ class HandSim(Node):
         self._js = JointState(name=list(JOINTS))        # reused: the names are set once
         self._effort = [0.0] * len(JOINTS)
         self._master_rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
-        self._contacts = codec.encoder(ContactState)
-        self._g = codec.generated_types()
-        self._rtf = (time.monotonic(), self.session.clock, 0.0)
+        self.status = SimStatus(self.session, time.monotonic())
         self._due_state = self._due_markers = False
         self._last_command = self._last_idle = 0.0
         pub = self.create_publisher
@@ -251,17 +252,13 @@ class HandSim(Node):
         if full:
             self.pub_palm.publish(pose(stamp, frame, *w.palm_pose()))
             self.pub_object.publish(pose(stamp, frame, *w.object_pose()))
-        t = tension_report(w)
-        msg = GraspTension(link_a=t.link_a, link_b=t.link_b, sigma=t.sigma,
-                           e12=[vector(e) for e in t.e12], finger_names=t.finger_names,
-                           internal_forces=[vector(f) for f in t.internal_forces],
-                           external_force=vector(t.external_force))
-        msg.header.stamp, msg.header.frame_id = stamp, frame
+        msg = grasp_tension(tension_report(w), stamp, frame)
         if not full:
             self.pub_tension.publish(msg)
             return
         contacts = w.contacts()
-        self.pub_contacts.publish(self._contact_state(stamp, frame, contacts))
+        self.pub_contacts.publish(contact_state(stamp, frame, contacts,
+                                               float(w.ground_force[2])))
         self.pub_tension.publish(msg)
         ff = FingertipForceCommand(finger_names=list(FINGERS), forces=[
             float(self.p.feedback_gain * np.linalg.norm(c.force)) for c in contacts])
@@ -270,53 +267,9 @@ class HandSim(Node):
         if markers and self.pub_markers.get_subscription_count():
             self.pub_markers.publish(world_markers(w, stamp, frame, contacts))
 
-    def _contact_state(self, stamp, frame, contacts):
-        """ContactState serialized by the generated codec (ros/codec.py: rclpy's is slow)."""
-        g = self._g
-        P, V = g['geometry_msgs/msg/Point'], g['geometry_msgs/msg/Vector3']
-        header = g['std_msgs/msg/Header'](stamp=g['builtin_interfaces/msg/Time'](
-            sec=stamp.sec, nanosec=stamp.nanosec), frame_id=frame)
-        ground = float(self.world.ground_force[2])
-        return self._contacts(g['graspil_interfaces/msg/ContactState'](
-            header=header, contacts=[g['graspil_interfaces/msg/Contact'](
-                finger=c.finger, in_contact=bool(c.in_contact), sliding=bool(c.sliding),
-                point=P(*c.point.tolist()), proxy_position=P(*c.proxy.tolist()),
-                normal=V(*c.normal.tolist()), normal_force=float(c.normal_force),
-                friction_force=V(*c.friction_force.tolist()), force=V(*c.force.tolist()))
-                for c in contacts], object_on_ground=ground > 0.0, ground_force=ground))
-
     def _publish_diagnostics(self):
-        s, w = self.session, self.world
-        now = time.monotonic()
-        t0, c0, _ = self._rtf
-        rtf = (s.clock - c0) / max(now - t0, 1e-9)
-        self._rtf = (now, s.clock, rtf)
-        status = DiagnosticStatus(name='hand_sim: physics', hardware_id='pybullet')
-        level, msg = DiagnosticStatus.OK, 'running'
-        if s.paused:
-            msg = 'paused'
-        if s.rejected:
-            level, msg = DiagnosticStatus.WARN, f'{msg}; rejected commands: {s.rejected_reason}'
-        if s.blowups:
-            level, msg = DiagnosticStatus.WARN, f'{msg}; last blow-up: {s.last_blowup}'
-        status.level, status.message = level, msg
-        values = {
-            'sim_time': f'{s.clock:.3f}', 'real_time_factor': f'{rtf:.2f}',
-            'steps': str(w.steps), 'mode': s.mode, 'paused': str(s.paused),
-            'realtime': str(self.p.realtime), 'rejected_commands': str(s.rejected),
-            'last_rejection': s.rejected_reason, 'saturated_steps': str(w.saturated),
-            'blowups': str(s.blowups), 'last_blowup': s.last_blowup,
-            'overruns': str(s.overruns), 'command_timeouts': str(s.timeouts),
-            'command_age': f'{s.command_age(now):.3f}',
-            'object_radius': f'{w.obj.radius:g}', 'object_mass': f'{w.obj.mass:g}',
-            'object_stiffness': f'{w.obj.stiffness:g}', 'object_friction': f'{w.obj.friction:g}',
-            'sigma': f'{w.sigma():.4f}',
-        }
-        status.values = [KeyValue(key=k, value=v) for k, v in values.items()]
-        arr = DiagnosticArray()
-        arr.header.stamp = self.get_clock().now().to_msg()
-        arr.status = [status]
-        self.pub_diag.publish(arr)
+        publish_status(self, self.pub_diag, 'hand_sim: physics', 'pybullet',
+                       *self.status.report(time.monotonic(), self.p.realtime))
 
     def close(self):
         """Close the viewer and disconnect PyBullet."""
