@@ -12,3 +12,6 @@ learner:
     auto_max_states: 12
     trajectory_rate: 100.0
     frame_id: world
+    allow_gaps: false           # true: bridge damaged spans of bags (listed in the answer)
+    allow_reproductions: false  # true: learn from reproduction records too
+    max_gap_periods: 5.0        # periods of a topic's own rate: a longer hole is a gap

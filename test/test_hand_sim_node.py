@@ -25,6 +25,15 @@ TOPICS = ['/hand_sim/joint_states', '/hand_sim/tension', '/hand_sim/contacts',
 SERVICES = ['/hand_sim/reset', '/hand_sim/set_object', '/hand_sim/pause', '/hand_sim/step']
 
 
+def _object(**fields):
+    """A SetObject request: the given fields, NaN (= keep) for the others."""
+    req = SetObject.Request(radius=math.nan, mass=math.nan, stiffness=math.nan,
+                            damping=math.nan, friction=math.nan)
+    for k, v in fields.items():
+        setattr(req, k, v)
+    return req
+
+
 def _latest(graph, kind, topic, profile):
     box = []
     graph.node.create_subscription(kind, topic, box.append, profile)
@@ -108,14 +117,12 @@ def test_bad_input_services_pause_and_step(ros_graph):
     assert ros_graph.spin_until(rejected, 20), 'bad commands were not counted'
 
     bad = ros_graph.call(SetObject, '/hand_sim/set_object',
-                         SetObject.Request(radius=0.0, mass=0.4, stiffness=0.0, friction=-1.0))
+                         _object(radius=0.0, mass=0.4))
     assert not bad.success and 'radius' in bad.message
-    bad = ros_graph.call(SetObject, '/hand_sim/set_object',
-                         SetObject.Request(radius=0.05, mass=-1.0, stiffness=0.0, friction=-1.0))
+    bad = ros_graph.call(SetObject, '/hand_sim/set_object', _object(radius=0.05, mass=-1.0))
     assert not bad.success and 'mass' in bad.message
     good = ros_graph.call(SetObject, '/hand_sim/set_object',
-                          SetObject.Request(radius=0.056, mass=0.48, stiffness=0.0,
-                                            friction=0.8))
+                          _object(radius=0.056, mass=0.48, friction=0.8))
     assert good.success, good.message
     assert ros_graph.spin_until(
         lambda: objects and abs(objects[-1].pose.position.z - 0.056) < 1e-3, 10)
@@ -143,3 +150,56 @@ def test_bad_input_services_pause_and_step(ros_graph):
     assert ros_graph.spin_until(lambda: len(clock) > 2, 5)
     t2 = clock[-1].clock.sec + clock[-1].clock.nanosec * 1e-9
     assert t2 >= t1, 'sim time went backwards across a reset'
+
+
+@pytest.mark.parametrize('lockstep', [False, True])
+def test_huge_commands_and_targets_are_bounded_and_the_node_keeps_stepping(ros_graph, lockstep):
+    """Issue 16: 1.7e308 efforts, a 1e308 joint target and a 1e300 palm target."""
+    from graspil_ros.sim.bounds import WORKSPACE
+    params = {'lockstep': True, 'command_timeout': 0.005} if lockstep else {}
+    proc = ros_graph.start('hand_sim', params=params, wait_topics=TOPICS,
+                           wait_services=SERVICES, timeout=60)
+    joints = _latest(ros_graph, JointState, '/hand_sim/joint_states', qos.SENSOR)
+    palms = _latest(ros_graph, PoseStamped, '/hand_sim/palm_pose', qos.SENSOR)
+    diags = _latest(ros_graph, DiagnosticArray, '/diagnostics', qos.RELIABLE)
+    commands = ros_graph.node.create_publisher(Float64MultiArray, '/hand_sim/commands',
+                                               qos.COMMANDS)
+    targets = ros_graph.node.create_publisher(JointState, '/hand_sim/joint_targets',
+                                              qos.SENSOR)
+    palm = ros_graph.node.create_publisher(PoseStamped, '/hand_sim/palm_target', qos.SENSOR)
+    far = PoseStamped()
+    far.pose.position.x = far.pose.position.y = far.pose.position.z = 1e300
+    far.pose.orientation.x = 1.0
+
+    def stamp(js):
+        return js.header.stamp.sec + js.header.stamp.nanosec * 1e-9
+
+    def clamped():
+        for d in diags:
+            for s in d.status:
+                if s.name == 'hand_sim: physics':
+                    return int({kv.key: kv.value for kv in s.values}['clamped_values'])
+        return 0
+
+    assert ros_graph.spin_until(lambda: joints, 20)
+    t0 = stamp(joints[-1])
+
+    def survives():
+        palm.publish(far)
+        if not lockstep:
+            targets.publish(JointState(name=['index_mcp'], position=[1e308]))
+        commands.publish(Float64MultiArray(data=[1.7e308, 1.7e308] + [0.0] * 7))
+        # full torque on the thumb may outrun the world's joint-speed check: that is a
+        # counted divergence and a reset, and the clock goes on (lock-step: only then)
+        return (joints and stamp(joints[-1]) > t0 + 0.3 and clamped() >= 3
+                and (lockstep or palms and palms[-1].pose.position.z > 0.5))
+
+    assert ros_graph.spin_until(survives, 40), 'hand_sim stopped stepping'
+    assert proc.alive()
+    p = palms[-1].pose.position
+    for v, (lo, hi) in zip((p.x, p.y, p.z), WORKSPACE):
+        assert lo - 0.05 <= v <= hi + 0.05, 'the palm left the workspace'
+    assert all(math.isfinite(v) for v in joints[-1].position)
+    # the lock-step start-up line names its pacing right
+    assert ros_graph.spin_until(lambda: 'hand_sim:' in proc.log(), 5)
+    assert ('wall-clock locked' in proc.log()) != lockstep

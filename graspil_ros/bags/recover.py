@@ -22,6 +22,13 @@ whole; the sqlite3 transaction is committed), everything up to the last flush is
   and marks the sidecar ``status: recovered``.
 
 A complete bag is left untouched. Recovery never deletes a readable message.
+
+One writer per bag (:mod:`graspil_ros.bags.lock`): recovery takes the bag's lock first and
+refuses a bag whose lock is held (:class:`BagInUseError`: it is being recorded, the
+recording is not interrupted), so a second recorder or ``graspil export`` on the same
+directory never touches a running recording. The repaired MCAP file is written beside
+the original and swapped in under the lock; when a torn tail was cut off, the original
+bytes stay beside it as ``<file>.interrupted`` (a hard link: no copy, no extra space).
 """
 
 from dataclasses import dataclass
@@ -37,6 +44,7 @@ from rosbags.rosbag2.metadata import dump_qos_v9, parse_qos
 from rosbags.rosbag2.storage_mcap import decompress, get_qos, McapReader
 import yaml
 
+from graspil_ros.bags.lock import BagLock, BagLockedError, is_locked, locked_text
 from graspil_ros.bags.typestore import typestore
 from graspil_ros.bags.writer import custom_data, read_sidecar, SIDECAR, write_yaml_atomic
 
@@ -48,6 +56,10 @@ class RecoverError(Exception):
     """The bag cannot be recovered; the text says why."""
 
 
+class BagInUseError(RecoverError):
+    """The bag's lock is held: it is being recorded (or recovered) by someone else."""
+
+
 @dataclass
 class Recovery:
     """What :func:`recover` did."""
@@ -57,6 +69,19 @@ class Recovery:
     recovered: bool          # False: the bag was complete, nothing was changed
     message_count: int
     truncated_bytes: int = 0  # bytes of a torn last record that were cut off
+    kept: Path = None         # the original file kept beside the repaired one, if any
+
+    @property
+    def text(self):
+        """What recovery did, in one sentence."""
+        if not self.recovered:
+            return f'{self.bag}: complete, nothing to do ({self.message_count} messages)'
+        text = (f'{self.bag}: recovered {self.message_count} messages (everything flushed '
+                'before the recording was interrupted); wrote metadata.yaml')
+        if self.truncated_bytes:
+            text += (f'; dropped a torn tail of {self.truncated_bytes} bytes (the original '
+                     f'file is kept as {self.kept})')
+        return text
 
 
 def is_complete(bag):
@@ -79,9 +104,23 @@ def storage_file(bag):
 
 
 def recover(bag):
-    """Make ``bag`` readable if its recording was interrupted; return a :class:`Recovery`."""
+    """Make ``bag`` readable if its recording was interrupted; return a :class:`Recovery`.
+
+    Raises :class:`BagInUseError` (and changes nothing) when a writer holds the bag's
+    lock, :class:`RecoverError` when the bag cannot be recovered.
+    """
+    bag = Path(bag)
     try:
-        return _recover(Path(bag))
+        if bag.is_dir() and is_locked(bag):
+            raise BagInUseError(locked_text(bag))
+        if is_complete(bag) and read_sidecar(bag).get('status') != 'recording':
+            return Recovery(bag, storage_file(bag)[0], False, _metadata_count(bag))
+        if not bag.is_dir():
+            raise RecoverError(f'{bag} is not a bag directory')
+        with BagLock(bag, 'recovery'):
+            return _recover(bag)
+    except BagLockedError:
+        raise BagInUseError(locked_text(bag)) from None
     except OSError as err:
         hint = ' (free space on that disk, or copy the bag to one with space)' \
             if err.errno == 28 else ''
@@ -98,8 +137,10 @@ def _recover(bag):
             sidecar['status'] = 'complete'
             write_yaml_atomic(bag / SIDECAR, sidecar)
         return Recovery(bag, storage, False, _metadata_count(bag))
+    kept = None
     if storage == 'mcap':
         cut = repair_mcap(path)
+        kept = path.with_name(path.name + '.interrupted') if cut else None
         topics, start, end = _mcap_contents(path)
     else:
         cut = 0
@@ -112,7 +153,7 @@ def _recover(bag):
     _write_metadata(bag, storage, path, topics, start, end, sidecar)
     if sidecar.get('name'):
         write_yaml_atomic(bag / SIDECAR, sidecar)
-    return Recovery(bag, storage, True, count, cut)
+    return Recovery(bag, storage, True, count, cut, kept)
 
 
 def ensure_readable(bag):
@@ -224,7 +265,11 @@ def repair_mcap(path):
                 writer.abort()
             shutil.rmtree(tmp, ignore_errors=True)
             raise
-    os.replace(tmp / f'{tmp.name}.mcap', path)
+    if size > end:      # a torn tail is cut off: keep the original bytes beside it
+        kept = path.with_name(path.name + '.interrupted')
+        kept.unlink(missing_ok=True)
+        os.link(path, kept)
+    os.replace(tmp / f'{tmp.name}.mcap', path)      # the swap, under the bag's lock
     shutil.rmtree(tmp, ignore_errors=True)
     return size - end
 

@@ -16,13 +16,19 @@ Jazzy format) for a recorder that hands it the raw bytes of ``raw=True`` subscri
   ``metadata.yaml`` ``custom_data`` (keys ``graspil.*``) and in the sidecar file
   ``graspil.yaml`` beside it, which is written when the bag is opened (so it survives a
   crash) and completed when it is closed.
-* Names are checked (:func:`check_bag_name`): no path separator, no ``..``; an existing
-  bag is never overwritten.
+* Names are checked (:func:`check_bag_name`): no path separator, no ``..``, at most
+  :data:`MAX_NAME` characters; an existing bag is never overwritten.
+* One writer per bag: the open bag holds the exclusive lock of :mod:`graspil_ros.bags.lock`
+  until it is closed, so recovery in another process leaves it alone. At close the
+  storage file must still be the one opened (same inode): if something replaced it,
+  :meth:`BagWriter.close` raises instead of writing metadata that claims messages the
+  file does not hold.
 """
 
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from importlib.metadata import version as _dist_version
+import math
 import os
 from pathlib import Path
 import platform
@@ -43,6 +49,7 @@ from rosbags.rosbag2.errors import WriterError
 import yaml
 
 from graspil_ros import __version__
+from graspil_ros.bags.lock import BagLock, BagLockedError
 from graspil_ros.bags.typestore import typestore
 
 #: Storage plugins by their rosbag2 names (``ros2 bag record -s NAME``).
@@ -55,6 +62,13 @@ SIDECAR = 'graspil.yaml'
 CUSTOM_PREFIX = 'graspil.'
 
 _NAME_RE = re.compile(r'^[A-Za-z0-9_][A-Za-z0-9_.\-]*$')
+#: Longest bag name: the storage file adds its suffix and a split adds ``_<k>``, and the
+#: result must stay one path component of at most 255 bytes (NAME_MAX) with room left.
+MAX_NAME = 120
+#: What a bag is for (``role`` in its metadata): a demonstration to learn from, or the
+#: record of a reproduction (which the learner refuses unless asked).
+DEMONSTRATION, REPRODUCTION = 'demonstration', 'reproduction'
+ROLES = (DEMONSTRATION, REPRODUCTION)
 #: rosbag2's spelling of an infinite duration in metadata version 9.
 _INFINITE = QosTime(2147483647, 4294967295)
 
@@ -67,7 +81,9 @@ def check_bag_name(name):
     """Return an error text if ``name`` is not a safe bag name, else None.
 
     A bag name is one path component: letters, digits, ``_``, ``-`` and ``.``, not
-    starting with ``.`` or ``-``, no path separator and no ``..``, at most 200 characters.
+    starting with ``.`` or ``-``, no path separator and no ``..``, at most
+    :data:`MAX_NAME` characters (a split bag ``<name>_<k>`` and its storage file
+    ``<name>_<k>.mcap`` must still be valid file names).
     """
     if not isinstance(name, str) or not name:
         return 'the bag name is empty; give a name such as "demo_01"'
@@ -75,12 +91,49 @@ def check_bag_name(name):
         return f'bag name {name!r} contains a path separator; give a plain name'
     if '..' in name:
         return f'bag name {name!r} contains ".."; give a plain name'
-    if len(name) > 200:
-        return f'bag name {name!r} is longer than 200 characters'
+    if len(name) > MAX_NAME:
+        return (f'bag name {name[:24]!r}... has {len(name)} characters; the limit is '
+                f'{MAX_NAME} (a split adds "_<k>" and the storage file its suffix): give a '
+                'shorter name')
     if not _NAME_RE.match(name):
         return (f'bag name {name!r} may only contain letters, digits, "_", "-" and "." '
                 'and must not start with "." or "-"')
     return None
+
+
+def check_demo_fields(object_radius, object_mass, role=''):
+    """Return an error text for a bad object radius / mass (m, kg; 0 = unknown) or role."""
+    for name, value in (('object_radius', object_radius), ('object_mass', object_mass)):
+        if not math.isfinite(value) or value < 0:
+            return (f'{name} is {value}; give a finite number >= 0 (0 = unknown) in SI units '
+                    '(m, kg)')
+    if role and role not in ROLES:
+        return f'role {role!r} is unknown; use one of {list(ROLES)} ("" = {DEMONSTRATION})'
+    return None
+
+
+def bag_role(bag):
+    """Return the ``role`` of a bag (:data:`ROLES`) from its metadata (default demonstration).
+
+    Reproduction bags written before roles existed carry ``kind: reproduction``.
+    """
+    meta = read_sidecar(bag).get('metadata') or {}
+    if not meta:
+        info = _metadata_yaml(bag).get('custom_data') or {}
+        meta = {k[len(CUSTOM_PREFIX + 'metadata.'):]: v for k, v in info.items()
+                if str(k).startswith(CUSTOM_PREFIX + 'metadata.')}
+    role = meta.get('role') or meta.get('kind') or DEMONSTRATION
+    return role if role in ROLES else str(role)
+
+
+def _metadata_yaml(bag):
+    path = Path(bag) / 'metadata.yaml'
+    try:
+        info = yaml.safe_load(path.read_text()) or {}
+    except (OSError, yaml.YAMLError):
+        return {}
+    info = info.get('rosbag2_bagfile_information') if isinstance(info, dict) else None
+    return info if isinstance(info, dict) else {}
 
 
 def check_storage(storage, compression='none'):
@@ -208,6 +261,8 @@ class BagWriter:
         self.last_ns = None
         self.started = None
         self.closed = False
+        self.lock = BagLock(self.path)
+        self._inode = None
 
     # -- life cycle -------------------------------------------------------------------
     def open(self):
@@ -235,12 +290,22 @@ class BagWriter:
         self.started = _utc_now()
         try:
             writer.open()
+            self.lock.acquire()         # before anything else can see the new bag
             self._writer = writer
+            self._inode = self._storage_inode()
             self._write_sidecar('recording')
+        except BagLockedError as err:
+            self._writer = None
+            raise BagError(f'cannot create bag {self.path}: {err.strerror}') from err
         except (OSError, WriterError) as err:
             self._writer = None
+            self.lock.release()
             raise BagError(f'cannot create bag {self.path}: {_reason(err)}') from err
         return self
+
+    def _storage_inode(self):
+        files = sorted(self.path.glob('*.mcap')) + sorted(self.path.glob('*.db3'))
+        return (files[0], files[0].stat().st_ino) if files else None
 
     def add_topic(self, topic, msgtype, offered_qos=()):
         """Register ``topic`` of type ``msgtype`` ('pkg/msg/Name') with offered QoS dicts.
@@ -307,13 +372,34 @@ class BagWriter:
         if self._writer is None or self.closed:
             return
         self.closed = True
-        for key, value in custom_data(self.demo_metadata('complete')).items():
-            self._writer.set_custom_data(key, value)
         try:
-            self._writer.close()
-            self._write_sidecar('complete')
-        except (OSError, WriterError) as err:
-            raise BagError(f'closing {self.path} failed: {_reason(err)}') from err
+            self._check_own_file()
+            for key, value in custom_data(self.demo_metadata('complete')).items():
+                self._writer.set_custom_data(key, value)
+            try:
+                self._writer.close()
+                self._write_sidecar('complete')
+            except (OSError, WriterError) as err:
+                raise BagError(f'closing {self.path} failed: {_reason(err)}') from err
+        finally:
+            self.lock.release()
+
+    def _check_own_file(self):
+        """Raise if the storage file is no longer the one this writer opened."""
+        if self._inode is None:
+            return
+        path, inode = self._inode
+        try:
+            now = path.stat().st_ino
+        except OSError:
+            now = None
+        if now != inode:
+            self._writer.abort()         # no index, no metadata for a file not ours
+            raise BagError(
+                f'{path} was replaced or removed by another process while it was being '
+                f'recorded; the {self.message_count} messages of this recording did not all '
+                'reach that file, so no metadata claiming them is written. Record into a '
+                'directory no other process recovers or rewrites')
 
     # -- metadata ---------------------------------------------------------------------
     def demo_metadata(self, status):

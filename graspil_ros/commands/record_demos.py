@@ -605,7 +605,8 @@ def record_one(graph, operator, clock, plan, name, set_name, radius, mass, sim=T
     from graspil_interfaces.srv import SetObject, StartRecording, StopRecording
     if sim:
         res = graph.call(SetObject, '/hand_sim/set_object', SetObject.Request(
-            radius=radius, mass=mass, stiffness=0.0, friction=-1.0))
+            radius=radius, mass=mass, stiffness=math.nan, damping=math.nan,
+            friction=math.nan))                          # NaN keeps (SetObject.srv)
         if not res.success:
             raise RuntimeError(f'hand_sim refused the sphere: {res.message}')
         res = graph.call(Trigger, '/hand_sim/reset', Trigger.Request())

@@ -29,6 +29,14 @@ still checked for NaN/inf values: the bytes of every 8-byte-aligned word are scr
 the IEEE-754 all-ones exponent, and any message that might hold one is deserialised and
 checked like the others.
 
+Integrity (:mod:`graspil_ros.demos.integrity`): every needed topic must yield as many
+messages as the bag's metadata lists, have no gap longer than ``max_gap_periods`` of its
+own sample period, and every message the resampling uses must decode; a bag that cannot be
+read to its end is refused. ``allow_gaps=True`` bridges missing messages, gaps and
+undecodable messages by interpolation instead, and lists what was bridged in
+:attr:`Demonstration.bridged`. Bags whose metadata gives the role ``reproduction`` (the
+controller's records) are refused unless ``allow_reproductions``.
+
 Everything that can be wrong with a bag raises :class:`DemonstrationError` (a
 ValueError) whose message names the bag and says what to change.
 """
@@ -38,6 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
+from graspil_ros.demos import integrity
 from graspil_ros.demos.vector import dimensions, MODES
 from graspil_ros.hand.layout import GRASP_ACTUATORS, GRASP_FINGERS, MASTER_JOINT
 
@@ -79,6 +88,7 @@ class Demonstration:
     rate_hz: float
     start_time: float           # s, clock time of the first sample
     message_counts: dict = field(default_factory=dict)
+    bridged: list = field(default_factory=list)   # integrity Findings bridged (allow_gaps)
 
 
 @dataclass
@@ -92,6 +102,11 @@ class Demonstrations:
     mode: str
     items: list = field(default_factory=list)
     skipped: list = field(default_factory=list)   # incomplete bags left out
+
+    @property
+    def bridged(self):
+        """``(path, Finding)`` of everything bridged by interpolation (allow_gaps)."""
+        return [(d.path, f) for d in self.items for f in d.bridged]
 
     def __len__(self):
         return len(self.arrays)
@@ -251,7 +266,10 @@ def _read_raw(path, topics):
                     ' which this mode needs; record that topic or choose another mode')
             data = {t: ([], [], []) for t in topics}
             wanted = [c for cs in conns.values() for c in cs]
+            where = ''
+            first = reader.start_time
             for conn, bag_ns, raw in reader.messages(connections=wanted):
+                where = f' past {(bag_ns - first) / 1e9:.3f} s into the recording'
                 raw = bytes(raw)
                 stamps, bags, raws = data[conn.topic]
                 stamps.append(_stamp(raw))
@@ -260,14 +278,41 @@ def _read_raw(path, topics):
     except DemonstrationError:
         raise
     except Exception as error:  # rosbags raises many kinds for damaged files
-        raise DemonstrationError(f'{path}: cannot read this bag ({type(error).__name__}: '
-                                 f'{error}); re-record it or remove it from the request'
-                                 ) from None
+        got = sum(len(v[0]) for v in locals().get('data', {}).values())
+        raise DemonstrationError(
+            f'{path}: damaged bag: cannot read this bag{locals().get("where", "")} '
+            f'({type(error).__name__}: {error}; {got} messages of the needed topics read '
+            'before); re-record it or remove it from the request') from None
     return store, data, counts
 
 
-def load_demonstration(path, mode, rate_hz=100.0):
-    """Load one bag as a :class:`Demonstration` of ``mode`` sampled at ``rate_hz``."""
+def _decode(store, raw, topic, stamp, start, path):
+    """Deserialise one message (clock ``stamp`` ns); a damaged one raises _UndecodableError."""
+    t = (stamp - start) / 1e9
+    try:
+        return _EXTRACT[topic](store.deserialize_cdr(raw, TYPES[topic]), path)
+    except DemonstrationError:
+        raise
+    except Exception as error:  # noqa: BLE001 - rosbags raises many kinds for bad bytes
+        raise _UndecodableError(integrity.Finding(topic, 'undecodable', t, t, (
+            f'{topic} message at {t:.3f} s cannot be decoded ({type(error).__name__}: '
+            f'{error})')), stamp) from None
+
+
+class _UndecodableError(Exception):
+    def __init__(self, finding, stamp):
+        super().__init__(finding.text)
+        self.finding, self.stamp = finding, stamp
+
+
+def load_demonstration(path, mode, rate_hz=100.0, allow_gaps=False,
+                       max_gap_periods=integrity.MAX_GAP_PERIODS):
+    """Load one bag as a :class:`Demonstration` of ``mode`` sampled at ``rate_hz``.
+
+    ``allow_gaps``: bridge missing messages, gaps longer than ``max_gap_periods`` of a
+    topic's own period and undecodable messages by interpolation (listed in
+    ``bridged``) instead of refusing the bag.
+    """
     if mode not in MODES:
         raise DemonstrationError(f'unknown mode {mode!r}; use one of {list(MODES)}')
     if not rate_hz > 0:
@@ -288,6 +333,12 @@ def load_demonstration(path, mode, rate_hz=100.0):
         series[t] = (clock, order, raws)
     start = max(s[0][0] for s in series.values())
     stop = min(s[0][-1] for s in series.values())
+    findings = []
+    for t in topics:
+        findings += integrity.check_topic(t, series[t][0], counts[t], start, max_gap_periods,
+                                          yielded=len(data[t][0]))
+    if findings and not allow_gaps:
+        raise DemonstrationError(_damaged(path, findings))
     step = 1e9 / rate_hz
     if stop - start < step:
         raise DemonstrationError(
@@ -297,17 +348,16 @@ def load_demonstration(path, mode, rate_hz=100.0):
     columns = []
     for t in topics:
         clock, order, raws = series[t]
-        hi = np.clip(np.searchsorted(clock, grid, side='left'), 0, len(clock) - 1)
-        exact = clock[hi] == grid  # a sample right on the clock needs no neighbour
-        lo = np.clip(hi[~exact] - 1, 0, len(clock) - 1)
-        used = np.unique(np.concatenate([lo, hi]))
-        for i in np.setdiff1d(np.arange(len(clock)), used):
-            raw = raws[order[i]]
-            if _maybe_nonfinite(raw):
-                values = _EXTRACT[t](store.deserialize_cdr(raw, TYPES[t]), path)
-                _check_finite(values, t, (clock[i] - start) / 1e9, path)
-        values = np.asarray([_EXTRACT[t](store.deserialize_cdr(raws[order[i]], TYPES[t]), path)
-                             for i in used], dtype=float)
+        while True:     # until every message the resampling uses decodes
+            try:
+                used, values = _used_values(store, t, clock, order, raws, grid, start, path)
+                break
+            except _UndecodableError as bad:
+                if not allow_gaps:
+                    raise DemonstrationError(_damaged(path, [bad.finding])) from None
+                findings.append(bad.finding)
+                keep = clock != bad.stamp
+                clock, order = clock[keep], order[keep]
         bad = ~np.isfinite(values).all(axis=1)
         if bad.any():
             _check_finite(values[bad][0], t, (clock[used[bad][0]] - start) / 1e9, path)
@@ -324,7 +374,29 @@ def load_demonstration(path, mode, rate_hz=100.0):
     if out.shape[1] != 1 + len(names):
         raise AssertionError('learned vector layout mismatch')
     return Demonstration(out, names, types, path, mode, float(rate_hz), float(start) / 1e9,
-                         counts)
+                         counts, findings)
+
+
+def _used_values(store, t, clock, order, raws, grid, start, path):
+    """Return the indices of the messages bracketing the grid and their values (checked)."""
+    hi = np.clip(np.searchsorted(clock, grid, side='left'), 0, len(clock) - 1)
+    exact = clock[hi] == grid  # a sample right on the clock needs no neighbour
+    lo = np.clip(hi[~exact] - 1, 0, len(clock) - 1)
+    used = np.unique(np.concatenate([lo, hi]))
+    for i in np.setdiff1d(np.arange(len(clock)), used):
+        raw = raws[order[i]]
+        if _maybe_nonfinite(raw):
+            _check_finite(_decode(store, raw, t, clock[i], start, path), t,
+                          (clock[i] - start) / 1e9, path)
+    values = np.asarray([_decode(store, raws[order[i]], t, clock[i], start, path)
+                         for i in used], dtype=float)
+    return used, values
+
+
+def _damaged(path, findings):
+    return (f'{path}: damaged demonstration: {integrity.describe(findings)}; re-record it or '
+            'remove it from the request, or set allow_gaps to bridge the gaps by '
+            'interpolation')
 
 
 def _check_finite(values, topic, t, path):
@@ -367,12 +439,39 @@ def warm_up():
             pass
 
 
-def load_demonstrations(paths_or_dirs, mode, rate_hz=100.0):
-    """Load every bag named (or found in the directories named) as :class:`Demonstrations`."""
+def incomplete_reason(path):
+    """Say why an incomplete bag (no metadata.yaml) was left out."""
+    from graspil_ros.bags.lock import is_locked
+    if is_locked(path):
+        return f'{path} (being recorded: its lock is held)'
+    return f'{path} (interrupted recording: graspil reindex recovers it)'
+
+
+def load_demonstrations(paths_or_dirs, mode, rate_hz=100.0, allow_gaps=False,
+                        allow_reproductions=False,
+                        max_gap_periods=integrity.MAX_GAP_PERIODS):
+    """Load every bag named (or found in the directories named) as :class:`Demonstrations`.
+
+    Bags with the role ``reproduction`` are refused unless ``allow_reproductions``;
+    ``allow_gaps`` and ``max_gap_periods``: see :func:`load_demonstration`.
+    """
+    from graspil_ros.bags.writer import bag_role, REPRODUCTION
+
     if mode not in MODES:
         raise DemonstrationError(f'unknown mode {mode!r}; use one of {list(MODES)}')
     skipped = []
-    items = [load_demonstration(p, mode, rate_hz) for p in find_bags(paths_or_dirs, skipped)]
+    bags = find_bags(paths_or_dirs, skipped)
+    if not allow_reproductions:
+        records = [p for p in bags if bag_role(p) == REPRODUCTION]
+        if records:
+            shown = ', '.join(str(p) for p in records[:5])
+            more = f' and {len(records) - 5} more' if len(records) > 5 else ''
+            raise DemonstrationError(
+                f'{len(records)} of the {len(bags)} bags are records of reproductions (role '
+                f'reproduction in their metadata), not demonstrations: {shown}{more}; name '
+                'demonstration bags, or set allow_reproductions to learn from them anyway')
+    items = [load_demonstration(p, mode, rate_hz, allow_gaps, max_gap_periods)
+             for p in bags]
     names, types = dimensions(mode)
     return Demonstrations([d.data for d in items], names, types, [d.path for d in items],
                           mode, items, skipped)

@@ -16,7 +16,12 @@ import time
 
 import numpy as np
 
-from graspil_ros.demos.loading import DemonstrationError, load_demonstrations
+from graspil_ros.demos.integrity import MAX_GAP_PERIODS
+from graspil_ros.demos.loading import (
+    DemonstrationError,
+    incomplete_reason,
+    load_demonstrations,
+)
 from graspil_ros.demos.vector import MODES
 from graspil_ros.learning.model import SELECTIONS, SkillModel
 
@@ -42,6 +47,9 @@ class Settings:
     auto_min_states: int = 2
     auto_max_states: int = 12
     trajectory_rate: float = 100.0
+    allow_gaps: bool = False           # bridge damaged spans of bags (else refuse them)
+    allow_reproductions: bool = False  # learn from bags whose role is reproduction too
+    max_gap_periods: float = MAX_GAP_PERIODS   # of a topic's own period: longer = a gap
 
 
 @dataclass
@@ -59,6 +67,7 @@ class Learned:
     variances: np.ndarray
     seconds: float
     skipped: list
+    bridged: list = None       # "<bag>: <what>" of every span bridged (allow_gaps)
 
 
 def model_name(mode, requested=''):
@@ -71,8 +80,13 @@ def model_name(mode, requested=''):
     return f'{mode}_{datetime.now(timezone.utc).strftime("%Y%m%dT%H%M%S_%fZ")}'
 
 
-def learn(bags, mode, n_states=0, smoothing=0.0, name='', settings=None, log=None):
-    """Serve one learn request; return :class:`Learned` or raise :class:`LearnError`."""
+def learn(bags, mode, n_states=0, smoothing=0.0, name='', settings=None, log=None,
+          allow_gaps=False, allow_reproductions=False):
+    """Serve one learn request; return :class:`Learned` or raise :class:`LearnError`.
+
+    ``allow_gaps`` / ``allow_reproductions`` opt in for this request (as do the
+    settings of the same names): see :func:`graspil_ros.demos.loading.load_demonstrations`.
+    """
     s = settings or Settings()
     say = log or (lambda text: None)
     started = time.monotonic()
@@ -88,7 +102,7 @@ def learn(bags, mode, n_states=0, smoothing=0.0, name='', settings=None, log=Non
     if s.auto_selection not in SELECTIONS:
         raise LearnError(f'auto_selection {s.auto_selection!r}: use one of {list(SELECTIONS)}')
     name = model_name(mode, name)
-    directory = Path(os.path.expanduser(s.model_directory))
+    directory = Path(os.path.expanduser(s.model_directory)).absolute()
     try:
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as error:
@@ -102,14 +116,20 @@ def learn(bags, mode, n_states=0, smoothing=0.0, name='', settings=None, log=Non
         raise LearnError(f'a model named {name!r} exists already in {directory}; choose '
                          'another model_name (or leave it empty for a new one)')
     try:
-        demos = load_demonstrations(bags, mode, s.sample_rate)
+        demos = load_demonstrations(bags, mode, s.sample_rate,
+                                    allow_gaps=bool(allow_gaps or s.allow_gaps),
+                                    allow_reproductions=bool(allow_reproductions
+                                                             or s.allow_reproductions),
+                                    max_gap_periods=s.max_gap_periods)
     except DemonstrationError as error:
         raise LearnError(str(error)) from None
     say(f'loaded {len(demos)} demonstration(s) of {demos.arrays[0].shape[1] - 1} '
         f'dimensions ({mode}) from {[str(p) for p in demos.paths]}')
     if demos.skipped:
-        say(f'left out incomplete bags (still recording or crashed): '
-            f'{[str(p) for p in demos.skipped]}')
+        say(f'left out incomplete bags: {[incomplete_reason(p) for p in demos.skipped]}')
+    bridged = [f'{p}: {f.text}' for p, f in demos.bridged]
+    for text in bridged:
+        say(f'bridged by interpolation (allow_gaps): {text}')
     if len(demos) < 2:
         raise LearnError(f'only one demonstration ({demos.paths[0]}); learning needs at '
                          'least 2: record more demonstrations or name more bags')
@@ -147,4 +167,4 @@ def learn(bags, mode, n_states=0, smoothing=0.0, name='', settings=None, log=Non
     say(f'saved {path} ({model.n_states_} states, log-likelihood '
         f'{model.log_likelihood_:.3f})')
     return Learned(model, path, name, mode, eps, demos.paths, t, means, variances,
-                   time.monotonic() - started, list(demos.skipped))
+                   time.monotonic() - started, list(demos.skipped), bridged)

@@ -555,6 +555,7 @@ class Controller(Node):
         self.get_logger().info(f'reproducing {path.name} ({mode}) on r = '
                                f'{request.object_radius} m, m = {request.object_mass} kg')
         self.session = session
+        divergences = self.service_thread.divergences
         # the simulator may run slower than the wall clock (lock-step, a loaded machine):
         # give up only when its time stops advancing, not after a fixed wall time
         last_stamp, last_change = None, time.monotonic()
@@ -566,7 +567,8 @@ class Controller(Node):
                 self.session = None
                 session.close(self.periods)
                 break
-        result = session.result
+        result = session.report_divergences(
+            self.service_thread.divergences - divergences, self.service_thread.last_divergence)
         response.success = bool(result['success'])
         response.message = result['message']
         response.max_sigma = float(result['max_sigma'])
@@ -630,6 +632,11 @@ class ServiceThread:
         self.cli_reset = self.node.create_client(Trigger, f'{ns}/reset', callback_group=group)
         self.cli_object = self.node.create_client(SetObject, f'{ns}/set_object',
                                                   callback_group=group)
+        # the simulator's divergence count (hand_sim reports it on /diagnostics, at once
+        # after each divergence): a reproduction says how many it went through
+        self.divergences, self.last_divergence = 0, ''
+        self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
+                                      qos.RELIABLE, callback_group=group)
         self.node.create_service(Reproduce, f'{name}/reproduce', owner._srv_reproduce,
                                  callback_group=group)
         self.executor = MultiThreadedExecutor(num_threads=3, context=owner.context)
@@ -637,6 +644,14 @@ class ServiceThread:
         self.thread = threading.Thread(target=self._spin, daemon=True,
                                        name='controller-services')
         self.thread.start()
+
+    def _on_diagnostics(self, msg):
+        for status in msg.status:
+            if status.name == 'hand_sim: physics':
+                values = {kv.key: kv.value for kv in status.values}
+                if values.get('blowups', '').isdigit():
+                    self.divergences = int(values['blowups'])
+                    self.last_divergence = values.get('last_blowup', '')
 
     def _spin(self):
         try:
@@ -659,8 +674,8 @@ class ServiceThread:
         req = SetObject.Request()
         req.radius = float(request.object_radius)
         req.mass = float(request.object_mass)
-        req.stiffness = 0.0
-        req.friction = float(friction)
+        req.stiffness = req.damping = math.nan              # NaN keeps (SetObject.srv)
+        req.friction = float(friction) if friction >= 0 else math.nan
         res = self.call(self.cli_object, req, timeout)
         if res is None:
             return False, (f'simulator service {self.cli_object.srv_name} is not available '

@@ -39,9 +39,10 @@ from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.ros import cdr, qos
 from graspil_ros.ros.params import declare, Param
 from graspil_ros.ros.run import run_node
+from graspil_ros.sim.bounds import OBJECT_RANGES
 from graspil_ros.sim.haptics import ContactParams
-from graspil_ros.sim.session import SessionParams, SimSession
-from graspil_ros.sim.world import ObjectParams, SimulationDivergedError, World, WorldParams
+from graspil_ros.sim.session import DIVERGENCES, SessionParams, SimSession
+from graspil_ros.sim.world import ObjectParams, World, WorldParams
 
 _KP = SessionParams.kp
 _KD = SessionParams.kd
@@ -73,12 +74,9 @@ PARAMS = [
     Param('frame_id', 'world', 'frame of every pose, point and marker'),
     Param('feedback_gain', 1.0, 'scale from rendered fingertip force to the CyberGrasp '
           'command', low=0.0, high=10.0),
-    Param('object.radius', 0.04, 'sphere radius, m', low=1e-4, high=1.0),
-    Param('object.mass', 0.40, 'sphere mass, kg', low=1e-4, high=100.0),
-    Param('object.stiffness', 20000.0, 'sphere-ground spring c_s, N/m', low=1.0, high=1e7),
-    Param('object.damping', 40.0, 'sphere-ground damper d_s, N s/m', low=0.0, high=1e5),
-    Param('object.friction', 1.0, 'fingertip-sphere static friction mu_s', low=0.0,
-          high=10.0),
+    # the sphere: ranges from the one table ~/set_object and ObjectParams.check use too
+    *(Param(f'object.{k}', float(getattr(ObjectParams(), k)), f'{text}, {unit or "-"}',
+            low=low, high=high) for k, (low, high, unit, text) in OBJECT_RANGES.items()),
     Param('haptics.c_f', 2000.0, 'fingertip-proxy spring c_f, N/m', low=1.0, high=1e6),
     Param('haptics.d_f', 3.0, 'fingertip-sphere damper d_f, N s/m', low=0.0, high=1e3),
     Param('haptics.sliding_ratio', 0.8, 'sliding / static friction mu_k / mu_s', low=0.0,
@@ -203,9 +201,11 @@ class HandSim(Node):
         self.create_timer(p.tick_period if p.realtime else 0.0, self._tick)
         self.create_timer(p.diagnostics_period, self._publish_diagnostics)
         self._publish_state(markers=True)
+        pacing = ('lock-step (one step per command)' if p.lockstep else
+                  'wall-clock locked' if p.realtime else 'as fast as possible')
         self.get_logger().info(
             f'hand_sim: {p.physics_rate:g} Hz physics, '
-            f'{"wall-clock locked" if p.realtime else "as fast as possible"}, sphere r = '
+            f'{pacing}, sphere r = '
             f'{obj.radius} m, m = {obj.mass} kg, mu = {obj.friction}')
 
     # -- inputs -----------------------------------------------------------------------
@@ -220,9 +220,10 @@ class HandSim(Node):
             try:
                 self._one_step(now)
                 self._publish_state(markers=self._due_markers, full=self._due_state)
-            except SimulationDivergedError as error:
+            except DIVERGENCES as error:
                 self.get_logger().error(f'{self.session.recover(error)}; the world was reset')
                 self._publish_state(markers=True)
+                self._publish_diagnostics()
             self._due_state = self._due_markers = False
 
     def _on_targets(self, msg):
@@ -246,17 +247,9 @@ class HandSim(Node):
         return response
 
     def _srv_set_object(self, request, response):
-        old = self.world.obj
-        obj = ObjectParams(
-            radius=request.radius, mass=request.mass,
-            stiffness=request.stiffness if request.stiffness != 0 else old.stiffness,
-            damping=old.damping,
-            friction=request.friction if request.friction >= 0 else old.friction)
-        if not (math.isfinite(request.stiffness) and math.isfinite(request.friction)):
-            response.success = False
-            response.message = 'object refused: stiffness and friction must be finite'
-            return response
-        response.success, response.message = self.session.set_object(obj)
+        # every field explicit: NaN keeps the current value (SetObject.srv)
+        response.success, response.message = self.session.update_object(
+            **{k: getattr(request, k) for k in OBJECT_RANGES})
         if response.success:
             self._publish_state(markers=True)
             self.get_logger().info(response.message)
@@ -288,6 +281,7 @@ class HandSim(Node):
         if blown:
             self.get_logger().error(f'{blown}; the world was reset')
             self._publish_state(markers=True)
+            self._publish_diagnostics()          # the count, at once
             return
         steps = self.world.steps
         if steps % self._state_every == 0:
@@ -312,10 +306,11 @@ class HandSim(Node):
                     self._due_state = self._due_markers = False
             if self._due_state or self._due_markers:
                 self._publish_state(markers=self._due_markers)
-        except SimulationDivergedError as error:
+        except DIVERGENCES as error:
             # found while reading the state after a step: same handling as in step()
             self.get_logger().error(f'{self.session.recover(error)}; the world was reset')
             self._publish_state(markers=True)
+            self._publish_diagnostics()
 
     def _lockstep_slice(self, start):
         """Lock-step: take and answer commands for up to LOCKSTEP_SLICE, then return.
@@ -627,7 +622,8 @@ class HandSim(Node):
             'sim_time': f'{s.clock:.3f}', 'real_time_factor': f'{rtf:.2f}',
             'steps': str(w.steps), 'mode': s.mode, 'paused': str(s.paused),
             'realtime': str(self.p.realtime), 'rejected_commands': str(s.rejected),
-            'last_rejection': s.rejected_reason, 'saturated_steps': str(w.saturated),
+            'last_rejection': s.rejected_reason, 'clamped_values': str(s.clamped),
+            'saturated_steps': str(w.saturated),
             'blowups': str(s.blowups), 'last_blowup': s.last_blowup,
             'overruns': str(s.overruns), 'command_timeouts': str(s.timeouts),
             'command_age': f'{s.command_age(now):.3f}',

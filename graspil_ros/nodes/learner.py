@@ -18,7 +18,8 @@ from rclpy.node import Node
 
 from graspil_interfaces.msg import SkillTrajectory
 from graspil_interfaces.srv import Learn
-from graspil_ros.demos.loading import warm_up
+from graspil_ros.demos.integrity import MAX_GAP_PERIODS
+from graspil_ros.demos.loading import incomplete_reason, warm_up
 from graspil_ros.learning.model import SELECTIONS
 from graspil_ros.learning.pipeline import learn, LearnError, Settings
 from graspil_ros.ros.params import declare, Param
@@ -48,6 +49,13 @@ PARAMS = [
     Param('trajectory_rate', 100.0, 'Hz: sampling of the published generalised trajectory',
           low=1.0, high=2000.0),
     Param('frame_id', 'world', 'header frame of the published trajectory'),
+    Param('allow_gaps', False, 'bridge missing messages, gaps and undecodable messages of '
+          'damaged bags by interpolation (listed in the answer) instead of refusing them; '
+          'a request can opt in by itself'),
+    Param('allow_reproductions', False, 'also learn from bags whose role is reproduction '
+          "(the controller's records); a request can opt in by itself"),
+    Param('max_gap_periods', MAX_GAP_PERIODS, 'a longer stretch without messages, in '
+          "periods of the topic's own rate, is a gap", low=1.0, high=1e6),
 ]
 
 
@@ -76,7 +84,8 @@ class Learner(Node):
         try:
             result = learn(list(request.bags), request.mode, int(request.n_states),
                            float(request.smoothing), request.model_name, self._settings(),
-                           log=log.info)
+                           log=log.info, allow_gaps=request.allow_gaps,
+                           allow_reproductions=request.allow_reproductions)
         except LearnError as error:
             log.warn(f'learn failed: {error}')
             response.success = False
@@ -95,7 +104,12 @@ class Learner(Node):
                             f'{result.seconds:.2f} s; saved {result.path}')
         if result.skipped:
             response.message += (f'; left out {len(result.skipped)} incomplete bag(s): '
-                                 f'{", ".join(str(p) for p in result.skipped)}')
+                                 f'{", ".join(incomplete_reason(p) for p in result.skipped)}')
+        if result.bridged:
+            response.message += (f'; bridged by interpolation (allow_gaps) '
+                                 f'{len(result.bridged)} span(s): '
+                                 f'{"; ".join(result.bridged)}')
+            response.bridged = list(result.bridged)
         response.model_path = str(result.path)
         response.log_likelihood = float(model.log_likelihood_)
         response.n_states = int(model.n_states_)

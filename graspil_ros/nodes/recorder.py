@@ -42,13 +42,15 @@ from rclpy.qos import (
 from std_srvs.srv import Trigger
 
 from graspil_interfaces.srv import StartRecording, StopRecording
-from graspil_ros.bags.recover import is_complete, recover, RecoverError
+from graspil_ros.bags.recover import BagInUseError, is_complete, recover, RecoverError
 from graspil_ros.bags.writer import (
     BagError,
     BagWriter,
     check_bag_name,
+    check_demo_fields,
     check_storage,
     COMPRESSIONS,
+    DEMONSTRATION,
     STORAGES,
 )
 from graspil_ros.ros.params import declare, Param
@@ -289,14 +291,15 @@ class Recorder(Node):
         storage = meta.get('storage', self.p.storage)
         compression = meta.get('compression', self.p.compression)
         error = check_bag_name(name) or check_storage(storage, compression)
-        if not error and (request.object_radius < 0 or request.object_mass < 0):
-            error = 'object_radius and object_mass must be >= 0 (0 = unknown)'
+        error = error or check_demo_fields(request.object_radius, request.object_mass,
+                                           request.role)
         if error:
             response.message = error
             return response
         metadata = {'operator': request.operator_name,
                     'object_radius': float(request.object_radius),
-                    'object_mass': float(request.object_mass)}
+                    'object_mass': float(request.object_mass),
+                    'role': request.role or DEMONSTRATION}
         metadata.update({k: v for k, v in meta.items() if k not in metadata})
         ok, text = self._open(name, storage, compression, metadata)
         response.success = ok
@@ -427,9 +430,9 @@ class Recorder(Node):
             if is_complete(bag) or not (list(bag.glob('*.mcap')) or list(bag.glob('*.db3'))):
                 continue
             try:
-                result = recover(bag)
-                self.get_logger().warning(
-                    f'recovered the interrupted bag {bag}: {result.message_count} messages')
+                self.get_logger().warning(f'recovery at start-up: {recover(bag).text}')
+            except BagInUseError as err:
+                self.get_logger().info(f'recovery at start-up skipped {bag}: {err}')
             except (RecoverError, OSError) as err:
                 self.get_logger().error(f'cannot recover {bag}: {err}')
 

@@ -119,12 +119,13 @@ class ReproductionSession:
     # -- bag ----------------------------------------------------------------------------
     def open_bag(self, directory, namespace, topics):
         """Open the bag of this reproduction; return an error text or ''."""
-        from graspil_ros.bags.writer import BagError, BagWriter
+        from graspil_ros.bags.writer import BagError, BagWriter, REPRODUCTION
 
         stamp = datetime.now(timezone.utc).strftime('%Y%m%dT%H%M%S_%f')
         model = re.sub(r'[^A-Za-z0-9_.-]', '_', self.model_path.stem) or 'model'
         path = Path(directory) / f'reproduction_{model}_{stamp}'
-        meta = {'kind': 'reproduction', 'model': str(self.model_path), 'mode': self.mode,
+        meta = {'kind': 'reproduction', 'role': REPRODUCTION, 'model': str(self.model_path),
+                'mode': self.mode,
                 'object_radius': self.radius, 'object_mass': self.mass,
                 'object_friction': self.object_friction}
         try:
@@ -248,6 +249,21 @@ class ReproductionSession:
         self.result = {'success': bool(m.success), 'message': text,
                        'max_sigma': m.max_sigma, 'mean_sigma': m.mean_sigma,
                        'contact_dt': m.contact_dt, 'bag_path': bag_path, 'metrics': m}
+        return self.result
+
+
+    def report_divergences(self, count, last=''):
+        """Fail ``self.result`` if the simulator diverged ``count`` times during the run.
+
+        Each divergence reset the simulator, so what followed was not this reproduction;
+        the answer says how many there were and the last one's reason. Return the result.
+        """
+        if count > 0 and self.result is not None:
+            what = f'; last: {last}' if last else ''
+            self.result['success'] = False
+            self.result['message'] = (
+                f'failed: the simulator diverged {count} time(s) during the reproduction '
+                f'and was reset each time{what}; {self.result["message"]}')
         return self.result
 
 

@@ -6,15 +6,24 @@ tracked by the PD position controller of the paper's equation (4)), validation a
 of bad commands, a simulation clock that never runs backwards across resets, scheduling
 locked to the wall clock or as fast as possible, pause / single steps, and recovery from a
 blown-up simulation (reported, counted and reset, never silently continued).
+
+Every command passes :mod:`graspil_ros.sim.bounds` first: NaN/inf are refused and counted
+(``rejected``), finite values are saturated at the motor limits, the joint limits and the
+palm workspace and counted (``clamped``). Whatever the input, :meth:`SimSession.step`
+does not raise: a step whose arithmetic fails (:data:`DIVERGENCES`: a blow-up the world
+detects, an overflow or a floating-point error, non-finite torques) is a divergence,
+counted in ``blowups``, reported and followed by a reset.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 
-import numpy as np
-
 from graspil_ros.hand.layout import ACTUATORS
+from graspil_ros.sim.bounds import all_finite, CommandBounds
 from graspil_ros.sim.world import SimulationDivergedError
+
+#: What a step may raise that is a divergence of the simulation (reset, never an exit).
+DIVERGENCES = (SimulationDivergedError, ArithmeticError)
 
 
 @dataclass
@@ -38,8 +47,10 @@ class SimSession:
         if len(self.p.kp) != 9 or len(self.p.kd) != 9:
             raise ValueError('kp and kd need 9 gains each (ACTUATORS order)')
         self.reset_kwargs = dict(reset_kwargs or {})
+        self.bounds = CommandBounds.from_kinematics(world.kin)
         self.rejected = 0
         self.rejected_reason = ''
+        self.clamped = 0               # command values saturated at a limit
         self.blowups = 0
         self.last_blowup = ''
         self.overruns = 0
@@ -74,8 +85,26 @@ class SimSession:
         note = ''
         if not (0.036 <= obj.radius <= 0.060 and 0.24 <= obj.mass <= 0.56):
             note = " (outside the paper's range: radius 3.6-6.0 cm, mass 0.24-0.56 kg)"
+        if obj.friction == 0:
+            note += ' (frictionless: no precision grasp can hold it)'
         return True, (f'sphere radius {obj.radius:.4f} m, mass {obj.mass:.3f} kg, stiffness '
                       f'{obj.stiffness:g} N/m, friction {obj.friction:g}{note}')
+
+    def update_object(self, **fields):
+        """Change some fields of the sphere (and reset); return (ok, message).
+
+        ``fields``: any of ``ObjectParams``' fields; a NaN keeps the current value (the
+        SetObject service's convention), every other value must lie in its range
+        (:data:`graspil_ros.sim.bounds.OBJECT_RANGES`), 0 included: 0 means 0.
+        """
+        old = self.world.obj
+        unknown = sorted(set(fields) - set(old.__dataclass_fields__))
+        if unknown:
+            return False, f'object refused: unknown fields {unknown}'
+        keep = {k for k, v in fields.items()
+                if isinstance(v, float) and math.isnan(v)}
+        return self.set_object(replace(old, **{k: v for k, v in fields.items()
+                                               if k not in keep}))
 
     @property
     def clock(self):
@@ -94,14 +123,16 @@ class SimSession:
         return False, reason
 
     def command_efforts(self, values, wall):
-        """Take 9 effort commands (N m, ACTUATORS order); return (ok, reason)."""
-        values = list(values)
-        if len(values) != len(ACTUATORS):
-            return self._reject(f'effort command has {len(values)} values; send '
-                                f'{len(ACTUATORS)} in ACTUATORS order {list(ACTUATORS)}')
-        if not all(math.isfinite(v) for v in values):
-            return self._reject('effort command holds NaN or inf')
-        self.efforts = [float(v) for v in values]
+        """Take 9 effort commands (N m, ACTUATORS order); return (ok, reason).
+
+        Finite values beyond a motor's limit are saturated there (and counted in
+        ``clamped``); NaN/inf or a wrong length are refused.
+        """
+        values, clamped, error = self.bounds.efforts(values)
+        if error:
+            return self._reject(error)
+        self.clamped += clamped
+        self.efforts = values
         self._effort_wall = wall
         self.mode = 'effort'
         return True, ''
@@ -119,25 +150,30 @@ class SimSession:
         if unknown:
             return self._reject(f'joint targets: unknown actuator names {unknown}; use '
                                 f'{list(ACTUATORS)}')
-        if not all(math.isfinite(v) for v in positions + velocities):
-            return self._reject('joint targets hold NaN or inf')
+        if not all_finite(positions + velocities):
+            return self._reject('joint targets hold NaN, inf or a non-number; send finite '
+                                'positions in rad')
         for k, name in enumerate(names):
             i = ACTUATORS.index(name)
-            self.targets[i] = float(positions[k])
-            self.target_velocities[i] = float(velocities[k]) if velocities else 0.0
+            p, v, clamped = self.bounds.target(i, positions[k],
+                                               velocities[k] if velocities else 0.0)
+            self.clamped += clamped
+            self.targets[i] = p
+            self.target_velocities[i] = v
         self.mode = 'position'
         return True, ''
 
     def command_palm(self, position, orientation):
-        """Move the palm target (tracker pose); return (ok, reason)."""
-        values = list(position) + list(orientation)
-        if len(values) != 7 or not all(math.isfinite(v) for v in values):
-            return self._reject('palm target must be a finite position and quaternion')
-        q = np.asarray(orientation, float)
-        n = float(np.linalg.norm(q))
-        if n < 1e-6:
-            return self._reject('palm target quaternion has zero length')
-        self.world.set_palm_target(tuple(position), tuple((q / n).tolist()))
+        """Move the palm target (tracker pose); return (ok, reason).
+
+        The position is clamped into :data:`graspil_ros.sim.bounds.WORKSPACE`, the
+        quaternion normalised; NaN/inf or a zero quaternion are refused.
+        """
+        target, clamped, error = self.bounds.palm(position, orientation)
+        if error:
+            return self._reject(error)
+        self.clamped += clamped
+        self.world.set_palm_target(*target)
         return True, ''
 
     def command_age(self, wall):
@@ -176,21 +212,32 @@ class SimSession:
         return max(due, 0)
 
     def step(self, wall):
-        """Run one physics step; on a blow-up report it, reset and return the reason."""
+        """Run one physics step; on a divergence report it, reset and return the reason.
+
+        Never raises for what the physics does: see :data:`DIVERGENCES`.
+        """
         try:
-            self.world.step(self.torques(wall))
-        except SimulationDivergedError as error:
+            tau = self.torques(wall)
+            if not all_finite(tau):
+                raise SimulationDivergedError(f'non-finite torques {tau}', self.world.time)
+            self.world.step(tau)
+        except DIVERGENCES as error:
             return self.recover(error)
         return None
 
     def recover(self, error):
-        """Count and report a blow-up found anywhere (step or state read), then reset."""
+        """Count and report a divergence found anywhere (step or state read), then reset."""
         self.blowups += 1
-        self.last_blowup = str(error)
+        text = str(error)
+        if not isinstance(error, SimulationDivergedError):
+            text = (f'simulation diverged at t = {self.world.time:.3f} s: '
+                    f'{type(error).__name__}: {error}')
+        self.last_blowup = text
         self.reset()
-        return str(error)
+        return f'{text} (divergence {self.blowups} since start)'
 
     def set_paused(self, paused):
         """Pause or resume; resuming re-locks to the wall clock."""
         self.paused = bool(paused)
         self.rebase()
+

@@ -39,6 +39,7 @@ from graspil_ros.hand import kinematics
 from graspil_ros.hand.chain import FingerChain, fk_tuples, FK_WIDTH, palm_row, PALM_VEL
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.hand.urdf import fingers_urdf
+from graspil_ros.sim.bounds import check_object_field, OBJECT_RANGES
 from graspil_ros.sim.haptics import (
     ContactParams,
     Proxy,
@@ -89,19 +90,16 @@ class ObjectParams:
     friction: float = 1.0        # static fingertip-sphere coefficient mu_s
 
     def check(self):
-        """Return an error text telling what to change, or None if valid."""
-        for name in ('radius', 'mass', 'stiffness', 'damping', 'friction'):
-            v = getattr(self, name)
-            if not isinstance(v, (int, float)) or not math.isfinite(v):
-                return f'{name} must be a finite number, got {v!r}'
-        if self.radius <= 0:
-            return f'radius must be > 0 m, got {self.radius}'
-        if self.mass <= 0:
-            return f'mass must be > 0 kg, got {self.mass}'
-        if self.stiffness <= 0:
-            return f'stiffness must be > 0 N/m, got {self.stiffness}'
-        if self.damping < 0 or self.friction < 0:
-            return 'damping and friction must be >= 0'
+        """Return an error text telling what to change, or None if valid.
+
+        Every field must lie in its physical range,
+        :data:`graspil_ros.sim.bounds.OBJECT_RANGES` (the table the hand_sim node's
+        ``object.*`` parameter descriptors are built from too).
+        """
+        for name in OBJECT_RANGES:
+            error = check_object_field(name, getattr(self, name))
+            if error:
+                return error
         return None
 
 
@@ -552,7 +550,8 @@ class World:
             if len(tau) != 9:
                 raise ValueError(f'expected 9 torques (ACTUATORS order), got {len(tau)}')
             total = sum(tau)
-            if total != total or total in (math.inf, -math.inf):
+            if (total != total or total in (math.inf, -math.inf)) and not all(
+                    math.isfinite(v) for v in tau):      # (finite values may overflow a sum)
                 raise ValueError('torques must be finite (NaN or inf given)')
             lim = self._max_torque
             if max(tau) > self._min_limit or min(tau) < -self._min_limit:
