@@ -8,7 +8,7 @@ CONSTRAINTS := -c requirements/constraints.txt
 DEMO_OUT ?= demo_out
 PYTEST_ARGS ?=
 
-PKG_SOURCES := $(shell find graspil_ros config resource -type f -not -name '*.pyc' -not -path '*/__pycache__/*' 2>/dev/null) setup.py setup.cfg package.xml
+PKG_SOURCES := $(shell find graspil_ros config launch resource -type f -not -name '*.pyc' -not -path '*/__pycache__/*' 2>/dev/null) setup.py setup.cfg package.xml
 IFACE_SOURCES := $(shell find msg_defs -type f 2>/dev/null)
 
 .PHONY: setup test lint demo bench-deps clean distclean
@@ -37,10 +37,12 @@ $(VENV)/.stamp-package: $(VENV)/.stamp-interfaces $(PKG_SOURCES)
 	@echo "setup: installing graspil_ros into $(VENV)"
 	$(PIP) install --no-deps --no-build-isolation --force-reinstall .
 	@rm -rf build/lib build/bdist* graspil_ros.egg-info
-	@# compile the simulator's numba code into its cache, for the installed copy (nodes,
-	@# the demo) and for this checkout (tests import it from here)
+	@# compile the simulator's and the learning core's numba code into their caches, for
+	@# the installed copy (nodes, the demo) and for this checkout (tests import it from here)
 	cd / && $(abspath $(PY)) -m graspil_ros.sim.compile
 	$(PY) -m graspil_ros.sim.compile
+	cd / && $(abspath $(PY)) -m graspil_ros.learning.compile
+	$(PY) -m graspil_ros.learning.compile
 	@touch $@
 
 lint: setup

@@ -4,9 +4,8 @@ The counterpart of ``ros2 bag reindex`` for bags the recorder left without metad
 (SIGKILL, power loss): see :mod:`graspil_ros.bags.recover`. Complete bags are untouched.
 """
 
-from pathlib import Path
-
-from graspil_ros.bags.recover import recover, RecoverError
+from graspil_ros.bags.discovery import BagPathError, find_bags
+from graspil_ros.bags.recover import BagInUseError, recover, RecoverError
 
 NAME = 'reindex'
 HELP = 'recover bags left incomplete by a killed recorder (rebuild index and metadata)'
@@ -22,20 +21,18 @@ def run(args):
     """Recover every bag named; print one line per bag."""
     code = 0
     for entry in args.bags:
-        path = Path(entry)
-        bags = [path] if any(path.glob('*.mcap')) or any(path.glob('*.db3')) else sorted(
-            p for p in path.iterdir() if p.is_dir()) if path.is_dir() else [path]
+        try:
+            bags = find_bags([entry], complete=False)
+        except BagPathError as err:
+            print(err)
+            code = 2
+            continue
         for bag in bags:
             try:
-                result = recover(bag)
+                print(recover(bag).text)
+            except BagInUseError as err:        # being recorded: not ours to touch
+                print(f'{bag}: skipped: {err}')
             except (RecoverError, OSError) as err:
                 print(f'{bag}: {err}')
                 code = 2
-                continue
-            if result.recovered:
-                print(f'{bag}: recovered {result.message_count} messages'
-                      + (f' (dropped a torn tail of {result.truncated_bytes} bytes)'
-                         if result.truncated_bytes else ''))
-            else:
-                print(f'{bag}: complete, nothing to do ({result.message_count} messages)')
     return code

@@ -46,6 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
+from graspil_ros.bags import discovery
 from graspil_ros.demos import integrity
 from graspil_ros.demos.vector import dimensions, MODES
 from graspil_ros.hand.layout import GRASP_ACTUATORS, GRASP_FINGERS, MASTER_JOINT
@@ -68,9 +69,6 @@ NEEDED = {
     'tension': (JOINT_STATES, TENSION, PALM_POSE),
     'fingertip_forces': (JOINT_STATES, CONTACTS, PALM_POSE),
 }
-
-_STORAGE_SUFFIXES = ('.mcap', '.db3')
-
 
 class DemonstrationError(ValueError):
     """A bag cannot be used as a demonstration; the message says why and what to do."""
@@ -113,64 +111,25 @@ class Demonstrations:
 
 
 # -- finding bags -------------------------------------------------------------------------
-def _is_bag_dir(path):
-    return path.is_dir() and (path / 'metadata.yaml').is_file()
-
-
 def bag_root(path):
     """Return the rosbag2 directory of ``path`` (a bag directory or its storage file)."""
-    path = Path(path).expanduser()
-    if not path.exists():
-        raise DemonstrationError(f'{path}: no such bag file or directory; check the path')
-    if _is_bag_dir(path):
-        return path
-    if path.is_file() and path.suffix in _STORAGE_SUFFIXES and _is_bag_dir(path.parent):
-        return path.parent
-    if path.is_file():
-        raise DemonstrationError(f'{path}: not a rosbag2 bag (a bag is a directory with a '
-                                 'metadata.yaml, or its .mcap/.db3 file); give the bag '
-                                 'directory')
-    if _is_incomplete_bag(path):
-        raise DemonstrationError(f'{path}: an incomplete bag (a storage file but no '
-                                 'metadata.yaml): it is still being recorded, or its recorder '
-                                 'died; wait for ~/stop or recover it (graspil_ros.bags.recover)')
-    raise DemonstrationError(f'{path}: a directory without metadata.yaml, so not a bag')
-
-
-def _is_incomplete_bag(path):
-    return (path.is_dir() and not _is_bag_dir(path)
-            and any(p.suffix in _STORAGE_SUFFIXES for p in path.iterdir()))
+    try:
+        return discovery.bag_root(path)
+    except discovery.BagPathError as err:
+        raise DemonstrationError(str(err)) from None
 
 
 def find_bags(paths_or_dirs, skipped=None):
-    """Expand bag paths and directories of bags into a sorted-per-entry list of bags.
+    """Expand bag paths and directories of bags into a list of complete bags.
 
-    In a directory of bags, incomplete bags (still recording, or crashed) are left out;
-    their paths are appended to ``skipped`` if a list is given.
+    :func:`graspil_ros.bags.discovery.find_bags`: in a directory of bags, incomplete bags
+    (still recording, or crashed) are left out; their paths are appended to ``skipped`` if a
+    list is given.
     """
-    if isinstance(paths_or_dirs, (str, Path)):
-        paths_or_dirs = [paths_or_dirs]
-    found = []
-    for entry in paths_or_dirs:
-        path = Path(entry).expanduser()
-        if not path.exists():
-            raise DemonstrationError(f'{path}: no such bag file or directory; check the path')
-        if path.is_dir() and not _is_bag_dir(path) and not _is_incomplete_bag(path):
-            children = sorted(path.iterdir())
-            bags = [p for p in children if _is_bag_dir(p)]
-            if skipped is not None:
-                skipped += [p for p in children if _is_incomplete_bag(p)]
-            if not bags:
-                raise DemonstrationError(f'{path}: no rosbag2 bags in this directory (no '
-                                         'subdirectory has a metadata.yaml); record '
-                                         'demonstrations into it or name the bags')
-            found += bags
-        else:
-            found.append(bag_root(path))
-    unique = list(dict.fromkeys(p.resolve() for p in found))
-    if not unique:
-        raise DemonstrationError('no bags given; name demonstration bags or a directory')
-    return unique
+    try:
+        return discovery.find_bags(paths_or_dirs, skipped=skipped)
+    except discovery.BagPathError as err:
+        raise DemonstrationError(str(err)) from None
 
 
 # -- raw-message helpers -------------------------------------------------------------------
@@ -239,51 +198,74 @@ _EXTRACT = {JOINT_STATES: _joint_values, TENSION: _tension_values,
 
 # -- loading -------------------------------------------------------------------------------
 def _read_raw(path, topics):
-    """Return the reader's typestore and per topic ``(stamps_ns, bag_ns, raws)``."""
+    """Return the decoding typestore and per topic ``(stamps_ns, bag_ns, raws)``.
+
+    The bag is opened with rosbags' rosbag2 ``Reader`` and decoded with our typestore when
+    every needed connection's recorded type hash (RIHS01) equals ours: the usual case, and
+    ~2x faster than ``AnyReader``, which parses every message definition stored in the bag
+    into a new typestore on each open. A bag recorded with other definitions of a needed
+    type (or without hashes) is read through ``AnyReader`` with the bag's own definitions.
+    """
     from rosbags.highlevel import AnyReader
+    from rosbags.rosbag2 import Reader
 
     from graspil_ros.bags.typestore import typestore
 
     store = typestore()
     try:
+        with Reader(path) as reader:
+            ours = all(c.digest == store.hash_rihs01(c.msgtype)
+                       for c in reader.connections
+                       if c.topic in topics and c.msgtype == TYPES[c.topic])
+            if ours:
+                return (store,) + _read_connections(path, reader, topics)
         with AnyReader([path], default_typestore=store) as reader:
-            conns = {}
-            for c in reader.connections:
-                if c.topic in topics:
-                    if c.msgtype != TYPES[c.topic]:
-                        raise DemonstrationError(f'{path}: {c.topic} has type {c.msgtype}, '
-                                                 f'expected {TYPES[c.topic]}')
-                    conns.setdefault(c.topic, []).append(c)
-            counts = {t: sum(c.msgcount for c in conns.get(t, [])) for t in topics}
-            missing = [t for t in topics if counts[t] == 0]
-            if len(missing) == len(topics):
-                raise DemonstrationError(
-                    f'{path}: no demonstration in this bag: none of {list(topics)} has '
-                    'messages; record the simulator topics while demonstrating')
-            if missing:
-                raise DemonstrationError(
-                    f'{path}: the bag has no messages on {missing[0]} ({TYPES[missing[0]]}),'
-                    ' which this mode needs; record that topic or choose another mode')
-            data = {t: ([], [], []) for t in topics}
-            wanted = [c for cs in conns.values() for c in cs]
-            where = ''
-            first = reader.start_time
-            for conn, bag_ns, raw in reader.messages(connections=wanted):
-                where = f' past {(bag_ns - first) / 1e9:.3f} s into the recording'
-                raw = bytes(raw)
-                stamps, bags, raws = data[conn.topic]
-                stamps.append(_stamp(raw))
-                bags.append(bag_ns)
-                raws.append(raw)
+            return (reader.typestore,) + _read_connections(path, reader, topics)
     except DemonstrationError:
         raise
     except Exception as error:  # rosbags raises many kinds for damaged files
-        got = sum(len(v[0]) for v in locals().get('data', {}).values())
+        raise DemonstrationError(f'{path}: cannot read this bag ({type(error).__name__}: '
+                                 f'{error}); re-record it or remove it from the request'
+                                 ) from None
+
+
+def _read_connections(path, reader, topics):
+    conns = {}
+    for c in reader.connections:
+        if c.topic in topics:
+            if c.msgtype != TYPES[c.topic]:
+                raise DemonstrationError(f'{path}: {c.topic} has type {c.msgtype}, '
+                                         f'expected {TYPES[c.topic]}')
+            conns.setdefault(c.topic, []).append(c)
+    counts = {t: sum(c.msgcount for c in conns.get(t, [])) for t in topics}
+    missing = [t for t in topics if counts[t] == 0]
+    if len(missing) == len(topics):
         raise DemonstrationError(
-            f'{path}: damaged bag: cannot read this bag{locals().get("where", "")} '
-            f'({type(error).__name__}: {error}; {got} messages of the needed topics read '
-            'before); re-record it or remove it from the request') from None
-    return store, data, counts
+            f'{path}: no demonstration in this bag: none of {list(topics)} has '
+            'messages; record the simulator topics while demonstrating')
+    if missing:
+        raise DemonstrationError(
+            f'{path}: the bag has no messages on {missing[0]} ({TYPES[missing[0]]}),'
+            ' which this mode needs; record that topic or choose another mode')
+    data = {t: ([], [], []) for t in topics}
+    wanted = [c for cs in conns.values() for c in cs]
+    first, at, got = reader.start_time, None, 0
+    try:
+        for conn, bag_ns, raw in reader.messages(connections=wanted):
+            at = bag_ns
+            raw = bytes(raw)
+            stamps, bags, raws = data[conn.topic]
+            stamps.append(_stamp(raw))
+            bags.append(bag_ns)
+            raws.append(raw)
+            got += 1
+    except Exception as error:  # rosbags raises many kinds for damaged files
+        where = f' past {(at - first) / 1e9:.3f} s into the recording' if at else ''
+        raise DemonstrationError(
+            f'{path}: damaged bag: cannot read this bag{where} ({type(error).__name__}: '
+            f'{error}; {got} messages of the needed topics read before); re-record it or '
+            'remove it from the request') from None
+    return data, counts
 
 
 def _decode(store, raw, topic, stamp, start, path):
