@@ -122,6 +122,13 @@ def test_two_recorders_on_one_directory_both_record_everything(ros_graph, tmp_pa
     # so does graspil reindex on the directory, while A records
     assert main(['reindex', str(out)]) == 0
     assert not is_complete(out / 'live')
+    # bad requests are refused up front, naming the field and the limit
+    for req, expected in ((start_request('nan', radius=float('nan')), 'object_radius'),
+                          (start_request('inf', mass=float('inf')), 'object_mass'),
+                          (start_request('x' * 200), f'limit is {MAX_NAME}')):
+        bad = ros_graph.call(StartRecording, '/recorder_b/start', req)
+        assert not bad.success and expected in bad.message, bad.message
+    assert not (out / ('x' * 200)).exists() and not (out / 'nan').exists()
     res = ros_graph.call(StartRecording, '/recorder_b/start', start_request('second'))
     assert res.success, res.message
     pubs.run(1.0)

@@ -114,3 +114,45 @@ def test_learn_service_good_and_bad_requests(ros_graph, bags, tmp_path):
     assert ros_graph.spin_until(lambda: got[-1].model_id == 'kin', 10)
     assert got[-1].smoothing == pytest.approx(2.0)
     assert 'EM iteration' in node.log()
+
+
+def test_damaged_bags_and_reproductions_through_learn(ros_graph, tmp_path):
+    """Issue 16: random bytes in a shipped bag, a hole, reproduction records, over ~/learn."""
+    import os
+
+    from test_learning_integrity import copy_with_hole, damage, SHIPPED
+
+    from graspil_ros.bags.writer import REPRODUCTION
+
+    demos = tmp_path / 'demos'
+    for k in (1, 2, 3):
+        shutil.copytree(SHIPPED / f'demo_0{k}', demos / f'demo_0{k}')
+    hit = damage(SHIPPED / 'demo_04', tmp_path / 'hit' / 'demo_04', seed=1)
+    holed = copy_with_hole(SHIPPED / 'demo_04', tmp_path / 'holed' / 'demo_04',
+                           '/hand_sim/joint_states', 3.0, 3.67)
+    records = tmp_path / 'reproductions'
+    for k in (1, 2):
+        copy_with_hole(SHIPPED / f'demo_0{k}', records / f'r{k}', '/none', 0, 0,
+                       role=REPRODUCTION)
+    node = ros_graph.start('learner', params={'model_directory': str(tmp_path / 'm'),
+                                              'alignment': 'time_scale'},
+                           wait_services=['/learner/learn'], timeout=60)
+    bags = [demos / f'demo_0{k}' for k in (1, 2, 3)]
+    res = _learn(ros_graph, bags + [hit], 'tension', n_states=3)
+    assert not res.success and str(hit) in res.message and 'damaged' in res.message, res.message
+    assert 'internal error' not in res.message
+    res = _learn(ros_graph, bags + [holed], 'tension', n_states=3)
+    assert not res.success and str(holed) in res.message
+    assert '/hand_sim/joint_states has a 0.' in res.message and 'allow_gaps' in res.message
+    req = Learn.Request(bags=[str(b) for b in bags + [holed]], mode='tension', n_states=3,
+                        allow_gaps=True)
+    res = ros_graph.call(Learn, '/learner/learn', req, timeout=60)
+    assert res.success, res.message
+    assert len(res.bridged) == 1 and str(holed) in res.bridged[0] and 'gap' in res.bridged[0]
+    assert 'bridged' in res.message and os.path.isabs(res.model_path)
+    res = _learn(ros_graph, [records], 'tension', n_states=3)
+    assert not res.success and 'records of reproductions' in res.message
+    req = Learn.Request(bags=[str(records)], mode='tension', n_states=3,
+                        allow_reproductions=True)
+    assert ros_graph.call(Learn, '/learner/learn', req, timeout=60).success
+    assert node.alive()

@@ -89,3 +89,19 @@ def test_learn_refuses_damage_and_reproductions_and_lists_what_it_bridged(tmp_pa
                        'allow_reproductions'):
         learn([reproductions], 'tension', 3, settings=settings)
     assert len(load_demonstrations([reproductions], 'tension', allow_reproductions=True)) == 2
+
+
+def test_model_path_is_absolute_and_a_pickle_gets_no_unsafe_hint(tmp_path, monkeypatch):
+    import numpy as np
+
+    from graspil_ros.learning.model import ModelFormatError, SkillModel
+    monkeypatch.chdir(tmp_path)
+    settings = Settings(model_directory='models', alignment='time_scale', max_iterations=3)
+    done = learn([SHIPPED], 'kinematic', 2, settings=settings)
+    assert done.path.is_absolute() and done.path == tmp_path / 'models' / done.path.name
+    evil = tmp_path / 'evil.npz'
+    np.savez(evil, header=np.array([object()], dtype=object))
+    with pytest.raises(ModelFormatError) as info:
+        SkillModel.load(evil)
+    assert 'allow_pickle' not in str(info.value) and 'pickled' in str(info.value)
+    assert str(evil) in str(info.value)
