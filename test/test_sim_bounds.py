@@ -142,3 +142,14 @@ def test_object_parameters_and_set_object_share_one_table():
         assert (rows[name].low, rows[name].high) == (low, high)
         assert ObjectParams(**{name: rows[name].default}).check() is None
         assert ObjectParams(**{name: high * 1.01 + 1e-3}).check()
+
+
+def test_a_reproduction_that_hit_divergences_says_how_many():
+    from graspil_ros.reproduction.session import ReproductionSession
+    s = ReproductionSession.__new__(ReproductionSession)   # only its result matters here
+    s.result = {'success': True, 'message': 'success: the sphere was lifted and held'}
+    out = s.report_divergences(3, 'simulation diverged at t = 0.007 s: joint speed 83 rad/s')
+    assert not out['success'] and 'diverged 3 time(s)' in out['message']
+    assert 'joint speed' in out['message'] and 'lifted and held' in out['message']
+    s.result = {'success': True, 'message': 'ok'}
+    assert s.report_divergences(0)['success']
