@@ -42,6 +42,7 @@ from graspil_ros.ros.run import run_node
 from graspil_ros.sim.bounds import OBJECT_RANGES
 from graspil_ros.sim.haptics import ContactParams
 from graspil_ros.sim.session import DIVERGENCES, SessionParams, SimSession
+from graspil_ros.sim.viewer import LiveView
 from graspil_ros.sim.world import ObjectParams, World, WorldParams
 
 _KP = SessionParams.kp
@@ -72,6 +73,10 @@ PARAMS = [
           high=100000),
     Param('start_paused', False, 'start paused (use ~/pause and ~/step)'),
     Param('frame_id', 'world', 'frame of every pose, point and marker'),
+    Param('gui', False, "open PyBullet's OpenGL viewer onto the simulation (needs a display; "
+          'sim/viewer.py)', read_only=True),
+    Param('gui_rate', 30.0, 'Hz of wall time the viewer draws at', low=1.0, high=120.0,
+          read_only=True),
     Param('feedback_gain', 1.0, 'scale from rendered fingertip force to the CyberGrasp '
           'command', low=0.0, high=10.0),
     # the sphere: ranges from the one table ~/set_object and ObjectParams.check use too
@@ -198,6 +203,7 @@ class HandSim(Node):
         self.create_service(SetObject, '~/set_object', self._srv_set_object)
         self.create_service(SetBool, '~/pause', self._srv_pause)
         self.create_service(Trigger, '~/step', self._srv_step)
+        self.view = LiveView(self.world, rate=p.gui_rate) if p.gui else None
         self.create_timer(p.tick_period if p.realtime else 0.0, self._tick)
         self.create_timer(p.diagnostics_period, self._publish_diagnostics)
         self._publish_state(markers=True)
@@ -291,6 +297,8 @@ class HandSim(Node):
 
     def _tick(self):
         wall = time.monotonic()
+        if self.view is not None:
+            self.view.update(self.world, wall)       # never blocks: drawn by another process
         if self.p.lockstep:
             self._lockstep_slice(wall)
             return
@@ -638,7 +646,9 @@ class HandSim(Node):
         self.pub_diag.publish(arr)
 
     def close(self):
-        """Disconnect PyBullet."""
+        """Close the viewer and disconnect PyBullet."""
+        if self.view is not None:
+            self.view.close()
         self.world.close()
 
 
