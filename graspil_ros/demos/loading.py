@@ -27,7 +27,10 @@ messages that bracket a sample of the output clock are deserialised (linear
 interpolation needs no others, so the result is identical). The skipped messages are
 still checked for NaN/inf values: the bytes of every 8-byte-aligned word are screened for
 the IEEE-754 all-ones exponent, and any message that might hold one is deserialised and
-checked like the others.
+checked like the others. Bags whose recorded type hashes equal ours are opened with
+rosbags' rosbag2 ``Reader`` and their needed fields read by :mod:`graspil_ros.demos.fields`
+(the rest through ``AnyReader`` and rosbags' deserialisation); ``bench/learn_bench.py``
+times both.
 
 Integrity (:mod:`graspil_ros.demos.integrity`): every needed topic must yield as many
 messages as the bag's metadata lists, have no gap longer than ``max_gap_periods`` of its
@@ -47,7 +50,11 @@ from pathlib import Path
 import numpy as np
 
 from graspil_ros.bags import discovery
+<<<<<<< HEAD
 from graspil_ros.demos import integrity
+=======
+from graspil_ros.demos import fields
+>>>>>>> main
 from graspil_ros.demos.vector import dimensions, MODES
 from graspil_ros.hand.layout import GRASP_ACTUATORS, GRASP_FINGERS, MASTER_JOINT
 
@@ -197,6 +204,23 @@ _EXTRACT = {JOINT_STATES: _joint_values, TENSION: _tension_values,
 
 
 # -- loading -------------------------------------------------------------------------------
+#: Read the needed fields straight from the bytes (:mod:`graspil_ros.demos.fields`) when
+#: the bag's definitions are ours; False deserialises every message with rosbags.
+FIELD_READERS = True
+
+
+def _deserialize(store, raw, msgtype):
+    """Decode one message: :mod:`.fields` when ``store`` is ours, else rosbags."""
+    from graspil_ros.bags.typestore import typestore
+
+    if FIELD_READERS and store is typestore() and msgtype in fields.READERS:
+        try:
+            return fields.READERS[msgtype](raw)
+        except fields.FieldError:
+            pass
+    return store.deserialize_cdr(raw, msgtype)
+
+
 def _read_raw(path, topics):
     """Return the decoding typestore and per topic ``(stamps_ns, bag_ns, raws)``.
 
@@ -330,6 +354,7 @@ def load_demonstration(path, mode, rate_hz=100.0, allow_gaps=False,
     columns = []
     for t in topics:
         clock, order, raws = series[t]
+<<<<<<< HEAD
         while True:     # until every message the resampling uses decodes
             try:
                 used, values = _used_values(store, t, clock, order, raws, grid, start, path)
@@ -340,6 +365,19 @@ def load_demonstration(path, mode, rate_hz=100.0, allow_gaps=False,
                 findings.append(bad.finding)
                 keep = clock != bad.stamp
                 clock, order = clock[keep], order[keep]
+=======
+        hi = np.clip(np.searchsorted(clock, grid, side='left'), 0, len(clock) - 1)
+        exact = clock[hi] == grid  # a sample right on the clock needs no neighbour
+        lo = np.clip(hi[~exact] - 1, 0, len(clock) - 1)
+        used = np.unique(np.concatenate([lo, hi]))
+        for i in np.setdiff1d(np.arange(len(clock)), used):
+            raw = raws[order[i]]
+            if _maybe_nonfinite(raw):
+                values = _EXTRACT[t](_deserialize(store, raw, TYPES[t]), path)
+                _check_finite(values, t, (clock[i] - start) / 1e9, path)
+        values = np.asarray([_EXTRACT[t](_deserialize(store, raws[order[i]], TYPES[t]), path)
+                             for i in used], dtype=float)
+>>>>>>> main
         bad = ~np.isfinite(values).all(axis=1)
         if bad.any():
             _check_finite(values[bad][0], t, (clock[used[bad][0]] - start) / 1e9, path)
