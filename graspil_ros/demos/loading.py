@@ -50,11 +50,7 @@ from pathlib import Path
 import numpy as np
 
 from graspil_ros.bags import discovery
-<<<<<<< HEAD
-from graspil_ros.demos import integrity
-=======
-from graspil_ros.demos import fields
->>>>>>> main
+from graspil_ros.demos import fields, integrity
 from graspil_ros.demos.vector import dimensions, MODES
 from graspil_ros.hand.layout import GRASP_ACTUATORS, GRASP_FINGERS, MASTER_JOINT
 
@@ -296,7 +292,7 @@ def _decode(store, raw, topic, stamp, start, path):
     """Deserialise one message (clock ``stamp`` ns); a damaged one raises _UndecodableError."""
     t = (stamp - start) / 1e9
     try:
-        return _EXTRACT[topic](store.deserialize_cdr(raw, TYPES[topic]), path)
+        return _EXTRACT[topic](_deserialize(store, raw, TYPES[topic]), path)
     except DemonstrationError:
         raise
     except Exception as error:  # noqa: BLE001 - rosbags raises many kinds for bad bytes
@@ -354,7 +350,6 @@ def load_demonstration(path, mode, rate_hz=100.0, allow_gaps=False,
     columns = []
     for t in topics:
         clock, order, raws = series[t]
-<<<<<<< HEAD
         while True:     # until every message the resampling uses decodes
             try:
                 used, values = _used_values(store, t, clock, order, raws, grid, start, path)
@@ -365,19 +360,6 @@ def load_demonstration(path, mode, rate_hz=100.0, allow_gaps=False,
                 findings.append(bad.finding)
                 keep = clock != bad.stamp
                 clock, order = clock[keep], order[keep]
-=======
-        hi = np.clip(np.searchsorted(clock, grid, side='left'), 0, len(clock) - 1)
-        exact = clock[hi] == grid  # a sample right on the clock needs no neighbour
-        lo = np.clip(hi[~exact] - 1, 0, len(clock) - 1)
-        used = np.unique(np.concatenate([lo, hi]))
-        for i in np.setdiff1d(np.arange(len(clock)), used):
-            raw = raws[order[i]]
-            if _maybe_nonfinite(raw):
-                values = _EXTRACT[t](_deserialize(store, raw, TYPES[t]), path)
-                _check_finite(values, t, (clock[i] - start) / 1e9, path)
-        values = np.asarray([_EXTRACT[t](_deserialize(store, raws[order[i]], TYPES[t]), path)
-                             for i in used], dtype=float)
->>>>>>> main
         bad = ~np.isfinite(values).all(axis=1)
         if bad.any():
             _check_finite(values[bad][0], t, (clock[used[bad][0]] - start) / 1e9, path)
