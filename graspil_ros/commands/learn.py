@@ -26,6 +26,11 @@ def add_arguments(parser):
                         help="GMR smoothing factor epsilon (default 0: the learner's "
                         'default_smoothing)')
     parser.add_argument('--name', default='', help='model name (default: mode and time)')
+    parser.add_argument('--allow-gaps', action='store_true',
+                        help='bridge missing messages and gaps of damaged bags by '
+                        'interpolation (listed) instead of refusing them')
+    parser.add_argument('--allow-reproductions', action='store_true',
+                        help='also learn from bags whose role is reproduction')
     add_timeout(parser)
 
 
@@ -47,7 +52,8 @@ def run(args):
         return fail(f'--smoothing must be >= 0, got {args.smoothing}')
     request = Learn.Request(bags=[local_path(b) for b in args.bags], mode=args.mode,
                             n_states=args.states, smoothing=float(args.smoothing),
-                            model_name=args.name)
+                            model_name=args.name, allow_gaps=args.allow_gaps,
+                            allow_reproductions=args.allow_reproductions)
     print(f'learning {args.mode} from {len(request.bags)} path(s) through {SERVICE} ...',
           flush=True)
     try:
@@ -60,5 +66,7 @@ def run(args):
     print(f'{res.message}')
     print(f'states: {res.n_states}, demonstrations: {res.n_demonstrations}, '
           f'log-likelihood: {res.log_likelihood:.1f}')
+    for text in res.bridged:
+        print(f'bridged: {text}')
     print(f'model: {res.model_path}')
     return 0
