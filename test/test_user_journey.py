@@ -200,3 +200,16 @@ def test_teleop_journey_calibrate_record_inspect_and_sigterm(domain_env, tmp_pat
             assert not _alive(pid), f'{name} (pid {pid}) still runs'
     finally:
         launcher.close()
+
+
+def test_launch_reports_a_node_that_fails_and_exits_1(domain_env, tmp_path):
+    out = subprocess.run([sys.executable, '-m', 'graspil_ros.cli', 'launch', 'replay',
+                          f'bag:={tmp_path / "no_such_bag"}'], env=domain_env, cwd=tmp_path,
+                         capture_output=True, text=True, timeout=180)
+    assert out.returncode == 1, out.stdout + out.stderr
+    assert re.search(r'^\[bag_player\] error: bag .*no_such_bag does not exist$', out.stdout,
+                     re.M), out.stdout
+    assert re.search(r'ERROR: bag_player \(pid \d+\) died with exit code 2; its log: ',
+                     out.stdout), out.stdout
+    assert out.stdout.rstrip().endswith('[launch] every process stopped')
+    assert 'remap rule' not in out.stdout + out.stderr     # the launcher's argv is not ROS's

@@ -42,7 +42,7 @@ class Session:
 
     def __init__(self):
         self.context = rclpy.Context()
-        rclpy.init(context=self.context)     # own context: no rclpy signal handlers
+        rclpy.init(args=[], context=self.context)  # own context: no signal handlers; not argv
         self.node = rclpy.create_node(f'graspil_cli_{os.getpid()}', context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)

@@ -321,9 +321,14 @@ class Launcher:
             started.append((e, proc))
             if e.wait_paths:            # the emulators' links, before a driver opens them
                 self._wait_paths(e, proc)
-        for e, _ in started:
-            graph.wait_for(topics=e.wait_topics, services=e.wait_services,
-                           timeout=self.timeout, watch=[p for _, p in started])
+        try:
+            for e, _ in started:
+                graph.wait_for(topics=e.wait_topics, services=e.wait_services,
+                               timeout=self.timeout, watch=[p for _, p in started])
+        except RuntimeError:            # a process exited: its output is above
+            self._report_exits()
+            raise RuntimeError(f'graph {self.name} did not come up: a process exited during '
+                               'start-up') from None
 
     def _wait_paths(self, entry, proc):
         deadline = time.monotonic() + self.timeout

@@ -209,7 +209,7 @@ class Graph:
         self.log_dir = Path(log_dir or tempfile.mkdtemp(prefix='graspil_logs_'))
         self.log_dir.mkdir(parents=True, exist_ok=True)
         self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=domain_id)
+        rclpy.init(args=[], context=self.context, domain_id=domain_id)   # not our argv
         self.node = rclpy.create_node(probe_name, context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
