@@ -145,3 +145,17 @@ def test_two_recorders_on_one_directory_both_record_everything(ros_graph, tmp_pa
             got = seqs[topic]
             assert got == sorted(got) and len(set(got)) == len(got)
     assert a.alive() and b.alive()
+
+
+def test_export_leaves_out_a_bag_being_recorded_and_says_so(tmp_path, capsys):
+    from graspil_ros.bags.dataset import ExportError, find_bag_dirs
+    live = _write(tmp_path / 'live', 20)
+    _write(tmp_path / 'done', 20).close()
+    assert find_bag_dirs([tmp_path]) == [(tmp_path / 'done').resolve()]
+    err = capsys.readouterr().err
+    assert 'skipped' in err and 'live' in err and 'in use' in err
+    assert not is_complete(tmp_path / 'live')
+    with pytest.raises(ExportError, match='being recorded'):
+        find_bag_dirs([tmp_path / 'live'])
+    live.close()
+    assert len(find_bag_dirs([tmp_path])) == 2

@@ -7,6 +7,10 @@ would change a bag on disk (recovery at start-up of the recorder, ``graspil rein
 ``graspil export``) takes the same lock first, non-blocking, and leaves the bag alone if
 it cannot: a bag that is being recorded is never recovered, rewritten or swapped.
 
+One window is left: rosbags' Writer creates the bag directory and its storage file itself
+(it refuses an existing directory), and the writer takes the lock right after; a recovery
+that looks at that bag within those microseconds could take it for an interrupted one.
+
 The lock file :data:`LOCK_FILE` holds the holder's ``host pid purpose`` as text, so a
 refusal can say who holds it. ``flock`` locks are per open file: two holders conflict
 whether they are two processes or two objects of one process.
