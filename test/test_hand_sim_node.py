@@ -126,6 +126,12 @@ def test_bad_input_services_pause_and_step(ros_graph):
     assert good.success, good.message
     assert ros_graph.spin_until(
         lambda: objects and abs(objects[-1].pose.position.z - 0.056) < 1e-3, 10)
+    # issue 16: physical upper bounds, and NaN keeps every field (friction too)
+    for field, value in (('radius', 1e6), ('mass', 1e9), ('stiffness', 1e300)):
+        bad = ros_graph.call(SetObject, '/hand_sim/set_object', _object(**{field: value}))
+        assert not bad.success and field in bad.message and 'must lie in' in bad.message
+    kept = ros_graph.call(SetObject, '/hand_sim/set_object', _object())
+    assert kept.success and 'radius 0.0560 m' in kept.message and 'friction 0.8' in kept.message
 
     assert ros_graph.call(SetBool, '/hand_sim/pause', SetBool.Request(data=True)).success
     ros_graph.spin_until(lambda: False, 0.3)
