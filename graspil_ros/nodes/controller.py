@@ -81,6 +81,11 @@ class Controller(Node):
         self.cli_object = self.blocking.client(SetObject, f'{ns}/set_object')
         self.blocking.service(Reproduce, '~/reproduce', self._srv_reproduce)
         self.blocking.start()
+        # the simulator's divergence count (hand_sim reports it on /diagnostics, at once
+        # after each divergence): a reproduction says how many it went through
+        self.divergences = (0, '')
+        self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
+                                 qos.RELIABLE)
         self.watchdog = Watchdog(p.watchdog_timeout, p.watchdog_action, p.abort_after,
                                  p.lockstep)
         self.pacer = Pacer(p.resend_after)
@@ -114,6 +119,13 @@ class Controller(Node):
         self.get_logger().info(f'parameters set: {", ".join(sorted(names))}')
 
     # -- inputs -------------------------------------------------------------------------
+    def _on_diagnostics(self, msg):
+        for st in msg.status:
+            if st.name == 'hand_sim: physics':
+                v = {kv.key: kv.value for kv in st.values}
+                if v.get('blowups', '').isdigit():
+                    self.divergences = (int(v['blowups']), v.get('last_blowup', ''))
+
     def _on_state(self, key, data):
         now = time.monotonic()
         self._raw[key] = data
@@ -275,7 +287,9 @@ class Controller(Node):
         self.get_logger().info(f'reproducing {path.name} ({mode}) on r = '
                                f'{request.object_radius} m, m = {request.object_mass} kg')
         self.session = session
-        result = session.wait(lambda: self.state.joint_stamp, self._finish, _NO_PROGRESS_S)
+        before = self.divergences[0]
+        session.wait(lambda: self.state.joint_stamp, self._finish, _NO_PROGRESS_S)
+        result = session.report_divergences(self.divergences[0] - before, self.divergences[1])
         response.success = bool(result['success'])
         for key in ('max_sigma', 'mean_sigma', 'contact_dt'):
             setattr(response, key, float(result[key]))
@@ -285,9 +299,11 @@ class Controller(Node):
 
     def _prepare_sim(self, request):
         """Set the object and reset the simulator; return an error text or ''."""
+        friction = self.p.object_friction
         req = SetObject.Request(radius=float(request.object_radius),
-                                mass=float(request.object_mass), stiffness=0.0,
-                                friction=float(self.p.object_friction))
+                                mass=float(request.object_mass), stiffness=math.nan,
+                                damping=math.nan,       # NaN keeps (SetObject.srv)
+                                friction=float(friction) if friction >= 0 else math.nan)
         res = self.blocking.call(self.cli_object, req, self.p.service_timeout)
         if res is None:
             return (f'simulator service {self.cli_object.srv_name} is not available or did '

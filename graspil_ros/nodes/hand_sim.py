@@ -42,11 +42,11 @@ from graspil_ros.ros.params import (
 )
 from graspil_ros.ros.params import HAND_SIM as PARAMS
 from graspil_ros.ros.run import run_node
+from graspil_ros.sim.bounds import OBJECT_RANGES
 from graspil_ros.sim.grasp_state import tension_report
-from graspil_ros.sim.session import SessionParams, SimSession
+from graspil_ros.sim.session import DIVERGENCES, SessionParams, SimSession
 from graspil_ros.sim.status import SimStatus
 from graspil_ros.sim.viewer import LiveView
-from graspil_ros.sim.world import ObjectParams, SimulationDivergedError
 
 #: Parameters for torque control from another process (controller, tests, demo):
 #: lock-step stepping, and an effort command older than 5 ms is not reapplied.
@@ -165,17 +165,9 @@ class HandSim(Node):
         return response
 
     def _srv_set_object(self, request, response):
-        old = self.world.obj
-        if not (math.isfinite(request.stiffness) and math.isfinite(request.friction)):
-            response.success = False
-            response.message = 'object refused: stiffness and friction must be finite'
-            return response
-        obj = ObjectParams(
-            radius=request.radius, mass=request.mass,
-            stiffness=request.stiffness if request.stiffness != 0 else old.stiffness,
-            damping=old.damping,
-            friction=request.friction if request.friction >= 0 else old.friction)
-        response.success, response.message = self.session.set_object(obj)
+        # every field explicit: NaN keeps the current value (SetObject.srv)
+        response.success, response.message = self.session.update_object(
+            **{k: getattr(request, k) for k in OBJECT_RANGES})
         if response.success:
             self._publish_state(markers=True)
             self.get_logger().info(response.message)
@@ -207,6 +199,7 @@ class HandSim(Node):
                 if blown:
                     self.get_logger().error(f'{blown}; the world was reset')
                     self._publish_state(markers=True)
+                    self._publish_diagnostics()          # the count, at once
                     return
                 self._due_state |= w.steps % self._state_every == 0
                 self._due_markers |= bool(self._marker_every) and (
@@ -216,10 +209,11 @@ class HandSim(Node):
                         self._publish_state(self._due_markers, full=self._due_state)
             if publish_each and (self._due_state or self._due_markers):
                 self._publish_state(self._due_markers)
-        except SimulationDivergedError as error:
+        except DIVERGENCES as error:
             # found while reading the state after a step: same handling as in step()
             self.get_logger().error(f'{self.session.recover(error)}; the world was reset')
             self._publish_state(markers=True)
+            self._publish_diagnostics()
 
     def _tick(self):
         wall = time.monotonic()

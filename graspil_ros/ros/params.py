@@ -257,7 +257,9 @@ def controller_gains(p):
                             rest_posture=dict(zip(_REST, p.rest_posture)), max_dt=p.max_dt,
                             predict=p.predict)
 
+from graspil_ros.sim.bounds import OBJECT_RANGES  # noqa: E402
 from graspil_ros.sim.session import SessionParams  # noqa: E402
+from graspil_ros.sim.world import ObjectParams  # noqa: E402
 
 _KP = SessionParams.kp
 _KD = SessionParams.kd
@@ -295,13 +297,10 @@ HAND_SIM = [
           read_only=True),
     Param('feedback_gain', 1.0, 'scale from rendered fingertip force to the CyberGrasp '
           'command', low=0.0, high=10.0),
-    Param('object.radius', 0.04, 'sphere radius, m (set live: the world is reset)', low=1e-4,
-          high=1.0),
-    Param('object.mass', 0.40, 'sphere mass, kg', low=1e-4, high=100.0),
-    Param('object.stiffness', 20000.0, 'sphere-ground spring c_s, N/m', low=1.0, high=1e7),
-    Param('object.damping', 40.0, 'sphere-ground damper d_s, N s/m', low=0.0, high=1e5),
-    Param('object.friction', 1.0, 'fingertip-sphere static friction mu_s', low=0.0,
-          high=10.0),
+    # the sphere: ranges from the one table ~/set_object and ObjectParams.check use too;
+    # set live, the sphere is replaced and the world reset
+    *(Param(f'object.{k}', float(getattr(ObjectParams(), k)), f'{text}, {unit or "-"}',
+            low=low, high=high) for k, (low, high, unit, text) in OBJECT_RANGES.items()),
     Param('haptics.c_f', 2000.0, 'fingertip-proxy spring c_f, N/m', low=1.0, high=1e6,
           read_only=True),
     Param('haptics.d_f', 3.0, 'fingertip-sphere damper d_f, N s/m', low=0.0, high=1e3,
