@@ -100,9 +100,11 @@ class HandSim(Node):
         self.diag_timer = self.create_timer(p.diagnostics_period, self._publish_diagnostics)
         self._publish_state(markers=True)
         obj = self.world.obj
+        pacing = ('lock-step (one step per command)' if p.lockstep else
+                  'wall-clock locked' if p.realtime else 'as fast as possible')
         self.get_logger().info(
             f'hand_sim: {p.physics_rate:g} Hz physics, '
-            f'{"lock-step" if p.lockstep else "wall clock" if p.realtime else "fast"}, '
+            f'{pacing}, '
             f'sphere r = {obj.radius} m, m = {obj.mass} kg, mu = {obj.friction}')
 
     def _tick_period(self):
