@@ -30,6 +30,7 @@ SERVICES = {
     'cybergrasp_driver': '/cybergrasp_driver/reconnect', 'fob_driver': '/fob_driver/reconnect',
     'hand_mapper': '/hand_mapper/calibrate', 'hand_sim': '/hand_sim/reset',
     'learner': '/learner/learn', 'recorder': '/recorder/start',
+    'viewer': '/viewer/list_parameters',      # serves Foxglove, no ROS service of its own
 }
 #: the README's build line (README.md, "On a real ROS 2 Jazzy install")
 BUILD = ['colcon', 'build', '--base-paths', 'src', 'src/graspil_ros/msg_defs']
@@ -124,6 +125,8 @@ def test_every_installed_node_starts_until_its_services_appear(colcon_ws, tmp_pa
                 'learner', 'controller') else {}
             if node == 'recorder':
                 params = {'output_dir': str(tmp_path / 'bags')}
+            if node == 'viewer':
+                params = {'port': 0}                        # any free port
             procs.append(graph.start([lib / node], name=node, params=params,
                                      params_file=share / f'{node}.yaml'))
         graph.wait_for(services=[f'/{n}/get_parameters' for n in NODES]

@@ -111,7 +111,11 @@ class FoxgloveView:
         self.urdf = urdf
         self.frame_id = frame_id
         self.force_scale = float(force_scale)
-        self.server = foxglove.start_server(name=name, host=host, port=int(port))
+        try:
+            self.server = foxglove.start_server(name=name, host=host, port=int(port))
+        except RuntimeError as err:       # the SDK's FoxgloveError, e.g. the port is taken
+            raise ValueError(f'cannot serve Foxglove on {host}:{port}: {err}; set another '
+                             'port (0: any free one)') from None
         self.robot = Channel('/robot_description', schema=STRING_SCHEMA)
         self.joints = JointStatesChannel('/joint_states')
         self.tf = FrameTransformsChannel('/tf')
