@@ -20,13 +20,14 @@ import json
 import os
 from pathlib import Path
 import shutil
+import sys
 
 import numpy as np
 from rosbags.highlevel import AnyReader
 
 from graspil_ros import __version__
 from graspil_ros.bags.discovery import BagPathError, find_bags, STORAGE_SUFFIXES
-from graspil_ros.bags.recover import ensure_readable, RecoverError
+from graspil_ros.bags.recover import BagInUseError, ensure_readable, RecoverError
 from graspil_ros.bags.typestore import typestore
 from graspil_ros.bags.writer import read_sidecar
 
@@ -48,12 +49,19 @@ def find_bag_dirs(paths):
         bags = find_bags(paths, complete=False)
     except BagPathError as err:
         raise ExportError(str(err)) from None
+    ready = []
     for bag in bags:
         try:
             ensure_readable(bag)
+        except BagInUseError as err:    # being recorded: left out, and said so
+            print(f'graspil export: skipped {bag}: {err}', file=sys.stderr)
+            continue
         except RecoverError as err:
             raise ExportError(str(err)) from err
-    return bags
+        ready.append(bag)
+    if bags and not ready:
+        raise ExportError('every bag named is being recorded; export them after ~/stop')
+    return ready
 
 
 def _into(out, overwrite, write):

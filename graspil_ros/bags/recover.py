@@ -23,6 +23,13 @@ recovered``.
   messages stay and are read with the standard library's sqlite3.
 
 A complete bag is left untouched. Recovery never deletes a readable message.
+
+One writer per bag (:mod:`graspil_ros.bags.lock`): recovery takes the bag's lock first and
+refuses a bag whose lock is held (:class:`BagInUseError`: it is being recorded, the
+recording is not interrupted), so a second recorder or ``graspil export`` on the same
+directory never touches a running recording. The repaired MCAP file is written beside
+the original and swapped in under the lock; when a torn tail was cut off, the original
+bytes stay beside it as ``<file>.interrupted`` (a hard link: no copy, no extra space).
 """
 
 from dataclasses import dataclass
@@ -41,11 +48,12 @@ import yaml
 import zstandard
 
 from graspil_ros.bags.discovery import is_complete, storage_files
+from graspil_ros.bags.lock import BagLock, BagLockedError, is_locked, locked_text
 from graspil_ros.bags.typestore import typestore
 from graspil_ros.bags.writer import custom_data, read_sidecar, SIDECAR, write_yaml_atomic
 
-__all__ = ['ensure_readable', 'is_complete', 'recover', 'Recovery', 'RecoverError',
-           'storage_file']
+__all__ = ['BagInUseError', 'ensure_readable', 'is_complete', 'recover', 'Recovery',
+           'RecoverError', 'storage_file']
 
 PLUGINS = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
 #: Directory inside the bag where the recovered bag is written before it replaces the files.
@@ -54,6 +62,10 @@ WORK_DIR = '.recovering'
 
 class RecoverError(Exception):
     """The bag cannot be recovered; the text says why."""
+
+
+class BagInUseError(RecoverError):
+    """The bag's lock is held: it is being recorded (or recovered) by someone else."""
 
 
 @dataclass
@@ -65,6 +77,19 @@ class Recovery:
     recovered: bool          # False: the bag was complete, nothing was changed
     message_count: int
     truncated_bytes: int = 0  # bytes of a torn last record that were cut off
+    kept: Path = None         # the original file kept beside the repaired one, if any
+
+    @property
+    def text(self):
+        """What recovery did, in one sentence."""
+        if not self.recovered:
+            return f'{self.bag}: complete, nothing to do ({self.message_count} messages)'
+        text = (f'{self.bag}: recovered {self.message_count} messages (everything flushed '
+                'before the recording was interrupted); wrote metadata.yaml')
+        if self.truncated_bytes:
+            text += (f'; dropped a torn tail of {self.truncated_bytes} bytes (the original '
+                     f'file is kept as {self.kept})')
+        return text
 
 
 def storage_file(bag):
@@ -80,9 +105,23 @@ def storage_file(bag):
 
 
 def recover(bag):
-    """Make ``bag`` readable if its recording was interrupted; return a :class:`Recovery`."""
+    """Make ``bag`` readable if its recording was interrupted; return a :class:`Recovery`.
+
+    Raises :class:`BagInUseError` (and changes nothing) when a writer holds the bag's
+    lock, :class:`RecoverError` when the bag cannot be recovered.
+    """
+    bag = Path(bag)
     try:
-        return _recover(Path(bag))
+        if bag.is_dir() and is_locked(bag):
+            raise BagInUseError(locked_text(bag))
+        if is_complete(bag) and read_sidecar(bag).get('status') != 'recording':
+            return Recovery(bag, storage_file(bag)[0], False, _metadata_count(bag))
+        if not bag.is_dir():
+            raise RecoverError(f'{bag} is not a bag directory')
+        with BagLock(bag, 'recovery'):
+            return _recover(bag)
+    except BagLockedError:
+        raise BagInUseError(locked_text(bag)) from None
     except OSError as err:
         hint = ' (free space on that disk, or copy the bag to one with space)' \
             if err.errno == 28 else ''
@@ -104,17 +143,22 @@ def _recover(bag):
     shutil.rmtree(work, ignore_errors=True)
     # rosbags names the storage file after its directory: <work>/<stem>/<stem>.<ext>
     target = work / path.stem
+    kept = None
     try:
         rewrite = _rewrite_mcap if storage == 'mcap' else _rewrite_sqlite
         counts, span, cut = rewrite(path, target, sidecar)
-        os.replace(target / path.name, path)
+        if cut:         # a torn tail is cut off: keep the original bytes beside it
+            kept = path.with_name(path.name + '.interrupted')
+            kept.unlink(missing_ok=True)
+            os.link(path, kept)         # a hard link: no copy
+        os.replace(target / path.name, path)        # the swap, under the bag's lock
         os.replace(target / 'metadata.yaml', bag / 'metadata.yaml')   # complete from here
     finally:
         shutil.rmtree(work, ignore_errors=True)
     count = sum(counts.values())
     if sidecar.get('name'):
         write_yaml_atomic(bag / SIDECAR, _recovered_sidecar(sidecar, counts, span))
-    return Recovery(bag, storage, True, count, cut)
+    return Recovery(bag, storage, True, count, cut, kept)
 
 
 def ensure_readable(bag):

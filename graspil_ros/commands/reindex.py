@@ -5,7 +5,7 @@ The counterpart of ``ros2 bag reindex`` for bags the recorder left without metad
 """
 
 from graspil_ros.bags.discovery import BagPathError, find_bags
-from graspil_ros.bags.recover import recover, RecoverError
+from graspil_ros.bags.recover import BagInUseError, recover, RecoverError
 
 NAME = 'reindex'
 HELP = 'recover bags left incomplete by a killed recorder (rebuild index and metadata)'
@@ -29,15 +29,10 @@ def run(args):
             continue
         for bag in bags:
             try:
-                result = recover(bag)
+                print(recover(bag).text)
+            except BagInUseError as err:        # being recorded: not ours to touch
+                print(f'{bag}: skipped: {err}')
             except (RecoverError, OSError) as err:
                 print(f'{bag}: {err}')
                 code = 2
-                continue
-            if result.recovered:
-                print(f'{bag}: recovered {result.message_count} messages'
-                      + (f' (dropped a torn tail of {result.truncated_bytes} bytes)'
-                         if result.truncated_bytes else ''))
-            else:
-                print(f'{bag}: complete, nothing to do ({result.message_count} messages)')
     return code
