@@ -4,7 +4,10 @@ The world steps in its own PyBullet DIRECT client; the window is PyBullet's GUI 
 a **separate drawing process** (``python -m graspil_ros.sim.viewer --serve``). A GUI
 client's calls wait for its window's next frame (measured here: 0.2-500 ms per call with
 Mesa's software OpenGL under Xvfb), so drawing in the simulator's process would stall
-the 1 kHz physics; across a pipe it cannot.
+the 1 kHz physics; across a pipe it cannot. The drawing process runs at nice 10: with
+software OpenGL the window renders continuously and would otherwise take the CPU the
+physics needs (``bench/live_view_bench.py``, 2 cores at load 15-17: real-time factor 0.32-0.34 with
+the view at normal priority, 0.99 at nice 10, 0.995-1.0 without the view).
 
 * :class:`LiveView` (in the simulator's process): at start it describes every visual
   shape of the world - ground, palm, finger links, fingertips, sphere, with the world's
@@ -130,6 +133,10 @@ class LiveView:
                 stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, pass_fds=(ack_w,))
         finally:
             os.close(ack_w)
+        try:     # the window yields the CPU to the physics where they compete
+            os.setpriority(os.PRIO_PROCESS, self._proc.pid, 10)
+        except OSError:
+            pass
         self._ack = ack_r
         os.set_blocking(ack_r, False)
         self._shapes = None          # the scene the drawing process holds
