@@ -23,7 +23,7 @@ from graspil_ros.ros.launch import ros_environment
 ROOT = Path(__file__).resolve().parents[1]
 NODES = sorted(p.stem for p in (ROOT / 'graspil_ros' / 'nodes').glob('*.py')
                if not p.stem.startswith('_'))
-#: a service of each node besides its parameter services
+#: a service of each node besides its parameter services (where it has one)
 SERVICES = {
     'bag_player': '/bag_player/restart', 'controller': '/controller/reproduce',
     'cyberglove_driver': '/cyberglove_driver/reconnect',
@@ -124,10 +124,13 @@ def test_every_installed_node_starts_until_its_services_appear(colcon_ws, tmp_pa
                 'learner', 'controller') else {}
             if node == 'recorder':
                 params = {'output_dir': str(tmp_path / 'bags')}
+            if node == 'viewer':
+                params = {'port': 0}                  # any free port
             procs.append(graph.start([lib / node], name=node, params=params,
                                      params_file=share / f'{node}.yaml'))
         graph.wait_for(services=[f'/{n}/get_parameters' for n in NODES]
-                       + [SERVICES[n] for n in NODES], timeout=180, watch=procs)
+                       + [SERVICES[n] for n in NODES if n in SERVICES], timeout=180,
+                       watch=procs)
         for proc in procs:
             assert proc.alive(), proc.log()
         for proc in procs:
