@@ -12,6 +12,7 @@ import argparse
 import ast
 import importlib
 import importlib.util
+import os
 from pathlib import Path
 import pkgutil
 import sys
@@ -93,6 +94,9 @@ def main(argv=None):
     except KeyboardInterrupt:
         print('graspil: interrupted', file=sys.stderr)
         return 130
+    except BrokenPipeError:            # `graspil bag info BAG | head`: the reader left
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
 
 
 if __name__ == '__main__':

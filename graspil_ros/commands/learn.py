@@ -2,8 +2,8 @@
 
 As ``ros2 service call /learner/learn graspil_interfaces/srv/Learn "{bags: [...], mode: ...}"``
 on a ROS install. Paths that exist here are passed absolute (the learner may run in another
-directory). Prints ``model: PATH`` and what was learned; exit 1 with the learner's message
-when it refuses.
+directory). While it learns, the learner's log lines (EM progress) are shown; then
+``model: PATH`` and what was learned; exit 1 with the learner's message when it refuses.
 """
 
 NAME = 'learn'
@@ -52,6 +52,8 @@ def run(args):
           flush=True)
     try:
         with Session() as session:
+            session.follow_log('learner', lambda text: print(f'  learner: {text}',
+                                                             flush=True))
             res = session.call(Learn, SERVICE, request, args.timeout)
     except ClientError as error:
         return fail(str(error))

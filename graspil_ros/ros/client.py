@@ -91,6 +91,15 @@ class Session:
         finally:
             self.node.destroy_client(client)
 
+    def follow_log(self, node_name, callback):
+        """Call ``callback(text)`` with every /rosout line of ``node_name`` from now on."""
+        from rcl_interfaces.msg import Log
+
+        def on_log(msg):
+            if msg.name == node_name:
+                callback(msg.msg)
+        self.node.create_subscription(Log, '/rosout', on_log, 100)
+
     def close(self):
         """Destroy the node and the context."""
         self.executor.shutdown()
