@@ -66,8 +66,10 @@ def colcon_ws(tmp_path_factory):
     src = ws / 'src' / 'graspil_ros'
     src.mkdir(parents=True)
     _source_tree(src)
+    # MAKEFLAGS: without it colcon adds `-l <cores>` to make, which on a machine loaded by
+    # the rest of the suite waits for the load to drop and takes minutes longer
     env = {**os.environ, 'PATH': f'{Path(sys.executable).parent}:{os.environ["PATH"]}',
-           'AMENT_PREFIX_PATH': sys.prefix}
+           'AMENT_PREFIX_PATH': sys.prefix, 'MAKEFLAGS': f'-j{os.cpu_count() or 2}'}
     cmd = BUILD + ['--event-handlers', 'console_direct-', '--cmake-args',
                    '-DBUILD_TESTING=OFF', f'-DPython3_EXECUTABLE={sys.executable}']
     res = subprocess.run(cmd, cwd=ws, env=env, capture_output=True, text=True, timeout=1800)
