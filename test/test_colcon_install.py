@@ -30,6 +30,7 @@ SERVICES = {
     'cybergrasp_driver': '/cybergrasp_driver/reconnect', 'fob_driver': '/fob_driver/reconnect',
     'hand_mapper': '/hand_mapper/calibrate', 'hand_sim': '/hand_sim/reset',
     'learner': '/learner/learn', 'recorder': '/recorder/start',
+    'viewer': '/viewer/list_parameters',      # serves Foxglove, no ROS service of its own
 }
 #: the README's build line (README.md, "On a real ROS 2 Jazzy install")
 BUILD = ['colcon', 'build', '--base-paths', 'src', 'src/graspil_ros/msg_defs']
