@@ -85,6 +85,19 @@ def blas_limit():
     return threadpool_limits(limits=ARGS.threads, user_api='blas')
 
 
+def group_cpu_s(pgid):
+    """CPU seconds (user + system) of the live processes of process group ``pgid``."""
+    total = 0
+    for stat in Path('/proc').glob('[0-9]*/stat'):
+        try:
+            fields = stat.read_text().rsplit(')', 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[2]) == pgid:
+            total += int(fields[11]) + int(fields[12])
+    return total / os.sysconf('SC_CLK_TCK')
+
+
 def best_of(fn, repeat, clock=time.perf_counter):
     times = []
     for _ in range(repeat):
@@ -202,9 +215,12 @@ def time_gmr():
                 lambda b=backend: gmr.regress(t, m, c, 1.0, backend=b), 20)[0]
             out[f'cov_ms{label}'] = 1e3 * best_of(
                 lambda b=backend: gmr.regress(t, m, c, 1.0, True, backend=b), 20)[0]
+        out['cov_cpu_ms'] = 1e3 * best_of(lambda: gmr.regress(t, m, c, 1.0, True), 20,
+                                          time.process_time)[0]
     print(f'GMR over 4000 samples, 11 states, 13 dims, best of 20: mean {out["mean_ms"]:.2f} '
           f'ms, mean + covariance {out["cov_ms"]:.2f} ms (numpy reference: '
-          f'{out["mean_ms_numpy"]:.2f} / {out["cov_ms_numpy"]:.2f} ms; load {out["load"]})',
+          f'{out["mean_ms_numpy"]:.2f} / {out["cov_ms_numpy"]:.2f} ms; CPU time of the '
+          f'compiled one with covariance {out["cov_cpu_ms"]:.2f} ms; load {out["load"]})',
           flush=True)
     return out
 
@@ -305,22 +321,25 @@ def time_bags():
 
 def time_learn(model_dir):
     settings = Settings(model_directory=model_dir)
-    times, parts = [], []
+    times, parts, cpu = [], [], []
     for k in range(3):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = learn(SHIPPED_BAGS, 'tension', n_states=ARGS.n_states, name=f'bench{k}',
                     settings=settings)
         times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
     t0 = time.perf_counter()
     demos = shipped_demos()
     parts.append(time.perf_counter() - t0)
     out = {'load': load(), 'n_states': ARGS.n_states, 'runs_s': times, 'best_s': min(times),
+           'cpu_s': cpu, 'best_cpu_s': min(cpu),
            'load_bags_s': parts[0], 'n_iter': int(res.model.n_iter_),
            'n_demonstrations': int(res.model.n_demonstrations_),
            'samples': int(sum(len(a) for a in demos.arrays))}
     print(f'learn call in-process, 14 shipped bags ({out["samples"]} samples at 100 Hz, '
           f'{ARGS.n_states} states, {out["n_iter"]} EM iterations): best '
-          f'{out["best_s"]:.3f} s of {", ".join(f"{x:.3f}" for x in times)} (loading the '
+          f'{out["best_s"]:.3f} s of {", ".join(f"{x:.3f}" for x in times)}, CPU time '
+          f'{out["best_cpu_s"]:.3f} s (loading the '
           f'bags alone {out["load_bags_s"]:.3f} s; load {out["load"]})', flush=True)
     return out
 
@@ -332,21 +351,23 @@ def time_learn_dds(model_dir):
 
     with Graph() as graph:
         t0 = time.perf_counter()
-        graph.start('learner', params={'model_directory': model_dir},
-                    wait_services=['/learner/learn'], timeout=120)
+        proc = graph.start('learner', params={'model_directory': model_dir},
+                           wait_services=['/learner/learn'], timeout=120)
         start_s = time.perf_counter() - t0
         client = graph.node.create_client(Learn, '/learner/learn')
         if not graph.spin_until(client.service_is_ready, 60):
             raise TimeoutError('/learner/learn is not available')
-        times, loads, messages = [], [], []
+        times, loads, messages, cpu = [], [], [], []
         for k in range(1 + ARGS.dds_runs):
             req = Learn.Request(bags=[str(b) for b in SHIPPED_BAGS], mode='tension',
                                 n_states=ARGS.n_states, smoothing=1.0, model_name=f'dds{k}')
+            c0 = group_cpu_s(proc.pid)
             t0 = time.perf_counter()
             future = client.call_async(req)
             if not graph.spin_until(future.done, 120):
                 raise TimeoutError('~/learn did not answer')
             times.append(time.perf_counter() - t0)
+            cpu.append(group_cpu_s(proc.pid) - c0)
             loads.append(load())
             res = future.result()
             if not res.success:
@@ -354,10 +375,12 @@ def time_learn_dds(model_dir):
             messages.append(res.message)
     out = {'node_start_s': start_s, 'first_s': times[0], 'runs_s': times[1:],
            'best_s': min(times[1:]), 'worst_s': max(times[1:]), 'loads': loads,
-           'n_states': ARGS.n_states, 'last_message': messages[-1]}
+           'n_states': ARGS.n_states, 'last_message': messages[-1],
+           'learner_cpu_s': cpu[1:], 'learner_cpu_first_s': cpu[0]}
     print(f'learn service over DDS, 14 shipped bags, {ARGS.n_states} states: first '
           f'{times[0]:.3f} s, then {", ".join(f"{x:.3f}" for x in times[1:])} s (best '
-          f'{out["best_s"]:.3f}; loads {loads}; node said: {messages[-1]})', flush=True)
+          f'{out["best_s"]:.3f}; learner CPU per call {", ".join(f"{x:.2f}" for x in cpu)} s; '
+          f'loads {loads}; node said: {messages[-1]})', flush=True)
     return out
 
 
