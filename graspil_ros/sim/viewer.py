@@ -6,8 +6,9 @@ client's calls wait for its window's next frame (measured here: 0.2-500 ms per c
 Mesa's software OpenGL under Xvfb), so drawing in the simulator's process would stall
 the 1 kHz physics; across a pipe it cannot. The drawing process runs at nice 10: with
 software OpenGL the window renders continuously and would otherwise take the CPU the
-physics needs (``bench/live_view_bench.py``, 2 cores at load 15-17: real-time factor 0.32-0.34 with
-the view at normal priority, 0.99 at nice 10, 0.995-1.0 without the view).
+physics needs (``bench/live_view_bench.py``, 2 cores at load 15-17: real-time factor
+0.32-0.34 with the view at normal priority, 0.99 at nice 10 in one run, 0.995-1.0
+without the view).
 
 * :class:`LiveView` (in the simulator's process): at start it describes every visual
   shape of the world - ground, palm, finger links, fingertips, sphere, with the world's
