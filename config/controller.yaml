@@ -5,13 +5,13 @@ controller:
     model_directory: models     # <dir>/<name>.npz, as the learner writes them
     bag_directory: reproductions
     record: true                # a bag of every reproduction
-    kp: 1.5                     # N m/rad, thumb and index joints (equation (4))
-    kd: 0.006                   # N m s/rad
-    kp_rest: 0.75               # N m/rad, the other fingers' rest posture
-    kd_rest: 0.006
-    force_gain: 0.2             # proportional gain on the internal-force error (equation (5))
-    ki: 10.0                    # 1/s, integral gain of equation (5)
-    integral_limit: 0.5         # N s, anti-windup
+    kp: 3.0                     # N m/rad, thumb and index joints: the hand's servo (equation (4)),
+    kd: 0.012                   # N m s/rad  the same gains as hand_sim's servo.* (control/servo.py)
+    kp_rest: 1.5                # N m/rad, the other fingers' rest posture
+    kd_rest: 0.012
+    force_gain: 1.0             # proportional gain on the internal-force error (equation (5): 1)
+    ki: 10.0                    # 1/s, integral gain of equation (5) (the paper gives no value)
+    integral_limit: 0.0         # N s, optional anti-windup clamp; 0 = none, as equation (5)
     torque_limits: [0.0]        # N m x 9 (ACTUATORS order); [0.0] = the hand model's limits
     watchdog_timeout: 0.05      # s: older joint state = hold / zero the hand
     watchdog_action: hold       # hold | zero

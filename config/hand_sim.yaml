@@ -27,8 +27,10 @@ hand_sim:
       ground_damping: 40.0      # N s/m tangential sphere-ground
       mu_ground: 0.6
       max_penetration: 0.02     # m, deeper = blow-up (reported and reset)
-    position:                   # PD of equation (4) for ~/joint_targets, ACTUATORS order
-      kp: [1.5, 2.0, 1.5, 1.5, 0.6, 1.5, 0.6, 1.5, 1.0]
-      kd: [0.015, 0.03, 0.02, 0.025, 0.01, 0.025, 0.01, 0.03, 0.02]
+    servo:                      # equation (4) for ~/joint_targets: the hand's one servo, the
+      kp: 3.0                   # N m/rad   same gains as the controller's kp, kd, kp_rest,
+      kd: 0.012                 # N m s/rad kd_rest (graspil_ros/control/servo.py)
+      kp_rest: 1.5
+      kd_rest: 0.012
     palm_start: [0.0]           # [x, y, z] m, or [0.0] = hover over the sphere
     posture_start: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]   # rad, ACTUATORS order

@@ -3,6 +3,8 @@ recorder:
     output_dir: bags
     topics:
       - /cyberglove/joint_states
+      - /hand_sim/joint_targets
+      - /hand_sim/palm_target
       - /hand_sim/palm_pose
       - /hand_sim/joint_states
       - /hand_sim/contacts

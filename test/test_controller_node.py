@@ -19,7 +19,7 @@ SIM = LOCKSTEP_PARAMS
 def models(tmp_path_factory):
     """A tension and a motion-only model learned from quick simulated demonstrations."""
     directory = tmp_path_factory.mktemp('models')
-    demos = pipeline.demonstration_vectors('simulated', n=2, seed=3, scale=0.6)
+    demos = pipeline.demonstration_vectors('simulated', n=2, seed=3, scale=0.8)
     for mode in ('tension', 'kinematic'):
         pipeline.learn(demos, mode, n_states=4).save(directory / f'{mode}.npz')
     return directory

@@ -173,7 +173,7 @@ def test_resolve_model_says_what_to_change(tmp_path):
 @pytest.fixture(scope='module')
 def quick_skills():
     """Two quick scripted demonstrations in the simulator, learned in two modes."""
-    demos = pipeline.demonstration_vectors('simulated', n=2, seed=3, scale=0.6)
+    demos = pipeline.demonstration_vectors('simulated', n=2, seed=3, scale=0.8)
     out = {}
     for mode in ('tension', 'kinematic'):
         out[mode] = pipeline.trajectory(pipeline.learn(demos, mode, n_states=4))

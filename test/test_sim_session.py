@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from graspil_ros.control.servo import HandServo
 from graspil_ros.hand.layout import ACTUATORS
 from graspil_ros.sim import ObjectParams, World
 from graspil_ros.sim.session import SessionParams, SimSession
@@ -45,8 +46,16 @@ def test_position_targets_are_tracked_by_the_pd_controller(session):
     target[ACTUATORS.index('index_mcp')] += 0.4
     assert session.command_targets(ACTUATORS, target.tolist())[0]
     tau = session.torques(0.0)
-    kp = session.p.kp[ACTUATORS.index('index_mcp')]
-    assert tau[ACTUATORS.index('index_mcp')] == pytest.approx(kp * 0.4, rel=1e-3)
+    # the hand's one servo (equation (4) over the joints, C^T, motor limits), its set-point
+    # ramping toward the target at servo_max_speed: the same servo as a reproduction's
+    i = ACTUATORS.index('index_mcp')
+    step = session.p.servo_max_speed * session.world.dt
+    setpoint, rate = q0.copy(), np.zeros(9)
+    setpoint[i] += step
+    rate[i] = session.p.servo_max_speed
+    expected = HandServo.for_hand(session.world.kin, session.p.servo).torques(
+        setpoint, rate, session.world.joint_positions(), session.world.joint_velocities())
+    assert np.allclose(tau, expected)
     for _ in range(800):
         session.step(0.0)
     assert session.world.actuator_positions()[ACTUATORS.index('index_mcp')] == \

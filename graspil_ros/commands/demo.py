@@ -42,11 +42,9 @@ def add_arguments(parser):
     parser.add_argument('--seed', type=int, default=2026,
                         help='seed of the scripted operator (default 2026, the seed of the '
                         'shipped bags/paper)')
-    parser.add_argument('--n-states', type=int, default=5,
+    parser.add_argument('--n-states', type=int, default=3,
                         help='HMM states of every learned skill, over DDS and in fig7 / '
-                        "table2 (default 5, as the experiments; the paper's 3 closes "
-                        'the fingers 1.5 s apart on the 5.6 cm sphere, which then fails, '
-                        'in-process as over DDS)')
+                        "table2 (default 3, the paper's)")
     parser.add_argument('--skip-experiments', action='store_true',
                         help='do not run the fig7 and table2 experiments')
 
@@ -252,9 +250,16 @@ def _rate(message):
     return f'control rate {tail}' if tail else 'no timing in the answer'
 
 
+def _first_run(data):
+    """The paper's run of an experiment's JSON (the first of its labelled runs)."""
+    runs = (data or {}).get('runs') or [{}]
+    return runs[0]
+
+
 def _say_fig7(fig7, progress):
     if not fig7:
         return
+    fig7 = _first_run(fig7)
     for k in ('fingertip_forces', 'tension'):
         e = fig7.get(k, {})
         progress.say(f"fig7: learned {k}: {'success' if e.get('success') else 'failed'}, "
@@ -292,14 +297,14 @@ def _markdown(report):
         lines += ['## Fig. 7: learning fingertip forces versus internal tension', '',
                   '| learned | success | max sigma [N] | mean sigma [N] |', '|---|---|---|---|']
         for k in ('fingertip_forces', 'tension'):
-            e = report['fig7'].get(k, {})
+            e = _first_run(report['fig7']).get(k, {})
             lines.append(f"| {k} | {e.get('success')} | {_num(e.get('max_sigma'))} | "
                          f"{_num(e.get('mean_sigma'))} |")
         lines += ['', '![Fig. 7](fig7.png)', '']
     if report.get('table2'):
         lines += ['## Table II', '', '| mass [kg] | radius [cm] | force control | success | '
                   'max sigma [N] | mean sigma [N] | dT [ms] |', '|---|---|---|---|---|---|---|']
-        for r in report['table2']['rows']:
+        for r in _first_run(report['table2']).get('rows', []):
             lines.append(f"| {r['mass_kg']:.2f} | {r['radius_m'] * 100:.1f} | "
                          f"{'ON' if r['force_control'] else 'OFF'} | {r['success']} | "
                          f"{_num(r['max_sigma'])} | {_num(r['mean_sigma'])} | "

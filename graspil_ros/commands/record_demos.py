@@ -55,12 +55,10 @@ OBJECT_MASS = 0.24
 #: hand_sim parameters of the demonstrations: 30 Hz state topics keep the 14 bags under
 #: 5 MB; at most 5 physics steps per timer tick, so that on a loaded machine the
 #: simulator runs slower than real time (the operator follows its clock) instead of
-#: stepping 50 ms at a time against a stale palm target, which shakes the sphere loose;
-#: position gains (equation (4), the only control during demonstrations) twice the
-#: simulator's defaults, stiff enough to carry the sphere with the grip the operator feels.
-SIM_PARAMS = {'state_rate': 30.0, 'marker_rate': 0.0, 'max_catch_up': 5,
-              'position.kp': [3.0, 4.0, 3.0, 3.0, 1.2, 3.0, 1.2, 3.0, 2.0],
-              'position.kd': [0.02, 0.04, 0.03, 0.035, 0.014, 0.035, 0.014, 0.04, 0.03]}
+#: stepping 50 ms at a time against a stale palm target, which shakes the sphere loose.
+#: The position control of the demonstrations is the hand's one servo (hand_sim's
+#: defaults, control/servo.py), the same as in every reproduction.
+SIM_PARAMS = {'state_rate': 30.0, 'marker_rate': 0.0, 'max_catch_up': 5}
 
 
 # -- the operator model (no ROS) ---------------------------------------------------------------
@@ -444,7 +442,8 @@ def run(args):
 
 
 # -- the node graph ---------------------------------------------------------------------------
-RECORDED = ('/cyberglove/joint_states', '/hand_sim/palm_pose', '/hand_sim/joint_states',
+RECORDED = ('/cyberglove/joint_states', '/hand_sim/joint_targets', '/hand_sim/palm_target',
+            '/hand_sim/palm_pose', '/hand_sim/joint_states',
             '/hand_sim/contacts', '/hand_sim/tension', '/hand_sim/fingertip_forces',
             '/hand_sim/object_pose')
 LEAD_S = 1.2          # s of rest in the start pose before each reach (the sim settles)

@@ -5,8 +5,10 @@
 for each finger of the two-finger precision grasp: the desired internal force of finger 1
 (thumb) is ``+sigma_d e12`` (pushing toward finger 2), of finger 2 ``-sigma_d e12``; the
 actual static internal forces ``f_int`` come from the virtual linkage (section IV). The
-integral part is switched on when the first finger touches the object (paper V-C) and is
-clamped (anti-windup). In ``fingertip_forces`` mode (the paper's Fig. 7 comparison) each
+integral part is switched on when the first finger touches the object (paper V-C). The
+paper's law has no clamp and that is the default (``integral_limit=None``); a clamp
+(anti-windup) is an option, for a second, labelled run beside the paper's. In
+``fingertip_forces`` mode (the paper's Fig. 7 comparison) each
 finger instead tracks its own learned force magnitude along the line between the fingers.
 
 Two forms of the same law: :meth:`TensionPI.finger_forces` on (2, 3) arrays, and
@@ -21,12 +23,15 @@ import numpy as np
 class TensionPI:
     """PI controller on the internal forces of two fingertips."""
 
-    def __init__(self, ki, kp=1.0, integral_limit=20.0):
-        if ki < 0 or kp < 0 or integral_limit <= 0:
-            raise ValueError('tension gains must be >= 0 and the integral limit > 0')
+    def __init__(self, ki: float, kp: float = 1.0, integral_limit: float | None = None):
+        if not (ki >= 0 and kp >= 0):
+            raise ValueError(f'tension gains must be >= 0, got ki={ki}, kp={kp}')
+        if integral_limit is not None and not integral_limit > 0:
+            raise ValueError(f'integral_limit must be > 0 or None (no clamp), got '
+                             f'{integral_limit}')
         self.kp = float(kp)
         self.ki = float(ki)
-        self.integral_limit = float(integral_limit)
+        self.integral_limit = None if integral_limit is None else float(integral_limit)
         self._integral = [0.0] * 6
         self.active = False
 
@@ -63,7 +68,7 @@ class TensionPI:
         integral = self._integral
         out = [0.0] * 6
         if self.active and dt > 0:
-            lim = self.integral_limit
+            lim = self.integral_limit if self.integral_limit is not None else float('inf')
             for k in range(6):
                 e = f_desired[k] - f_internal[k]
                 v = integral[k] + e * dt

@@ -9,8 +9,11 @@ topic covers.
 
 Sources (the node graph contract):
 
-* ``/hand_sim/joint_states`` (JointState): position of the master joint of each of the
-  five GRASP_ACTUATORS, looked up by name;
+* ``/hand_sim/joint_targets`` (JointState named by the 9 ACTUATORS, what ``hand_mapper``
+  sends the simulator): the **operator's** angles of the five GRASP_ACTUATORS, looked up
+  by name. These are the glove's angles mapped onto the hand, as the paper learns them:
+  the human fingers enter the virtual object, while the simulator's measured angles
+  (``/hand_sim/joint_states``) stop at its surface (docs/learning.md, "Which angles");
 * ``/hand_sim/tension`` (GraspTension, mode ``tension``): sigma of the thumb-index link
   (the first link if no link names those two); no link yet means 0 N;
 * ``/hand_sim/contacts`` (ContactState, mode ``fingertip_forces``): normal force of the
@@ -42,12 +45,14 @@ from graspil_ros.demos.vector import dimensions, MODES
 from graspil_ros.hand.layout import GRASP_ACTUATORS, GRASP_FINGERS, MASTER_JOINT
 
 JOINT_STATES = '/hand_sim/joint_states'
+JOINT_TARGETS = '/hand_sim/joint_targets'
 TENSION = '/hand_sim/tension'
 CONTACTS = '/hand_sim/contacts'
 PALM_POSE = '/hand_sim/palm_pose'
 
 TYPES = {
     JOINT_STATES: 'sensor_msgs/msg/JointState',
+    JOINT_TARGETS: 'sensor_msgs/msg/JointState',
     TENSION: 'graspil_interfaces/msg/GraspTension',
     CONTACTS: 'graspil_interfaces/msg/ContactState',
     PALM_POSE: 'geometry_msgs/msg/PoseStamped',
@@ -55,9 +60,9 @@ TYPES = {
 
 #: Topics each mode needs, in the order of the learned vector's blocks.
 NEEDED = {
-    'kinematic': (JOINT_STATES, PALM_POSE),
-    'tension': (JOINT_STATES, TENSION, PALM_POSE),
-    'fingertip_forces': (JOINT_STATES, CONTACTS, PALM_POSE),
+    'kinematic': (JOINT_TARGETS, PALM_POSE),
+    'tension': (JOINT_TARGETS, TENSION, PALM_POSE),
+    'fingertip_forces': (JOINT_TARGETS, CONTACTS, PALM_POSE),
 }
 
 _STORAGE_SUFFIXES = ('.mcap', '.db3')
@@ -178,6 +183,21 @@ def _maybe_nonfinite(raw):
 
 
 # -- extracting values ---------------------------------------------------------------------
+def _target_values(msg, path):
+    names = list(msg.name)
+    out = []
+    for actuator in GRASP_ACTUATORS:
+        if actuator not in names:
+            raise DemonstrationError(f'{path}: {JOINT_TARGETS} has no actuator {actuator!r}; '
+                                     "record hand_mapper's targets of all 9 ACTUATORS")
+        i = names.index(actuator)
+        if i >= len(msg.position):
+            raise DemonstrationError(f'{path}: {JOINT_TARGETS} names {len(names)} actuators '
+                                     f'but carries {len(msg.position)} positions')
+        out.append(msg.position[i])
+    return out
+
+
 def _joint_values(msg, path):
     names = list(msg.name)
     out = []
@@ -218,7 +238,7 @@ def _pose_values(msg, path):
     return [p.x, p.y, p.z, q.x, q.y, q.z, q.w]
 
 
-_EXTRACT = {JOINT_STATES: _joint_values, TENSION: _tension_values,
+_EXTRACT = {JOINT_STATES: _joint_values, JOINT_TARGETS: _target_values, TENSION: _tension_values,
             CONTACTS: _contact_values, PALM_POSE: _pose_values}
 
 
@@ -245,6 +265,12 @@ def _read_raw(path, topics):
                 raise DemonstrationError(
                     f'{path}: no demonstration in this bag: none of {list(topics)} has '
                     'messages; record the simulator topics while demonstrating')
+            if missing == [JOINT_TARGETS]:
+                raise DemonstrationError(
+                    f"{path}: the bag has no messages on {JOINT_TARGETS} (the operator's "
+                    'finger angles, which every mode learns); it was recorded without '
+                    "hand_mapper's targets: record it again with the recorder's default "
+                    'topics (config/recorder.yaml)')
             if missing:
                 raise DemonstrationError(
                     f'{path}: the bag has no messages on {missing[0]} ({TYPES[missing[0]]}),'
@@ -280,6 +306,8 @@ def load_demonstration(path, mode, rate_hz=100.0):
     series = {}
     for t in topics:
         stamps, bag_ns, raws = data[t]
+        if t == JOINT_TARGETS and not use_bag_clock:
+            stamps = _on_simulator_clock(bag_ns, data[PALM_POSE])
         clock = np.asarray(bag_ns if use_bag_clock else stamps, dtype=np.int64)
         order = np.argsort(clock, kind='stable')
         clock = clock[order]
@@ -325,6 +353,21 @@ def load_demonstration(path, mode, rate_hz=100.0):
         raise AssertionError('learned vector layout mismatch')
     return Demonstration(out, names, types, path, mode, float(rate_hz), float(start) / 1e9,
                          counts)
+
+
+def _on_simulator_clock(bag_ns, reference):
+    """Stamps (ns) on the simulator's clock for messages received at ``bag_ns``.
+
+    The operator's targets are stamped by the operator station (the glove driver's clock),
+    the simulator's topics by the simulator (``/clock``, which runs slower than the wall
+    clock on a loaded machine). A target is placed at the simulator time at which it was
+    received: the receive times of ``reference`` (a simulator topic, ``(stamps, bag_ns,
+    raws)``) map receive time onto simulator time, interpolated between its messages.
+    """
+    ref_stamps, ref_bag = np.asarray(reference[0], float), np.asarray(reference[1], float)
+    order = np.argsort(ref_bag, kind='stable')
+    return np.interp(np.asarray(bag_ns, float), ref_bag[order],
+                     ref_stamps[order]).astype(np.int64).tolist()
 
 
 def _check_finite(values, topic, t, path):

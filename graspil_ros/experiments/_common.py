@@ -11,9 +11,16 @@ from graspil_ros.reproduction.controller import ControllerParams
 from graspil_ros.reproduction.skill import SkillTrajectory
 from graspil_ros.sim.world import ObjectParams
 
-#: Fingertip-sphere friction of the experiments' spheres (see docs/control.md: at mu = 1
-#: a 3.2 N squeeze holds a 0.40 kg sphere only with perfectly opposed contacts).
-FRICTION = 1.5
+#: Fingertip-sphere static friction of every sphere (demonstrations and reproductions).
+#: The paper gives none. Measured static friction of human finger pads and of rubber or
+#: silicone robot fingertip pads on smooth rigid surfaces lies around 0.5-1.5 (skin
+#: tribology reviews, e.g. Derler & Gerhardt, Tribology Letters 45, 2012); 1.0 is the
+#: middle of that range and the simulator's default. Chosen once, for every cell; never
+#: adjusted to an outcome.
+FRICTION = 1.0
+
+#: The paper's grasp skill (section VI-A): three states/Gaussians.
+N_STATES = 3
 
 
 def add_learning_arguments(parser):
@@ -21,33 +28,62 @@ def add_learning_arguments(parser):
     parser.add_argument('--demos', choices=pipeline.SOURCES, default='auto',
                         help='demonstration source: auto = bags/ if it holds bags, else '
                              'scripted demonstrations in the simulator')
-    parser.add_argument('--bags', default='bags', metavar='DIR',
-                        help='directory of demonstration bags (default: bags)')
+    parser.add_argument('--bags', default='bags/paper', metavar='DIR',
+                        help='directory of demonstration bags (default: bags/paper, the '
+                             "paper's four demonstrations)")
     parser.add_argument('--n-demos', type=int, default=4,
                         help='simulated demonstrations to record (default: 4, as the paper)')
-    parser.add_argument('--n-states', type=int, default=5,
-                        help='HMM states (default: 5)')
+    parser.add_argument('--n-states', type=int, default=N_STATES,
+                        help=f"HMM states (default: {N_STATES}, the paper's)")
     parser.add_argument('--smoothing', type=float, default=1.0,
                         help='GMR smoothing factor epsilon (default: 1.0)')
     parser.add_argument('--seed', type=int, default=0, help='seed of the demonstrations')
     parser.add_argument('--friction', type=float, default=FRICTION,
-                        help=f'fingertip-sphere friction coefficient (default: {FRICTION})')
+                        help=f'fingertip-sphere static friction (default: {FRICTION}; see '
+                             'FRICTION in experiments/_common.py for why)')
     parser.add_argument('--hold', type=float, default=1.5,
                         help='s of hold after the learned trajectory (default: 1.5)')
     d = ControllerParams()
     for name, help_text in (('kp', 'PD K_p of thumb and index, N m/rad'),
                             ('kd', 'PD K_d of thumb and index, N m s/rad'),
-                            ('force_gain', 'P gain on the internal-force error'),
+                            ('force_gain', 'P gain on the internal-force error (eq. 5: 1)'),
                             ('ki', 'integral gain of equation (5), 1/s')):
         parser.add_argument(f'--{name.replace("_", "-")}', type=float,
                             default=getattr(d, name),
                             help=f'{help_text} (default: {getattr(d, name)}, as the node)')
+    parser.add_argument('--integral-limit', type=float, default=None, metavar='NS',
+                        help='clamp each integral of equation (5) at +-NS N s (anti-windup; '
+                             'default: none, as the paper). Given, the experiment runs the '
+                             "paper's law first and the clamped law as a second, labelled run")
 
 
-def controller_params(args):
-    """Return the ControllerParams the options ask for (the rest as the node defaults)."""
+def controller_params(args, integral_limit=None):
+    """Return the ControllerParams the options ask for (the rest as the node defaults).
+
+    ``integral_limit``: None = equation (5) as written (no clamp).
+    """
     return ControllerParams(kp=args.kp, kd=args.kd, kp_rest=args.kp / 2, kd_rest=args.kd,
-                            force_gain=args.force_gain, ki=args.ki)
+                            force_gain=args.force_gain, ki=args.ki,
+                            integral_limit=integral_limit)
+
+
+def runs(args):
+    """Return the labelled control laws to run: the paper's first, a clamped one if asked."""
+    out = [('paper', None)]
+    if args.integral_limit is not None:
+        out.append((f'anti-windup {args.integral_limit:g} N s', args.integral_limit))
+    return out
+
+
+def params_block(args, demos, integral_limit=None):
+    """Return the settings of one run, for the experiment's JSON ``"params"``."""
+    g = controller_params(args, integral_limit)
+    return {'n_states': args.n_states, 'n_demos_used': demos.count, 'demonstrations':
+            demos.describe(), 'smoothing': args.smoothing, 'friction': args.friction,
+            'hold_s': args.hold, 'kp': g.kp, 'kd': g.kd, 'kp_rest': g.kp_rest,
+            'kd_rest': g.kd_rest, 'force_gain': g.force_gain, 'ki': g.ki,
+            'integral_limit': integral_limit, 'seed': args.seed,
+            'angles': "operator's (/hand_sim/joint_targets)"}
 
 
 def say(text):

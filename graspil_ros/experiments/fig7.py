@@ -24,12 +24,11 @@ MASS = 0.40
 def add_arguments(parser):
     """Register fig7's options."""
     common.add_learning_arguments(parser)
-    parser.add_argument('--imbalance', type=float, nargs='*', default=[0.5, 1.0, 2.0],
-                        metavar='N',
-                        help='also reproduce the per-finger skill with the learned index '
-                             'force raised by N newton at the hold (the paper: "the index '
-                             'finger has a higher desired internal force than the thumb"); '
-                             'default 0.5 1 2')
+    parser.add_argument('--imbalance', type=float, nargs='*', default=[], metavar='N',
+                        help='a departure, labelled as such: also reproduce the per-finger '
+                             'skill with the learned index force raised by N newton at the '
+                             'hold (the paper: "the index finger has a higher desired '
+                             'internal force than the thumb"); default none')
 
 
 def with_imbalance(traj, delta):
@@ -74,38 +73,45 @@ def _entry(result, traj, demos):
     }
 
 
-def run(args):
-    """Learn both skills, reproduce both, print, and write JSON / PNG if asked."""
-    common.say('fig7: learning per-finger forces and internal tension from the same '
-               'demonstrations')
-    demos, trajs = common.learn_trajectories(args, ('fingertip_forces', 'tension'))
-    obj = common.sphere(RADIUS, MASS, args.friction)
+def demonstrated_imbalance(demos):
+    """Per demonstration: mean (index - thumb) normal force over its last second, N."""
+    out = []
+    for d in demos.vectors('fingertip_forces'):
+        hold = d[:, 0] >= d[-1, 0] - 1.0
+        out.append(float(np.mean(d[hold, 7] - d[hold, 6])))
+    return out
+
+
+def run_law(args, trajs, demos, obj, label, integral_limit):
+    """Reproduce both skills (and any imbalance) under one control law; return (out, res)."""
+    gains = common.controller_params(args, integral_limit)
     results, out = {}, {}
     for mode in ('fingertip_forces', 'tension'):
-        common.say(f'reproducing the {mode} skill on r = {RADIUS * 100:.1f} cm, '
+        common.say(f'[{label}] reproducing the {mode} skill on r = {RADIUS * 100:.1f} cm, '
                    f'm = {MASS:.2f} kg ...')
-        res = reproduce(trajs[mode], obj, mode=mode, hold=args.hold,
-                        params=common.controller_params(args))
+        res = reproduce(trajs[mode], obj, mode=mode, hold=args.hold, params=gains)
         results[mode] = res
         out[mode] = _entry(res, trajs[mode], demos)
     sweep = []
     for delta in args.imbalance or ():
-        common.say(f'reproducing the fingertip_forces skill with the index force raised by '
-                   f'{delta:g} N ...')
+        common.say(f'[{label}, departure] the fingertip_forces skill with the index force '
+                   f'raised by {delta:g} N ...')
         res = reproduce(with_imbalance(trajs['fingertip_forces'], delta), obj,
-                        mode='fingertip_forces', hold=args.hold,
-                        params=common.controller_params(args))
+                        mode='fingertip_forces', hold=args.hold, params=gains)
         e = _entry(res, with_imbalance(trajs['fingertip_forces'], delta), demos)
         sweep.append({'index_extra_N': delta, **{k: e[k] for k in (
             'success', 'max_sigma', 'mean_sigma', 'max_object_shift_m', 'lifted_m',
             'hold_tracking_error_N', 'final_integral_force_N', 'reason')}})
     out['fingertip_forces']['imbalance_sweep'] = sweep
     common.say('')
-    common.say(f'demonstrations: {demos.describe()}')
+    clamp = ('none (equation (5) as written)' if integral_limit is None
+             else f'+-{integral_limit:g} N s')
+    common.say(f'{label}: integral clamp {clamp}')
     common.say(f'{"learned":<18}{"success":>8}{"max sigma":>11}{"mean sigma":>12}'
                f'{"dT ms":>8}{"lifted cm":>11}{"shift cm":>10}  paper')
     paper = {'fingertip_forces': 'unstable, fails', 'tension': 'stable'}
-    for mode, e in out.items():
+    for mode in ('fingertip_forces', 'tension'):
+        e = out[mode]
         common.say(f'{mode:<18}{str(e["success"]):>8}{common.fmt(e["max_sigma"]):>11}'
                    f'{common.fmt(e["mean_sigma"]):>12}'
                    f'{common.fmt(e["contact_dt"], 0, 1e3):>8}'
@@ -118,27 +124,57 @@ def run(args):
         if e['reason']:
             common.say(f'  {mode}: {e["reason"]}')
     for row in sweep:
-        common.say(f'fingertip_forces, index force +{row["index_extra_N"]:g} N: '
+        common.say(f'  departure: index force +{row["index_extra_N"]:g} N: '
                    f'{"success" if row["success"] else "failed"}, max sigma '
                    f'{common.fmt(row["max_sigma"])} N, shift '
                    f'{common.fmt(row["max_object_shift_m"], 1, 100)} cm, integral force at '
                    f'the end thumb {row["final_integral_force_N"]["thumb"]:+.2f} N, index '
                    f'{row["final_integral_force_N"]["index"]:+.2f} N'
                    + (f'; {row["reason"]}' if row['reason'] else ''))
+    return out, results
+
+
+def run(args):
+    """Learn both skills, reproduce both under each law, print, write JSON / PNG if asked."""
+    common.say('fig7: learning per-finger forces and internal tension from the same '
+               'demonstrations')
+    demos, trajs = common.learn_trajectories(args, ('fingertip_forces', 'tension'))
+    obj = common.sphere(RADIUS, MASS, args.friction)
+    imbalance = demonstrated_imbalance(demos)
+    ff = trajs['fingertip_forces']
+    learned = ff.means[:, ff.force_columns[1]] - ff.means[:, ff.force_columns[0]]
+    common.say(f'demonstrations: {demos.describe()}')
+    common.say('demonstrated index - thumb normal force over the last 1 s, per '
+               'demonstration: ' + ', '.join(f'{v:+.3f} N' for v in imbalance))
+    common.say(f'learned index - thumb force: at the end {learned[-1]:+.3f} N, range '
+               f'{learned.min():+.3f} .. {learned.max():+.3f} N')
+    data = {'demonstrated_index_minus_thumb_N': imbalance,
+            'learned_index_minus_thumb_final_N': float(learned[-1]), 'runs': []}
+    first = None
+    for label, limit in common.runs(args):
+        out, results = run_law(args, trajs, demos, obj, label, limit)
+        data['runs'].append({'label': label, 'params': common.params_block(args, demos, limit),
+                             **out})
+        if first is None:
+            first = results
+        if args.plot and limit is not None:
+            root, dot, ext = args.plot.rpartition('.')
+            plot(results, trajs, f'{root}_clamped.{ext}' if dot else f'{args.plot}_clamped',
+                 label)
     if args.json:
-        common.write_json(args.json, out)
+        common.write_json(args.json, data)
     if args.plot:
-        plot(results, trajs, args.plot)
+        plot(first, trajs, args.plot, 'paper: equation (5), no clamp')
     return 0
 
 
-def plot(results, trajs, path):
-    """Write the Fig. 7 figure: sphere path and tension over time, both skills."""
+def plot(results, trajs, path, label=''):
+    """Write the Fig. 7 figure: sphere path, forces and the integral terms, both skills."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7))
+    fig, axes = plt.subplots(3, 2, figsize=(10, 10))
     for col, mode in enumerate(('fingertip_forces', 'tension')):
         res = results[mode]
         a = res.log.arrays()
@@ -171,7 +207,15 @@ def plot(results, trajs, path):
         ax.set_xlabel('t [s]')
         ax.set_ylabel('force [N]')
         ax.legend(loc='best', fontsize=7)
-    fig.suptitle('Fig. 7: grasp attempts after learning per-finger forces vs tension')
+        ax = axes[2, col]
+        integral = a['integral_force']
+        ax.plot(ts, integral[:, 0], color='tab:red', label='thumb: k_i * integral')
+        ax.plot(ts, integral[:, 1], color='tab:green', label='index: k_i * integral')
+        ax.set_xlabel('t [s]')
+        ax.set_ylabel('integral term [N]')
+        ax.legend(loc='best', fontsize=7)
+    fig.suptitle('Fig. 7: grasp attempts after learning per-finger forces vs tension'
+                 + (f' ({label})' if label else ''))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -150,23 +150,96 @@ def print_table(rows, demos):
                 f'force control {"ON" if r["force_control"] else "OFF"}: {r["_reason"]}')
 
 
+def pattern(rows):
+    """Check the paper's Table II pattern on ``rows``; return a list of (claim, bool, detail).
+
+    The claims (paper VI-B): with force control every attempt holds at one mean sigma
+    (spread <= 5 %, max <= 1.2 x mean); without it the demonstrated 4.0 cm sphere is held
+    at every mass with more tension than with it, the 3.6 cm sphere is never reached, the
+    tension grows with the radius, and Delta T is larger.
+    """
+    import math
+
+    def ok(r):
+        return r is not None and r['success']
+    by = {(r['mass_kg'], r['radius_m'], r['force_control']): r for r in rows}
+    on = [r for r in rows if r['force_control']]
+    out = []
+    held_on = [r for r in on if ok(r)]
+    means = [r['mean_sigma'] for r in held_on]
+    spread = (max(means) - min(means)) / (sum(means) / len(means)) if means else math.nan
+    worst = max((r['max_sigma'] / r['mean_sigma'] for r in held_on), default=math.nan)
+    out.append(('ON: every attempt holds', len(held_on) == len(on),
+                f'{len(held_on)}/{len(on)} held'))
+    out.append(('ON: one mean sigma (spread <= 5 %)', bool(means) and spread <= 0.05,
+                f'spread {spread * 100:.1f} %'))
+    out.append(('ON: max sigma <= 1.2 x mean', bool(means) and worst <= 1.2,
+                f'worst max/mean {worst:.2f}'))
+    at4 = [(by.get((m, MASS_RADIUS, True)), by.get((m, MASS_RADIUS, False))) for m in MASSES]
+    held4 = [b for a, b in at4 if ok(b)]
+    out.append(('OFF: 4.0 cm held at every mass', len(held4) == len(MASSES),
+                f'{len(held4)}/{len(MASSES)} held'))
+    more = [ok(a) and ok(b) and b['mean_sigma'] > a['mean_sigma'] for a, b in at4]
+    out.append(('OFF: more tension than ON at 4.0 cm', all(more),
+                f'{sum(more)}/{len(MASSES)} masses'))
+    small = by.get((RADIUS_MASS, RADII[0], False))
+    never = small is not None and not math.isfinite(small['dt_ms']) and not ok(small)
+    out.append((f'OFF: {RADII[0] * 100:.1f} cm never reached', never,
+                'not reached' if never else (f'reached, {"held" if ok(small) else "failed"}'
+                                             if small else 'not run')))
+    sig = [by.get((RADIUS_MASS, r, False)) for r in RADII]
+    vals = [s['mean_sigma'] for s in sig if ok(s)]
+    grows = len(vals) >= 2 and all(b > a for a, b in zip(vals, vals[1:]))
+    out.append(('OFF: sigma grows with the radius (held spheres)', grows,
+                ', '.join(common.fmt(v) for v in vals) + ' N'))
+    pairs = [(by.get((m, r, True)), by.get((m, r, False))) for m, r in
+             [(m, MASS_RADIUS) for m in MASSES] + [(RADIUS_MASS, r) for r in RADII]]
+    both = [(a['dt_ms'], b['dt_ms']) for a, b in pairs
+            if a and b and math.isfinite(a['dt_ms']) and math.isfinite(b['dt_ms'])]
+    larger = sum(b > a for a, b in both)
+    out.append(('OFF: Delta T larger than ON', bool(both) and larger == len(both),
+                f'{larger}/{len(both)} attempts where both fingers touched'))
+    return out
+
+
+def print_pattern(rows, label):
+    """Print :func:`pattern` under ``label``."""
+    common.say('')
+    common.say(f"The paper's pattern ({label}):")
+    for claim, holds, detail in pattern(rows):
+        common.say(f'  [{"yes" if holds else " no"}] {claim}: {detail}')
+
+
 def run(args):
-    """Learn, run the 20 attempts in parallel, print beside the paper, write JSON/PNG."""
+    """Learn, run the 20 attempts per control law, print beside the paper, write JSON/PNG."""
     common.say('table2: learning with tension (ON) and motion only (OFF)')
     demos, trajs = common.learn_trajectories(args, ('tension', 'kinematic'))
-    common.say(f'running {len(attempts())} attempts on {args.jobs} processes')
-    rows = run_attempts(trajs, args.friction, args.hold, args.jobs,
-                        gains=common.controller_params(args))
-    print_table(rows, demos.describe())
-    public = [{k: v for k, v in r.items() if not k.startswith('_')} for r in rows]
+    data = {'runs': []}
+    for label, limit in common.runs(args):
+        common.say(f'[{label}] running {len(attempts())} attempts on {args.jobs} processes')
+        rows = run_attempts(trajs, args.friction, args.hold, args.jobs,
+                            gains=common.controller_params(args, limit))
+        print_table(rows, f'{label}; {demos.describe()}')
+        print_pattern(rows, label)
+        public = [{k: v for k, v in r.items() if not k.startswith('_')} for r in rows]
+        for r, full in zip(public, rows):
+            r['reason'] = full['_reason']
+        data['runs'].append({'label': label, 'params': common.params_block(args, demos, limit),
+                             'rows': public,
+                             'pattern': [{'claim': c, 'holds': h, 'detail': d}
+                                         for c, h, d in pattern(rows)]})
+        if args.plot:
+            path = args.plot
+            if limit is not None:
+                root, dot, ext = args.plot.rpartition('.')
+                path = f'{root}_clamped.{ext}' if dot else f'{args.plot}_clamped'
+            plot(public, path, label)
     if args.json:
-        common.write_json(args.json, {'rows': public})
-    if args.plot:
-        plot(public, args.plot)
+        common.write_json(args.json, data)
     return 0
 
 
-def plot(rows, path):
+def plot(rows, path, label=''):
     """Write Table II as a figure: sigma and Delta T over mass and radius, ON vs OFF."""
     import matplotlib
     matplotlib.use('Agg')
@@ -196,7 +269,8 @@ def plot(rows, path):
             ax.set_xlabel(xlabel)
             ax.legend(fontsize=7)
             ax.grid(alpha=0.3)
-    fig.suptitle('Table II: internal tension and synchronisation, force control ON vs OFF')
+    fig.suptitle('Table II: internal tension and synchronisation, force control ON vs OFF'
+                 + (f' ({label})' if label else ''))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

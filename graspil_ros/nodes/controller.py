@@ -54,6 +54,7 @@ from std_srvs.srv import Trigger
 
 from graspil_interfaces.msg import ContactState, GraspTension
 from graspil_interfaces.srv import Reproduce, SetObject
+from graspil_ros.control.servo import SERVO_GAINS
 from graspil_ros.hand import kinematics
 from graspil_ros.hand.layout import ACTUATORS, JOINTS
 from graspil_ros.reproduction.controller import ControllerParams, GraspController, HandState
@@ -63,6 +64,9 @@ from graspil_ros.ros import cdr, qos
 from graspil_ros.ros.params import declare, Param
 from graspil_ros.ros.run import run_node
 
+_G = SERVO_GAINS
+_C = ControllerParams()
+
 PARAMS = [
     Param('rate', 1000.0, 'control rate, Hz (effort commands on /hand_sim/commands)',
           low=10.0, high=5000.0, read_only=True),
@@ -70,16 +74,19 @@ PARAMS = [
     Param('model_directory', 'models', 'where model names are looked up (<dir>/<name>.npz)'),
     Param('bag_directory', 'reproductions', 'where the bag of every reproduction is written'),
     Param('record', True, 'write a bag of every reproduction'),
-    Param('kp', 1.5, 'PD K_p of the thumb and index joints, N m/rad', low=0.0, high=100.0),
-    Param('kd', 0.006, 'PD K_d of the thumb and index joints, N m s/rad', low=0.0, high=10.0),
-    Param('kp_rest', 0.75, 'PD K_p of the other fingers (rest posture), N m/rad', low=0.0,
-          high=100.0),
-    Param('kd_rest', 0.006, 'PD K_d of the other fingers, N m s/rad', low=0.0, high=10.0),
-    Param('force_gain', 0.2, 'proportional gain on the internal-force error', low=0.0,
-          high=100.0),
-    Param('ki', 10.0, 'integral gain of equation (5), 1/s', low=0.0, high=10000.0),
-    Param('integral_limit', 0.5, 'anti-windup clamp of the force integral, N s', low=1e-6,
-          high=100.0),
+    Param('kp', _G.kp, 'servo K_p of the thumb and index joints (equation (4)), N m/rad',
+          low=0.0, high=100.0),
+    Param('kd', _G.kd, 'servo K_d of the thumb and index joints, N m s/rad', low=0.0,
+          high=10.0),
+    Param('kp_rest', _G.kp_rest, 'servo K_p of the other fingers (rest posture), N m/rad',
+          low=0.0, high=100.0),
+    Param('kd_rest', _G.kd_rest, 'servo K_d of the other fingers, N m s/rad', low=0.0,
+          high=10.0),
+    Param('force_gain', _C.force_gain, 'proportional gain on the internal-force error '
+          '(equation (5): 1)', low=0.0, high=100.0),
+    Param('ki', _C.ki, 'integral gain of equation (5), 1/s', low=0.0, high=10000.0),
+    Param('integral_limit', 0.0, 'optional anti-windup clamp of the force integral, N s; '
+          '0 = none, as equation (5)', low=0.0, high=100.0),
     Param('torque_limits', [0.0], 'motor torque limits (9, ACTUATORS order), N m; [0.0] = '
           "the hand model's limits"),
     Param('watchdog_timeout', 0.05, 'a joint state older than this (s) trips the watchdog',
@@ -162,7 +169,8 @@ class Controller(Node):
         limits = None if list(p.torque_limits) == [0.0] else tuple(p.torque_limits)
         self.gains = ControllerParams(kp=p.kp, kd=p.kd, kp_rest=p.kp_rest, kd_rest=p.kd_rest,
                                       force_gain=p.force_gain, ki=p.ki,
-                                      integral_limit=p.integral_limit, torque_limits=limits)
+                                      integral_limit=p.integral_limit or None,
+                                      torque_limits=limits)
         err = self.gains.check()
         if err:
             raise ValueError(err)

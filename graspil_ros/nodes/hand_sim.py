@@ -33,6 +33,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from graspil_interfaces.msg import Contact, ContactState, FingertipForceCommand, GraspTension
 from graspil_interfaces.srv import SetObject
+from graspil_ros.control.servo import SERVO_GAINS, ServoGains
 from graspil_ros.grasp import decompose, virtual_linkage_floats
 from graspil_ros.hand.chain import palm_columns
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
@@ -43,8 +44,7 @@ from graspil_ros.sim.haptics import ContactParams
 from graspil_ros.sim.session import SessionParams, SimSession
 from graspil_ros.sim.world import ObjectParams, SimulationDivergedError, World, WorldParams
 
-_KP = SessionParams.kp
-_KD = SessionParams.kd
+_G = SERVO_GAINS
 
 PARAMS = [
     Param('physics_rate', 1000.0, 'physics steps per second of sim time (1 kHz in the paper)',
@@ -88,9 +88,15 @@ PARAMS = [
     Param('haptics.mu_ground', 0.6, 'sphere-ground Coulomb limit', low=0.0, high=10.0),
     Param('haptics.max_penetration', 0.02, 'fingertip depth taken as a blow-up, m',
           low=1e-4, high=1.0),
-    Param('position.kp', list(_KP), 'PD position gains K_p per actuator (equation (4)), '
-          'N m/rad, ACTUATORS order'),
-    Param('position.kd', list(_KD), 'PD position gains K_d per actuator, N m s/rad'),
+    Param('servo.kp', _G.kp, 'servo K_p of the thumb and index joints for ~/joint_targets '
+          '(equation (4); the reproduction controller uses the same), N m/rad', low=0.0,
+          high=100.0),
+    Param('servo.kd', _G.kd, 'servo K_d of the thumb and index joints, N m s/rad', low=0.0,
+          high=10.0),
+    Param('servo.kp_rest', _G.kp_rest, 'servo K_p of the other fingers, N m/rad', low=0.0,
+          high=100.0),
+    Param('servo.kd_rest', _G.kd_rest, 'servo K_d of the other fingers, N m s/rad', low=0.0,
+          high=10.0),
     Param('palm_start', [0.0], 'palm start position [x, y, z] in m; [0.0] = hover over the '
           'sphere with the fingers open'),
     Param('posture_start', [0.0] * 9, 'actuator positions at start and reset, rad, '
@@ -140,8 +146,6 @@ class HandSim(Node):
     def __init__(self):
         super().__init__('hand_sim')
         self.p = p = declare(self, PARAMS)
-        if len(p.position_kp) != 9 or len(p.position_kd) != 9:
-            raise ValueError('position.kp and position.kd need 9 values (ACTUATORS order)')
         obj = ObjectParams(radius=p.object_radius, mass=p.object_mass,
                            stiffness=p.object_stiffness, damping=p.object_damping,
                            friction=p.object_friction)
@@ -164,8 +168,9 @@ class HandSim(Node):
         reset['q_act'] = tuple(p.posture_start)
         self.session = SimSession(self.world, SessionParams(
             realtime=p.realtime, max_catch_up=p.max_catch_up, fast_batch=p.fast_batch,
-            command_timeout=p.command_timeout, kp=tuple(p.position_kp),
-            kd=tuple(p.position_kd)), reset_kwargs=reset)
+            command_timeout=p.command_timeout,
+            servo=ServoGains(p.servo_kp, p.servo_kd, p.servo_kp_rest, p.servo_kd_rest)),
+            reset_kwargs=reset)
         self.session.paused = p.start_paused
         self._state_every = max(1, round(p.physics_rate / p.state_rate))
         self._marker_every = (max(1, round(p.physics_rate / p.marker_rate))

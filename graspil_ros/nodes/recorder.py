@@ -55,10 +55,13 @@ from graspil_ros.ros.params import declare, Param
 from graspil_ros.ros.qos import RELIABLE
 from graspil_ros.ros.run import run_node
 
-#: The demonstration topics (the brief's list): glove, palm, sim state, contacts,
-#: tension, fingertip forces, sphere pose.
+#: The demonstration topics: glove, the operator's mapped targets (finger angles and palm:
+#: what is learned, and a dataset's actions), palm, sim state, contacts, tension, fingertip
+#: forces, sphere pose.
 DEFAULT_TOPICS = (
     '/cyberglove/joint_states',
+    '/hand_sim/joint_targets',
+    '/hand_sim/palm_target',
     '/hand_sim/palm_pose',
     '/hand_sim/joint_states',
     '/hand_sim/contacts',

@@ -31,10 +31,10 @@ import math
 import numpy as np
 
 from graspil_ros.control.actuation import saturate
-from graspil_ros.control.pd import PDController
+from graspil_ros.control.servo import HandServo, SERVO_GAINS, ServoGains
 from graspil_ros.control.tension import TensionPI
 from graspil_ros.hand.chain import palm_row
-from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS, GRASP_FINGERS, JOINTS
+from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS, GRASP_FINGERS
 from graspil_ros.reproduction.fingers import FingerKinematics
 
 CONTROL_MODES = ('position', 'tension', 'fingertip_forces')
@@ -48,13 +48,13 @@ REST_POSTURE = {'middle_mcp': 0.1, 'middle_pip': 0.1, 'ring_flexion': 0.1,
 class ControllerParams:
     """Gains and limits of the reproduction controller (SI units)."""
 
-    kp: float = 1.5                  # N m/rad, joints of thumb and index
-    kd: float = 0.006                # N m s/rad (low: stable with 2-5 ms of DDS delay)
-    kp_rest: float = 0.75            # N m/rad, joints of the other fingers
-    kd_rest: float = 0.006
-    force_gain: float = 0.2          # proportional gain on the internal-force error
-    ki: float = 10.0                 # 1/s, the integral gain of equation (5)
-    integral_limit: float = 0.5      # N s, anti-windup clamp of each integral component
+    kp: float = SERVO_GAINS.kp            # N m/rad, joints of thumb and index (the servo)
+    kd: float = SERVO_GAINS.kd            # N m s/rad
+    kp_rest: float = SERVO_GAINS.kp_rest  # N m/rad, joints of the other fingers
+    kd_rest: float = SERVO_GAINS.kd_rest
+    force_gain: float = 1.0          # proportional gain on the internal-force error (eq. 5: 1)
+    ki: float = 10.0                 # 1/s, the integral gain of equation (5) (paper: no value)
+    integral_limit: float = None     # N s, optional anti-windup clamp; None = eq. (5), none
     torque_limits: tuple = None      # N m per actuator; None = the hand's motor limits
     rest_posture: dict = field(default_factory=lambda: dict(REST_POSTURE))
     max_dt: float = 0.02             # s, a longer measured period is clamped
@@ -65,8 +65,10 @@ class ControllerParams:
         for name in ('kp', 'kd', 'kp_rest', 'kd_rest', 'force_gain', 'ki'):
             if not getattr(self, name) >= 0:
                 return f'{name} must be >= 0, got {getattr(self, name)}'
-        if not self.integral_limit > 0 or not self.max_dt > 0:
-            return 'integral_limit and max_dt must be > 0'
+        if self.integral_limit is not None and not self.integral_limit > 0:
+            return 'integral_limit must be > 0, or None for no clamp (equation (5))'
+        if not self.max_dt > 0:
+            return 'max_dt must be > 0'
         unknown = set(self.rest_posture) - set(ACTUATORS)
         if unknown:
             return f'rest_posture names unknown actuators {sorted(unknown)}'
@@ -75,6 +77,11 @@ class ControllerParams:
             if lim.shape != (len(ACTUATORS),) or not np.all(lim > 0):
                 return f'torque_limits must be {len(ACTUATORS)} values > 0'
         return None
+
+    @property
+    def servo(self):
+        """The :class:`~graspil_ros.control.servo.ServoGains` of these parameters."""
+        return ServoGains(self.kp, self.kd, self.kp_rest, self.kd_rest)
 
 
 @dataclass
@@ -133,11 +140,7 @@ class GraspController:
         self.C = np.asarray(kin.coupling, float)
         p = self.params
         grasp = np.array([ACTUATORS.index(a) for a in GRASP_ACTUATORS])
-        is_grasp_joint = np.abs(self.C[:, grasp]).sum(axis=1) > 0
-        is_grasp_joint |= np.array([j.startswith(GRASP_FINGERS) for j in JOINTS])
-        kp = np.where(is_grasp_joint, p.kp, p.kp_rest)
-        kd = np.where(is_grasp_joint, p.kd, p.kd_rest)
-        self.pd = PDController(kp, kd)
+        self.servo = HandServo.for_hand(kin, p.servo)   # equation (4), the hand's one servo
         self.pi = TensionPI(ki=p.ki, kp=p.force_gain, integral_limit=p.integral_limit)
         self.limits = (np.asarray(p.torque_limits, float) if p.torque_limits is not None
                        else np.asarray(kin.max_torque, float))
@@ -207,8 +210,8 @@ class GraspController:
         a_d = self._a_base + self._S @ value
         q = state.q if lead <= 0 else state.q + state.qd * lead
         # equation (4) over the 20 joints, q_d = C a_d and dq_d = C da_d; then C^T
-        tau_p = self._CT @ self.pd.torques(self._q_base + self._CS @ value, self._CS @ rate,
-                                           q, state.qd)
+        q_d = np.clip(self._q_base + self._CS @ value, self.servo.lower, self.servo.upper)
+        tau_p = self._CT @ self.servo.joint_torques(q_d, self._CS @ rate, q, state.qd)
         x = value.tolist()
         dt = min(max(float(dt), 0.0), self.params.max_dt)
         if self.mode == 'position':

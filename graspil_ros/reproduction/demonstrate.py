@@ -29,9 +29,9 @@ from graspil_ros.reproduction.runner import hand_state
 from graspil_ros.reproduction.skill import SkillTrajectory
 from graspil_ros.sim.world import ObjectParams, PALM_DOWN, SimulationDiverged, World
 
-#: The demonstrated sphere: the paper's 4.0 cm, 0.40 kg; fingertip friction 1.5 like the
-#: experiments' spheres (docs/control.md).
-DEMO_OBJECT = ObjectParams(radius=0.04, mass=0.40, friction=1.5)
+#: The demonstrated sphere: the paper's 4.0 cm, 0.40 kg; fingertip friction 1.0, the one
+#: value of every sphere (FRICTION in experiments/_common.py says why).
+DEMO_OBJECT = ObjectParams(radius=0.04, mass=0.40, friction=1.0)
 
 #: Opening (rad) of the grasp actuators before the fingers close.
 OPENING = np.array([-0.15, -0.1, -0.45, -0.45, -0.35])
@@ -141,8 +141,9 @@ class Operator:
         return SkillTrajectory(t, np.column_stack([a, pos, quat]), names)
 
 
-#: Gains of the demonstration's position control (stiffer than a glove-driven sim).
-DEMO_GAINS = ControllerParams(kp=3.0, kd=0.03)
+#: The demonstration's position control: the hand's one servo (control/servo.py), as in
+#: teleoperation and in every reproduction.
+DEMO_GAINS = ControllerParams()
 
 
 def demonstrate(operator, obj=None, world=None, rate=100.0, gains=None):

@@ -38,8 +38,9 @@ def find_bags(directory):
 class Demonstrations:
     """The same demonstrations as learning arrays for every mode, and where they came from."""
 
-    def __init__(self, source, detail, vectors, records=None):
+    def __init__(self, source, detail, vectors, records=None, count=0):
         self.source = source          # bags | simulated | synthetic
+        self.count = int(count)       # number of demonstrations
         self.detail = detail          # e.g. the bag paths, or the seed
         self._vectors = vectors       # mode -> list of (T, 1 + D) arrays (or a callable)
         self.records = records or []
@@ -54,7 +55,7 @@ class Demonstrations:
         return f'{self.source} demonstrations ({self.detail})'
 
 
-def demonstration_vectors(source='auto', bags_dir='bags', n=4, seed=0, progress=None,
+def demonstration_vectors(source='auto', bags_dir='bags/paper', n=4, seed=0, progress=None,
                           scale=1.0):
     """Return :class:`Demonstrations` from ``source`` (see the module docstring).
 
@@ -78,7 +79,7 @@ def demonstration_vectors(source='auto', bags_dir='bags', n=4, seed=0, progress=
                     say(f'warning: {dropped} of {len(arrays)} demonstrations end with '
                         'sigma < 0.5 N (the sphere was not held at their end)')
             return arrays
-        return Demonstrations('bags', f'{len(bags)} bags in {bags_dir}', load)
+        return Demonstrations('bags', f'{len(bags)} bags in {bags_dir}', load, count=len(bags))
     if source == 'synthetic':
         from graspil_ros.demos import synthetic
         rng = np.random.default_rng(seed)
@@ -87,13 +88,14 @@ def demonstration_vectors(source='auto', bags_dir='bags', n=4, seed=0, progress=
         def synth(mode):
             return [synthetic.learned_vector(np.arange(0.0, v.duration, 0.01), v, mode)
                     for v in variations]
-        return Demonstrations('synthetic', f'{n} analytic profiles, seed {seed}', synth)
+        return Demonstrations('synthetic', f'{n} analytic profiles, seed {seed}', synth,
+                              count=n)
     say(f'recording {n} scripted demonstrations in the simulator')
     records = demonstrate.demonstrations(n=n, seed=seed, progress=say, scale=scale)
     vectors = {m: [demonstrate.learned_vector(r, m) for r in records]
                for m in ('kinematic', 'tension', 'fingertip_forces')}
     return Demonstrations('simulated', f'{n} scripted demonstrations in the simulator, '
-                          f'seed {seed}', vectors, records)
+                          f'seed {seed}', vectors, records, count=n)
 
 
 def _load_bags(loading, bags, mode):

@@ -2,7 +2,8 @@
 
 :class:`SimSession` wraps a :class:`~graspil_ros.sim.world.World` with what a node needs
 around the physics: the two command modes (effort commands, or joint-position targets
-tracked by the PD position controller of the paper's equation (4)), validation and counting
+tracked by the hand's servo, the PD position control of the paper's equation (4) with the
+same gains as every reproduction: :mod:`graspil_ros.control.servo`), validation and counting
 of bad commands, a simulation clock that never runs backwards across resets, scheduling
 locked to the wall clock or as fast as possible, pause / single steps, and recovery from a
 blown-up simulation (reported, counted and reset, never silently continued).
@@ -13,6 +14,8 @@ import math
 
 import numpy as np
 
+from graspil_ros.control.actuation import saturate
+from graspil_ros.control.servo import HandServo, SERVO_GAINS, ServoGains
 from graspil_ros.hand.layout import ACTUATORS
 from graspil_ros.sim.world import SimulationDivergedError
 
@@ -25,8 +28,11 @@ class SessionParams:
     max_catch_up: int = 50         # steps per tick at most (realtime); beyond: overrun
     fast_batch: int = 20           # steps per tick when not realtime
     command_timeout: float = 0.5   # s (wall) an effort command stays valid
-    kp: tuple = (1.5, 2.0, 1.5, 1.5, 0.6, 1.5, 0.6, 1.5, 1.0)
-    kd: tuple = (0.015, 0.03, 0.02, 0.025, 0.01, 0.025, 0.01, 0.03, 0.02)
+    servo: ServoGains = SERVO_GAINS  # equation (4) in position mode: the hand's one servo
+    servo_max_speed: float = 10.0    # rad/s, the servo's set-point follows a target at most
+    #                                  this fast (a jump of the target, e.g. the first glove
+    #                                  posture after a reset, becomes a ramp; human finger
+    #                                  joints reach about 10 rad/s in fast movements)
 
 
 class SimSession:
@@ -35,8 +41,8 @@ class SimSession:
     def __init__(self, world, params=None, reset_kwargs=None):
         self.world = world
         self.p = params or SessionParams()
-        if len(self.p.kp) != 9 or len(self.p.kd) != 9:
-            raise ValueError('kp and kd need 9 gains each (ACTUATORS order)')
+        self.servo = HandServo.for_hand(world.kin, self.p.servo)
+        self._limits = np.asarray(world.kin.max_torque, float)
         self.reset_kwargs = dict(reset_kwargs or {})
         self.rejected = 0
         self.rejected_reason = ''
@@ -59,6 +65,7 @@ class SimSession:
         self.mode = 'position'
         self.targets = self.world.actuator_positions().tolist()
         self.target_velocities = [0.0] * 9
+        self._setpoint = np.asarray(self.targets, float)
         self.efforts = [0.0] * 9
         self._effort_wall = None
         self.rebase()
@@ -125,6 +132,8 @@ class SimSession:
             i = ACTUATORS.index(name)
             self.targets[i] = float(positions[k])
             self.target_velocities[i] = float(velocities[k]) if velocities else 0.0
+        if self.mode != 'position':          # from effort control: ramp from where it is
+            self._setpoint = self.world.actuator_positions()
         self.mode = 'position'
         return True, ''
 
@@ -152,11 +161,18 @@ class SimSession:
                 self.mode = 'position'      # stale efforts: hold where the hand is
                 self.targets = self.world.actuator_positions().tolist()
                 self.target_velocities = [0.0] * 9
+                self._setpoint = np.asarray(self.targets, float)
             else:
                 return self.efforts
-        q, qd = self.world.actuator_state_lists()
-        kp, kd, qt, vt = self.p.kp, self.p.kd, self.targets, self.target_velocities
-        return [kp[k] * (qt[k] - q[k]) + kd[k] * (vt[k] - qd[k]) for k in range(9)]
+        # the set-point ramps toward the target at servo_max_speed at most
+        step = self.p.servo_max_speed * self.world.dt
+        gap = np.asarray(self.targets, float) - self._setpoint
+        move = np.clip(gap, -step, step)
+        self._setpoint += move
+        rate = np.where(np.abs(gap) > step, move / self.world.dt, self.target_velocities)
+        u = self.servo.torques(self._setpoint, rate, self.world.joint_positions(),
+                               self.world.joint_velocities())
+        return saturate(u, self._limits)[0].tolist()     # the motors' torque limits
 
     # -- stepping ---------------------------------------------------------------------
     def steps_due(self, wall):

@@ -1,0 +1,116 @@
+"""The hand's one joint servo: PD position control, equation (4), with its gain set.
+
+The paper's hand has one position controller: equation (4) over the 20 joints with
+diagonal gains, whose joint torques are summed onto the 9 motors (section V-C, the sum of
+related torques is ``C^T`` with the coupling ``q = C a``). The same servo makes the
+simulated hand follow the operator during teleoperation (``hand_sim`` in position mode,
+the simulated demonstrations) and is the position part of every reproduction, with force
+control ON and OFF (:class:`graspil_ros.reproduction.controller.GraspController`). Its
+gains live here, once: :data:`SERVO_GAINS`.
+
+How the gains were chosen (``graspil experiment servo`` reprints the study): the
+reproduction controller runs in another process and sees the simulator's state exactly
+one control period (1 ms) late (lock-step, docs/control.md); the phalanges weigh a few
+grams, so the derivative gain is bounded by that delay: ``kd * dt / I`` must stay well
+below 1 for the joint inertias ``I`` of the hand. The study runs the in-process
+reproduction with the state 0, 1 and 2 periods late and keeps the stiffest gains of its
+grid that are stable (no saturated limit cycle, no divergence, settled) at 2 periods, one
+period of margin over the lock-step loop: kp 3.0 N m/rad, kd 0.012 N m s/rad (the rest
+fingers at half the stiffness). Measured (Dec 17): K_d 0.024 and K_p 6 are unstable at
+2 periods; the previous reproduction gains (1.5, 0.006) were stable but under-damped
+(0.26 rad overshoot of a 0.4 rad step in free motion, against 0.2 here). The choice looks
+only at stability of the servo, never at which Table II cells succeed.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from graspil_ros.control.pd import PDController
+from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS, GRASP_FINGERS, JOINTS
+
+
+@dataclass(frozen=True)
+class ServoGains:
+    """Diagonal gains of equation (4), per joint group (SI).
+
+    ``kp``/``kd`` act on the joints of thumb and index (those the grasp actuators move),
+    ``kp_rest``/``kd_rest`` on the joints of the three other fingers.
+    """
+
+    kp: float = 3.0          # N m/rad
+    kd: float = 0.012        # N m s/rad
+    kp_rest: float = 1.5     # N m/rad
+    kd_rest: float = 0.012   # N m s/rad
+
+    def check(self) -> None:
+        """Raise ValueError naming the gain to change if one is negative or not finite."""
+        for name in ('kp', 'kd', 'kp_rest', 'kd_rest'):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0):
+                raise ValueError(f'servo gain {name} must be finite and >= 0, got {value}')
+
+
+#: The hand's servo gains: teleoperation, simulated demonstrations and reproduction.
+SERVO_GAINS = ServoGains()
+
+
+def grasp_joint_mask(coupling: np.ndarray) -> np.ndarray:
+    """Boolean (20,) mask of the joints of thumb and index (moved by GRASP_ACTUATORS)."""
+    C = np.asarray(coupling, float)
+    grasp = [ACTUATORS.index(a) for a in GRASP_ACTUATORS]
+    mask = np.abs(C[:, grasp]).sum(axis=1) > 0
+    return mask | np.array([j.startswith(GRASP_FINGERS) for j in JOINTS])
+
+
+def joint_gains(coupling: np.ndarray, gains: ServoGains = SERVO_GAINS):
+    """Per-joint ``(kp (20,), kd (20,))`` of ``gains`` for the hand with ``coupling``."""
+    mask = grasp_joint_mask(coupling)
+    return (np.where(mask, gains.kp, gains.kp_rest), np.where(mask, gains.kd, gains.kd_rest))
+
+
+def joint_limits(kin) -> tuple:
+    """``(lower (20,), upper (20,))`` joint limits of a HandKinematics, rad."""
+    return (np.array([j.lower for j in kin.joints], float),
+            np.array([j.upper for j in kin.joints], float))
+
+
+class HandServo:
+    """Equation (4) over the 20 joints for actuator targets, summed onto the 9 motors.
+
+    ``torques(a_d, da_d, q, qd)``: ``C^T [K_p (q_d - q) + K_d (C da_d - qd)]`` with
+    ``q_d = C a_d`` inside the joint limits (a target beyond a joint's range would press
+    that joint into its stop against the coupling), ``a_d``/``da_d`` (9,) actuator targets
+    (rad, rad/s), ``q``/``qd`` (20,) joint positions and velocities; returns (9,) motor
+    torques, N m (not saturated: the caller applies the motor limits, equation (6)).
+    """
+
+    def __init__(self, coupling: np.ndarray, gains: ServoGains = SERVO_GAINS,
+                 limits: tuple | None = None):
+        gains.check()
+        self.gains = gains
+        self.C = np.asarray(coupling, float)
+        self.CT = np.ascontiguousarray(self.C.T)
+        self.pd = PDController(*joint_gains(self.C, gains))
+        n = self.C.shape[0]
+        self.lower, self.upper = ((np.full(n, -np.inf), np.full(n, np.inf)) if limits is None
+                                  else (np.asarray(limits[0], float),
+                                        np.asarray(limits[1], float)))
+
+    @classmethod
+    def for_hand(cls, kin, gains: ServoGains = SERVO_GAINS) -> 'HandServo':
+        """The servo of a HandKinematics: its coupling and joint limits."""
+        return cls(kin.coupling, gains, joint_limits(kin))
+
+    def joint_targets(self, a_d) -> np.ndarray:
+        """``q_d = C a_d`` (20,) inside the joint limits, rad."""
+        return np.clip(self.C @ np.asarray(a_d, float), self.lower, self.upper)
+
+    def joint_torques(self, q_d, qd_d, q, qd) -> np.ndarray:
+        """tau_p* of equation (4) over the joints (20,), N m."""
+        return self.pd.torques(q_d, qd_d, q, qd)
+
+    def torques(self, a_d, da_d, q, qd) -> np.ndarray:
+        """Motor torques (9,) of equation (4) for actuator targets; see the class doc."""
+        return self.CT @ self.joint_torques(self.joint_targets(a_d),
+                                            self.C @ np.asarray(da_d, float), q, qd)
