@@ -26,7 +26,8 @@ def bags(tmp_path_factory):
     synthetic.write_bag(bad / 'nan', synthetic.nominal(),
                         synthetic.BagOptions(nan_at=1.0))
     synthetic.write_bag(bad / 'objects_only', synthetic.nominal(), synthetic.BagOptions(
-        omit=('/hand_sim/joint_states', '/hand_sim/tension', '/hand_sim/contacts',
+        omit=('/hand_sim/joint_targets', '/hand_sim/joint_states', '/hand_sim/tension',
+              '/hand_sim/contacts',
               '/hand_sim/palm_pose')))
     (bad / 'not_a_bag').mkdir()
     (bad / 'not_a_bag' / 'notes.txt').write_text('hello')

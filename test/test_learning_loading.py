@@ -33,8 +33,9 @@ def test_a_clean_bag_loads_to_the_ground_truth(clean_bag):
     truth = synthetic.learned_vector(t, v, 'tension')
     assert np.allclose(demo.data, truth, atol=1e-9)
     assert demo.start_time == pytest.approx(100.0)
-    assert demo.message_counts['/hand_sim/joint_states'] > demo.message_counts[
+    assert demo.message_counts['/hand_sim/joint_targets'] == demo.message_counts[
         '/hand_sim/palm_pose']
+    assert '/hand_sim/joint_states' not in demo.message_counts   # the operator's angles
 
 
 @pytest.mark.parametrize('mode, width', [('kinematic', 12), ('fingertip_forces', 14)])
@@ -48,7 +49,8 @@ def test_every_mode_has_its_layout(clean_bag, mode, width):
 
 def test_topics_of_different_rates_are_resampled_onto_one_clock(tmp_path):
     v = synthetic.nominal()
-    rates = {'/hand_sim/joint_states': 333.0, '/hand_sim/tension': 77.0,
+    rates = {'/hand_sim/joint_targets': 333.0, '/hand_sim/joint_states': 200.0,
+             '/hand_sim/tension': 77.0,
              '/hand_sim/contacts': 50.0, '/hand_sim/palm_pose': 61.0,
              '/hand_sim/object_pose': 10.0}
     path = synthetic.write_bag(tmp_path / 'rates', v, synthetic.BagOptions(rates=rates))
@@ -76,14 +78,45 @@ def test_a_bag_missing_a_needed_topic_is_rejected_naming_it(tmp_path):
 
 
 def test_nan_is_found_even_in_messages_the_resampling_skips(tmp_path):
-    # joint states at 1 kHz onto a 20 Hz clock: the NaN message is not deserialised for
+    # joint targets at 1 kHz onto a 20 Hz clock: the NaN message is not deserialised for
     # interpolation, the screening of the raw bytes still finds it
     rates = dict(synthetic.BagOptions().rates)
-    rates['/hand_sim/joint_states'] = 1000.0
+    rates['/hand_sim/joint_targets'] = 1000.0
     path = synthetic.write_bag(tmp_path / 'nan', synthetic.nominal(),
                                synthetic.BagOptions(rates=rates, nan_at=1.0033))
     with pytest.raises(DemonstrationError, match='NaN.*1.003'):
         load_demonstration(path, 'tension', rate_hz=20.0)
+
+
+def test_a_bag_without_the_operators_targets_says_to_record_them(tmp_path):
+    path = synthetic.write_bag(tmp_path / 'old', synthetic.nominal(),
+                               synthetic.BagOptions(omit=('/hand_sim/joint_targets',)))
+    with pytest.raises(DemonstrationError, match='joint_targets.*record it again'):
+        load_demonstration(path, 'tension')
+
+
+def test_targets_on_another_clock_are_placed_on_the_simulators(tmp_path):
+    # the operator station stamps its targets with its own clock (here 1000 s off); the
+    # loader places them at the simulator time at which they were received
+    from rosbags.rosbag2 import Reader, Writer
+
+    from graspil_ros.bags.typestore import typestore
+    v = synthetic.nominal()
+    src = synthetic.write_bag(tmp_path / 'src', v)
+    store = typestore()
+    dst = tmp_path / 'shifted'
+    with Reader(src) as reader, Writer(dst, version=9) as writer:
+        conns = {c.id: writer.add_connection(c.topic, c.msgtype, typestore=store)
+                 for c in reader.connections}
+        for conn, ns, raw in reader.messages():
+            if conn.topic == '/hand_sim/joint_targets':
+                msg = store.deserialize_cdr(raw, conn.msgtype)
+                msg.header.stamp.sec += 1000
+                raw = store.serialize_cdr(msg, conn.msgtype)
+            writer.write(conns[conn.id], ns, raw)
+    a = load_demonstration(src, 'tension').data
+    b = load_demonstration(dst, 'tension').data
+    assert np.allclose(a, b)
 
 
 def test_bag_discovery_and_path_errors(tmp_path, clean_bag):
@@ -119,8 +152,9 @@ def test_damaged_and_empty_bags_are_rejected(tmp_path, clean_bag):
         load_demonstration(broken, 'tension')
     only_objects = synthetic.write_bag(
         tmp_path / 'objects', synthetic.nominal(),
-        synthetic.BagOptions(omit=('/hand_sim/joint_states', '/hand_sim/tension',
-                                   '/hand_sim/contacts', '/hand_sim/palm_pose')))
+        synthetic.BagOptions(omit=('/hand_sim/joint_targets', '/hand_sim/joint_states',
+                                   '/hand_sim/tension', '/hand_sim/contacts',
+                                   '/hand_sim/palm_pose')))
     with pytest.raises(DemonstrationError, match='no demonstration in this bag'):
         load_demonstration(only_objects, 'tension')
 

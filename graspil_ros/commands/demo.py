@@ -251,7 +251,7 @@ def _rate(message):
 
 
 def _first_run(data):
-    """The paper's run of an experiment's JSON (the first of its labelled runs)."""
+    """Return the paper's run of an experiment's JSON (the first of its labelled runs)."""
     runs = (data or {}).get('runs') or [{}]
     return runs[0]
 

@@ -10,22 +10,35 @@ CyberGrasp on pseudo-terminals -> ``cyberglove_driver``, ``fob_driver`` ->
 The operator is a **scripted model of a person, not a person** (every bag says
 ``synthetic: true`` and ``operator: scripted-operator-<seed>`` in its metadata). One
 process wears all three emulated devices, as one person wears glove, tracker and
-exoskeleton; per demonstration it draws, from a seeded generator:
+exoskeleton; per demonstration it draws, from a seeded generator, the variability of a
+person. Every parameter is a stated assumption or comes from the literature named; none
+was chosen for, or adjusted to, an experiment's outcome (docs/recording.md, "The synthetic
+operator"):
 
-* timing: reach, grasp, lift and hold durations (normal around 2.0 / 1.5 / 3.0 / 2.0 s);
-* amplitude: start position of the arm (+-3 cm), lift height (6-10 cm), how far the
-  fingers close before contact (0.9-1.1 of the planned closure), a few mm of aim error
-  (and 8-14 mm below the sphere's equator, where a person takes a sphere);
-* squeeze force: a target grip force (2.6-3.6 N) reached by feel: after contact the
-  operator keeps tightening, ``dc/dt = k max(0, F_target - F_felt)``, where ``F_felt`` is
-  what the emulated CyberGrasp applies to thumb and index (the haptic forces the
-  simulator rendered) delayed by a human reaction time (0.12-0.25 s), and does not lift
-  before the grip feels firm (85 % of the target, waiting at most 2.0 s);
-* tremor: physiological tremor, 8-12 Hz, 0.001-0.003 rad at the fingers and 0.5-1.5 mm
-  at the palm, plus sensor noise.
+* timing (assumption: a slow, deliberate teleoperated pinch and lift, about 8-9 s as the
+  paper's demonstrations are several seconds long): reach, grasp, lift and hold durations
+  normal around 2.0 / 1.5 / 3.0 / 2.0 s, sd 0.2-0.3 s;
+* amplitude (assumption): start position of the arm (+-3 cm), lift height (6-10 cm), how
+  far the fingers close before contact (0.9-1.1 of the planned closure), a few mm of aim
+  error (and 8-14 mm below the sphere's equator, where a person takes a sphere);
+* per-finger variation (assumption): a person does not close two fingers alike; the
+  index closes ``1 + b/2`` and the thumb ``1 - b/2`` times the common closure, with ``b``
+  normal, sd 0.1 (10 %), clipped to +-0.25, drawn per demonstration. Nothing makes the
+  two fingers' forces equal: what they press is what the simulator renders;
+* squeeze force: a target grip force (uniform 2.6-3.6 N; grip forces of a few newton
+  hold objects of a few hundred grams with a safety margin, Johansson & Westling, Exp
+  Brain Res 56, 1984) reached by feel: after contact the operator keeps tightening,
+  ``dc/dt = k max(0, F_target - F_felt)``, where ``F_felt`` is the mean of what the
+  emulated CyberGrasp applies to thumb and index (the haptic forces the simulator
+  rendered) delayed by a human reaction time (uniform 0.12-0.25 s, voluntary responses
+  to a touch cue), and does not lift before the grip feels firm (85 % of the target,
+  waiting at most 2.0 s);
+* tremor: physiological tremor, 8-12 Hz (Elble & Koller, Tremor, 1990), 0.5-1.5 mrad at
+  the finger joints and 0.1-0.3 mm at the palm (assumption: the order of physiological
+  tremor amplitudes), plus sensor noise (0.2 of the tremor amplitude).
 
 The sets: ``bags/paper/demo_01..04`` (four demonstrations, as in paper section VI) and
-``bags/set10/demo_01..10``. ``--max-mb`` (default 5) is checked at the end.
+``bags/set10/demo_01..10``. ``--max-mb`` (default 8) is checked at the end.
 """
 
 from dataclasses import asdict, dataclass
@@ -53,7 +66,7 @@ MAX_WAIT_S = 2.0      # longest the operator waits for a firm grip before liftin
 OBJECT_RADIUS = 0.04
 OBJECT_MASS = 0.24
 #: hand_sim parameters of the demonstrations: 30 Hz state topics keep the 14 bags under
-#: 5 MB; at most 5 physics steps per timer tick, so that on a loaded machine the
+#: 8 MB; at most 5 physics steps per timer tick, so that on a loaded machine the
 #: simulator runs slower than real time (the operator follows its clock) instead of
 #: stepping 50 ms at a time against a stale palm target, which shakes the sphere loose.
 #: The position control of the demonstrations is the hand's one servo (hand_sim's
@@ -75,6 +88,7 @@ class OperatorPlan:
     aim_offset: tuple
     lift_height: float
     closure: float           # how far the fingers close before contact (1 = nominal)
+    finger_bias: float       # index closes (1 + b/2), thumb (1 - b/2) times the closure
     squeeze_n: float         # target grip force the operator regulates by feel
     reaction_s: float
     tremor_rad: float
@@ -101,6 +115,7 @@ def sample_plan(rng, seed):
                     float(rng.uniform(-0.007, -0.003))),
         lift_height=float(rng.uniform(0.06, 0.10)),
         closure=float(rng.uniform(0.9, 1.1)),
+        finger_bias=normal(0.0, 0.1, -0.25, 0.25),
         squeeze_n=float(rng.uniform(2.6, 3.6)),
         reaction_s=float(rng.uniform(0.12, 0.25)),
         tremor_rad=float(rng.uniform(0.0005, 0.0015)),
@@ -183,6 +198,9 @@ class ScriptedOperator:
         self._felt_log = []
         self._rng = np.random.default_rng(0)
         self._phase = np.zeros(len(self.names))
+        self._finger = np.array([-0.5 if n.startswith('thumb') else
+                                 0.5 if n.startswith('index') else 0.0 for n in self.names])
+        self._scale = np.ones(len(self.names))
         self._clock = None            # (sim time, wall time, rate)
         self._wait, self._firm, self._felt_now = 0.0, False, 0.0
         self._now = 0.0
@@ -218,6 +236,7 @@ class ScriptedOperator:
             self._felt_log.clear()
             self._rng = np.random.default_rng(plan.seed)
             self._phase = self._rng.uniform(0, 2 * math.pi, len(self.names))
+            self._scale = 1.0 + plan.finger_bias * self._finger
             self._start = np.asarray(plan.start_position, float)
 
     # motion -------------------------------------------------------------------------------
@@ -276,7 +295,7 @@ class ScriptedOperator:
                 nominal = p.closure * (min_jerk(s) if phase == 'grasp' else 1.0)
                 self._closure = max(self._closure, nominal)
             self._closure = float(np.clip(self._closure, 0.0, 1.6))
-            q = self._open + self._closure * (self._closed - self._open)
+            q = self._open + self._closure * self._scale * (self._closed - self._open)
             tremor = p.tremor_rad * np.sin(2 * math.pi * p.tremor_hz * t + self._phase)
             return q + tremor + self._rng.normal(0.0, 0.2 * p.tremor_rad, q.shape)
 
@@ -358,8 +377,8 @@ def add_arguments(parser):
                         help='NAME:COUNT list of sets (default paper:4,set10:10)')
     parser.add_argument('--storage', default='mcap', choices=('mcap', 'sqlite3'))
     parser.add_argument('--compression', default='zstd', choices=('none', 'zstd'))
-    parser.add_argument('--max-mb', type=float, default=5.0,
-                        help='fail if all bags together exceed this (default 5)')
+    parser.add_argument('--max-mb', type=float, default=8.0,
+                        help='fail if all bags together exceed this (default 8)')
     parser.add_argument('--sim-param', action='append', default=[], metavar='K:=V',
                         help='extra hand_sim parameter (repeatable)')
     parser.add_argument('--logs', default='', help='keep node logs in this directory')

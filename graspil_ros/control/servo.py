@@ -99,7 +99,7 @@ class HandServo:
 
     @classmethod
     def for_hand(cls, kin, gains: ServoGains = SERVO_GAINS) -> 'HandServo':
-        """The servo of a HandKinematics: its coupling and joint limits."""
+        """Return the servo of a HandKinematics: its coupling and joint limits."""
         return cls(kin.coupling, gains, joint_limits(kin))
 
     def joint_targets(self, a_d) -> np.ndarray:

@@ -12,7 +12,8 @@ holding tension, a little sensor noise.
 * :func:`learned_vector` gives the ground-truth ``(T, 1 + D)`` array of a learning mode
   (the layout of :mod:`graspil_ros.demos.vector`), time from 0;
 * :func:`write_bag` writes a rosbag2 bag (metadata version 9, MCAP by default) with
-  ``/hand_sim/joint_states`` (JointState, all 20 JOINTS), ``/hand_sim/tension``
+  ``/hand_sim/joint_targets`` (JointState, the 9 ACTUATORS: the operator's angles, here
+  the profile's own), ``/hand_sim/joint_states`` (JointState, all 20 JOINTS), ``/hand_sim/tension``
   (GraspTension), ``/hand_sim/contacts`` (ContactState), ``/hand_sim/palm_pose``
   (PoseStamped), ``/hand_sim/object_pose`` (PoseStamped), each at its own rate, with
   header stamps in simulated time; options leave topics out or corrupt samples for tests.
@@ -27,10 +28,13 @@ from pathlib import Path
 import numpy as np
 
 from graspil_ros.demos.vector import dimensions
-from graspil_ros.hand.layout import JOINTS
+from graspil_ros.hand.layout import ACTUATORS, JOINTS, MASTER_JOINT
+
+_MASTERS = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
 
 #: Topic -> (message type, default rate in Hz).
 TOPICS = {
+    '/hand_sim/joint_targets': ('sensor_msgs/msg/JointState', 100.0),
     '/hand_sim/joint_states': ('sensor_msgs/msg/JointState', 200.0),
     '/hand_sim/tension': ('graspil_interfaces/msg/GraspTension', 100.0),
     '/hand_sim/contacts': ('graspil_interfaces/msg/ContactState', 100.0),
@@ -208,6 +212,13 @@ def write_bag(path, variation=None, options=None):
             return T['sensor_msgs/msg/JointState'](
                 header=h, name=list(JOINTS), position=pos,
                 velocity=np.zeros(len(JOINTS)), effort=np.zeros(len(JOINTS))), ns
+        if topic == '/hand_sim/joint_targets':
+            pos = p['joints'][i][_MASTERS].copy()
+            if opt.nan_at is not None and abs(t - opt.nan_at) < 0.5 / opt.rates[topic]:
+                pos[ACTUATORS.index('index_mcp')] = np.nan
+            return T['sensor_msgs/msg/JointState'](
+                header=h, name=list(ACTUATORS), position=pos,
+                velocity=np.zeros(len(ACTUATORS)), effort=np.zeros(len(ACTUATORS))), ns
         if topic == '/hand_sim/tension':
             e12 = vec3(0.0, 1.0, 0.0)
             s = float(p['sigma'][i])

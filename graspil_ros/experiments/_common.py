@@ -67,18 +67,45 @@ def controller_params(args, integral_limit=None):
                             integral_limit=integral_limit)
 
 
+def departures(args):
+    """Return the settings of ``args`` that differ from the paper's (a list of text)."""
+    d = ControllerParams()
+    out = []
+    if args.n_states != N_STATES:
+        out.append(f'{args.n_states} states (paper: {N_STATES})')
+    if getattr(args, 'n_demos', 4) != 4 and args.demos != 'bags':
+        out.append(f'{args.n_demos} demonstrations (paper: 4)')
+    if args.friction != FRICTION:
+        out.append(f'friction {args.friction:g} (chosen: {FRICTION:g})')
+    if args.force_gain != 1.0:
+        out.append(f'force gain {args.force_gain:g} (equation (5): 1)')
+    for name in ('kp', 'kd', 'ki'):
+        if getattr(args, name) != getattr(d, name):
+            out.append(f'{name} {getattr(args, name):g} (default {getattr(d, name):g})')
+    return out
+
+
 def runs(args):
-    """Return the labelled control laws to run: the paper's first, a clamped one if asked."""
-    out = [('paper', None)]
+    """Return the labelled control laws to run: the configuration asked for, then a clamped one.
+
+    The first run is labelled ``paper`` when every setting is the paper's (or the chosen
+    value where the paper gives none), else ``departure: ...`` naming what differs.
+    """
+    moved = departures(args)
+    base = 'paper' if not moved else 'departure: ' + ', '.join(moved)
+    out = [(base, None)]
     if args.integral_limit is not None:
-        out.append((f'anti-windup {args.integral_limit:g} N s', args.integral_limit))
+        out.append((f'{"departure" if not moved else base}: anti-windup '
+                    f'{args.integral_limit:g} N s', args.integral_limit))
     return out
 
 
 def params_block(args, demos, integral_limit=None):
     """Return the settings of one run, for the experiment's JSON ``"params"``."""
     g = controller_params(args, integral_limit)
-    return {'n_states': args.n_states, 'n_demos_used': demos.count, 'demonstrations':
+    return {'departures': departures(args) + ([] if integral_limit is None else [
+                f'integral clamp {integral_limit:g} N s (equation (5): none)']),
+            'n_states': args.n_states, 'n_demos_used': demos.count, 'demonstrations':
             demos.describe(), 'smoothing': args.smoothing, 'friction': args.friction,
             'hold_s': args.hold, 'kp': g.kp, 'kd': g.kd, 'kp_rest': g.kp_rest,
             'kd_rest': g.kd_rest, 'force_gain': g.force_gain, 'ki': g.ki,

@@ -1,7 +1,7 @@
 name: demo_01
 status: complete
 graspil_ros_version: 0.1.0
-started: '2026-12-13T05:49:13.844+00:00'
+started: '2026-12-17T03:53:43.413+00:00'
 storage: mcap
 compression: zstd
 host: vm
@@ -9,17 +9,19 @@ software:
   graspil_ros: 0.1.0
   rosbags: 0.11.9
   python: 3.11.7
-stopped: '2026-12-13T05:49:23.327+00:00'
-message_count: 2498
-duration: 9.271044
+stopped: '2026-12-17T03:53:59.345+00:00'
+message_count: 5138
+duration: 15.73863
 topics:
-  /cyberglove/joint_states: 926
-  /hand_sim/palm_pose: 262
-  /hand_sim/joint_states: 262
-  /hand_sim/contacts: 262
-  /hand_sim/tension: 262
-  /hand_sim/fingertip_forces: 262
-  /hand_sim/object_pose: 262
+  /cyberglove/joint_states: 1206
+  /hand_sim/joint_targets: 1207
+  /hand_sim/palm_target: 1159
+  /hand_sim/palm_pose: 261
+  /hand_sim/joint_states: 261
+  /hand_sim/contacts: 261
+  /hand_sim/tension: 261
+  /hand_sim/fingertip_forces: 261
+  /hand_sim/object_pose: 261
 metadata:
   operator: scripted-operator-2026000
   object_radius: 0.04
@@ -36,8 +38,9 @@ metadata:
   plan.aim_offset: '[-0.0019358808490617082, 0.0009167088161107914, -0.005806788930577723]'
   plan.lift_height: '0.09867848800649562'
   plan.closure: '1.0839700321074557'
-  plan.squeeze_n: '3.2358708041446516'
-  plan.reaction_s: '0.21785517262028126'
-  plan.tremor_rad: '0.0010151536963223518'
-  plan.tremor_hz: '11.30358103350228'
-  plan.palm_tremor_m: '0.00018967610908002063'
+  plan.finger_bias: '-0.006412793563418305'
+  plan.squeeze_n: '3.3527320970790866'
+  plan.reaction_s: '0.18696998052190572'
+  plan.tremor_rad: '0.00132589525837557'
+  plan.tremor_hz: '9.793522181600412'
+  plan.palm_tremor_m: '0.00016776249066275236'

@@ -3,10 +3,10 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data:
     graspil.compression: zstd
-    graspil.duration: '9.271044'
+    graspil.duration: '15.73863'
     graspil.graspil_ros_version: 0.1.0
     graspil.host: vm
-    graspil.message_count: '2498'
+    graspil.message_count: '5138'
     graspil.metadata.object_mass: '0.24'
     graspil.metadata.object_radius: '0.04'
     graspil.metadata.operator: scripted-operator-2026000
@@ -15,54 +15,57 @@ rosbag2_bagfile_information:
     graspil.metadata.plan.aim_offset: '[-0.0019358808490617082, 0.0009167088161107914,
       -0.005806788930577723]'
     graspil.metadata.plan.closure: '1.0839700321074557'
+    graspil.metadata.plan.finger_bias: '-0.006412793563418305'
     graspil.metadata.plan.grasp_s: '1.548114256707655'
     graspil.metadata.plan.hold_s: '2.3489429275271734'
     graspil.metadata.plan.lift_height: '0.09867848800649562'
     graspil.metadata.plan.lift_s: '2.43110209512028'
-    graspil.metadata.plan.palm_tremor_m: '0.00018967610908002063'
+    graspil.metadata.plan.palm_tremor_m: '0.00016776249066275236'
     graspil.metadata.plan.reach_s: '1.8017193812105252'
-    graspil.metadata.plan.reaction_s: '0.21785517262028126'
+    graspil.metadata.plan.reaction_s: '0.18696998052190572'
     graspil.metadata.plan.seed: '2026000'
-    graspil.metadata.plan.squeeze_n: '3.2358708041446516'
+    graspil.metadata.plan.squeeze_n: '3.3527320970790866'
     graspil.metadata.plan.start_position: '[-0.25870495994142095, 0.0174310947511959,
       0.31620575346708696]'
-    graspil.metadata.plan.tremor_hz: '11.30358103350228'
-    graspil.metadata.plan.tremor_rad: '0.0010151536963223518'
+    graspil.metadata.plan.tremor_hz: '9.793522181600412'
+    graspil.metadata.plan.tremor_rad: '0.00132589525837557'
     graspil.metadata.set: paper
     graspil.metadata.synthetic: 'true'
     graspil.name: demo_01
     graspil.software.graspil_ros: 0.1.0
     graspil.software.python: 3.11.7
     graspil.software.rosbags: 0.11.9
-    graspil.started: '2026-12-13T05:49:13.844+00:00'
+    graspil.started: '2026-12-17T03:53:43.413+00:00'
     graspil.status: complete
-    graspil.stopped: '2026-12-13T05:49:23.124+00:00'
+    graspil.stopped: '2026-12-17T03:53:59.174+00:00'
     graspil.storage: mcap
-    graspil.topics./cyberglove/joint_states: '926'
-    graspil.topics./hand_sim/contacts: '262'
-    graspil.topics./hand_sim/fingertip_forces: '262'
-    graspil.topics./hand_sim/joint_states: '262'
-    graspil.topics./hand_sim/object_pose: '262'
-    graspil.topics./hand_sim/palm_pose: '262'
-    graspil.topics./hand_sim/tension: '262'
+    graspil.topics./cyberglove/joint_states: '1206'
+    graspil.topics./hand_sim/contacts: '261'
+    graspil.topics./hand_sim/fingertip_forces: '261'
+    graspil.topics./hand_sim/joint_states: '261'
+    graspil.topics./hand_sim/joint_targets: '1207'
+    graspil.topics./hand_sim/object_pose: '261'
+    graspil.topics./hand_sim/palm_pose: '261'
+    graspil.topics./hand_sim/palm_target: '1159'
+    graspil.topics./hand_sim/tension: '261'
   duration:
-    nanoseconds: 9271043535
+    nanoseconds: 15738629833
   files:
   - duration:
-      nanoseconds: 9271043535
-    message_count: 2498
+      nanoseconds: 15738629833
+    message_count: 5138
     path: demo_01.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797140953847879405
-  message_count: 2498
+      nanoseconds_since_epoch: 1797479623429468176
+  message_count: 5138
   relative_file_paths:
   - demo_01.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797140953847879405
+    nanoseconds_since_epoch: 1797479623429468176
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 926
+  - message_count: 1206
     topic_metadata:
       name: /cyberglove/joint_states
       offered_qos_profiles:
@@ -85,7 +88,53 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 262
+  - message_count: 1207
+    topic_metadata:
+      name: /hand_sim/joint_targets
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 1159
+    topic_metadata:
+      name: /hand_sim/palm_target
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: geometry_msgs/msg/PoseStamped
+      type_description_hash: 
+        RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
+  - message_count: 261
     topic_metadata:
       name: /hand_sim/palm_pose
       offered_qos_profiles:
@@ -108,7 +157,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/PoseStamped
       type_description_hash: 
         RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
-  - message_count: 262
+  - message_count: 261
     topic_metadata:
       name: /hand_sim/joint_states
       offered_qos_profiles:
@@ -131,7 +180,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 262
+  - message_count: 261
     topic_metadata:
       name: /hand_sim/contacts
       offered_qos_profiles:
@@ -154,7 +203,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/ContactState
       type_description_hash: 
         RIHS01_b27c302b434091f02a1364e44ea0b4f21db74ff6f10bb8e9e3eb4eca9733c1f1
-  - message_count: 262
+  - message_count: 261
     topic_metadata:
       name: /hand_sim/tension
       offered_qos_profiles:
@@ -177,7 +226,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/GraspTension
       type_description_hash: 
         RIHS01_eec8d40a6b4bf6f771134241f1b757040706c0356777883c8e38ab66c8de1450
-  - message_count: 262
+  - message_count: 261
     topic_metadata:
       name: /hand_sim/fingertip_forces
       offered_qos_profiles:
@@ -200,7 +249,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/FingertipForceCommand
       type_description_hash: 
         RIHS01_2d657ca8f3a5e9024cf39206472d075f525b93300f06cf47dd7769afdd0a9681
-  - message_count: 262
+  - message_count: 261
     topic_metadata:
       name: /hand_sim/object_pose
       offered_qos_profiles:

@@ -3,66 +3,69 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data:
     graspil.compression: zstd
-    graspil.duration: '13.736772'
+    graspil.duration: '17.977347'
     graspil.graspil_ros_version: 0.1.0
     graspil.host: vm
-    graspil.message_count: '3077'
+    graspil.message_count: '5244'
     graspil.metadata.object_mass: '0.24'
     graspil.metadata.object_radius: '0.04'
-    graspil.metadata.operator: scripted-operator-2033920
+    graspil.metadata.operator: scripted-operator-2026001
     graspil.metadata.operator_model: 
       graspil_ros.commands.record_demos.ScriptedOperator
-    graspil.metadata.plan.aim_offset: '[0.001124182178469161, 0.0019060019781234165,
-      -0.006696207083017299]'
-    graspil.metadata.plan.closure: '1.080900346834306'
-    graspil.metadata.plan.grasp_s: '1.5699688433367127'
-    graspil.metadata.plan.hold_s: '1.8233304315608565'
-    graspil.metadata.plan.lift_height: '0.09454970902982411'
-    graspil.metadata.plan.lift_s: '3.0637565003814515'
-    graspil.metadata.plan.palm_tremor_m: '0.00012524641932912104'
-    graspil.metadata.plan.reach_s: '2.2983834514169814'
-    graspil.metadata.plan.reaction_s: '0.19244168410496865'
-    graspil.metadata.plan.seed: '2033920'
-    graspil.metadata.plan.squeeze_n: '3.284001984905541'
-    graspil.metadata.plan.start_position: '[-0.26466656930853005, 0.014469357749956509,
-      0.2970843040828995]'
-    graspil.metadata.plan.tremor_hz: '9.823899738988825'
-    graspil.metadata.plan.tremor_rad: '0.0007013757196669999'
+    graspil.metadata.plan.aim_offset: '[-0.0008089151932056519, -0.001827614400770676,
+      -0.004620536515975789]'
+    graspil.metadata.plan.closure: '0.95999830074903'
+    graspil.metadata.plan.finger_bias: '-0.11695295195123863'
+    graspil.metadata.plan.grasp_s: '1.2251147648646552'
+    graspil.metadata.plan.hold_s: '2.1641554013233844'
+    graspil.metadata.plan.lift_height: '0.07741252623802579'
+    graspil.metadata.plan.lift_s: '2.856816384110038'
+    graspil.metadata.plan.palm_tremor_m: '0.00028936395819592967'
+    graspil.metadata.plan.reach_s: '1.967379301714784'
+    graspil.metadata.plan.reaction_s: '0.22367010101778623'
+    graspil.metadata.plan.seed: '2026001'
+    graspil.metadata.plan.squeeze_n: '3.4746240571921794'
+    graspil.metadata.plan.start_position: '[-0.24020916277164428, -0.029229571057991604,
+      0.29790807606154884]'
+    graspil.metadata.plan.tremor_hz: '9.380402314669169'
+    graspil.metadata.plan.tremor_rad: '0.0011067096766849789'
     graspil.metadata.set: paper
     graspil.metadata.synthetic: 'true'
     graspil.name: demo_02
     graspil.software.graspil_ros: 0.1.0
     graspil.software.python: 3.11.7
     graspil.software.rosbags: 0.11.9
-    graspil.started: '2026-12-13T05:49:39.989+00:00'
+    graspil.started: '2026-12-17T03:54:04.543+00:00'
     graspil.status: complete
-    graspil.stopped: '2026-12-13T05:49:53.729+00:00'
+    graspil.stopped: '2026-12-17T03:54:22.524+00:00'
     graspil.storage: mcap
-    graspil.topics./cyberglove/joint_states: '1374'
-    graspil.topics./hand_sim/contacts: '284'
-    graspil.topics./hand_sim/fingertip_forces: '283'
-    graspil.topics./hand_sim/joint_states: '284'
-    graspil.topics./hand_sim/object_pose: '284'
-    graspil.topics./hand_sim/palm_pose: '284'
-    graspil.topics./hand_sim/tension: '284'
+    graspil.topics./cyberglove/joint_states: '1215'
+    graspil.topics./hand_sim/contacts: '269'
+    graspil.topics./hand_sim/fingertip_forces: '269'
+    graspil.topics./hand_sim/joint_states: '269'
+    graspil.topics./hand_sim/joint_targets: '1216'
+    graspil.topics./hand_sim/object_pose: '269'
+    graspil.topics./hand_sim/palm_pose: '269'
+    graspil.topics./hand_sim/palm_target: '1199'
+    graspil.topics./hand_sim/tension: '269'
   duration:
-    nanoseconds: 13736771852
+    nanoseconds: 17977347404
   files:
   - duration:
-      nanoseconds: 13736771852
-    message_count: 3077
+      nanoseconds: 17977347404
+    message_count: 5244
     path: demo_02.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797140979990130988
-  message_count: 3077
+      nanoseconds_since_epoch: 1797479644543049493
+  message_count: 5244
   relative_file_paths:
   - demo_02.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797140979990130988
+    nanoseconds_since_epoch: 1797479644543049493
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 1374
+  - message_count: 1215
     topic_metadata:
       name: /cyberglove/joint_states
       offered_qos_profiles:
@@ -85,7 +88,53 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 284
+  - message_count: 1216
+    topic_metadata:
+      name: /hand_sim/joint_targets
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 1199
+    topic_metadata:
+      name: /hand_sim/palm_target
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: geometry_msgs/msg/PoseStamped
+      type_description_hash: 
+        RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
+  - message_count: 269
     topic_metadata:
       name: /hand_sim/palm_pose
       offered_qos_profiles:
@@ -108,7 +157,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/PoseStamped
       type_description_hash: 
         RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
-  - message_count: 284
+  - message_count: 269
     topic_metadata:
       name: /hand_sim/joint_states
       offered_qos_profiles:
@@ -131,7 +180,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 284
+  - message_count: 269
     topic_metadata:
       name: /hand_sim/contacts
       offered_qos_profiles:
@@ -154,7 +203,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/ContactState
       type_description_hash: 
         RIHS01_b27c302b434091f02a1364e44ea0b4f21db74ff6f10bb8e9e3eb4eca9733c1f1
-  - message_count: 284
+  - message_count: 269
     topic_metadata:
       name: /hand_sim/tension
       offered_qos_profiles:
@@ -177,7 +226,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/GraspTension
       type_description_hash: 
         RIHS01_eec8d40a6b4bf6f771134241f1b757040706c0356777883c8e38ab66c8de1450
-  - message_count: 283
+  - message_count: 269
     topic_metadata:
       name: /hand_sim/fingertip_forces
       offered_qos_profiles:
@@ -200,7 +249,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/FingertipForceCommand
       type_description_hash: 
         RIHS01_2d657ca8f3a5e9024cf39206472d075f525b93300f06cf47dd7769afdd0a9681
-  - message_count: 284
+  - message_count: 269
     topic_metadata:
       name: /hand_sim/object_pose
       offered_qos_profiles:

@@ -1,7 +1,7 @@
 name: demo_03
 status: complete
 graspil_ros_version: 0.1.0
-started: '2026-12-13T05:49:57.061+00:00'
+started: '2026-12-17T03:54:25.000+00:00'
 storage: mcap
 compression: zstd
 host: vm
@@ -9,17 +9,19 @@ software:
   graspil_ros: 0.1.0
   rosbags: 0.11.9
   python: 3.11.7
-stopped: '2026-12-13T05:50:08.972+00:00'
-message_count: 2870
-duration: 11.73277
+stopped: '2026-12-17T03:54:41.926+00:00'
+message_count: 4649
+duration: 16.530678
 topics:
-  /cyberglove/joint_states: 1172
-  /hand_sim/palm_pose: 283
-  /hand_sim/joint_states: 283
-  /hand_sim/contacts: 283
-  /hand_sim/tension: 283
-  /hand_sim/fingertip_forces: 283
-  /hand_sim/object_pose: 283
+  /cyberglove/joint_states: 1045
+  /hand_sim/joint_targets: 1044
+  /hand_sim/palm_target: 988
+  /hand_sim/palm_pose: 262
+  /hand_sim/joint_states: 262
+  /hand_sim/contacts: 262
+  /hand_sim/tension: 262
+  /hand_sim/fingertip_forces: 262
+  /hand_sim/object_pose: 262
 metadata:
   operator: scripted-operator-2026002
   object_radius: 0.04
@@ -28,16 +30,17 @@ metadata:
   set: paper
   operator_model: graspil_ros.commands.record_demos.ScriptedOperator
   plan.seed: '2026002'
-  plan.reach_s: '2.208480749179563'
-  plan.grasp_s: '1.7275433569310137'
-  plan.lift_s: '2.734340053633351'
-  plan.hold_s: '2.171138756371184'
-  plan.start_position: '[-0.22597302405974667, -0.010839491765888255, 0.30783979480535134]'
-  plan.aim_offset: '[-0.0011170780364257796, -0.0014306817221292, -0.004196636441996578]'
-  plan.lift_height: '0.06911567915629431'
-  plan.closure: '0.9986220645969762'
-  plan.squeeze_n: '3.1800284530205563'
-  plan.reaction_s: '0.1445578274180796'
-  plan.tremor_rad: '0.0012312406583584448'
-  plan.tremor_hz: '10.19393225849852'
-  plan.palm_tremor_m: '0.00022430065192518753'
+  plan.reach_s: '1.778616711361126'
+  plan.grasp_s: '1.636911005096947'
+  plan.lift_s: '2.844296001051151'
+  plan.hold_s: '1.8856536722120143'
+  plan.start_position: '[-0.238240307791973, -0.011170780364257796, 0.290462121852472]'
+  plan.aim_offset: '[0.0012050453370051322, -0.001632648126555854, -0.005027558708060477]'
+  plan.lift_height: '0.08320113812082225'
+  plan.closure: '0.9377812729508918'
+  plan.finger_bias: '0.21834881427128316'
+  plan.squeeze_n: '3.1484830646246302'
+  plan.reaction_s: '0.20079542375137188'
+  plan.tremor_rad: '0.0008721443167968299'
+  plan.tremor_hz: '9.680773039682535'
+  plan.palm_tremor_m: '0.00019896593558341126'

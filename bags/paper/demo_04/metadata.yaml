@@ -3,66 +3,69 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data:
     graspil.compression: zstd
-    graspil.duration: '15.444501'
+    graspil.duration: '20.648382'
     graspil.graspil_ros_version: 0.1.0
     graspil.host: vm
-    graspil.message_count: '3368'
+    graspil.message_count: '5066'
     graspil.metadata.object_mass: '0.24'
     graspil.metadata.object_radius: '0.04'
     graspil.metadata.operator: scripted-operator-2026003
     graspil.metadata.operator_model: 
       graspil_ros.commands.record_demos.ScriptedOperator
-    graspil.metadata.plan.aim_offset: '[0.0017641863646530257, 0.00011630532686601356,
-      -0.00569382134475492]'
-    graspil.metadata.plan.closure: '0.9186891866989236'
-    graspil.metadata.plan.grasp_s: '1.8236826240520265'
-    graspil.metadata.plan.hold_s: '1.8340445112774193'
-    graspil.metadata.plan.lift_height: '0.07999820089644775'
-    graspil.metadata.plan.lift_s: '3.248131959466574'
-    graspil.metadata.plan.palm_tremor_m: '0.0002460129155638167'
-    graspil.metadata.plan.reach_s: '2.6'
-    graspil.metadata.plan.reaction_s: '0.24866570178598546'
+    graspil.metadata.plan.aim_offset: '[-0.00104073201713238, -2.6986553283616516e-07,
+      -0.006626216266021528]'
+    graspil.metadata.plan.closure: '1.0979472335169007'
+    graspil.metadata.plan.finger_bias: '-0.10029565517494775'
+    graspil.metadata.plan.grasp_s: '1.3672356090219353'
+    graspil.metadata.plan.hold_s: '1.889326962724123'
+    graspil.metadata.plan.lift_height: '0.09618816290213411'
+    graspil.metadata.plan.lift_s: '3.2983456883460667'
+    graspil.metadata.plan.palm_tremor_m: '0.00018331419246300597'
+    graspil.metadata.plan.reach_s: '2.206776632888812'
+    graspil.metadata.plan.reaction_s: '0.21490839511648085'
     graspil.metadata.plan.seed: '2026003'
-    graspil.metadata.plan.squeeze_n: '3.504704072553353'
-    graspil.metadata.plan.start_position: '[-0.24536934973022806, -0.005023761420452022,
-      0.28007209414427275]'
-    graspil.metadata.plan.tremor_hz: '9.432924874365526'
-    graspil.metadata.plan.tremor_rad: '0.000558735217515583'
+    graspil.metadata.plan.squeeze_n: '2.9582312185913815'
+    graspil.metadata.plan.start_position: '[-0.27989185878359085, 0.017641863646530254,
+      0.3007753688457734]'
+    graspil.metadata.plan.tremor_hz: '10.268199033457796'
+    graspil.metadata.plan.tremor_rad: '0.0008142381312178827'
     graspil.metadata.set: paper
     graspil.metadata.synthetic: 'true'
     graspil.name: demo_04
     graspil.software.graspil_ros: 0.1.0
     graspil.software.python: 3.11.7
     graspil.software.rosbags: 0.11.9
-    graspil.started: '2026-12-13T05:50:11.905+00:00'
+    graspil.started: '2026-12-17T03:54:46.428+00:00'
     graspil.status: complete
-    graspil.stopped: '2026-12-13T05:50:27.352+00:00'
+    graspil.stopped: '2026-12-17T03:55:07.097+00:00'
     graspil.storage: mcap
-    graspil.topics./cyberglove/joint_states: '1538'
-    graspil.topics./hand_sim/contacts: '305'
-    graspil.topics./hand_sim/fingertip_forces: '305'
-    graspil.topics./hand_sim/joint_states: '305'
-    graspil.topics./hand_sim/object_pose: '305'
-    graspil.topics./hand_sim/palm_pose: '305'
-    graspil.topics./hand_sim/tension: '305'
+    graspil.topics./cyberglove/joint_states: '1175'
+    graspil.topics./hand_sim/contacts: '281'
+    graspil.topics./hand_sim/fingertip_forces: '281'
+    graspil.topics./hand_sim/joint_states: '281'
+    graspil.topics./hand_sim/joint_targets: '1175'
+    graspil.topics./hand_sim/object_pose: '281'
+    graspil.topics./hand_sim/palm_pose: '281'
+    graspil.topics./hand_sim/palm_target: '1030'
+    graspil.topics./hand_sim/tension: '281'
   duration:
-    nanoseconds: 15444501101
+    nanoseconds: 20648381906
   files:
   - duration:
-      nanoseconds: 15444501101
-    message_count: 3368
+      nanoseconds: 20648381906
+    message_count: 5066
     path: demo_04.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797141011906253057
-  message_count: 3368
+      nanoseconds_since_epoch: 1797479686429806832
+  message_count: 5066
   relative_file_paths:
   - demo_04.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797141011906253057
+    nanoseconds_since_epoch: 1797479686429806832
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 1538
+  - message_count: 1175
     topic_metadata:
       name: /cyberglove/joint_states
       offered_qos_profiles:
@@ -85,7 +88,53 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 305
+  - message_count: 1175
+    topic_metadata:
+      name: /hand_sim/joint_targets
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 1030
+    topic_metadata:
+      name: /hand_sim/palm_target
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: geometry_msgs/msg/PoseStamped
+      type_description_hash: 
+        RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
+  - message_count: 281
     topic_metadata:
       name: /hand_sim/palm_pose
       offered_qos_profiles:
@@ -108,7 +157,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/PoseStamped
       type_description_hash: 
         RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
-  - message_count: 305
+  - message_count: 281
     topic_metadata:
       name: /hand_sim/joint_states
       offered_qos_profiles:
@@ -131,7 +180,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 305
+  - message_count: 281
     topic_metadata:
       name: /hand_sim/contacts
       offered_qos_profiles:
@@ -154,7 +203,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/ContactState
       type_description_hash: 
         RIHS01_b27c302b434091f02a1364e44ea0b4f21db74ff6f10bb8e9e3eb4eca9733c1f1
-  - message_count: 305
+  - message_count: 281
     topic_metadata:
       name: /hand_sim/tension
       offered_qos_profiles:
@@ -177,7 +226,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/GraspTension
       type_description_hash: 
         RIHS01_eec8d40a6b4bf6f771134241f1b757040706c0356777883c8e38ab66c8de1450
-  - message_count: 305
+  - message_count: 281
     topic_metadata:
       name: /hand_sim/fingertip_forces
       offered_qos_profiles:
@@ -200,7 +249,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/FingertipForceCommand
       type_description_hash: 
         RIHS01_2d657ca8f3a5e9024cf39206472d075f525b93300f06cf47dd7769afdd0a9681
-  - message_count: 305
+  - message_count: 281
     topic_metadata:
       name: /hand_sim/object_pose
       offered_qos_profiles:

@@ -3,66 +3,69 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data:
     graspil.compression: zstd
-    graspil.duration: '15.785912'
+    graspil.duration: '17.812905'
     graspil.graspil_ros_version: 0.1.0
     graspil.host: vm
-    graspil.message_count: '3198'
+    graspil.message_count: '4037'
     graspil.metadata.object_mass: '0.24'
     graspil.metadata.object_radius: '0.04'
     graspil.metadata.operator: scripted-operator-2026100
     graspil.metadata.operator_model: 
       graspil_ros.commands.record_demos.ScriptedOperator
-    graspil.metadata.plan.aim_offset: '[-0.0020383541239915814, 0.0026823724998699767,
-      -0.006905470285312896]'
-    graspil.metadata.plan.closure: '0.9563226986201192'
-    graspil.metadata.plan.grasp_s: '1.7586531233028913'
-    graspil.metadata.plan.hold_s: '2.0642769144715953'
-    graspil.metadata.plan.lift_height: '0.07190837825683447'
-    graspil.metadata.plan.lift_s: '2.8220064095283006'
-    graspil.metadata.plan.palm_tremor_m: '0.00022086314935472755'
-    graspil.metadata.plan.reach_s: '1.7717664812651717'
-    graspil.metadata.plan.reaction_s: '0.1833571985894265'
+    graspil.metadata.plan.aim_offset: '[-0.0012137432614748314, -0.0013103190413964252,
+      -0.0043126960731091814]'
+    graspil.metadata.plan.closure: '0.9185777097514894'
+    graspil.metadata.plan.finger_bias: '-0.01773834594028799'
+    graspil.metadata.plan.grasp_s: '1.2566212067821771'
+    graspil.metadata.plan.hold_s: '1.5648046378676121'
+    graspil.metadata.plan.lift_height: '0.07949452264290047'
+    graspil.metadata.plan.lift_s: '3.050895173970133'
+    graspil.metadata.plan.palm_tremor_m: '0.000278091821659936'
+    graspil.metadata.plan.reach_s: '2.0642769144715953'
+    graspil.metadata.plan.reaction_s: '0.1838928332043204'
     graspil.metadata.plan.seed: '2026100'
-    graspil.metadata.plan.squeeze_n: '3.2718259817227047'
-    graspil.metadata.plan.start_position: '[-0.22249213594215797, 0.023303725579000602,
-      0.30483741860800195]'
-    graspil.metadata.plan.tremor_hz: '8.051431550979721'
-    graspil.metadata.plan.tremor_rad: '0.0005928885487574472'
+    graspil.metadata.plan.squeeze_n: '3.204315746773638'
+    graspil.metadata.plan.start_position: '[-0.2703835412399158, 0.026823724998699762,
+      0.28094529714687105]'
+    graspil.metadata.plan.tremor_hz: '10.256095455462138'
+    graspil.metadata.plan.tremor_rad: '0.0011013821213404012'
     graspil.metadata.set: set10
     graspil.metadata.synthetic: 'true'
     graspil.name: demo_01
     graspil.software.graspil_ros: 0.1.0
     graspil.software.python: 3.11.7
     graspil.software.rosbags: 0.11.9
-    graspil.started: '2026-12-13T05:50:32.003+00:00'
+    graspil.started: '2026-12-17T03:55:12.036+00:00'
     graspil.status: complete
-    graspil.stopped: '2026-12-13T05:50:47.802+00:00'
+    graspil.stopped: '2026-12-17T03:55:29.856+00:00'
     graspil.storage: mcap
-    graspil.topics./cyberglove/joint_states: '1578'
-    graspil.topics./hand_sim/contacts: '270'
-    graspil.topics./hand_sim/fingertip_forces: '270'
-    graspil.topics./hand_sim/joint_states: '270'
-    graspil.topics./hand_sim/object_pose: '270'
-    graspil.topics./hand_sim/palm_pose: '270'
-    graspil.topics./hand_sim/tension: '270'
+    graspil.topics./cyberglove/joint_states: '878'
+    graspil.topics./hand_sim/contacts: '251'
+    graspil.topics./hand_sim/fingertip_forces: '252'
+    graspil.topics./hand_sim/joint_states: '251'
+    graspil.topics./hand_sim/joint_targets: '878'
+    graspil.topics./hand_sim/object_pose: '251'
+    graspil.topics./hand_sim/palm_pose: '251'
+    graspil.topics./hand_sim/palm_target: '774'
+    graspil.topics./hand_sim/tension: '251'
   duration:
-    nanoseconds: 15785911696
+    nanoseconds: 17812905464
   files:
   - duration:
-      nanoseconds: 15785911696
-    message_count: 3198
+      nanoseconds: 17812905464
+    message_count: 4037
     path: demo_01.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797141032005906898
-  message_count: 3198
+      nanoseconds_since_epoch: 1797479712036256811
+  message_count: 4037
   relative_file_paths:
   - demo_01.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797141032005906898
+    nanoseconds_since_epoch: 1797479712036256811
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 1578
+  - message_count: 878
     topic_metadata:
       name: /cyberglove/joint_states
       offered_qos_profiles:
@@ -85,7 +88,53 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 270
+  - message_count: 878
+    topic_metadata:
+      name: /hand_sim/joint_targets
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 774
+    topic_metadata:
+      name: /hand_sim/palm_target
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: geometry_msgs/msg/PoseStamped
+      type_description_hash: 
+        RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
+  - message_count: 251
     topic_metadata:
       name: /hand_sim/palm_pose
       offered_qos_profiles:
@@ -108,7 +157,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/PoseStamped
       type_description_hash: 
         RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
-  - message_count: 270
+  - message_count: 251
     topic_metadata:
       name: /hand_sim/joint_states
       offered_qos_profiles:
@@ -131,7 +180,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 270
+  - message_count: 251
     topic_metadata:
       name: /hand_sim/contacts
       offered_qos_profiles:
@@ -154,7 +203,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/ContactState
       type_description_hash: 
         RIHS01_b27c302b434091f02a1364e44ea0b4f21db74ff6f10bb8e9e3eb4eca9733c1f1
-  - message_count: 270
+  - message_count: 251
     topic_metadata:
       name: /hand_sim/tension
       offered_qos_profiles:
@@ -177,7 +226,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/GraspTension
       type_description_hash: 
         RIHS01_eec8d40a6b4bf6f771134241f1b757040706c0356777883c8e38ab66c8de1450
-  - message_count: 270
+  - message_count: 252
     topic_metadata:
       name: /hand_sim/fingertip_forces
       offered_qos_profiles:
@@ -200,7 +249,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/FingertipForceCommand
       type_description_hash: 
         RIHS01_2d657ca8f3a5e9024cf39206472d075f525b93300f06cf47dd7769afdd0a9681
-  - message_count: 270
+  - message_count: 251
     topic_metadata:
       name: /hand_sim/object_pose
       offered_qos_profiles:

@@ -3,66 +3,69 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data:
     graspil.compression: zstd
-    graspil.duration: '19.605683'
+    graspil.duration: '16.220757'
     graspil.graspil_ros_version: 0.1.0
     graspil.host: vm
-    graspil.message_count: '3569'
+    graspil.message_count: '4162'
     graspil.metadata.object_mass: '0.24'
     graspil.metadata.object_radius: '0.04'
     graspil.metadata.operator: scripted-operator-2026101
     graspil.metadata.operator_model: 
       graspil_ros.commands.record_demos.ScriptedOperator
-    graspil.metadata.plan.aim_offset: '[0.0009576436049456962, 0.00027636137940385526,
-      -0.0033309468014286374]'
-    graspil.metadata.plan.closure: '1.0198631984539162'
-    graspil.metadata.plan.grasp_s: '1.511467797478241'
-    graspil.metadata.plan.hold_s: '2.093290043257046'
-    graspil.metadata.plan.lift_height: '0.06933052824800555'
-    graspil.metadata.plan.lift_s: '3.139649738037139'
-    graspil.metadata.plan.palm_tremor_m: '0.00025320726829325657'
-    graspil.metadata.plan.reach_s: '1.8202302425014074'
-    graspil.metadata.plan.reaction_s: '0.1375189887107469'
+    graspil.metadata.plan.aim_offset: '[0.002503579797857044, -0.0016004207627991675,
+      -0.004602736030921676]'
+    graspil.metadata.plan.closure: '0.926952290324226'
+    graspil.metadata.plan.finger_bias: '0.20331725300388054'
+    graspil.metadata.plan.grasp_s: '1.5746320346056366'
+    graspil.metadata.plan.hold_s: '1.8339843168892553'
+    graspil.metadata.plan.lift_height: '0.09256972247486603'
+    graspil.metadata.plan.lift_s: '2.6298595464453407'
+    graspil.metadata.plan.palm_tremor_m: '0.0002714157379973294'
+    graspil.metadata.plan.reach_s: '2.1163747816976155'
+    graspil.metadata.plan.reaction_s: '0.21958472439061677'
     graspil.metadata.plan.seed: '2026101'
-    graspil.metadata.plan.squeeze_n: '3.414243061871651'
-    graspil.metadata.plan.start_position: '[-0.22347274783176796, 0.01726359757936701,
-      0.30556105008891865]'
-    graspil.metadata.plan.tremor_hz: '9.611333902118297'
-    graspil.metadata.plan.tremor_rad: '0.001115508274358867'
+    graspil.metadata.plan.squeeze_n: '3.002833475529574'
+    graspil.metadata.plan.start_position: '[-0.241658424866622, 0.00957643604945696,
+      0.3018424091960257]'
+    graspil.metadata.plan.tremor_hz: '10.427257524136813'
+    graspil.metadata.plan.tremor_rad: '0.0005677143606205406'
     graspil.metadata.set: set10
     graspil.metadata.synthetic: 'true'
     graspil.name: demo_02
     graspil.software.graspil_ros: 0.1.0
     graspil.software.python: 3.11.7
     graspil.software.rosbags: 0.11.9
-    graspil.started: '2026-12-13T05:50:53.576+00:00'
+    graspil.started: '2026-12-17T03:55:35.615+00:00'
     graspil.status: complete
-    graspil.stopped: '2026-12-13T05:51:13.203+00:00'
+    graspil.stopped: '2026-12-17T03:55:51.869+00:00'
     graspil.storage: mcap
-    graspil.topics./cyberglove/joint_states: '1925'
-    graspil.topics./hand_sim/contacts: '274'
-    graspil.topics./hand_sim/fingertip_forces: '274'
-    graspil.topics./hand_sim/joint_states: '274'
-    graspil.topics./hand_sim/object_pose: '274'
-    graspil.topics./hand_sim/palm_pose: '274'
-    graspil.topics./hand_sim/tension: '274'
+    graspil.topics./cyberglove/joint_states: '888'
+    graspil.topics./hand_sim/contacts: '262'
+    graspil.topics./hand_sim/fingertip_forces: '262'
+    graspil.topics./hand_sim/joint_states: '262'
+    graspil.topics./hand_sim/joint_targets: '888'
+    graspil.topics./hand_sim/object_pose: '262'
+    graspil.topics./hand_sim/palm_pose: '262'
+    graspil.topics./hand_sim/palm_target: '814'
+    graspil.topics./hand_sim/tension: '262'
   duration:
-    nanoseconds: 19605682937
+    nanoseconds: 16220757335
   files:
   - duration:
-      nanoseconds: 19605682937
-    message_count: 3569
+      nanoseconds: 16220757335
+    message_count: 4162
     path: demo_02.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797141053596405626
-  message_count: 3569
+      nanoseconds_since_epoch: 1797479735645326178
+  message_count: 4162
   relative_file_paths:
   - demo_02.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797141053596405626
+    nanoseconds_since_epoch: 1797479735645326178
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 1925
+  - message_count: 888
     topic_metadata:
       name: /cyberglove/joint_states
       offered_qos_profiles:
@@ -85,7 +88,53 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 274
+  - message_count: 888
+    topic_metadata:
+      name: /hand_sim/joint_targets
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 814
+    topic_metadata:
+      name: /hand_sim/palm_target
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: geometry_msgs/msg/PoseStamped
+      type_description_hash: 
+        RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
+  - message_count: 262
     topic_metadata:
       name: /hand_sim/palm_pose
       offered_qos_profiles:
@@ -108,7 +157,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/PoseStamped
       type_description_hash: 
         RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
-  - message_count: 274
+  - message_count: 262
     topic_metadata:
       name: /hand_sim/joint_states
       offered_qos_profiles:
@@ -131,7 +180,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 274
+  - message_count: 262
     topic_metadata:
       name: /hand_sim/contacts
       offered_qos_profiles:
@@ -154,7 +203,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/ContactState
       type_description_hash: 
         RIHS01_b27c302b434091f02a1364e44ea0b4f21db74ff6f10bb8e9e3eb4eca9733c1f1
-  - message_count: 274
+  - message_count: 262
     topic_metadata:
       name: /hand_sim/tension
       offered_qos_profiles:
@@ -177,7 +226,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/GraspTension
       type_description_hash: 
         RIHS01_eec8d40a6b4bf6f771134241f1b757040706c0356777883c8e38ab66c8de1450
-  - message_count: 274
+  - message_count: 262
     topic_metadata:
       name: /hand_sim/fingertip_forces
       offered_qos_profiles:
@@ -200,7 +249,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/FingertipForceCommand
       type_description_hash: 
         RIHS01_2d657ca8f3a5e9024cf39206472d075f525b93300f06cf47dd7769afdd0a9681
-  - message_count: 274
+  - message_count: 262
     topic_metadata:
       name: /hand_sim/object_pose
       offered_qos_profiles:

@@ -3,66 +3,69 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data:
     graspil.compression: zstd
-    graspil.duration: '15.825245'
+    graspil.duration: '13.508055'
     graspil.graspil_ros_version: 0.1.0
     graspil.host: vm
-    graspil.message_count: '2980'
+    graspil.message_count: '3904'
     graspil.metadata.object_mass: '0.24'
     graspil.metadata.object_radius: '0.04'
     graspil.metadata.operator: scripted-operator-2026102
     graspil.metadata.operator_model: 
       graspil_ros.commands.record_demos.ScriptedOperator
-    graspil.metadata.plan.aim_offset: '[0.0010115567304605404, -0.002229933591347679,
-      -0.0058800330232164294]'
-    graspil.metadata.plan.closure: '0.9167818777925382'
-    graspil.metadata.plan.grasp_s: '1.2906327568152645'
-    graspil.metadata.plan.hold_s: '1.992913938068932'
-    graspil.metadata.plan.lift_height: '0.061308735127876615'
-    graspil.metadata.plan.lift_s: '2.4128316555931733'
-    graspil.metadata.plan.palm_tremor_m: '0.0002762372358699047'
-    graspil.metadata.plan.reach_s: '1.7342220737700944'
-    graspil.metadata.plan.reaction_s: '0.15012076878099995'
+    graspil.metadata.plan.aim_offset: '[-0.002803689730818508, -0.002496543666223855,
+      -0.004780921520733974]'
+    graspil.metadata.plan.closure: '1.0032165175275465'
+    graspil.metadata.plan.finger_bias: '-0.06116751553220791'
+    graspil.metadata.plan.grasp_s: '1.6894433365645327'
+    graspil.metadata.plan.hold_s: '2.349113271661561'
+    graspil.metadata.plan.lift_height: '0.06926792885569229'
+    graspil.metadata.plan.lift_s: '2.8929857038712634'
+    graspil.metadata.plan.palm_tremor_m: '0.00012356992890487906'
+    graspil.metadata.plan.reach_s: '1.992913938068932'
+    graspil.metadata.plan.reaction_s: '0.16615793189651'
     graspil.metadata.plan.seed: '2026102'
-    graspil.metadata.plan.squeeze_n: '3.1547696198165065'
-    graspil.metadata.plan.start_position: '[-0.26071973827278877, 0.00934776335531335,
-      0.29352611370944043]'
-    graspil.metadata.plan.tremor_hz: '10.638278132291365'
-    graspil.metadata.plan.tremor_rad: '0.0010160825876377318'
+    graspil.metadata.plan.squeeze_n: '3.481186179349524'
+    graspil.metadata.plan.start_position: '[-0.2398844326953946, -0.02229933591347679,
+      0.2911996697678357]'
+    graspil.metadata.plan.tremor_hz: '9.254666966255233'
+    graspil.metadata.plan.tremor_rad: '0.0008186789664387452'
     graspil.metadata.set: set10
     graspil.metadata.synthetic: 'true'
     graspil.name: demo_03
     graspil.software.graspil_ros: 0.1.0
     graspil.software.python: 3.11.7
     graspil.software.rosbags: 0.11.9
-    graspil.started: '2026-12-13T05:51:18.385+00:00'
+    graspil.started: '2026-12-17T03:55:54.748+00:00'
     graspil.status: complete
-    graspil.stopped: '2026-12-13T05:51:34.216+00:00'
+    graspil.stopped: '2026-12-17T03:56:08.261+00:00'
     graspil.storage: mcap
-    graspil.topics./cyberglove/joint_states: '1516'
-    graspil.topics./hand_sim/contacts: '244'
-    graspil.topics./hand_sim/fingertip_forces: '244'
-    graspil.topics./hand_sim/joint_states: '244'
-    graspil.topics./hand_sim/object_pose: '244'
-    graspil.topics./hand_sim/palm_pose: '244'
-    graspil.topics./hand_sim/tension: '244'
+    graspil.topics./cyberglove/joint_states: '779'
+    graspil.topics./hand_sim/contacts: '281'
+    graspil.topics./hand_sim/fingertip_forces: '281'
+    graspil.topics./hand_sim/joint_states: '281'
+    graspil.topics./hand_sim/joint_targets: '779'
+    graspil.topics./hand_sim/object_pose: '281'
+    graspil.topics./hand_sim/palm_pose: '281'
+    graspil.topics./hand_sim/palm_target: '660'
+    graspil.topics./hand_sim/tension: '281'
   duration:
-    nanoseconds: 15825245292
+    nanoseconds: 13508055370
   files:
   - duration:
-      nanoseconds: 15825245292
-    message_count: 2980
+      nanoseconds: 13508055370
+    message_count: 3904
     path: demo_03.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797141078387556510
-  message_count: 2980
+      nanoseconds_since_epoch: 1797479754752192590
+  message_count: 3904
   relative_file_paths:
   - demo_03.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797141078387556510
+    nanoseconds_since_epoch: 1797479754752192590
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 1516
+  - message_count: 779
     topic_metadata:
       name: /cyberglove/joint_states
       offered_qos_profiles:
@@ -85,7 +88,53 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 244
+  - message_count: 779
+    topic_metadata:
+      name: /hand_sim/joint_targets
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 660
+    topic_metadata:
+      name: /hand_sim/palm_target
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: geometry_msgs/msg/PoseStamped
+      type_description_hash: 
+        RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
+  - message_count: 281
     topic_metadata:
       name: /hand_sim/palm_pose
       offered_qos_profiles:
@@ -108,7 +157,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/PoseStamped
       type_description_hash: 
         RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
-  - message_count: 244
+  - message_count: 281
     topic_metadata:
       name: /hand_sim/joint_states
       offered_qos_profiles:
@@ -131,7 +180,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 244
+  - message_count: 281
     topic_metadata:
       name: /hand_sim/contacts
       offered_qos_profiles:
@@ -154,7 +203,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/ContactState
       type_description_hash: 
         RIHS01_b27c302b434091f02a1364e44ea0b4f21db74ff6f10bb8e9e3eb4eca9733c1f1
-  - message_count: 244
+  - message_count: 281
     topic_metadata:
       name: /hand_sim/tension
       offered_qos_profiles:
@@ -177,7 +226,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/GraspTension
       type_description_hash: 
         RIHS01_eec8d40a6b4bf6f771134241f1b757040706c0356777883c8e38ab66c8de1450
-  - message_count: 244
+  - message_count: 281
     topic_metadata:
       name: /hand_sim/fingertip_forces
       offered_qos_profiles:
@@ -200,7 +249,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/FingertipForceCommand
       type_description_hash: 
         RIHS01_2d657ca8f3a5e9024cf39206472d075f525b93300f06cf47dd7769afdd0a9681
-  - message_count: 244
+  - message_count: 281
     topic_metadata:
       name: /hand_sim/object_pose
       offered_qos_profiles:

@@ -3,66 +3,69 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data:
     graspil.compression: zstd
-    graspil.duration: '15.298727'
+    graspil.duration: '16.514115'
     graspil.graspil_ros_version: 0.1.0
     graspil.host: vm
-    graspil.message_count: '3268'
+    graspil.message_count: '4438'
     graspil.metadata.object_mass: '0.24'
     graspil.metadata.object_radius: '0.04'
     graspil.metadata.operator: scripted-operator-2026103
     graspil.metadata.operator_model: 
       graspil_ros.commands.record_demos.ScriptedOperator
-    graspil.metadata.plan.aim_offset: '[0.0003497843816912846, 0.0027508806821737106,
-      -0.004204339313390046]'
-    graspil.metadata.plan.closure: '1.0778996714609057'
-    graspil.metadata.plan.grasp_s: '1.279431638981527'
-    graspil.metadata.plan.hold_s: '2.23646688610213'
-    graspil.metadata.plan.lift_height: '0.08980139546590607'
-    graspil.metadata.plan.lift_s: '3.2294392009964294'
-    graspil.metadata.plan.palm_tremor_m: '0.00016875710920037887'
-    graspil.metadata.plan.reach_s: '2.416075005509771'
-    graspil.metadata.plan.reaction_s: '0.20452158758168978'
+    graspil.metadata.plan.aim_offset: '[0.0023369901438271704, -0.0017052565434952868,
+      -0.004399335766717237]'
+    graspil.metadata.plan.closure: '1.0684455859447053'
+    graspil.metadata.plan.finger_bias: '-0.11014012900841277'
+    graspil.metadata.plan.grasp_s: '1.7237016318341958'
+    graspil.metadata.plan.hold_s: '1.829622573815789'
+    graspil.metadata.plan.lift_height: '0.08869578021305574'
+    graspil.metadata.plan.lift_s: '2.8624913164309773'
+    graspil.metadata.plan.palm_tremor_m: '0.00017060968675662808'
+    graspil.metadata.plan.reach_s: '2.115184059727887'
+    graspil.metadata.plan.reaction_s: '0.19857207875433874'
     graspil.metadata.plan.seed: '2026103'
-    graspil.metadata.plan.squeeze_n: '2.815790576084119'
-    graspil.metadata.plan.start_position: '[-0.24020899812056412, 0.019179274886232618,
-      0.29892019443451956]'
-    graspil.metadata.plan.tremor_hz: '11.368911718894104'
-    graspil.metadata.plan.tremor_rad: '0.0012173945053263937'
+    graspil.metadata.plan.squeeze_n: '3.2887947057130478'
+    graspil.metadata.plan.start_position: '[-0.2224911931782629, 0.011934910299149316,
+      0.30980139546590607]'
+    graspil.metadata.plan.tremor_hz: '8.406743028328654'
+    graspil.metadata.plan.tremor_rad: '0.0009093610338226654'
     graspil.metadata.set: set10
     graspil.metadata.synthetic: 'true'
     graspil.name: demo_04
     graspil.software.graspil_ros: 0.1.0
     graspil.software.python: 3.11.7
     graspil.software.rosbags: 0.11.9
-    graspil.started: '2026-12-13T05:51:38.217+00:00'
+    graspil.started: '2026-12-17T03:56:12.747+00:00'
     graspil.status: complete
-    graspil.stopped: '2026-12-13T05:51:53.555+00:00'
+    graspil.stopped: '2026-12-17T03:56:29.268+00:00'
     graspil.storage: mcap
-    graspil.topics./cyberglove/joint_states: '1510'
-    graspil.topics./hand_sim/contacts: '293'
-    graspil.topics./hand_sim/fingertip_forces: '293'
-    graspil.topics./hand_sim/joint_states: '293'
-    graspil.topics./hand_sim/object_pose: '293'
-    graspil.topics./hand_sim/palm_pose: '293'
-    graspil.topics./hand_sim/tension: '293'
+    graspil.topics./cyberglove/joint_states: '973'
+    graspil.topics./hand_sim/contacts: '275'
+    graspil.topics./hand_sim/fingertip_forces: '275'
+    graspil.topics./hand_sim/joint_states: '275'
+    graspil.topics./hand_sim/joint_targets: '972'
+    graspil.topics./hand_sim/object_pose: '275'
+    graspil.topics./hand_sim/palm_pose: '275'
+    graspil.topics./hand_sim/palm_target: '843'
+    graspil.topics./hand_sim/tension: '275'
   duration:
-    nanoseconds: 15298727392
+    nanoseconds: 16514115370
   files:
   - duration:
-      nanoseconds: 15298727392
-    message_count: 3268
+      nanoseconds: 16514115370
+    message_count: 4438
     path: demo_04.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797141098232391945
-  message_count: 3268
+      nanoseconds_since_epoch: 1797479772753514248
+  message_count: 4438
   relative_file_paths:
   - demo_04.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797141098232391945
+    nanoseconds_since_epoch: 1797479772753514248
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 1510
+  - message_count: 973
     topic_metadata:
       name: /cyberglove/joint_states
       offered_qos_profiles:
@@ -85,7 +88,53 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 293
+  - message_count: 972
+    topic_metadata:
+      name: /hand_sim/joint_targets
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 843
+    topic_metadata:
+      name: /hand_sim/palm_target
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: geometry_msgs/msg/PoseStamped
+      type_description_hash: 
+        RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
+  - message_count: 275
     topic_metadata:
       name: /hand_sim/palm_pose
       offered_qos_profiles:
@@ -108,7 +157,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/PoseStamped
       type_description_hash: 
         RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
-  - message_count: 293
+  - message_count: 275
     topic_metadata:
       name: /hand_sim/joint_states
       offered_qos_profiles:
@@ -131,7 +180,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 293
+  - message_count: 275
     topic_metadata:
       name: /hand_sim/contacts
       offered_qos_profiles:
@@ -154,7 +203,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/ContactState
       type_description_hash: 
         RIHS01_b27c302b434091f02a1364e44ea0b4f21db74ff6f10bb8e9e3eb4eca9733c1f1
-  - message_count: 293
+  - message_count: 275
     topic_metadata:
       name: /hand_sim/tension
       offered_qos_profiles:
@@ -177,7 +226,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/GraspTension
       type_description_hash: 
         RIHS01_eec8d40a6b4bf6f771134241f1b757040706c0356777883c8e38ab66c8de1450
-  - message_count: 293
+  - message_count: 275
     topic_metadata:
       name: /hand_sim/fingertip_forces
       offered_qos_profiles:
@@ -200,7 +249,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/FingertipForceCommand
       type_description_hash: 
         RIHS01_2d657ca8f3a5e9024cf39206472d075f525b93300f06cf47dd7769afdd0a9681
-  - message_count: 293
+  - message_count: 275
     topic_metadata:
       name: /hand_sim/object_pose
       offered_qos_profiles:

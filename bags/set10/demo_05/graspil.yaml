@@ -1,7 +1,7 @@
 name: demo_05
 status: complete
 graspil_ros_version: 0.1.0
-started: '2026-12-13T05:51:57.632+00:00'
+started: '2026-12-17T03:56:32.776+00:00'
 storage: mcap
 compression: zstd
 host: vm
@@ -9,17 +9,19 @@ software:
   graspil_ros: 0.1.0
   rosbags: 0.11.9
   python: 3.11.7
-stopped: '2026-12-13T05:52:11.030+00:00'
-message_count: 3017
-duration: 13.133192
+stopped: '2026-12-17T03:56:49.731+00:00'
+message_count: 3874
+duration: 16.635787
 topics:
-  /cyberglove/joint_states: 1311
-  /hand_sim/palm_pose: 284
-  /hand_sim/joint_states: 284
-  /hand_sim/contacts: 284
-  /hand_sim/tension: 285
-  /hand_sim/fingertip_forces: 285
-  /hand_sim/object_pose: 284
+  /cyberglove/joint_states: 771
+  /hand_sim/joint_targets: 771
+  /hand_sim/palm_target: 732
+  /hand_sim/palm_pose: 267
+  /hand_sim/joint_states: 267
+  /hand_sim/contacts: 266
+  /hand_sim/tension: 266
+  /hand_sim/fingertip_forces: 267
+  /hand_sim/object_pose: 267
 metadata:
   operator: scripted-operator-2026104
   object_radius: 0.04
@@ -28,16 +30,17 @@ metadata:
   set: set10
   operator_model: graspil_ros.commands.record_demos.ScriptedOperator
   plan.seed: '2026104'
-  plan.reach_s: '2.2046258765218667'
-  plan.grasp_s: '1.2070142623936246'
-  plan.lift_s: '2.8642907243416733'
-  plan.hold_s: '2.5266459894604445'
-  plan.start_position: '[-0.25881709397301156, 0.027809084887228726, 0.28866094006451193]'
-  plan.aim_offset: '[-0.0023181720384709463, -0.0007939234515779536, -0.006596076831576072]'
-  plan.lift_height: '0.07068795727345085'
-  plan.closure: '1.082891224420585'
-  plan.squeeze_n: '2.9187820814455794'
-  plan.reaction_s: '0.19616563689108735'
-  plan.tremor_rad: '0.0007387447795549516'
-  plan.tremor_hz: '10.671919697594019'
-  plan.palm_tremor_m: '0.00012553127753297651'
+  plan.reach_s: '2.4477461392870534'
+  plan.grasp_s: '1.30168756250744'
+  plan.lift_s: '2.4'
+  plan.hold_s: '2.379095234275388'
+  plan.start_position: '[-0.2739411524736411, -0.013968064089823713, 0.31657824488411695]'
+  plan.aim_offset: '[-0.001087307511326523, 0.0005153370872809549, -0.006045020881780194]'
+  plan.lift_height: '0.08671919697594019'
+  plan.closure: '0.9255312775329765'
+  plan.finger_bias: '0.01914368329353934'
+  plan.squeeze_n: '3.022946044771593'
+  plan.reaction_s: '0.14387585032188607'
+  plan.tremor_rad: '0.001258249565648491'
+  plan.tremor_hz: '10.217130156108931'
+  plan.palm_tremor_m: '0.00018762900206619382'

@@ -3,66 +3,69 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data:
     graspil.compression: zstd
-    graspil.duration: '13.133192'
+    graspil.duration: '16.635787'
     graspil.graspil_ros_version: 0.1.0
     graspil.host: vm
-    graspil.message_count: '3017'
+    graspil.message_count: '3874'
     graspil.metadata.object_mass: '0.24'
     graspil.metadata.object_radius: '0.04'
     graspil.metadata.operator: scripted-operator-2026104
     graspil.metadata.operator_model: 
       graspil_ros.commands.record_demos.ScriptedOperator
-    graspil.metadata.plan.aim_offset: '[-0.0023181720384709463, -0.0007939234515779536,
-      -0.006596076831576072]'
-    graspil.metadata.plan.closure: '1.082891224420585'
-    graspil.metadata.plan.grasp_s: '1.2070142623936246'
-    graspil.metadata.plan.hold_s: '2.5266459894604445'
-    graspil.metadata.plan.lift_height: '0.07068795727345085'
-    graspil.metadata.plan.lift_s: '2.8642907243416733'
-    graspil.metadata.plan.palm_tremor_m: '0.00012553127753297651'
-    graspil.metadata.plan.reach_s: '2.2046258765218667'
-    graspil.metadata.plan.reaction_s: '0.19616563689108735'
+    graspil.metadata.plan.aim_offset: '[-0.001087307511326523, 0.0005153370872809549,
+      -0.006045020881780194]'
+    graspil.metadata.plan.closure: '0.9255312775329765'
+    graspil.metadata.plan.finger_bias: '0.01914368329353934'
+    graspil.metadata.plan.grasp_s: '1.30168756250744'
+    graspil.metadata.plan.hold_s: '2.379095234275388'
+    graspil.metadata.plan.lift_height: '0.08671919697594019'
+    graspil.metadata.plan.lift_s: '2.4'
+    graspil.metadata.plan.palm_tremor_m: '0.00018762900206619382'
+    graspil.metadata.plan.reach_s: '2.4477461392870534'
+    graspil.metadata.plan.reaction_s: '0.14387585032188607'
     graspil.metadata.plan.seed: '2026104'
-    graspil.metadata.plan.squeeze_n: '2.9187820814455794'
-    graspil.metadata.plan.start_position: '[-0.25881709397301156, 0.027809084887228726,
-      0.28866094006451193]'
-    graspil.metadata.plan.tremor_hz: '10.671919697594019'
-    graspil.metadata.plan.tremor_rad: '0.0007387447795549516'
+    graspil.metadata.plan.squeeze_n: '3.022946044771593'
+    graspil.metadata.plan.start_position: '[-0.2739411524736411, -0.013968064089823713,
+      0.31657824488411695]'
+    graspil.metadata.plan.tremor_hz: '10.217130156108931'
+    graspil.metadata.plan.tremor_rad: '0.001258249565648491'
     graspil.metadata.set: set10
     graspil.metadata.synthetic: 'true'
     graspil.name: demo_05
     graspil.software.graspil_ros: 0.1.0
     graspil.software.python: 3.11.7
     graspil.software.rosbags: 0.11.9
-    graspil.started: '2026-12-13T05:51:57.632+00:00'
+    graspil.started: '2026-12-17T03:56:32.776+00:00'
     graspil.status: complete
-    graspil.stopped: '2026-12-13T05:52:10.768+00:00'
+    graspil.stopped: '2026-12-17T03:56:49.427+00:00'
     graspil.storage: mcap
-    graspil.topics./cyberglove/joint_states: '1311'
-    graspil.topics./hand_sim/contacts: '284'
-    graspil.topics./hand_sim/fingertip_forces: '285'
-    graspil.topics./hand_sim/joint_states: '284'
-    graspil.topics./hand_sim/object_pose: '284'
-    graspil.topics./hand_sim/palm_pose: '284'
-    graspil.topics./hand_sim/tension: '285'
+    graspil.topics./cyberglove/joint_states: '771'
+    graspil.topics./hand_sim/contacts: '266'
+    graspil.topics./hand_sim/fingertip_forces: '267'
+    graspil.topics./hand_sim/joint_states: '267'
+    graspil.topics./hand_sim/joint_targets: '771'
+    graspil.topics./hand_sim/object_pose: '267'
+    graspil.topics./hand_sim/palm_pose: '267'
+    graspil.topics./hand_sim/palm_target: '732'
+    graspil.topics./hand_sim/tension: '266'
   duration:
-    nanoseconds: 13133192088
+    nanoseconds: 16635787421
   files:
   - duration:
-      nanoseconds: 13133192088
-    message_count: 3017
+      nanoseconds: 16635787421
+    message_count: 3874
     path: demo_05.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797141117631659729
-  message_count: 3017
+      nanoseconds_since_epoch: 1797479792786611374
+  message_count: 3874
   relative_file_paths:
   - demo_05.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797141117631659729
+    nanoseconds_since_epoch: 1797479792786611374
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 1311
+  - message_count: 771
     topic_metadata:
       name: /cyberglove/joint_states
       offered_qos_profiles:
@@ -85,7 +88,53 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 284
+  - message_count: 771
+    topic_metadata:
+      name: /hand_sim/joint_targets
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 732
+    topic_metadata:
+      name: /hand_sim/palm_target
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: geometry_msgs/msg/PoseStamped
+      type_description_hash: 
+        RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
+  - message_count: 267
     topic_metadata:
       name: /hand_sim/palm_pose
       offered_qos_profiles:
@@ -108,7 +157,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/PoseStamped
       type_description_hash: 
         RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
-  - message_count: 284
+  - message_count: 267
     topic_metadata:
       name: /hand_sim/joint_states
       offered_qos_profiles:
@@ -131,7 +180,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 284
+  - message_count: 266
     topic_metadata:
       name: /hand_sim/contacts
       offered_qos_profiles:
@@ -154,7 +203,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/ContactState
       type_description_hash: 
         RIHS01_b27c302b434091f02a1364e44ea0b4f21db74ff6f10bb8e9e3eb4eca9733c1f1
-  - message_count: 285
+  - message_count: 266
     topic_metadata:
       name: /hand_sim/tension
       offered_qos_profiles:
@@ -177,7 +226,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/GraspTension
       type_description_hash: 
         RIHS01_eec8d40a6b4bf6f771134241f1b757040706c0356777883c8e38ab66c8de1450
-  - message_count: 285
+  - message_count: 267
     topic_metadata:
       name: /hand_sim/fingertip_forces
       offered_qos_profiles:
@@ -200,7 +249,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/FingertipForceCommand
       type_description_hash: 
         RIHS01_2d657ca8f3a5e9024cf39206472d075f525b93300f06cf47dd7769afdd0a9681
-  - message_count: 284
+  - message_count: 267
     topic_metadata:
       name: /hand_sim/object_pose
       offered_qos_profiles:

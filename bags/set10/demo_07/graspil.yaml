@@ -1,7 +1,7 @@
 name: demo_07
 status: complete
 graspil_ros_version: 0.1.0
-started: '2026-12-13T05:52:43.963+00:00'
+started: '2026-12-17T03:57:13.293+00:00'
 storage: mcap
 compression: zstd
 host: vm
@@ -9,17 +9,19 @@ software:
   graspil_ros: 0.1.0
   rosbags: 0.11.9
   python: 3.11.7
-stopped: '2026-12-13T05:52:55.641+00:00'
-message_count: 2855
-duration: 11.519365
+stopped: '2026-12-17T03:57:33.003+00:00'
+message_count: 5258
+duration: 19.480525
 topics:
-  /cyberglove/joint_states: 1154
-  /hand_sim/palm_pose: 283
-  /hand_sim/joint_states: 283
-  /hand_sim/contacts: 284
-  /hand_sim/tension: 284
-  /hand_sim/fingertip_forces: 284
-  /hand_sim/object_pose: 283
+  /cyberglove/joint_states: 1224
+  /hand_sim/joint_targets: 1226
+  /hand_sim/palm_target: 1170
+  /hand_sim/palm_pose: 273
+  /hand_sim/joint_states: 273
+  /hand_sim/contacts: 273
+  /hand_sim/tension: 273
+  /hand_sim/fingertip_forces: 273
+  /hand_sim/object_pose: 273
 metadata:
   operator: scripted-operator-2026106
   object_radius: 0.04
@@ -28,16 +30,17 @@ metadata:
   set: set10
   operator_model: graspil_ros.commands.record_demos.ScriptedOperator
   plan.seed: '2026106'
-  plan.reach_s: '2.1971846422622803'
-  plan.grasp_s: '1.6486255249563038'
-  plan.lift_s: '2.7360830943705645'
-  plan.hold_s: '2.348837157246145'
-  plan.start_position: '[-0.26993058069206527, 0.018685972350194008, 0.291853888713928]'
-  plan.aim_offset: '[0.0013070061436973885, 0.0013127592301651605, -0.00359779496097458]'
-  plan.lift_height: '0.09918503395405975'
-  plan.closure: '0.9550961705726004'
-  plan.squeeze_n: '3.228308458674391'
-  plan.reaction_s: '0.21610390343281444'
-  plan.tremor_rad: '0.0005796293375756068'
-  plan.tremor_hz: '10.651845351075396'
-  plan.palm_tremor_m: '0.00016430310306164958'
+  plan.reach_s: '2.325658343103513'
+  plan.grasp_s: '1.3278124074637356'
+  plan.lift_s: '2.4662521998804263'
+  plan.hold_s: '2.356281744955535'
+  plan.start_position: '[-0.26347114882821987, 0.007698507520463464, 0.3095704318254814]'
+  plan.aim_offset: '[-0.0025222239745463595, 0.0009777680266130932, -0.005713937938767008]'
+  plan.lift_height: '0.06645876170643804'
+  plan.closure: '1.0098943115669519'
+  plan.finger_bias: '0.11099371147068496'
+  plan.squeeze_n: '3.1770798329599064'
+  plan.reaction_s: '0.2034492867524364'
+  plan.tremor_rad: '0.0009986688613485017'
+  plan.tremor_hz: '11.620602829756544'
+  plan.palm_tremor_m: '0.0001355828396782009'

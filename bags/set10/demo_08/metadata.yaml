@@ -3,66 +3,69 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data:
     graspil.compression: zstd
-    graspil.duration: '11.300163'
+    graspil.duration: '17.09834'
     graspil.graspil_ros_version: 0.1.0
     graspil.host: vm
-    graspil.message_count: '2853'
+    graspil.message_count: '4427'
     graspil.metadata.object_mass: '0.24'
     graspil.metadata.object_radius: '0.04'
     graspil.metadata.operator: scripted-operator-2026107
     graspil.metadata.operator_model: 
       graspil_ros.commands.record_demos.ScriptedOperator
-    graspil.metadata.plan.aim_offset: '[-0.0019325148096539736, -0.0012672501059434473,
-      -0.00557511343527966]'
-    graspil.metadata.plan.closure: '1.030419623373191'
-    graspil.metadata.plan.grasp_s: '1.650617717848232'
-    graspil.metadata.plan.hold_s: '2.1888555639196636'
-    graspil.metadata.plan.lift_height: '0.09097528080314644'
-    graspil.metadata.plan.lift_s: '3.332981134412055'
-    graspil.metadata.plan.palm_tremor_m: '0.00011567458098443724'
-    graspil.metadata.plan.reach_s: '1.818122827378525'
-    graspil.metadata.plan.reaction_s: '0.2167774457772091'
+    graspil.metadata.plan.aim_offset: '[0.001621448793434713, -0.002529762570466883,
+      -0.00615144340469691]'
+    graspil.metadata.plan.closure: '1.0758864119743423'
+    graspil.metadata.plan.finger_bias: '0.013874089268518713'
+    graspil.metadata.plan.grasp_s: '1.7267361525284497'
+    graspil.metadata.plan.hold_s: '2.0287191110777845'
+    graspil.metadata.plan.lift_height: '0.09581540108530484'
+    graspil.metadata.plan.lift_s: '3.1671907533688106'
+    graspil.metadata.plan.palm_tremor_m: '0.00015413618028918205'
+    graspil.metadata.plan.reach_s: '1.9082135941263427'
+    graspil.metadata.plan.reaction_s: '0.17411702030359702'
     graspil.metadata.plan.seed: '2026107'
-    graspil.metadata.plan.squeeze_n: '2.806422680062812'
-    graspil.metadata.plan.start_position: '[-0.24148494457579858, -7.98683190898937e-05,
-      0.31620602829756544]'
-    graspil.metadata.plan.tremor_hz: '11.080965862289808'
-    graspil.metadata.plan.tremor_rad: '0.0012715370379067443'
+    graspil.metadata.plan.squeeze_n: '2.862683258447681'
+    graspil.metadata.plan.start_position: '[-0.2676146391962313, 0.014666513435634965,
+      0.31086148151626974]'
+    graspil.metadata.plan.tremor_hz: '9.127040946947007'
+    graspil.metadata.plan.tremor_rad: '0.0005209448441624061'
     graspil.metadata.set: set10
     graspil.metadata.synthetic: 'true'
     graspil.name: demo_08
     graspil.software.graspil_ros: 0.1.0
     graspil.software.python: 3.11.7
     graspil.software.rosbags: 0.11.9
-    graspil.started: '2026-12-13T05:52:58.633+00:00'
+    graspil.started: '2026-12-17T03:57:37.436+00:00'
     graspil.status: complete
-    graspil.stopped: '2026-12-13T05:53:09.937+00:00'
+    graspil.stopped: '2026-12-17T03:57:54.556+00:00'
     graspil.storage: mcap
-    graspil.topics./cyberglove/joint_states: '1129'
-    graspil.topics./hand_sim/contacts: '287'
-    graspil.topics./hand_sim/fingertip_forces: '287'
-    graspil.topics./hand_sim/joint_states: '288'
-    graspil.topics./hand_sim/object_pose: '287'
-    graspil.topics./hand_sim/palm_pose: '288'
-    graspil.topics./hand_sim/tension: '287'
+    graspil.topics./cyberglove/joint_states: '944'
+    graspil.topics./hand_sim/contacts: '283'
+    graspil.topics./hand_sim/fingertip_forces: '283'
+    graspil.topics./hand_sim/joint_states: '283'
+    graspil.topics./hand_sim/joint_targets: '945'
+    graspil.topics./hand_sim/object_pose: '283'
+    graspil.topics./hand_sim/palm_pose: '283'
+    graspil.topics./hand_sim/palm_target: '840'
+    graspil.topics./hand_sim/tension: '283'
   duration:
-    nanoseconds: 11300163100
+    nanoseconds: 17098340118
   files:
   - duration:
-      nanoseconds: 11300163100
-    message_count: 2853
+      nanoseconds: 17098340118
+    message_count: 4427
     path: demo_08.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797141178636081074
-  message_count: 2853
+      nanoseconds_since_epoch: 1797479857456715932
+  message_count: 4427
   relative_file_paths:
   - demo_08.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797141178636081074
+    nanoseconds_since_epoch: 1797479857456715932
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 1129
+  - message_count: 944
     topic_metadata:
       name: /cyberglove/joint_states
       offered_qos_profiles:
@@ -85,7 +88,53 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 288
+  - message_count: 945
+    topic_metadata:
+      name: /hand_sim/joint_targets
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 840
+    topic_metadata:
+      name: /hand_sim/palm_target
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: geometry_msgs/msg/PoseStamped
+      type_description_hash: 
+        RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
+  - message_count: 283
     topic_metadata:
       name: /hand_sim/palm_pose
       offered_qos_profiles:
@@ -108,7 +157,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/PoseStamped
       type_description_hash: 
         RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
-  - message_count: 288
+  - message_count: 283
     topic_metadata:
       name: /hand_sim/joint_states
       offered_qos_profiles:
@@ -131,7 +180,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 287
+  - message_count: 283
     topic_metadata:
       name: /hand_sim/contacts
       offered_qos_profiles:
@@ -154,7 +203,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/ContactState
       type_description_hash: 
         RIHS01_b27c302b434091f02a1364e44ea0b4f21db74ff6f10bb8e9e3eb4eca9733c1f1
-  - message_count: 287
+  - message_count: 283
     topic_metadata:
       name: /hand_sim/tension
       offered_qos_profiles:
@@ -177,7 +226,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/GraspTension
       type_description_hash: 
         RIHS01_eec8d40a6b4bf6f771134241f1b757040706c0356777883c8e38ab66c8de1450
-  - message_count: 287
+  - message_count: 283
     topic_metadata:
       name: /hand_sim/fingertip_forces
       offered_qos_profiles:
@@ -200,7 +249,7 @@ rosbag2_bagfile_information:
       type: graspil_interfaces/msg/FingertipForceCommand
       type_description_hash: 
         RIHS01_2d657ca8f3a5e9024cf39206472d075f525b93300f06cf47dd7769afdd0a9681
-  - message_count: 287
+  - message_count: 283
     topic_metadata:
       name: /hand_sim/object_pose
       offered_qos_profiles:

@@ -1,7 +1,7 @@
 name: demo_09
 status: complete
 graspil_ros_version: 0.1.0
-started: '2026-12-13T05:53:13.420+00:00'
+started: '2026-12-17T03:58:17.130+00:00'
 storage: mcap
 compression: zstd
 host: vm
@@ -9,35 +9,38 @@ software:
   graspil_ros: 0.1.0
   rosbags: 0.11.9
   python: 3.11.7
-stopped: '2026-12-13T05:53:26.111+00:00'
-message_count: 2836
-duration: 12.451978
+stopped: '2026-12-17T03:58:35.550+00:00'
+message_count: 4611
+duration: 18.113499
 topics:
-  /cyberglove/joint_states: 1240
-  /hand_sim/palm_pose: 266
-  /hand_sim/joint_states: 266
-  /hand_sim/contacts: 266
-  /hand_sim/tension: 266
-  /hand_sim/fingertip_forces: 266
-  /hand_sim/object_pose: 266
+  /cyberglove/joint_states: 1042
+  /hand_sim/joint_targets: 1044
+  /hand_sim/palm_target: 881
+  /hand_sim/palm_pose: 274
+  /hand_sim/joint_states: 274
+  /hand_sim/contacts: 274
+  /hand_sim/tension: 274
+  /hand_sim/fingertip_forces: 274
+  /hand_sim/object_pose: 274
 metadata:
-  operator: scripted-operator-2026108
+  operator: scripted-operator-2034027
   object_radius: 0.04
   object_mass: 0.24
   synthetic: 'true'
   set: set10
   operator_model: graspil_ros.commands.record_demos.ScriptedOperator
-  plan.seed: '2026108'
-  plan.reach_s: '1.6351693615467118'
-  plan.grasp_s: '1.574107205462524'
-  plan.lift_s: '3.022817133830225'
-  plan.hold_s: '2.0346852231712966'
-  plan.start_position: '[-0.26423900449313914, -0.00502291370603215, 0.2808377937664962]'
-  plan.aim_offset: '[-0.0013094385795794894, -0.001375914591324539, -0.0033234780361917036]'
-  plan.lift_height: '0.08351880866531303'
-  plan.closure: '0.9355032986863232'
-  plan.squeeze_n: '3.0275645425413398'
-  plan.reaction_s: '0.18408170108469402'
-  plan.tremor_rad: '0.0011373601174260563'
-  plan.tremor_hz: '10.129791399393435'
-  plan.palm_tremor_m: '0.00018419854146886866'
+  plan.seed: '2034027'
+  plan.reach_s: '2.147972015266788'
+  plan.grasp_s: '1.3930483176100157'
+  plan.lift_s: '2.938279832355241'
+  plan.hold_s: '2.01327910837073'
+  plan.start_position: '[-0.2689737051623555, -0.00754001220305826, 0.29249889379684363]'
+  plan.aim_offset: '[-0.0007648237216206903, 0.0029940127770667424, -0.005216163129473272]'
+  plan.lift_height: '0.08682091710492686'
+  plan.closure: '0.9970238284064029'
+  plan.finger_bias: '-0.017710352401628646'
+  plan.squeeze_n: '3.578703847184274'
+  plan.reaction_s: '0.14507008924547712'
+  plan.tremor_rad: '0.0009792990720272582'
+  plan.tremor_hz: '8.72738490248447'
+  plan.palm_tremor_m: '0.00015331858001794963'
