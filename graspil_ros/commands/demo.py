@@ -42,9 +42,12 @@ def add_arguments(parser):
     parser.add_argument('--seed', type=int, default=2026,
                         help='seed of the scripted operator (default 2026, the seed of the '
                         'shipped bags/paper)')
-    parser.add_argument('--n-states', type=int, default=3,
+    parser.add_argument('--n-states', type=int, default=5,
                         help='HMM states of every learned skill, over DDS and in fig7 / '
-                        "table2 (default 3, the paper's)")
+                        "table2 (default 5, a departure from the paper's 3, labelled as "
+                        "such in the report: with 3 the regression's reach state carries "
+                        'the palm below the grasp and the fingertips close under the '
+                        "sphere; `graspil experiment` runs the paper's 3)")
     parser.add_argument('--skip-experiments', action='store_true',
                         help='do not run the fig7 and table2 experiments')
 
@@ -282,7 +285,9 @@ def _markdown(report):
               f"controller in lock-step (one physics step per command, one command per "
               f"state). Force control on; the ON/OFF comparison is Table II's below. "
               f"Every skill here and in Fig. 7 / Table II has {report.get('n_states')} "
-              'HMM states.', '',
+              'HMM states' + (" (the paper's)." if report.get('n_states') == 3 else
+                              " (a departure from the paper's 3; `graspil experiment "
+                              "fig7|table2` runs the paper's configuration).") + '', '',
               '| radius [cm] | mass [kg] | force control | success | max sigma [N] | '
               'mean sigma [N] | dT [ms] |', '|---|---|---|---|---|---|---|']
     for r in report['reproductions']:
