@@ -30,7 +30,10 @@ messages that bracket a sample of the output clock are deserialised (linear
 interpolation needs no others, so the result is identical). The skipped messages are
 still checked for NaN/inf values: the bytes of every 8-byte-aligned word are screened for
 the IEEE-754 all-ones exponent, and any message that might hold one is deserialised and
-checked like the others.
+checked like the others. Bags whose recorded type hashes equal ours are opened with
+rosbags' rosbag2 ``Reader`` and their needed fields read by :mod:`graspil_ros.demos.fields`
+(the rest through ``AnyReader`` and rosbags' deserialisation); ``bench/learn_bench.py``
+times both.
 
 Everything that can be wrong with a bag raises :class:`DemonstrationError` (a
 ValueError) whose message names the bag and says what to change.
@@ -42,6 +45,7 @@ from pathlib import Path
 import numpy as np
 
 from graspil_ros.bags import discovery
+from graspil_ros.demos import fields
 from graspil_ros.demos.vector import dimensions, MODES
 from graspil_ros.hand.layout import GRASP_ACTUATORS, GRASP_FINGERS, MASTER_JOINT
 
@@ -197,58 +201,94 @@ def _pose_values(msg, path):
     return [p.x, p.y, p.z, q.x, q.y, q.z, q.w]
 
 
-_EXTRACT = {JOINT_STATES: _joint_values, JOINT_TARGETS: _target_values, TENSION: _tension_values,
+_EXTRACT = {JOINT_STATES: _joint_values, JOINT_TARGETS: _target_values,
+            TENSION: _tension_values,
             CONTACTS: _contact_values, PALM_POSE: _pose_values}
 
 
 # -- loading -------------------------------------------------------------------------------
+#: Read the needed fields straight from the bytes (:mod:`graspil_ros.demos.fields`) when
+#: the bag's definitions are ours; False deserialises every message with rosbags.
+FIELD_READERS = True
+
+
+def _deserialize(store, raw, msgtype):
+    """Decode one message: :mod:`.fields` when ``store`` is ours, else rosbags."""
+    from graspil_ros.bags.typestore import typestore
+
+    if FIELD_READERS and store is typestore() and msgtype in fields.READERS:
+        try:
+            return fields.READERS[msgtype](raw)
+        except fields.FieldError:
+            pass
+    return store.deserialize_cdr(raw, msgtype)
+
+
 def _read_raw(path, topics):
-    """Return the reader's typestore and per topic ``(stamps_ns, bag_ns, raws)``."""
+    """Return the decoding typestore and per topic ``(stamps_ns, bag_ns, raws)``.
+
+    The bag is opened with rosbags' rosbag2 ``Reader`` and decoded with our typestore when
+    every needed connection's recorded type hash (RIHS01) equals ours: the usual case, and
+    ~2x faster than ``AnyReader``, which parses every message definition stored in the bag
+    into a new typestore on each open. A bag recorded with other definitions of a needed
+    type (or without hashes) is read through ``AnyReader`` with the bag's own definitions.
+    """
     from rosbags.highlevel import AnyReader
+    from rosbags.rosbag2 import Reader
 
     from graspil_ros.bags.typestore import typestore
 
     store = typestore()
     try:
+        with Reader(path) as reader:
+            ours = all(c.digest == store.hash_rihs01(c.msgtype)
+                       for c in reader.connections
+                       if c.topic in topics and c.msgtype == TYPES[c.topic])
+            if ours:
+                return (store,) + _read_connections(path, reader, topics)
         with AnyReader([path], default_typestore=store) as reader:
-            conns = {}
-            for c in reader.connections:
-                if c.topic in topics:
-                    if c.msgtype != TYPES[c.topic]:
-                        raise DemonstrationError(f'{path}: {c.topic} has type {c.msgtype}, '
-                                                 f'expected {TYPES[c.topic]}')
-                    conns.setdefault(c.topic, []).append(c)
-            counts = {t: sum(c.msgcount for c in conns.get(t, [])) for t in topics}
-            missing = [t for t in topics if counts[t] == 0]
-            if len(missing) == len(topics):
-                raise DemonstrationError(
-                    f'{path}: no demonstration in this bag: none of {list(topics)} has '
-                    'messages; record the simulator topics while demonstrating')
-            if missing == [JOINT_TARGETS]:
-                raise DemonstrationError(
-                    f"{path}: the bag has no messages on {JOINT_TARGETS} (the operator's "
-                    'finger angles, which every mode learns); it was recorded without '
-                    "hand_mapper's targets: record it again with the recorder's default "
-                    'topics (config/recorder.yaml)')
-            if missing:
-                raise DemonstrationError(
-                    f'{path}: the bag has no messages on {missing[0]} ({TYPES[missing[0]]}),'
-                    ' which this mode needs; record that topic or choose another mode')
-            data = {t: ([], [], []) for t in topics}
-            wanted = [c for cs in conns.values() for c in cs]
-            for conn, bag_ns, raw in reader.messages(connections=wanted):
-                raw = bytes(raw)
-                stamps, bags, raws = data[conn.topic]
-                stamps.append(_stamp(raw))
-                bags.append(bag_ns)
-                raws.append(raw)
+            return (reader.typestore,) + _read_connections(path, reader, topics)
     except DemonstrationError:
         raise
     except Exception as error:  # rosbags raises many kinds for damaged files
         raise DemonstrationError(f'{path}: cannot read this bag ({type(error).__name__}: '
                                  f'{error}); re-record it or remove it from the request'
                                  ) from None
-    return store, data, counts
+
+
+def _read_connections(path, reader, topics):
+    conns = {}
+    for c in reader.connections:
+        if c.topic in topics:
+            if c.msgtype != TYPES[c.topic]:
+                raise DemonstrationError(f'{path}: {c.topic} has type {c.msgtype}, '
+                                         f'expected {TYPES[c.topic]}')
+            conns.setdefault(c.topic, []).append(c)
+    counts = {t: sum(c.msgcount for c in conns.get(t, [])) for t in topics}
+    missing = [t for t in topics if counts[t] == 0]
+    if len(missing) == len(topics):
+        raise DemonstrationError(
+            f'{path}: no demonstration in this bag: none of {list(topics)} has '
+            'messages; record the simulator topics while demonstrating')
+    if missing == [JOINT_TARGETS]:
+        raise DemonstrationError(
+            f"{path}: the bag has no messages on {JOINT_TARGETS} (the operator's "
+            'finger angles, which every mode learns); it was recorded without '
+            "hand_mapper's targets: record it again with the recorder's default "
+            'topics (config/recorder.yaml)')
+    if missing:
+        raise DemonstrationError(
+            f'{path}: the bag has no messages on {missing[0]} ({TYPES[missing[0]]}),'
+            ' which this mode needs; record that topic or choose another mode')
+    data = {t: ([], [], []) for t in topics}
+    wanted = [c for cs in conns.values() for c in cs]
+    for conn, bag_ns, raw in reader.messages(connections=wanted):
+        raw = bytes(raw)
+        stamps, bags, raws = data[conn.topic]
+        stamps.append(_stamp(raw))
+        bags.append(bag_ns)
+        raws.append(raw)
+    return data, counts
 
 
 def load_demonstration(path, mode, rate_hz=100.0):
@@ -291,9 +331,9 @@ def load_demonstration(path, mode, rate_hz=100.0):
         for i in np.setdiff1d(np.arange(len(clock)), used):
             raw = raws[order[i]]
             if _maybe_nonfinite(raw):
-                values = _EXTRACT[t](store.deserialize_cdr(raw, TYPES[t]), path)
+                values = _EXTRACT[t](_deserialize(store, raw, TYPES[t]), path)
                 _check_finite(values, t, (clock[i] - start) / 1e9, path)
-        values = np.asarray([_EXTRACT[t](store.deserialize_cdr(raws[order[i]], TYPES[t]), path)
+        values = np.asarray([_EXTRACT[t](_deserialize(store, raws[order[i]], TYPES[t]), path)
                              for i in used], dtype=float)
         bad = ~np.isfinite(values).all(axis=1)
         if bad.any():

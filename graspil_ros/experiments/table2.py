@@ -191,7 +191,8 @@ def pattern(rows):
     vals = [s['mean_sigma'] for s in sig if ok(s)]
     grows = len(vals) >= 2 and all(b > a for a, b in zip(vals, vals[1:]))
     out.append(('OFF: sigma grows with the radius (held spheres)', grows,
-                ', '.join(common.fmt(v) for v in vals) + ' N'))
+                (', '.join(common.fmt(v) for v in vals) + ' N') if vals
+                else 'no sphere of the radius sweep held'))
     pairs = [(by.get((m, r, True)), by.get((m, r, False))) for m, r in
              [(m, MASS_RADIUS) for m in MASSES] + [(RADIUS_MASS, r) for r in RADII]]
     both = [(a['dt_ms'], b['dt_ms']) for a, b in pairs
