@@ -7,8 +7,10 @@ sphere surface (as a glove does: the human fingers go into the virtual object, t
 rendering pushes back), the palm lifts and holds. What is recorded is what the simulator
 measured, at 100 Hz: the actual angles of the 5 GRASP_ACTUATORS, the internal tension,
 the two normal forces and the palm pose - the learned vector of
-:mod:`graspil_ros.demos.vector` in every mode. Demonstrations vary in speed, squeeze
-and palm placement like human ones.
+:mod:`graspil_ros.demos.vector` in every mode. Demonstrations vary in speed (+-15 %),
+squeeze (0.12-0.14 rad beyond the pinch), lift height (7.5-8.5 cm) and palm placement
+(1 mm sd), stated assumptions of how one person repeats a pinch, never adjusted to an
+outcome; the recorded angles are the operator's commanded ones (``learned_vector``).
 
 The pinch posture for a sphere is found by least squares on the hand's forward kinematics
 (:func:`pinch_posture`): fingertips on opposite sides of the sphere's horizontal
