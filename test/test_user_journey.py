@@ -127,7 +127,7 @@ def test_reproduce_journey_learn_reproduce_report_a_death_and_stop_all(domain_en
         assert Path(model).name == 'mine.npz' and (tmp_path / 'models' / 'mine.npz').exists()
         assert 'states: 5, demonstrations: 4' in out
         rc, out, err = graspil('reproduce', 'mine', '--radius', 0.04, '--mass', 0.24,
-                               env=domain_env, cwd=tmp_path)
+                               '--plot', 'result.png', env=domain_env, cwd=tmp_path)
         assert re.search(r'^  approach t = +-?\d', out, re.M), out      # progress
         assert re.search(r'^  skill +t = +\d+\.\d\d s of \d+\.\d\d s', out, re.M), out
         held = re.search(r'^held +(yes|NO)$', out, re.M).group(1)
@@ -136,6 +136,8 @@ def test_reproduce_journey_learn_reproduce_report_a_death_and_stop_all(domain_en
         assert re.search(r'^max sigma +\d+\.\d\d N$', out, re.M)
         bag = re.search(r'^bag +(.*)$', out, re.M).group(1)
         assert Path(bag).parent == tmp_path / 'reproductions'
+        assert f'plot: {tmp_path / "result.png"}' in out
+        assert (tmp_path / 'result.png').read_bytes()[:4] == b'\x89PNG'
         # every node's output behind its name
         assert re.search(r'^\[learner\] .*learned 5 states', launcher.text(), re.M)
         assert re.search(r'^\[controller\] .*reproduction done', launcher.text(), re.M)
@@ -198,3 +200,16 @@ def test_teleop_journey_calibrate_record_inspect_and_sigterm(domain_env, tmp_pat
             assert not _alive(pid), f'{name} (pid {pid}) still runs'
     finally:
         launcher.close()
+
+
+def test_launch_reports_a_node_that_fails_and_exits_1(domain_env, tmp_path):
+    out = subprocess.run([sys.executable, '-m', 'graspil_ros.cli', 'launch', 'replay',
+                          f'bag:={tmp_path / "no_such_bag"}'], env=domain_env, cwd=tmp_path,
+                         capture_output=True, text=True, timeout=180)
+    assert out.returncode == 1, out.stdout + out.stderr
+    assert re.search(r'^\[bag_player\] error: bag .*no_such_bag does not exist$', out.stdout,
+                     re.M), out.stdout
+    assert re.search(r'ERROR: bag_player \(pid \d+\) died with exit code 2; its log: ',
+                     out.stdout), out.stdout
+    assert out.stdout.rstrip().endswith('[launch] every process stopped')
+    assert 'remap rule' not in out.stdout + out.stderr     # the launcher's argv is not ROS's
