@@ -5,7 +5,10 @@ learns the tension skill from ``bags/paper`` (the four demonstrations recorded t
 device -> driver -> mapper -> simulator -> recorder pipeline); the controller reproduces
 it against ``hand_sim`` (both in lock-step: one physics step per command, one command per
 state, so OS scheduling cannot destabilise the loop); the sphere must be lifted and held at
-the learned tension.
+the learned tension. The skill has 5 states, a departure from the paper's 3 (with 3 the
+regression carries the palm below the grasp at the end of the reach and the fingertips
+close under the sphere: README, "How close to the paper"); `graspil experiment` runs the
+paper's 3.
 """
 
 from pathlib import Path
@@ -19,6 +22,7 @@ pytestmark = pytest.mark.ros
 
 BAGS = Path(__file__).resolve().parents[1] / 'bags' / 'paper'
 SIM = LOCKSTEP_PARAMS
+N_STATES = 5
 
 
 def test_shipped_bags_are_learned_and_reproduced_over_dds(ros_graph, tmp_path):
@@ -33,10 +37,10 @@ def test_shipped_bags_are_learned_and_reproduced_over_dds(ros_graph, tmp_path):
                     wait_services=['/controller/reproduce'])
 
     learned = ros_graph.call(Learn, '/learner/learn', Learn.Request(
-        bags=[str(BAGS)], mode='tension', n_states=3, smoothing=1.0, model_name='ci'),
+        bags=[str(BAGS)], mode='tension', n_states=N_STATES, smoothing=1.0, model_name='ci'),
         timeout=120)
     assert learned.success, learned.message
-    assert learned.n_demonstrations >= 4 and learned.n_states == 3
+    assert learned.n_demonstrations >= 4 and learned.n_states == N_STATES
 
     from graspil_ros.learning import SkillModel
     model = SkillModel.load(learned.model_path)
