@@ -366,7 +366,13 @@ def load_demonstration(path, mode, rate_hz=100.0, allow_gaps=False,
     stop = min(s[0][-1] for s in series.values())
     findings = []
     for t in topics:
-        findings += integrity.check_topic(t, series[t][0], counts[t], start, max_gap_periods,
+        own, origin = series[t][0], start
+        if t == JOINT_TARGETS and not use_bag_clock:
+            # the targets' gaps on their own (the operator station's) clock: the mapping
+            # onto the simulator's clock goes through receive times, which jitter
+            own = np.sort(np.asarray(data[t][0], dtype=np.int64))
+            origin = int(own[0]) + int(start - series[t][0][0])
+        findings += integrity.check_topic(t, own, counts[t], origin, max_gap_periods,
                                           yielded=len(data[t][0]))
     if findings and not allow_gaps:
         raise DemonstrationError(_damaged(path, findings))
