@@ -37,7 +37,8 @@ def test_shipped_bags_are_learned_and_reproduced_over_dds(ros_graph, tmp_path):
                     wait_services=['/controller/reproduce'])
 
     learned = ros_graph.call(Learn, '/learner/learn', Learn.Request(
-        bags=[str(BAGS)], mode='tension', n_states=N_STATES, smoothing=1.0, model_name='ci'),
+        bags=[str(BAGS)], mode='tension', n_states=N_STATES, smoothing=1.0, model_name='ci',
+        allow_gaps=True),   # the emulated glove's stream has gaps of a few periods
         timeout=120)
     assert learned.success, learned.message
     assert learned.n_demonstrations >= 4 and learned.n_states == N_STATES

@@ -90,9 +90,11 @@ def _learn(graph, bags, mode, n_states):
     from graspil_interfaces.srv import Learn
     res = graph.call(Learn, '/learner/learn', Learn.Request(
         bags=[str(bags)], mode=mode, n_states=n_states, smoothing=1.0,
-        model_name=f'demo_{mode}'), timeout=120)
+        model_name=f'demo_{mode}', allow_gaps=True), timeout=120)
     if not res.success:
         raise RuntimeError(f'learn ({mode}) failed: {res.message}')
+    for text in res.bridged:           # gaps of the emulated glove stream, said aloud
+        print(f'  learn ({mode}): bridged {text}', flush=True)
     return res
 
 

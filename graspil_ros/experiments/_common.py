@@ -31,6 +31,10 @@ def add_learning_arguments(parser):
     parser.add_argument('--bags', default='bags/paper', metavar='DIR',
                         help='directory of demonstration bags (default: bags/paper, the '
                              "paper's four demonstrations)")
+    parser.add_argument('--strict-bags', action='store_true',
+                        help='refuse a bag with a gap longer than a few periods of a topic '
+                             '(default: bridge it by interpolation and print every bridged '
+                             "span; the shipped bags' operator stream has some)")
     parser.add_argument('--n-demos', type=int, default=4,
                         help='simulated demonstrations to record (default: 4, as the paper)')
     parser.add_argument('--n-states', type=int, default=N_STATES,
@@ -110,6 +114,7 @@ def params_block(args, demos, integral_limit=None):
             'hold_s': args.hold, 'kp': g.kp, 'kd': g.kd, 'kp_rest': g.kp_rest,
             'kd_rest': g.kd_rest, 'force_gain': g.force_gain, 'ki': g.ki,
             'integral_limit': integral_limit, 'seed': args.seed,
+            'bridged': list(getattr(demos, 'bridged', [])),
             'angles': "operator's (/hand_sim/joint_targets)"}
 
 
@@ -121,12 +126,20 @@ def say(text):
 def learn_trajectories(args, modes):
     """Record/load the demonstrations once, learn one model per mode; return both."""
     start = time.monotonic()
+    bridged = []
+
+    def progress(text):
+        if 'bridged by interpolation' in text:
+            bridged.append(text)
+        say(f'  {text}')
     demos = pipeline.demonstration_vectors(args.demos, args.bags, args.n_demos, args.seed,
-                                           progress=lambda t: say(f'  {t}'))
+                                           progress=progress,
+                                           allow_gaps=not args.strict_bags)
     say(f'demonstrations: {demos.describe()}')
     out = {}
     for mode in modes:
         model = pipeline.learn(demos, mode, n_states=args.n_states, smoothing=args.smoothing)
+        demos.bridged = bridged
         out[mode] = pipeline.trajectory(model, model_id=f'{mode}-{args.seed}')
         say(f'learned {mode}: {model.n_states_} states, log-likelihood '
             f'{model.log_likelihood_:.1f}, duration {model.duration_:.2f} s')

@@ -60,10 +60,12 @@ class Demonstrations:
 
 
 def demonstration_vectors(source='auto', bags_dir='bags/paper', n=4, seed=0, progress=None,
-                          scale=1.0):
+                          scale=1.0, allow_gaps=False):
     """Return :class:`Demonstrations` from ``source`` (see the module docstring).
 
     ``scale`` < 1 shortens the simulated demonstrations' phases (quick runs, tests).
+    ``allow_gaps``: bridge gaps in the bags' topics by interpolation, each one reported
+    through ``progress`` (else a gap longer than a few periods refuses the bag).
     """
     if source not in SOURCES:
         raise ValueError(f'unknown demonstration source {source!r}; use one of {list(SOURCES)}')
@@ -76,7 +78,7 @@ def demonstration_vectors(source='auto', bags_dir='bags/paper', n=4, seed=0, pro
         say(f'loading {len(bags)} demonstration bags from {bags_dir}')
 
         def load(mode):
-            arrays = _load_bags(loading, bags, mode)
+            arrays = _load_bags(loading, bags, mode, allow_gaps, say)
             if mode == 'tension':
                 dropped = sum(1 for a in arrays if float(np.mean(a[-10:, 6])) < 0.5)
                 if dropped:
@@ -102,16 +104,13 @@ def demonstration_vectors(source='auto', bags_dir='bags/paper', n=4, seed=0, pro
                           f'seed {seed}', vectors, records, count=n)
 
 
-def _load_bags(loading, bags, mode):
-    """Read ``bags`` into arrays of ``mode`` with whatever loader API loading.py offers."""
-    for name in ('load_demonstrations', 'load_bags', 'demonstrations_from_bags'):
-        fn = getattr(loading, name, None)
-        if fn is not None:
-            out = fn([str(b) for b in bags], mode)
-            out = getattr(out, 'arrays', out)
-            return list(out)
-    fn = getattr(loading, 'load_bag', None) or loading.load_demonstration
-    return [getattr(a, 'array', a) for a in (fn(str(b), mode) for b in bags)]
+def _load_bags(loading, bags, mode, allow_gaps=False, say=None):
+    """Read ``bags`` into arrays of ``mode``; report every span bridged (``allow_gaps``)."""
+    out = loading.load_demonstrations([str(b) for b in bags], mode, allow_gaps=allow_gaps)
+    if say:
+        for path, finding in out.bridged:
+            say(f'{mode}: bridged by interpolation in {Path(path).name}: {finding.text}')
+    return list(out.arrays)
 
 
 def learn(demos, mode, n_states=4, smoothing=1.0, align='dtw'):
