@@ -11,9 +11,16 @@ from graspil_ros.reproduction.controller import ControllerParams
 from graspil_ros.reproduction.skill import SkillTrajectory
 from graspil_ros.sim.world import ObjectParams
 
-#: Fingertip-sphere friction of the experiments' spheres (see docs/control.md: at mu = 1
-#: a 3.2 N squeeze holds a 0.40 kg sphere only with perfectly opposed contacts).
-FRICTION = 1.5
+#: Fingertip-sphere static friction of every sphere (demonstrations and reproductions).
+#: The paper gives none. Measured static friction of human finger pads and of rubber or
+#: silicone robot fingertip pads on smooth rigid surfaces lies around 0.5-1.5 (skin
+#: tribology reviews, e.g. Derler & Gerhardt, Tribology Letters 45, 2012); 1.0 is the
+#: middle of that range and the simulator's default. Chosen once, for every cell; never
+#: adjusted to an outcome.
+FRICTION = 1.0
+
+#: The paper's grasp skill (section VI-A): three states/Gaussians.
+N_STATES = 3
 
 
 def add_learning_arguments(parser):
@@ -21,33 +28,94 @@ def add_learning_arguments(parser):
     parser.add_argument('--demos', choices=pipeline.SOURCES, default='auto',
                         help='demonstration source: auto = bags/ if it holds bags, else '
                              'scripted demonstrations in the simulator')
-    parser.add_argument('--bags', default='bags', metavar='DIR',
-                        help='directory of demonstration bags (default: bags)')
+    parser.add_argument('--bags', default='bags/paper', metavar='DIR',
+                        help='directory of demonstration bags (default: bags/paper, the '
+                             "paper's four demonstrations)")
+    parser.add_argument('--strict-bags', action='store_true',
+                        help='refuse a bag with a gap longer than a few periods of a topic '
+                             '(default: bridge it by interpolation and print every bridged '
+                             "span; the shipped bags' operator stream has some)")
     parser.add_argument('--n-demos', type=int, default=4,
                         help='simulated demonstrations to record (default: 4, as the paper)')
-    parser.add_argument('--n-states', type=int, default=5,
-                        help='HMM states (default: 5)')
+    parser.add_argument('--n-states', type=int, default=N_STATES,
+                        help=f"HMM states (default: {N_STATES}, the paper's)")
     parser.add_argument('--smoothing', type=float, default=1.0,
                         help='GMR smoothing factor epsilon (default: 1.0)')
     parser.add_argument('--seed', type=int, default=0, help='seed of the demonstrations')
     parser.add_argument('--friction', type=float, default=FRICTION,
-                        help=f'fingertip-sphere friction coefficient (default: {FRICTION})')
+                        help=f'fingertip-sphere static friction (default: {FRICTION}; see '
+                             'FRICTION in experiments/_common.py for why)')
     parser.add_argument('--hold', type=float, default=1.5,
                         help='s of hold after the learned trajectory (default: 1.5)')
     d = ControllerParams()
     for name, help_text in (('kp', 'PD K_p of thumb and index, N m/rad'),
                             ('kd', 'PD K_d of thumb and index, N m s/rad'),
-                            ('force_gain', 'P gain on the internal-force error'),
+                            ('force_gain', 'P gain on the internal-force error (eq. 5: 1)'),
                             ('ki', 'integral gain of equation (5), 1/s')):
         parser.add_argument(f'--{name.replace("_", "-")}', type=float,
                             default=getattr(d, name),
                             help=f'{help_text} (default: {getattr(d, name)}, as the node)')
+    parser.add_argument('--integral-limit', type=float, default=None, metavar='NS',
+                        help='clamp each integral of equation (5) at +-NS N s (anti-windup; '
+                             'default: none, as the paper). Given, the experiment runs the '
+                             "paper's law first and the clamped law as a second, labelled run")
 
 
-def controller_params(args):
-    """Return the ControllerParams the options ask for (the rest as the node defaults)."""
+def controller_params(args, integral_limit=None):
+    """Return the ControllerParams the options ask for (the rest as the node defaults).
+
+    ``integral_limit``: None = equation (5) as written (no clamp).
+    """
     return ControllerParams(kp=args.kp, kd=args.kd, kp_rest=args.kp / 2, kd_rest=args.kd,
-                            force_gain=args.force_gain, ki=args.ki)
+                            force_gain=args.force_gain, ki=args.ki,
+                            integral_limit=integral_limit)
+
+
+def departures(args):
+    """Return the settings of ``args`` that differ from the paper's (a list of text)."""
+    d = ControllerParams()
+    out = []
+    if args.n_states != N_STATES:
+        out.append(f'{args.n_states} states (paper: {N_STATES})')
+    if getattr(args, 'n_demos', 4) != 4 and args.demos != 'bags':
+        out.append(f'{args.n_demos} demonstrations (paper: 4)')
+    if args.friction != FRICTION:
+        out.append(f'friction {args.friction:g} (chosen: {FRICTION:g})')
+    if args.force_gain != 1.0:
+        out.append(f'force gain {args.force_gain:g} (equation (5): 1)')
+    for name in ('kp', 'kd', 'ki'):
+        if getattr(args, name) != getattr(d, name):
+            out.append(f'{name} {getattr(args, name):g} (default {getattr(d, name):g})')
+    return out
+
+
+def runs(args):
+    """Return the labelled control laws to run: the configuration asked for, then a clamped one.
+
+    The first run is labelled ``paper`` when every setting is the paper's (or the chosen
+    value where the paper gives none), else ``departure: ...`` naming what differs.
+    """
+    moved = departures(args)
+    base = 'paper' if not moved else 'departure: ' + ', '.join(moved)
+    out = [(base, None)]
+    if args.integral_limit is not None:
+        out.append((f'{"departure" if not moved else base}: anti-windup '
+                    f'{args.integral_limit:g} N s', args.integral_limit))
+    return out
+
+
+def params_block(args, demos, integral_limit=None):
+    """Return the settings of one run, for the experiment's JSON ``"params"``."""
+    g = controller_params(args, integral_limit)
+    return {'departures': departures(args) + ([] if integral_limit is None else [
+                f'integral clamp {integral_limit:g} N s (equation (5): none)']),
+            'n_states': args.n_states, 'n_demos_used': demos.count, 'demonstrations':
+            demos.describe(), 'smoothing': args.smoothing, 'friction': args.friction,
+            'hold_s': args.hold, 'kp': g.kp, 'kd': g.kd, 'kp_rest': g.kp_rest,
+            'kd_rest': g.kd_rest, 'force_gain': g.force_gain, 'ki': g.ki,
+            'integral_limit': integral_limit, 'seed': args.seed,
+            'bridged': list(getattr(demos, 'bridged', [])),
+            'angles': "operator's (/hand_sim/joint_targets)"}
 
 
 def say(text):
@@ -58,12 +126,20 @@ def say(text):
 def learn_trajectories(args, modes):
     """Record/load the demonstrations once, learn one model per mode; return both."""
     start = time.monotonic()
+    bridged = []
+
+    def progress(text):
+        if 'bridged by interpolation' in text:
+            bridged.append(text)
+        say(f'  {text}')
     demos = pipeline.demonstration_vectors(args.demos, args.bags, args.n_demos, args.seed,
-                                           progress=lambda t: say(f'  {t}'))
+                                           progress=progress,
+                                           allow_gaps=not args.strict_bags)
     say(f'demonstrations: {demos.describe()}')
     out = {}
     for mode in modes:
         model = pipeline.learn(demos, mode, n_states=args.n_states, smoothing=args.smoothing)
+        demos.bridged = bridged
         out[mode] = pipeline.trajectory(model, model_id=f'{mode}-{args.seed}')
         say(f'learned {mode}: {model.n_states_} states, log-likelihood '
             f'{model.log_likelihood_:.1f}, duration {model.duration_:.2f} s')
