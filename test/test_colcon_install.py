@@ -23,13 +23,14 @@ from graspil_ros.ros.launch import ros_environment
 ROOT = Path(__file__).resolve().parents[1]
 NODES = sorted(p.stem for p in (ROOT / 'graspil_ros' / 'nodes').glob('*.py')
                if not p.stem.startswith('_'))
-#: a service of each node besides its parameter services
+#: a service of each node besides its parameter services (where it has one)
 SERVICES = {
     'bag_player': '/bag_player/restart', 'controller': '/controller/reproduce',
     'cyberglove_driver': '/cyberglove_driver/reconnect',
     'cybergrasp_driver': '/cybergrasp_driver/reconnect', 'fob_driver': '/fob_driver/reconnect',
     'hand_mapper': '/hand_mapper/calibrate', 'hand_sim': '/hand_sim/reset',
     'learner': '/learner/learn', 'recorder': '/recorder/start',
+    'viewer': '/viewer/list_parameters',      # serves Foxglove, no ROS service of its own
 }
 #: the README's build line (README.md, "On a real ROS 2 Jazzy install")
 BUILD = ['colcon', 'build', '--base-paths', 'src', 'src/graspil_ros/msg_defs']
@@ -66,8 +67,10 @@ def colcon_ws(tmp_path_factory):
     src = ws / 'src' / 'graspil_ros'
     src.mkdir(parents=True)
     _source_tree(src)
+    # MAKEFLAGS: without it colcon adds `-l <cores>` to make, which on a machine loaded by
+    # the rest of the suite waits for the load to drop and takes minutes longer
     env = {**os.environ, 'PATH': f'{Path(sys.executable).parent}:{os.environ["PATH"]}',
-           'AMENT_PREFIX_PATH': sys.prefix}
+           'AMENT_PREFIX_PATH': sys.prefix, 'MAKEFLAGS': f'-j{os.cpu_count() or 2}'}
     cmd = BUILD + ['--event-handlers', 'console_direct-', '--cmake-args',
                    '-DBUILD_TESTING=OFF', f'-DPython3_EXECUTABLE={sys.executable}']
     res = subprocess.run(cmd, cwd=ws, env=env, capture_output=True, text=True, timeout=1800)
@@ -124,10 +127,13 @@ def test_every_installed_node_starts_until_its_services_appear(colcon_ws, tmp_pa
                 'learner', 'controller') else {}
             if node == 'recorder':
                 params = {'output_dir': str(tmp_path / 'bags')}
+            if node == 'viewer':
+                params = {'port': 0}                  # any free port
             procs.append(graph.start([lib / node], name=node, params=params,
                                      params_file=share / f'{node}.yaml'))
         graph.wait_for(services=[f'/{n}/get_parameters' for n in NODES]
-                       + [SERVICES[n] for n in NODES], timeout=180, watch=procs)
+                       + [SERVICES[n] for n in NODES if n in SERVICES], timeout=180,
+                       watch=procs)
         for proc in procs:
             assert proc.alive(), proc.log()
         for proc in procs:

@@ -28,6 +28,7 @@ from visualization_msgs.msg import MarkerArray
 
 from graspil_interfaces.msg import ContactState, FingertipForceCommand, GraspTension
 from graspil_interfaces.srv import SetObject
+from graspil_ros.control.servo import HandServo
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.ros import qos
 from graspil_ros.ros.diagnostics import publish_status
@@ -38,6 +39,7 @@ from graspil_ros.ros.params import (
     hand_sim_check,
     hand_sim_object,
     hand_sim_reset,
+    hand_sim_servo,
     hand_sim_world,
 )
 from graspil_ros.ros.params import HAND_SIM as PARAMS
@@ -67,8 +69,8 @@ class HandSim(Node):
         self.world = hand_sim_world(p)
         self.session = SimSession(self.world, SessionParams(
             realtime=p.realtime, max_catch_up=p.max_catch_up, fast_batch=p.fast_batch,
-            command_timeout=p.command_timeout, kp=tuple(p.position_kp),
-            kd=tuple(p.position_kd)), reset_kwargs=hand_sim_reset(p))
+            command_timeout=p.command_timeout, servo=hand_sim_servo(p)),
+            reset_kwargs=hand_sim_reset(p))
         self.session.paused = p.start_paused
         self._rates()
         self._js = JointState(name=list(JOINTS))        # reused: the names are set once
@@ -121,7 +123,9 @@ class HandSim(Node):
         p, s = self.p, self.session
         for name in _SESSION:
             setattr(s.p, name, getattr(p, name))
-        s.p.kp, s.p.kd = tuple(p.position_kp), tuple(p.position_kd)
+        if any(n.startswith('servo_') for n in names):
+            s.p.servo = hand_sim_servo(p)
+            s.servo = HandServo.for_hand(self.world.kin, s.p.servo)
         s.reset_kwargs.update(hand_sim_reset(p))
         self._rates()
         if names & {'realtime', 'tick_period'}:

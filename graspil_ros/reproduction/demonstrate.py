@@ -7,8 +7,10 @@ sphere surface (as a glove does: the human fingers go into the virtual object, t
 rendering pushes back), the palm lifts and holds. What is recorded is what the simulator
 measured, at 100 Hz: the actual angles of the 5 GRASP_ACTUATORS, the internal tension,
 the two normal forces and the palm pose - the learned vector of
-:mod:`graspil_ros.demos.vector` in every mode. Demonstrations vary in speed, squeeze
-and palm placement like human ones.
+:mod:`graspil_ros.demos.vector` in every mode. Demonstrations vary in speed (+-15 %),
+squeeze (0.12-0.14 rad beyond the pinch), lift height (7.5-8.5 cm) and palm placement
+(1 mm sd), stated assumptions of how one person repeats a pinch, never adjusted to an
+outcome; the recorded angles are the operator's commanded ones (``learned_vector``).
 
 The pinch posture for a sphere is found by least squares on the hand's forward kinematics
 (:func:`pinch_posture`): fingertips on opposite sides of the sphere's horizontal
@@ -29,9 +31,9 @@ from graspil_ros.reproduction.runner import hand_state
 from graspil_ros.reproduction.skill import SkillTrajectory
 from graspil_ros.sim.world import ObjectParams, PALM_DOWN, SimulationDiverged, World
 
-#: The demonstrated sphere: the paper's 4.0 cm, 0.40 kg; fingertip friction 1.5 like the
-#: experiments' spheres (docs/control.md).
-DEMO_OBJECT = ObjectParams(radius=0.04, mass=0.40, friction=1.5)
+#: The demonstrated sphere: the paper's 4.0 cm, 0.40 kg; fingertip friction 1.0, the one
+#: value of every sphere (FRICTION in experiments/_common.py says why).
+DEMO_OBJECT = ObjectParams(radius=0.04, mass=0.40, friction=1.0)
 
 #: Opening (rad) of the grasp actuators before the fingers close.
 OPENING = np.array([-0.15, -0.1, -0.45, -0.45, -0.35])
@@ -141,8 +143,9 @@ class Operator:
         return SkillTrajectory(t, np.column_stack([a, pos, quat]), names)
 
 
-#: Gains of the demonstration's position control (stiffer than a glove-driven sim).
-DEMO_GAINS = ControllerParams(kp=3.0, kd=0.03)
+#: The demonstration's position control: the hand's one servo (control/servo.py), as in
+#: teleoperation and in every reproduction.
+DEMO_GAINS = ControllerParams()
 
 
 def demonstrate(operator, obj=None, world=None, rate=100.0, gains=None):

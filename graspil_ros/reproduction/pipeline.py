@@ -42,8 +42,9 @@ def find_bags(directory):
 class Demonstrations:
     """The same demonstrations as learning arrays for every mode, and where they came from."""
 
-    def __init__(self, source, detail, vectors, records=None):
+    def __init__(self, source, detail, vectors, records=None, count=0):
         self.source = source          # bags | simulated | synthetic
+        self.count = int(count)       # number of demonstrations
         self.detail = detail          # e.g. the bag paths, or the seed
         self._vectors = vectors       # mode -> list of (T, 1 + D) arrays (or a callable)
         self.records = records or []
@@ -58,11 +59,13 @@ class Demonstrations:
         return f'{self.source} demonstrations ({self.detail})'
 
 
-def demonstration_vectors(source='auto', bags_dir='bags', n=4, seed=0, progress=None,
-                          scale=1.0):
+def demonstration_vectors(source='auto', bags_dir='bags/paper', n=4, seed=0, progress=None,
+                          scale=1.0, allow_gaps=False):
     """Return :class:`Demonstrations` from ``source`` (see the module docstring).
 
     ``scale`` < 1 shortens the simulated demonstrations' phases (quick runs, tests).
+    ``allow_gaps``: bridge gaps in the bags' topics by interpolation, each one reported
+    through ``progress`` (else a gap longer than a few periods refuses the bag).
     """
     if source not in SOURCES:
         raise ValueError(f'unknown demonstration source {source!r}; use one of {list(SOURCES)}')
@@ -75,14 +78,14 @@ def demonstration_vectors(source='auto', bags_dir='bags', n=4, seed=0, progress=
         say(f'loading {len(bags)} demonstration bags from {bags_dir}')
 
         def load(mode):
-            arrays = _load_bags(loading, bags, mode)
+            arrays = _load_bags(loading, bags, mode, allow_gaps, say)
             if mode == 'tension':
                 dropped = sum(1 for a in arrays if float(np.mean(a[-10:, 6])) < 0.5)
                 if dropped:
                     say(f'warning: {dropped} of {len(arrays)} demonstrations end with '
                         'sigma < 0.5 N (the sphere was not held at their end)')
             return arrays
-        return Demonstrations('bags', f'{len(bags)} bags in {bags_dir}', load)
+        return Demonstrations('bags', f'{len(bags)} bags in {bags_dir}', load, count=len(bags))
     if source == 'synthetic':
         from graspil_ros.demos import synthetic
         rng = np.random.default_rng(seed)
@@ -91,25 +94,23 @@ def demonstration_vectors(source='auto', bags_dir='bags', n=4, seed=0, progress=
         def synth(mode):
             return [synthetic.learned_vector(np.arange(0.0, v.duration, 0.01), v, mode)
                     for v in variations]
-        return Demonstrations('synthetic', f'{n} analytic profiles, seed {seed}', synth)
+        return Demonstrations('synthetic', f'{n} analytic profiles, seed {seed}', synth,
+                              count=n)
     say(f'recording {n} scripted demonstrations in the simulator')
     records = demonstrate.demonstrations(n=n, seed=seed, progress=say, scale=scale)
     vectors = {m: [demonstrate.learned_vector(r, m) for r in records]
                for m in ('kinematic', 'tension', 'fingertip_forces')}
     return Demonstrations('simulated', f'{n} scripted demonstrations in the simulator, '
-                          f'seed {seed}', vectors, records)
+                          f'seed {seed}', vectors, records, count=n)
 
 
-def _load_bags(loading, bags, mode):
-    """Read ``bags`` into arrays of ``mode`` with whatever loader API loading.py offers."""
-    for name in ('load_demonstrations', 'load_bags', 'demonstrations_from_bags'):
-        fn = getattr(loading, name, None)
-        if fn is not None:
-            out = fn([str(b) for b in bags], mode)
-            out = getattr(out, 'arrays', out)
-            return list(out)
-    fn = getattr(loading, 'load_bag', None) or loading.load_demonstration
-    return [getattr(a, 'array', a) for a in (fn(str(b), mode) for b in bags)]
+def _load_bags(loading, bags, mode, allow_gaps=False, say=None):
+    """Read ``bags`` into arrays of ``mode``; report every span bridged (``allow_gaps``)."""
+    out = loading.load_demonstrations([str(b) for b in bags], mode, allow_gaps=allow_gaps)
+    if say:
+        for path, finding in out.bridged:
+            say(f'{mode}: bridged by interpolation in {Path(path).name}: {finding.text}')
+    return list(out.arrays)
 
 
 def learn(demos, mode, n_states=4, smoothing=1.0, align='dtw'):

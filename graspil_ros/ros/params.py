@@ -211,8 +211,8 @@ CONTROLLER = [
     Param('force_gain', _G.force_gain, 'proportional gain on the internal-force error',
           low=0.0, high=100.0),
     Param('ki', _G.ki, 'integral gain of equation (5), 1/s', low=0.0, high=10000.0),
-    Param('integral_limit', _G.integral_limit or 0.0, 'clamp of each force-integral '
-          'component, N s; 0 = no clamp', low=0.0, high=100.0),
+    Param('integral_limit', _G.integral_limit or 0.0, 'optional anti-windup clamp of each '
+          'force-integral component, N s; 0 = none, as equation (5)', low=0.0, high=100.0),
     Param('torque_limits', [0.0], "motor torque limits, N m, 9 in ACTUATORS order; [0.0] = "
           "the hand model's limits", low=0.0, length=(1, len(ACTUATORS))),
     Param('rest_posture', [float(_G.rest_posture[k]) for k in _REST],
@@ -257,12 +257,10 @@ def controller_gains(p):
                             rest_posture=dict(zip(_REST, p.rest_posture)), max_dt=p.max_dt,
                             predict=p.predict)
 
+from graspil_ros.control.servo import SERVO_GAINS as _SG  # noqa: E402
+from graspil_ros.control.servo import ServoGains  # noqa: E402
 from graspil_ros.sim.bounds import OBJECT_RANGES  # noqa: E402
-from graspil_ros.sim.session import SessionParams  # noqa: E402
 from graspil_ros.sim.world import ObjectParams  # noqa: E402
-
-_KP = SessionParams.kp
-_KD = SessionParams.kd
 
 #: hand_sim (nodes/hand_sim.py)
 HAND_SIM = [
@@ -313,10 +311,15 @@ HAND_SIM = [
           read_only=True),
     Param('haptics.max_penetration', 0.02, 'fingertip depth taken as a blow-up, m',
           low=1e-4, high=1.0, read_only=True),
-    Param('position.kp', list(_KP), 'PD position gains K_p per actuator (equation (4)), '
-          'N m/rad, ACTUATORS order', low=0.0, length=(9,)),
-    Param('position.kd', list(_KD), 'PD position gains K_d per actuator, N m s/rad', low=0.0,
-          length=(9,)),
+    Param('servo.kp', _SG.kp, 'servo K_p of the thumb and index joints for ~/joint_targets '
+          '(equation (4); the reproduction controller uses the same), N m/rad', low=0.0,
+          high=100.0),
+    Param('servo.kd', _SG.kd, 'servo K_d of the thumb and index joints, N m s/rad', low=0.0,
+          high=10.0),
+    Param('servo.kp_rest', _SG.kp_rest, 'servo K_p of the other fingers, N m/rad', low=0.0,
+          high=100.0),
+    Param('servo.kd_rest', _SG.kd_rest, 'servo K_d of the other fingers, N m s/rad', low=0.0,
+          high=10.0),
     Param('palm_start', [0.0], 'palm start position [x, y, z] in m; [0.0] = hover over the '
           'sphere with the fingers open (set live: from the next reset)', length=(1, 3)),
     Param('posture_start', [0.0] * 9, 'actuator positions at start and reset, rad, '
@@ -324,6 +327,11 @@ HAND_SIM = [
 ]
 
 
+
+
+def hand_sim_servo(p):
+    """Return the ServoGains of hand_sim's ``servo.*`` parameter values."""
+    return ServoGains(p.servo_kp, p.servo_kd, p.servo_kp_rest, p.servo_kd_rest)
 
 
 def hand_sim_object(p):
