@@ -60,15 +60,15 @@ def test_hand_sim_state_rate_set_live_and_bad_values_refused(ros_graph):
     assert not res[0].successful and 'state_rate' in res[0].reason
     res = _set(ros_graph, 'hand_sim', physics_rate=500.0)
     assert not res[0].successful and 'read-only' in res[0].reason
-    res = _set(ros_graph, 'hand_sim', position__kp=[1.0] * 3)
-    assert not res[0].successful and 'needs 9' in res[0].reason
+    res = _set(ros_graph, 'hand_sim', servo__kp=-1.0)
+    assert not res[0].successful and 'servo.kp' in res[0].reason
     res = _set(ros_graph, 'hand_sim', object__mass=float('nan'))
     assert not res[0].successful
     assert _rate(ros_graph, joints, 1.0) < 0.5 * before
 
 
 def test_controller_gain_set_live_during_a_reproduction(ros_graph, tmp_path):
-    demos = pipeline.demonstration_vectors('simulated', n=2, seed=3, scale=0.6)
+    demos = pipeline.demonstration_vectors('simulated', n=2, seed=3, scale=0.8)
     pipeline.learn(demos, 'tension', n_states=4).save(tmp_path / 'tension.npz')
     ros_graph.start('hand_sim', params=LOCKSTEP_PARAMS, wait_services=['/hand_sim/reset'])
     ros_graph.start('controller', params={'model_directory': str(tmp_path), 'record': False,
