@@ -31,7 +31,9 @@ bags; reading the 14 shipped bags (where the time goes: rosbags' open, message i
 deserialisation; ``AnyReader`` beside the ``Reader`` the loader uses); one in-process learn
 call on them; and the learner node's ``~/learn`` over DDS on the 14 bags (bag reading
 included), first call and ``--dds-runs`` more. ``os.getloadavg()`` is recorded with every
-figure (the machine is shared).
+figure (the machine is shared). ``--allow-gaps`` bridges gaps the loader's integrity
+check would refuse (the shipped bags re-recorded in c1035b1 have them in
+``/hand_sim/joint_targets``).
 """
 
 import argparse
@@ -57,6 +59,8 @@ def parse():
     p.add_argument('--n-states', type=int, default=3,
                    help='states of the learn calls on the shipped bags (the paper: 3)')
     p.add_argument('--skip-dds', action='store_true', help='no learner node over DDS')
+    p.add_argument('--allow-gaps', action='store_true',
+                   help='bridge gaps in the shipped bags (the loader refuses them otherwise)')
     return p.parse_args()
 
 
@@ -226,7 +230,7 @@ def time_gmr():
 
 
 def shipped_demos():
-    return loading.load_demonstrations(SHIPPED_BAGS, 'tension')
+    return loading.load_demonstrations(SHIPPED_BAGS, 'tension', allow_gaps=ARGS.allow_gaps)
 
 
 def time_dtw(demos):
@@ -289,7 +293,7 @@ def time_bags():
 
     def load_all():
         for b in bags:
-            loading.load_demonstration(b, 'tension')
+            loading.load_demonstration(b, 'tension', allow_gaps=ARGS.allow_gaps)
 
     def load_all_rosbags():
         loading.FIELD_READERS = False
@@ -325,7 +329,7 @@ def time_learn(model_dir):
     for k in range(3):
         t0, c0 = time.perf_counter(), time.process_time()
         res = learn(SHIPPED_BAGS, 'tension', n_states=ARGS.n_states, name=f'bench{k}',
-                    settings=settings)
+                    settings=settings, allow_gaps=ARGS.allow_gaps)
         times.append(time.perf_counter() - t0)
         cpu.append(time.process_time() - c0)
     t0 = time.perf_counter()
@@ -360,7 +364,8 @@ def time_learn_dds(model_dir):
         times, loads, messages, cpu = [], [], [], []
         for k in range(1 + ARGS.dds_runs):
             req = Learn.Request(bags=[str(b) for b in SHIPPED_BAGS], mode='tension',
-                                n_states=ARGS.n_states, smoothing=1.0, model_name=f'dds{k}')
+                                n_states=ARGS.n_states, smoothing=1.0, model_name=f'dds{k}',
+                                allow_gaps=ARGS.allow_gaps)
             c0 = group_cpu_s(proc.pid)
             t0 = time.perf_counter()
             future = client.call_async(req)
