@@ -75,7 +75,9 @@ def test_commands_in_joint_states_and_tension_out(ros_graph):
     assert list(t.link_a) == ['thumb'] and list(t.link_b) == ['index']
     assert abs(math.hypot(t.e12[0].x, t.e12[0].y, t.e12[0].z) - 1.0) < 1e-9
     assert ros_graph.spin_until(lambda: contacts and contacts[-1].contacts[0].in_contact, 5)
-    assert forces[-1].forces[0] > 0.5 and forces[-1].forces[1] > 0.5
+    # the fingertip forces of a squeezing state (best effort: they may arrive after its tension)
+    assert ros_graph.spin_until(lambda: forces[-1].forces[0] > 0.5
+                                and forces[-1].forces[1] > 0.5, 5)
     stamps = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in joints[-20:]]
     assert stamps == sorted(stamps) and stamps[-1] > stamps[0]
 
@@ -200,7 +202,9 @@ def test_huge_commands_and_targets_are_bounded_and_the_node_keeps_stepping(ros_g
         return (joints and stamp(joints[-1]) > t0 + 0.3 and clamped() >= 3
                 and (lockstep or palms and palms[-1].pose.position.z > 0.5))
 
-    assert ros_graph.spin_until(survives, 40), 'hand_sim stopped stepping'
+    assert ros_graph.spin_until(survives, 40), (
+        f'hand_sim stopped stepping: sim time {stamp(joints[-1]) - t0:.3f} s on, clamped '
+        f'{clamped()}, palm z {palms[-1].pose.position.z if palms else None}')
     assert proc.alive()
     p = palms[-1].pose.position
     for v, (lo, hi) in zip((p.x, p.y, p.z), WORKSPACE):

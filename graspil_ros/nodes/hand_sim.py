@@ -206,7 +206,7 @@ class HandSim(Node):
                     self.get_logger().error(f'{blown}; the world was reset')
                     self._publish_state(markers=True)
                     self._publish_diagnostics()          # the count, at once
-                    return
+                    continue
                 self._due_state |= w.steps % self._state_every == 0
                 self._due_markers |= bool(self._marker_every) and (
                     w.steps % self._marker_every == 0)
@@ -259,11 +259,11 @@ class HandSim(Node):
         contacts = w.contacts()
         self.pub_contacts.publish(contact_state(stamp, frame, contacts,
                                                float(w.ground_force[2])))
-        self.pub_tension.publish(msg)
         ff = FingertipForceCommand(finger_names=list(FINGERS), forces=[
             float(self.p.feedback_gain * np.linalg.norm(c.force)) for c in contacts])
         ff.header.stamp, ff.header.frame_id = stamp, frame
         self.pub_forces.publish(ff)
+        self.pub_tension.publish(msg)        # last: a subscriber takes it as the state's end
         if markers and self.pub_markers.get_subscription_count():
             self.pub_markers.publish(world_markers(w, stamp, frame, contacts))
 
