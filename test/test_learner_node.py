@@ -121,22 +121,31 @@ def test_damaged_bags_and_reproductions_through_learn(ros_graph, tmp_path):
     """Issue 16: random bytes in a shipped bag, a hole, reproduction records, over ~/learn."""
     import os
 
-    from test_learning_integrity import copy_with_hole, damage, SHIPPED
+    from test_learning_integrity import copy_with_hole, damage, SHIPPED, TOLERANT
 
     from graspil_ros.bags.writer import REPRODUCTION
 
     demos = tmp_path / 'demos'
     for k in (1, 2, 3):
         shutil.copytree(SHIPPED / f'demo_0{k}', demos / f'demo_0{k}')
-    hit = damage(SHIPPED / 'demo_04', tmp_path / 'hit' / 'demo_04', seed=1)
+    from graspil_ros.demos.loading import DemonstrationError, load_demonstration
+    for seed in range(1, 30):       # damage that reaches what the demonstration is read from
+        hit = damage(SHIPPED / 'demo_04', tmp_path / f'hit{seed}' / 'demo_04', seed=seed)
+        try:
+            load_demonstration(hit, 'tension', max_gap_periods=TOLERANT)
+        except DemonstrationError:
+            break
+    else:
+        pytest.fail('no seed damaged what the loader reads')
     holed = copy_with_hole(SHIPPED / 'demo_04', tmp_path / 'holed' / 'demo_04',
-                           '/hand_sim/joint_states', 3.0, 3.67)
+                           '/hand_sim/tension', 2.0, 5.0)
     records = tmp_path / 'reproductions'
     for k in (1, 2):
         copy_with_hole(SHIPPED / f'demo_0{k}', records / f'r{k}', '/none', 0, 0,
                        role=REPRODUCTION)
     node = ros_graph.start('learner', params={'model_directory': str(tmp_path / 'm'),
-                                              'alignment': 'time_scale'},
+                                              'alignment': 'time_scale',
+                                              'max_gap_periods': TOLERANT},
                            wait_services=['/learner/learn'], timeout=60)
     bags = [demos / f'demo_0{k}' for k in (1, 2, 3)]
     res = _learn(ros_graph, bags + [hit], 'tension', n_states=3)
@@ -144,7 +153,7 @@ def test_damaged_bags_and_reproductions_through_learn(ros_graph, tmp_path):
     assert 'internal error' not in res.message
     res = _learn(ros_graph, bags + [holed], 'tension', n_states=3)
     assert not res.success and str(holed) in res.message
-    assert '/hand_sim/joint_states has a 0.' in res.message and 'allow_gaps' in res.message
+    assert '/hand_sim/tension has a ' in res.message and 'allow_gaps' in res.message
     req = Learn.Request(bags=[str(b) for b in bags + [holed]], mode='tension', n_states=3,
                         allow_gaps=True)
     res = ros_graph.call(Learn, '/learner/learn', req, timeout=60)

@@ -351,8 +351,15 @@ class SkillModel:
         except FileNotFoundError:
             raise
         except ValueError as error:
-            if 'pickle' not in str(error):
-                raise ModelFormatError(f'{path}: not a readable model file ({error})') from None
+            with open(path, 'rb') as f:
+                head = f.read(2)
+            # numpy reads any file that is neither zip nor .npy as a pickle: a file is called
+            # pickled only if it starts like one (protocol 2+: 0x80) or is an archive or
+            # array whose contents are pickled objects
+            if 'pickle' not in str(error) or not head.startswith((b'\x80', b'PK', b'\x93N')):
+                raise ModelFormatError(f'{path}: not a readable model file (neither an .npz '
+                                       'archive nor a pickle); re-learn the model with '
+                                       '~/learn') from None
             # numpy's own text suggests allow_pickle=True, i.e. running the file's code
             raise ModelFormatError(f'{path}: holds pickled Python objects, which graspil_ros '
                                    'never loads (loading them runs code from the file); '
