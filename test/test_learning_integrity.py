@@ -103,5 +103,5 @@ def test_model_path_is_absolute_and_a_pickle_gets_no_unsafe_hint(tmp_path, monke
     np.savez(evil, header=np.array([object()], dtype=object))
     with pytest.raises(ModelFormatError) as info:
         SkillModel.load(evil)
-    assert 'allow_pickle' not in str(info.value) and 'pickled' in str(info.value)
+    assert 'allow_pickle' not in str(info.value) and 'never loads' in str(info.value)
     assert str(evil) in str(info.value)

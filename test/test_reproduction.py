@@ -214,9 +214,9 @@ def test_position_only_reproduction_misses_a_smaller_sphere(quick_skills):
 
 def test_reproduce_rejects_impossible_objects(quick_skills):
     _, trajs = quick_skills
-    with pytest.raises(ValueError, match='radius must be > 0'):
+    with pytest.raises(ValueError, match='radius .*must lie in'):
         reproduce(trajs['tension'], ObjectParams(radius=-0.01))
-    with pytest.raises(ValueError, match='mass must be > 0'):
+    with pytest.raises(ValueError, match='mass .*must lie in'):
         reproduce(trajs['tension'], ObjectParams(mass=0.0))
 
 

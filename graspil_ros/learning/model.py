@@ -354,10 +354,10 @@ class SkillModel:
             if 'pickle' not in str(error):
                 raise ModelFormatError(f'{path}: not a readable model file ({error})') from None
             # numpy's own text suggests allow_pickle=True, i.e. running the file's code
-            raise ModelFormatError(f'{path}: holds pickled Python objects, which graspil_ros '
-                                   'never loads (loading them runs code from the file); '
-                                   'it is not a graspil skill model: re-learn the model with '
-                                   '~/learn') from None
+            raise ModelFormatError(f'{path}: not a readable model file: it holds no plain '
+                                   'arrays (numpy could read it only as a pickle, which '
+                                   'graspil_ros never loads: that would run code from the '
+                                   'file); re-learn the model with ~/learn') from None
         except Exception as error:  # zip/npy decoding errors of many kinds
             raise ModelFormatError(f'{path}: not a readable model file ({error})') from None
         if 'header' not in data:
