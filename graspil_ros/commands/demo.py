@@ -44,9 +44,10 @@ def add_arguments(parser):
                         'shipped bags/paper)')
     parser.add_argument('--n-states', type=int, default=5,
                         help='HMM states of every learned skill, over DDS and in fig7 / '
-                        "table2 (default 5, as the experiments; the paper's 3 closes "
-                        'the fingers 1.5 s apart on the 5.6 cm sphere, which then fails, '
-                        'in-process as over DDS)')
+                        "table2 (default 5, a departure from the paper's 3, labelled as "
+                        "such in the report: with 3 the regression's reach state carries "
+                        'the palm below the grasp and the fingertips close under the '
+                        "sphere; `graspil experiment` runs the paper's 3)")
     parser.add_argument('--skip-experiments', action='store_true',
                         help='do not run the fig7 and table2 experiments')
 
@@ -89,9 +90,11 @@ def _learn(graph, bags, mode, n_states):
     from graspil_interfaces.srv import Learn
     res = graph.call(Learn, '/learner/learn', Learn.Request(
         bags=[str(bags)], mode=mode, n_states=n_states, smoothing=1.0,
-        model_name=f'demo_{mode}'), timeout=120)
+        model_name=f'demo_{mode}', allow_gaps=True), timeout=120)
     if not res.success:
         raise RuntimeError(f'learn ({mode}) failed: {res.message}')
+    for text in res.bridged:           # gaps of the emulated glove stream, said aloud
+        print(f'  learn ({mode}): bridged {text}', flush=True)
     return res
 
 
@@ -252,9 +255,16 @@ def _rate(message):
     return f'control rate {tail}' if tail else 'no timing in the answer'
 
 
+def _first_run(data):
+    """Return the paper's run of an experiment's JSON (the first of its labelled runs)."""
+    runs = (data or {}).get('runs') or [{}]
+    return runs[0]
+
+
 def _say_fig7(fig7, progress):
     if not fig7:
         return
+    fig7 = _first_run(fig7)
     for k in ('fingertip_forces', 'tension'):
         e = fig7.get(k, {})
         progress.say(f"fig7: learned {k}: {'success' if e.get('success') else 'failed'}, "
@@ -277,7 +287,9 @@ def _markdown(report):
               f"controller in lock-step (one physics step per command, one command per "
               f"state). Force control on; the ON/OFF comparison is Table II's below. "
               f"Every skill here and in Fig. 7 / Table II has {report.get('n_states')} "
-              'HMM states.', '',
+              'HMM states' + (" (the paper's)." if report.get('n_states') == 3 else
+                              " (a departure from the paper's 3; `graspil experiment "
+                              "fig7|table2` runs the paper's configuration).") + '', '',
               '| radius [cm] | mass [kg] | force control | success | max sigma [N] | '
               'mean sigma [N] | dT [ms] |', '|---|---|---|---|---|---|---|']
     for r in report['reproductions']:
@@ -292,14 +304,14 @@ def _markdown(report):
         lines += ['## Fig. 7: learning fingertip forces versus internal tension', '',
                   '| learned | success | max sigma [N] | mean sigma [N] |', '|---|---|---|---|']
         for k in ('fingertip_forces', 'tension'):
-            e = report['fig7'].get(k, {})
+            e = _first_run(report['fig7']).get(k, {})
             lines.append(f"| {k} | {e.get('success')} | {_num(e.get('max_sigma'))} | "
                          f"{_num(e.get('mean_sigma'))} |")
         lines += ['', '![Fig. 7](fig7.png)', '']
     if report.get('table2'):
         lines += ['## Table II', '', '| mass [kg] | radius [cm] | force control | success | '
                   'max sigma [N] | mean sigma [N] | dT [ms] |', '|---|---|---|---|---|---|---|']
-        for r in report['table2']['rows']:
+        for r in _first_run(report['table2']).get('rows', []):
             lines.append(f"| {r['mass_kg']:.2f} | {r['radius_m'] * 100:.1f} | "
                          f"{'ON' if r['force_control'] else 'OFF'} | {r['success']} | "
                          f"{_num(r['max_sigma'])} | {_num(r['mean_sigma'])} | "
