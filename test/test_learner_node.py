@@ -130,7 +130,7 @@ def test_damaged_bags_and_reproductions_through_learn(ros_graph, tmp_path):
         shutil.copytree(SHIPPED / f'demo_0{k}', demos / f'demo_0{k}')
     hit = damage(SHIPPED / 'demo_04', tmp_path / 'hit' / 'demo_04', seed=1)
     holed = copy_with_hole(SHIPPED / 'demo_04', tmp_path / 'holed' / 'demo_04',
-                           '/hand_sim/joint_states', 3.0, 3.67)
+                           '/hand_sim/palm_pose', 3.0, 3.67)
     records = tmp_path / 'reproductions'
     for k in (1, 2):
         copy_with_hole(SHIPPED / f'demo_0{k}', records / f'r{k}', '/none', 0, 0,
@@ -144,7 +144,7 @@ def test_damaged_bags_and_reproductions_through_learn(ros_graph, tmp_path):
     assert 'internal error' not in res.message
     res = _learn(ros_graph, bags + [holed], 'tension', n_states=3)
     assert not res.success and str(holed) in res.message
-    assert '/hand_sim/joint_states has a 0.' in res.message and 'allow_gaps' in res.message
+    assert '/hand_sim/palm_pose has a 0.' in res.message and 'allow_gaps' in res.message
     req = Learn.Request(bags=[str(b) for b in bags + [holed]], mode='tension', n_states=3,
                         allow_gaps=True)
     res = ros_graph.call(Learn, '/learner/learn', req, timeout=60)

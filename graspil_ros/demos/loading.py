@@ -372,7 +372,10 @@ def load_demonstration(path, mode, rate_hz=100.0, allow_gaps=False,
             # onto the simulator's clock goes through receive times, which jitter
             own = np.sort(np.asarray(data[t][0], dtype=np.int64))
             origin = int(own[0]) + int(start - series[t][0][0])
-        findings += integrity.check_topic(t, own, counts[t], origin, max_gap_periods,
+        # gaps only on the simulator's fixed-rate state topics: the operator's joint
+        # targets are event-driven (a pause in them holds the target); counts on all
+        gaps = max_gap_periods if t != JOINT_TARGETS else 0
+        findings += integrity.check_topic(t, own, counts[t], origin, gaps,
                                           yielded=len(data[t][0]))
     if findings and not allow_gaps:
         raise DemonstrationError(_damaged(path, findings))
