@@ -126,9 +126,9 @@ def test_damaged_bags_and_reproductions_through_learn(ros_graph, tmp_path):
     from graspil_ros.bags.writer import REPRODUCTION
 
     demos = tmp_path / 'demos'
-    for k in (1, 2, 3):
+    for k in (2, 3, 4):
         shutil.copytree(SHIPPED / f'demo_0{k}', demos / f'demo_0{k}')
-    hit = damage(SHIPPED / 'demo_04', tmp_path / 'hit' / 'demo_04', seed=1)
+    hit = damage(SHIPPED / 'demo_01', tmp_path / 'hit' / 'demo_01', seed=1)
     holed = copy_with_hole(SHIPPED / 'demo_04', tmp_path / 'holed' / 'demo_04',
                            '/hand_sim/palm_pose', 3.0, 3.67)
     records = tmp_path / 'reproductions'
@@ -138,7 +138,7 @@ def test_damaged_bags_and_reproductions_through_learn(ros_graph, tmp_path):
     node = ros_graph.start('learner', params={'model_directory': str(tmp_path / 'm'),
                                               'alignment': 'time_scale'},
                            wait_services=['/learner/learn'], timeout=60)
-    bags = [demos / f'demo_0{k}' for k in (1, 2, 3)]
+    bags = [demos / f'demo_0{k}' for k in (2, 3, 4)]
     res = _learn(ros_graph, bags + [hit], 'tension', n_states=3)
     assert not res.success and str(hit) in res.message and 'damaged' in res.message, res.message
     assert 'internal error' not in res.message
