@@ -263,7 +263,7 @@ def main():
     load_before = _load()
     work = tempfile.mkdtemp(prefix='controller_bench_')
     print('learning a quick tension skill from 2 simulated demonstrations ...', flush=True)
-    demos = pipeline.demonstration_vectors('simulated', n=2, seed=3, scale=0.6)
+    demos = pipeline.demonstration_vectors('simulated', n=2, seed=3, scale=0.8)
     pipeline.learn(demos, 'tension', n_states=4).save(f'{work}/tension.npz')
     print('codec: rclpy against the generated codec ...', flush=True)
     codec = codec_table()
