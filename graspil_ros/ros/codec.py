@@ -19,7 +19,8 @@ from rclpy.serialization import deserialize_message, serialize_message
 from graspil_ros.bags.typestore import typestore
 
 #: types whose rclpy (de)serialization measured >= 1.5x slower than the generated codec
-GENERATED = frozenset({'graspil_interfaces/msg/ContactState'})
+GENERATED = frozenset({'graspil_interfaces/msg/ContactState',
+                       'graspil_interfaces/msg/GraspTension'})
 
 
 def type_name(cls):
