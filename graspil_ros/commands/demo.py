@@ -176,7 +176,6 @@ def run(args):
     report['demonstrations'] = str(bags)
 
     progress.stage('starting learner, hand_sim and controller as separate processes')
-    from graspil_ros.commands.record_demos import interrupt_all
     rows = []
     experiments = {}
     logs = out / 'logs'
@@ -221,7 +220,7 @@ def run(args):
                 progress.say('starting table2 (20 attempts on 2 processes) meanwhile')
                 experiments['table2'] = _experiment_start(
                     'table2', bags, out, args.n_states, logs / 'experiments', stream=True)
-        interrupt_all(graph)
+        graph.interrupt_all()
     report['reproductions'] = rows
 
     if not args.skip_experiments:

@@ -44,7 +44,6 @@ The sets: ``bags/paper/demo_01..04`` (four demonstrations, as in paper section V
 from dataclasses import asdict, dataclass
 import json
 import math
-import os
 from pathlib import Path
 import select
 import shutil
@@ -571,26 +570,6 @@ def start_pipeline(graph, links, out, storage, compression, sim_params, sim=True
     graph.wait_for(topics=topics, services=services, timeout=90, watch=procs)
 
 
-def interrupt_all(graph, timeout=5.0):
-    """SIGINT every node of ``graph`` at once and wait for them (shutdown stops the rest).
-
-    ``Graph.shutdown`` stops the nodes one after the other; interrupting them together
-    first lets their clean-ups overlap.
-    """
-    for proc in graph.processes:
-        if proc.alive():
-            try:
-                os.killpg(proc.popen.pid, signal.SIGINT)
-            except ProcessLookupError:
-                pass
-    deadline = time.monotonic() + timeout
-    for proc in graph.processes:
-        try:
-            proc.popen.wait(max(0.0, deadline - time.monotonic()))
-        except subprocess.TimeoutExpired:
-            pass
-
-
 class SimClock:
     """The simulator's ``/clock`` as seen by the orchestrator, forwarded to the operator."""
 
@@ -743,7 +722,7 @@ def record_sets(out, plans, logs, storage='mcap', compression='zstd', sim_params
                             break
                         progress(f'  discarded: {check["reason"]}')
                         shutil.rmtree(bag)
-            interrupt_all(graph)
+            graph.interrupt_all()
     finally:
         operator.stop()
         shutil.rmtree(links_dir, ignore_errors=True)

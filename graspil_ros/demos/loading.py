@@ -160,36 +160,30 @@ def _maybe_nonfinite(raw):
 
 
 # -- extracting values ---------------------------------------------------------------------
-def _target_values(msg, path):
+def _positions(msg, path, topic, wanted, what):
+    """Positions of ``msg`` (a JointState) named ``wanted``, in that order."""
     names = list(msg.name)
     out = []
-    for actuator in GRASP_ACTUATORS:
-        if actuator not in names:
-            raise DemonstrationError(f'{path}: {JOINT_TARGETS} has no actuator {actuator!r}; '
-                                     "record hand_mapper's targets of all 9 ACTUATORS")
-        i = names.index(actuator)
+    for name in wanted:
+        if name not in names:
+            raise DemonstrationError(f'{path}: {topic} has no {name!r}; {what}')
+        i = names.index(name)
         if i >= len(msg.position):
-            raise DemonstrationError(f'{path}: {JOINT_TARGETS} names {len(names)} actuators '
-                                     f'but carries {len(msg.position)} positions')
+            raise DemonstrationError(f'{path}: {topic} names {len(names)} joints but '
+                                     f'carries {len(msg.position)} positions')
         out.append(msg.position[i])
     return out
+
+
+def _target_values(msg, path):
+    return _positions(msg, path, JOINT_TARGETS, GRASP_ACTUATORS,
+                      "record hand_mapper's targets of all 9 ACTUATORS")
 
 
 def _joint_values(msg, path):
-    names = list(msg.name)
-    out = []
-    for actuator in GRASP_ACTUATORS:
-        joint = MASTER_JOINT[actuator]
-        if joint not in names:
-            raise DemonstrationError(f'{path}: {JOINT_STATES} has no joint {joint!r} (the '
-                                     f"master joint of {actuator}); record the simulator's "
-                                     'joint states with all 20 joints')
-        i = names.index(joint)
-        if i >= len(msg.position):
-            raise DemonstrationError(f'{path}: {JOINT_STATES} names {len(names)} joints '
-                                     f'but carries {len(msg.position)} positions')
-        out.append(msg.position[i])
-    return out
+    return _positions(msg, path, JOINT_STATES, [MASTER_JOINT[a] for a in GRASP_ACTUATORS],
+                      "the master joints of the grasp actuators; record the simulator's "
+                      'joint states with all 20 joints')
 
 
 def _tension_values(msg, path):
