@@ -127,14 +127,20 @@ class Listener:
     def __init__(self, graph, topics):
         self.got = {t: [] for t in topics}
         self.clock = []
+        self.subs = []
         qos = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE)
         for topic in topics:
             cls = JointState if topic != '/p' else PoseStamped
-            graph.node.create_subscription(
-                cls, topic, lambda m, t=topic: self.got[t].append(m.header.stamp.sec), qos)
+            self.subs.append(graph.node.create_subscription(
+                cls, topic, lambda m, t=topic: self.got[t].append(m.header.stamp.sec), qos))
+
         graph.node.create_subscription(
             Clock, '/clock', lambda m: self.clock.append(m.clock.sec * 10**9 + m.clock.nanosec),
             QoSProfile(depth=200, reliability=ReliabilityPolicy.BEST_EFFORT))
+
+    def matched(self):
+        """True when every subscription has matched a publisher (no message can be lost)."""
+        return all(s.get_publisher_count() > 0 for s in self.subs)
 
 
 @pytest.mark.ros
@@ -148,6 +154,7 @@ def test_node_plays_remapped_with_clock_and_exits(ros_graph, tmp_path):
         'start_paused': True}}}))
     proc = ros_graph.start('bag_player', params_file=params, wait_topics=['/b', '/p', '/clock'],
                            wait_services=['/bag_player/pause'])
+    assert ros_graph.spin_until(listener.matched, 20)
     res = ros_graph.call(SetBool, '/bag_player/pause', SetBool.Request(data=False))
     assert res.success
     assert ros_graph.spin_until(lambda: len(listener.got['/b']) == N

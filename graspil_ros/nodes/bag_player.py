@@ -13,6 +13,7 @@ behaviour); with an empty ``bag`` it waits for ``~/restart``.
 import importlib
 import threading
 
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
@@ -21,6 +22,9 @@ from std_srvs.srv import SetBool, Trigger
 from graspil_ros.bags.player import BagPlayer, parse_remaps, PlayerError
 from graspil_ros.ros.params import declare, Param
 from graspil_ros.ros.run import run_node
+
+#: s to wait at the end of a playback for reliable subscribers to acknowledge.
+ACK_TIMEOUT = 2.0
 
 PARAMS = [
     Param('bag', '', 'bag directory to play ("" = wait for ~/restart after setting it)'),
@@ -132,6 +136,13 @@ class BagPlayerNode(Node):
         self.get_logger().info(f'played {stats.published} messages of {player.bag}'
                                f'{" (stopped)" if stats.stopped else ""}')
         if not stats.stopped and self.p.exit_on_end and not player.loop:
+            # as `ros2 bag play --wait-for-all-acked`: reliable subscribers get the last
+            # messages before the process goes
+            pending = [t for t, pub in self._pubs.items()
+                       if not pub.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT))]
+            if pending:
+                self.get_logger().warning(f'not acknowledged within {ACK_TIMEOUT} s on '
+                                          f'{pending}')
             self.get_logger().info('playback finished; exiting (exit_on_end)')
             self.context.try_shutdown()
 
