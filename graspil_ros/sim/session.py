@@ -170,7 +170,7 @@ class SimSession:
             self.targets[i] = p
             self.target_velocities[i] = v
         if self.mode != 'position':          # from effort control: ramp from where it is
-            self._setpoint = self.world.actuator_positions()
+            self._setpoint = None            # read in the next step (a state read may diverge)
         self.mode = 'position'
         return True, ''
 
@@ -203,6 +203,8 @@ class SimSession:
             else:
                 return self.efforts
         # the set-point ramps toward the target at servo_max_speed at most
+        if self._setpoint is None:
+            self._setpoint = self.world.actuator_positions()
         step = self.p.servo_max_speed * self.world.dt
         gap = np.asarray(self.targets, float) - self._setpoint
         move = np.clip(gap, -step, step)
