@@ -137,9 +137,9 @@ def learn_trajectories(args, modes):
                                            allow_gaps=not args.strict_bags)
     say(f'demonstrations: {demos.describe()}')
     out = {}
+    demos.bridged = bridged          # filled while each mode's bags load
     for mode in modes:
         model = pipeline.learn(demos, mode, n_states=args.n_states, smoothing=args.smoothing)
-        demos.bridged = bridged
         out[mode] = pipeline.trajectory(model, model_id=f'{mode}-{args.seed}')
         say(f'learned {mode}: {model.n_states_} states, log-likelihood '
             f'{model.log_likelihood_:.1f}, duration {model.duration_:.2f} s')

@@ -18,7 +18,6 @@ equator, palm facing down.
 """
 
 from dataclasses import dataclass
-import math
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -258,8 +257,3 @@ def demonstrations(n=4, seed=0, obj=None, progress=None, max_tries=3, scale=1.0)
             if ok:
                 records.append(rec)
     return records
-
-
-def is_finite(x):
-    """Return True for a finite float."""
-    return isinstance(x, float) and math.isfinite(x)
