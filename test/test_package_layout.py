@@ -139,3 +139,25 @@ def test_msg_definitions_parse():
         types = get_types_from_msg(f.read_text(), f'graspil_interfaces/msg/{f.stem}')
         assert f'graspil_interfaces/msg/{f.stem}' in types
     ET.parse(ROOT / 'msg_defs' / 'package.xml')
+
+
+def test_no_merge_conflict_markers_are_committed():
+    """A merge left half-resolved must not land: no tracked text file has conflict markers."""
+    import subprocess
+    files = subprocess.run(['git', 'ls-files'], cwd=ROOT, capture_output=True, text=True,
+                           check=True).stdout.split()
+    if not files:
+        pytest.skip('not a git checkout')
+    bad = []
+    for name in files:
+        path = ROOT / name
+        if path.suffix not in {'.py', '.md', '.yaml', '.cfg', '.toml', '.xml', '.txt', '.msg',
+                               '.srv', ''} or not path.is_file():
+            continue
+        try:
+            lines = path.read_text(encoding='utf-8').splitlines()
+        except UnicodeDecodeError:
+            continue
+        bad += [f'{name}:{i + 1}' for i, line in enumerate(lines)
+                if line.startswith(('<<<<<<< ', '>>>>>>> ')) or line == '=======']
+    assert not bad, f'merge conflict markers left in: {bad}'
