@@ -73,10 +73,10 @@ import json  # noqa: E402
 import numpy as np  # noqa: E402
 
 from graspil_ros.demos import loading, synthetic  # noqa: E402
+from graspil_ros.demos.learn import learn, Settings  # noqa: E402
 from graspil_ros.experiments.table1 import demonstrations  # noqa: E402
 from graspil_ros.learning import alignment, gmr, hmm, initialisation, SkillModel  # noqa: E402
 from graspil_ros.learning.alignment import time_scale  # noqa: E402
-from graspil_ros.learning.pipeline import learn, Settings  # noqa: E402
 
 
 def load():

@@ -148,7 +148,7 @@ def test_two_recorders_on_one_directory_both_record_everything(ros_graph, tmp_pa
 
 
 def test_export_leaves_out_a_bag_being_recorded_and_says_so(tmp_path, capsys):
-    from graspil_ros.bags.dataset import ExportError, find_bag_dirs
+    from graspil_ros.demos.export import ExportError, find_bag_dirs
     live = _write(tmp_path / 'live', 20)
     _write(tmp_path / 'done', 20).close()
     assert find_bag_dirs([tmp_path]) == [(tmp_path / 'done').resolve()]

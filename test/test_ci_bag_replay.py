@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from graspil_interfaces.srv import Learn, Reproduce
-from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
+from graspil_ros.ros.params import HAND_SIM_LOCKSTEP as LOCKSTEP_PARAMS
 
 pytestmark = pytest.mark.ros
 

@@ -5,8 +5,8 @@ import math
 import pytest
 
 from graspil_interfaces.srv import Reproduce
-from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
 from graspil_ros.reproduction import pipeline
+from graspil_ros.ros.params import HAND_SIM_LOCKSTEP as LOCKSTEP_PARAMS
 
 pytestmark = pytest.mark.ros
 

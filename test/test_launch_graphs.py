@@ -71,7 +71,7 @@ def test_teleop_devices_argument_picks_emulators_or_real_ports(tmp_path):
 
 
 def test_reproduce_graph_runs_hand_sim_in_lockstep_with_the_controller(tmp_path):
-    from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
+    from graspil_ros.ros.params import HAND_SIM_LOCKSTEP as LOCKSTEP_PARAMS
     entries = {e.label: e for e in graphs.resolve(graphs.load('reproduce'),
                                                   {'models': '/m'}, {}, tmp_path)}
     assert set(entries) == {'learner', 'hand_sim', 'controller'}

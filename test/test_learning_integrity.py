@@ -9,8 +9,8 @@ from rosbags.highlevel import AnyReader
 
 from graspil_ros.bags.typestore import typestore
 from graspil_ros.bags.writer import bag_role, BagWriter, REPRODUCTION
+from graspil_ros.demos.learn import learn, LearnError, Settings
 from graspil_ros.demos.loading import DemonstrationError, load_demonstration, load_demonstrations
-from graspil_ros.learning.pipeline import learn, LearnError, Settings
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = ROOT / 'bags' / 'paper'

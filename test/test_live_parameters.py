@@ -9,9 +9,9 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from graspil_interfaces.srv import Reproduce
-from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
 from graspil_ros.reproduction import pipeline
 from graspil_ros.ros import qos
+from graspil_ros.ros.params import HAND_SIM_LOCKSTEP as LOCKSTEP_PARAMS
 
 pytestmark = pytest.mark.ros
 

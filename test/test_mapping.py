@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 import yaml
 
-from graspil_ros.devices.cyberglove import SENSORS_22
 from graspil_ros.hand.layout import ACTUATORS, JOINTS
 from graspil_ros.mapping.calibration import Calibration, CalibrationProcedure
+from graspil_ros.mapping.glove import SENSORS_22
 from graspil_ros.mapping.hand import ActuatorMap, coupled_targets, DEFAULT_MAPPING, HandMapping
 from graspil_ros.mapping.palm import (
     fob_angles_from_quaternion,
@@ -124,7 +124,7 @@ def test_workspace_map():
 
 
 def test_an_18_sensor_glove_calibrates_on_its_own_sensors():
-    from graspil_ros.devices.cyberglove import SENSORS_18
+    from graspil_ros.mapping.glove import SENSORS_18
     cal = Calibration.load().subset(SENSORS_18)
     assert cal.sensors == SENSORS_18
     assert all('index_dip' not in angles for angles in cal.poses.values())

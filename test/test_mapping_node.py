@@ -5,9 +5,9 @@ import pytest
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from graspil_ros.devices.cyberglove import SENSORS_22
 from graspil_ros.hand.layout import ACTUATORS
 from graspil_ros.mapping.calibration import Calibration
+from graspil_ros.mapping.glove import SENSORS_22
 from graspil_ros.ros import qos
 
 pytestmark = pytest.mark.ros

@@ -3,6 +3,7 @@
 import ast
 import configparser
 from pathlib import Path
+import re
 import sys
 import xml.etree.ElementTree as ET
 
@@ -161,3 +162,181 @@ def test_no_merge_conflict_markers_are_committed():
         bad += [f'{name}:{i + 1}' for i, line in enumerate(lines)
                 if line.startswith(('<<<<<<< ', '>>>>>>> ')) or line == '=======']
     assert not bad, f'merge conflict markers left in: {bad}'
+
+
+# -- the import table of ARCHITECTURE.md ------------------------------------------------------
+PKG = ROOT / 'graspil_ros'
+TABLE_MARK = '<!-- import table'
+
+
+def _units():
+    """Every unit of the table: each subpackage of graspil_ros and each top-level module."""
+    units = {p.name for p in PKG.iterdir() if (p / '__init__.py').is_file()}
+    units |= {p.stem for p in PKG.glob('*.py') if p.stem != '__init__'}
+    return units
+
+
+def _unit_of(path):
+    rel = path.relative_to(PKG)
+    return rel.parts[0] if len(rel.parts) > 1 else rel.stem
+
+
+def _imports(text, package):
+    """``(module, lineno)`` of every import in the source ``text``, at any depth (module
+    level, in functions, in classes); relative imports resolved against ``package``."""
+    out = []
+    for node in ast.walk(ast.parse(text)):
+        if isinstance(node, ast.Import):
+            out += [(a.name, node.lineno) for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package[:len(package) - node.level + 1]
+                module = '.'.join(base + ([node.module] if node.module else []))
+            else:
+                module = node.module
+            if module == 'graspil_ros':      # from graspil_ros import share, __version__
+                out += [(f'graspil_ros.{a.name}', node.lineno) for a in node.names]
+            else:
+                out.append((module, node.lineno))
+    return out
+
+
+def actual_imports():
+    """``{unit: {'graspil': {unit: {stem: [where]}}, 'third': {top: {stem: [where]}}}}``.
+
+    ``stem`` is the importing module's file name without ``.py``.
+    """
+    stdlib = set(sys.stdlib_module_names)
+    units = _units()
+    found = {u: {'graspil': {}, 'third': {}} for u in units}
+    for path in sorted(PKG.rglob('*.py')):
+        unit = _unit_of(path)
+        package = list(path.relative_to(ROOT).parts[:-1])
+        for module, line in _imports(path.read_text(), package):
+            where = f'{path.relative_to(ROOT)}:{line}'
+            parts = module.split('.')
+            if parts[0] == 'graspil_ros':
+                target = parts[1] if len(parts) > 1 else '__init__'
+                if target in units and target != unit:
+                    found[unit]['graspil'].setdefault(target, {}).setdefault(
+                        path.stem, []).append(where)
+            elif parts[0] not in stdlib:
+                found[unit]['third'].setdefault(parts[0], {}).setdefault(
+                    path.stem, []).append(where)
+    return found
+
+
+def _tokens(cell):
+    return re.findall(r'`([^`]+)`', cell)
+
+
+def _restricted(tokens):
+    """``{name: None | {module stems}}`` of tokens ``name`` (any module of the unit may
+    import it) or ``name[a,b]`` (only its modules ``a.py`` and ``b.py``)."""
+    out = {}
+    for token in tokens:
+        name, _, where = token.partition('[')
+        out[name.rstrip('/').removesuffix('.py')] = (
+            {w.strip().removesuffix('.py') for w in where.rstrip(']').split(',')}
+            if where else None)
+    return out
+
+
+def declared_table():
+    """The table of ARCHITECTURE.md: ``{unit: ({graspil unit: modules}, {third: modules})}``
+    (see :func:`_restricted`)."""
+    text = (ROOT / 'ARCHITECTURE.md').read_text()
+    assert TABLE_MARK in text, 'ARCHITECTURE.md lost its import table marker'
+    lines = text[text.index(TABLE_MARK):].splitlines()[1:]
+    rows = {}
+    for line in lines:
+        if not line.startswith('|'):
+            if rows:
+                break
+            continue
+        cells = [c.strip() for c in line.strip().strip('|').split('|')]
+        if cells[0] in ('unit', '') or set(cells[0]) <= set('-'):
+            continue
+        assert len(cells) == 4, f'import table row needs 4 cells: {line}'
+        (unit,) = _tokens(cells[0])
+        unit = unit.rstrip('/').removesuffix('.py')
+        rows[unit] = (_restricted(_tokens(cells[2])), _restricted(_tokens(cells[3])))
+    return rows
+
+
+def _compare(unit, kind, used, allowed):
+    """Problems between what ``unit`` imports (``used``) and what the table allows."""
+    problems = []
+    for name, modules in sorted(used.items()):
+        where = ', '.join([w for ws in modules.values() for w in ws][:3])
+        if name not in allowed:
+            problems.append(f'{unit} imports {name} ({where}); the table does not allow it')
+        elif allowed[name] is not None and set(modules) != allowed[name]:
+            problems.append(f'{unit}: {name} is imported by {sorted(modules)} ({where}); the '
+                            f'table says by {sorted(allowed[name])}')
+    for name in sorted(set(allowed) - set(used)):
+        problems.append(f'the table lets {unit} import {kind} {name}, but nothing does')
+    return problems
+
+
+def test_import_table_lists_every_package_and_module():
+    declared = declared_table()
+    assert set(declared) == _units(), (
+        f'ARCHITECTURE.md import table: missing {sorted(_units() - set(declared))}, '
+        f'not in the package {sorted(set(declared) - _units())}')
+
+
+def test_imports_between_packages_are_those_of_the_table():
+    """Every graspil_ros import (module-level and function-local) is one the table allows,
+    and every dependency the table lists is used (the table says what the code does)."""
+    declared, actual = declared_table(), actual_imports()
+    problems = []
+    for unit, (allowed, _) in declared.items():
+        problems += _compare(unit, 'graspil_ros', actual[unit]['graspil'], allowed)
+    assert not problems, '\n'.join(problems)
+
+
+def test_third_party_imports_are_those_of_the_table():
+    declared, actual = declared_table(), actual_imports()
+    problems = []
+    for unit, (_, allowed) in declared.items():
+        problems += _compare(unit, 'third-party', actual[unit]['third'], allowed)
+    assert not problems, '\n'.join(problems)
+
+
+def test_import_table_reads_top_down():
+    """Each unit of the table may import only units of the rows above it (so no cycles)."""
+    declared = declared_table()
+    order = list(declared)
+    for i, (unit, (allowed, _)) in enumerate(declared.items()):
+        later = sorted(set(allowed) & set(order[i:]))
+        assert not later, f'{unit} may import {later}, which the table lists below it'
+
+
+def test_no_import_cycles_between_packages():
+    actual = actual_imports()
+    graph = {u: set(v['graspil']) for u, v in actual.items()}
+    state = {}
+
+    def visit(unit, path):
+        state[unit] = 'open'
+        for target in sorted(graph[unit]):
+            if state.get(target) == 'open':
+                cycle = path[path.index(target):] + [target]
+                where = next(iter(actual[unit]['graspil'][target].values()))[0]
+                raise AssertionError(f'import cycle: {" -> ".join(cycle)} ({where})')
+            if target not in state:
+                visit(target, path + [target])
+        state[unit] = 'done'
+
+    for unit in sorted(graph):
+        if unit not in state:
+            visit(unit, [unit])
+
+
+def test_the_layout_checks_see_function_local_imports():
+    """The parser sees imports in functions and methods as well as at module level."""
+    text = ('import a\n\ndef f():\n    from b.c import d\n\nclass K:\n    def g(self):\n'
+            '        from . import e\n        from ..x import y\n')
+    assert sorted(m for m, _ in _imports(text, ['graspil_ros', 'sim'])) == [
+        'a', 'b.c', 'graspil_ros.sim', 'graspil_ros.x']

@@ -14,7 +14,7 @@ launch:
   - node: learner
     parameters: {model_directory: $(arg models)}
     wait: {services: [/learner/learn]}
-  # lock-step: one physics step per effort command (hand_sim's LOCKSTEP_PARAMS)
+  # lock-step: one physics step per effort command (HAND_SIM_LOCKSTEP of ros/params.py)
   - node: hand_sim
     parameters: {lockstep: true, command_timeout: 0.005, marker_rate: 0.0}
     wait: {services: [/hand_sim/reset, /hand_sim/set_object]}

@@ -155,8 +155,8 @@ def _experiment_finish(name, started, progress, stream=False):
 
 def run(args):
     """Run the demo; return 0 when every stage ran and the skill was reproduced."""
-    from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
     from graspil_ros.ros.launch import Graph
+    from graspil_ros.ros.params import HAND_SIM_LOCKSTEP
     out = Path(args.out).resolve()
     if out.exists():
         shutil.rmtree(out)
@@ -182,7 +182,7 @@ def run(args):
     with Graph(log_dir=logs / 'reproduce') as graph:
         procs = [
             graph.start('learner', params={'model_directory': str(out / 'models')}),
-            graph.start('hand_sim', params=LOCKSTEP_PARAMS),
+            graph.start('hand_sim', params=HAND_SIM_LOCKSTEP),
             graph.start('controller', params={'model_directory': str(out / 'models'),
                                               'bag_directory': str(out / 'reproductions'),
                                               'lockstep': True})]

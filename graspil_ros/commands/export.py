@@ -6,7 +6,7 @@ meta/episodes/, episodes grouped in data/ Parquet files), one episode per bag; s
 the hand measured, action = what the operator commanded. See docs/recording.md.
 """
 
-from graspil_ros.bags.dataset import DEFAULT_TASK, export_csv, export_lerobot, ExportError
+from graspil_ros.demos.export import DEFAULT_TASK, export_csv, export_lerobot, ExportError
 from graspil_ros.demos.vector import MODES
 
 NAME = 'export'

@@ -51,8 +51,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from rosbags.highlevel import AnyReader
+from rosbags.rosbag2 import Reader
 
 from graspil_ros.bags import discovery
+from graspil_ros.bags.lock import is_locked
+from graspil_ros.bags.typestore import typestore
+from graspil_ros.bags.writer import bag_role, REPRODUCTION
 from graspil_ros.demos import fields, integrity
 from graspil_ros.demos.vector import dimensions, MODES
 from graspil_ros.hand.layout import GRASP_ACTUATORS, GRASP_FINGERS, MASTER_JOINT
@@ -222,8 +227,6 @@ FIELD_READERS = True
 
 def _deserialize(store, raw, msgtype):
     """Decode one message: :mod:`.fields` when ``store`` is ours, else rosbags."""
-    from graspil_ros.bags.typestore import typestore
-
     if FIELD_READERS and store is typestore() and msgtype in fields.READERS:
         try:
             return fields.READERS[msgtype](raw)
@@ -241,11 +244,6 @@ def _read_raw(path, topics):
     into a new typestore on each open. A bag recorded with other definitions of a needed
     type (or without hashes) is read through ``AnyReader`` with the bag's own definitions.
     """
-    from rosbags.highlevel import AnyReader
-    from rosbags.rosbag2 import Reader
-
-    from graspil_ros.bags.typestore import typestore
-
     store = typestore()
     try:
         with Reader(path) as reader:
@@ -469,10 +467,6 @@ def warm_up():
     Both happen on first use otherwise (about 0.6 s together): a long-running node calls
     this at start-up so its first request is as fast as the next ones.
     """
-    import rosbags.highlevel  # noqa: F401
-
-    from graspil_ros.bags.typestore import typestore
-
     store = typestore()
     blank = b'\x00\x01\x00\x00' + bytes(64)
     for msgtype in TYPES.values():
@@ -484,7 +478,6 @@ def warm_up():
 
 def incomplete_reason(path):
     """Say why an incomplete bag (no metadata.yaml) was left out."""
-    from graspil_ros.bags.lock import is_locked
     if is_locked(path):
         return f'{path} (being recorded: its lock is held)'
     return f'{path} (interrupted recording: graspil reindex recovers it)'
@@ -498,8 +491,6 @@ def load_demonstrations(paths_or_dirs, mode, rate_hz=100.0, allow_gaps=False,
     Bags with the role ``reproduction`` are refused unless ``allow_reproductions``;
     ``allow_gaps`` and ``max_gap_periods``: see :func:`load_demonstration`.
     """
-    from graspil_ros.bags.writer import bag_role, REPRODUCTION
-
     if mode not in MODES:
         raise DemonstrationError(f'unknown mode {mode!r}; use one of {list(MODES)}')
     skipped = []

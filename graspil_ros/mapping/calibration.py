@@ -15,7 +15,7 @@ import numpy as np
 import yaml
 
 from graspil_ros import share
-from graspil_ros.devices.cyberglove import SENSORS_22
+from graspil_ros.mapping.glove import SENSORS_22
 
 FORMAT = 'graspil-glove-calibration-1'
 POSES = ('flat_hand', 'fist', 'thumb')

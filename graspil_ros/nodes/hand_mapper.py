@@ -20,9 +20,9 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from graspil_ros.devices.cyberglove import SENSORS_22
 from graspil_ros.hand.layout import ACTUATORS
 from graspil_ros.mapping.calibration import Calibration, CalibrationProcedure, POSES
+from graspil_ros.mapping.glove import SENSORS_22
 from graspil_ros.mapping.hand import ActuatorMap, DEFAULT_MAPPING, HandMapping
 from graspil_ros.mapping.palm import WorkspaceMap
 from graspil_ros.ros import qos

@@ -43,16 +43,13 @@ from graspil_ros.ros.params import (
     hand_sim_world,
 )
 from graspil_ros.ros.params import HAND_SIM as PARAMS
+from graspil_ros.ros.params import HAND_SIM_LOCKSTEP as LOCKSTEP_PARAMS  # noqa: F401
 from graspil_ros.ros.run import run_node
 from graspil_ros.sim.bounds import OBJECT_RANGES
 from graspil_ros.sim.grasp_state import tension_report
 from graspil_ros.sim.session import DIVERGENCES, SessionParams, SimSession
 from graspil_ros.sim.status import SimStatus
 from graspil_ros.sim.viewer import LiveView
-
-#: Parameters for torque control from another process (controller, tests, demo):
-#: lock-step stepping, and an effort command older than 5 ms is not reapplied.
-LOCKSTEP_PARAMS = {'lockstep': True, 'command_timeout': 0.005, 'marker_rate': 0.0}
 
 #: Lock-step: the command gap (wall s) after which the frozen state is republished.
 LOCKSTEP_IDLE = 0.02

@@ -19,10 +19,10 @@ from rclpy.node import Node
 from graspil_interfaces.msg import SkillTrajectory
 from graspil_interfaces.srv import Learn
 from graspil_ros.demos.integrity import MAX_GAP_PERIODS
+from graspil_ros.demos.learn import learn, LearnError, Settings
 from graspil_ros.demos.loading import incomplete_reason, warm_up
 from graspil_ros.learning.compile import compile_all
 from graspil_ros.learning.model import SELECTIONS
-from graspil_ros.learning.pipeline import learn, LearnError, Settings
 from graspil_ros.ros.params import declare, Param
 from graspil_ros.ros.qos import LATCHED
 from graspil_ros.ros.run import run_node
@@ -61,7 +61,7 @@ PARAMS = [
 
 
 class Learner(Node):
-    """The learner node: a thin shell over :func:`graspil_ros.learning.pipeline.learn`."""
+    """The learner node: a thin shell over :func:`graspil_ros.demos.learn.learn`."""
 
     def __init__(self):
         super().__init__('learner')

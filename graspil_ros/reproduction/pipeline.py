@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from graspil_ros.bags import discovery
+from graspil_ros.demos import loading, synthetic
 from graspil_ros.demos.vector import dimensions
 from graspil_ros.learning.model import SkillModel
 from graspil_ros.reproduction import demonstrate
@@ -74,7 +75,6 @@ def demonstration_vectors(source='auto', bags_dir='bags/paper', n=4, seed=0, pro
     if source == 'bags' and not bags:
         raise FileNotFoundError(f'no demonstration bags in {bags_dir}')
     if bags:
-        from graspil_ros.demos import loading  # the demonstration-loading engineer's module
         say(f'loading {len(bags)} demonstration bags from {bags_dir}')
 
         def load(mode):
@@ -87,7 +87,6 @@ def demonstration_vectors(source='auto', bags_dir='bags/paper', n=4, seed=0, pro
             return arrays
         return Demonstrations('bags', f'{len(bags)} bags in {bags_dir}', load, count=len(bags))
     if source == 'synthetic':
-        from graspil_ros.demos import synthetic
         rng = np.random.default_rng(seed)
         variations = [synthetic.Variation.random(rng) for _ in range(n)]
 

@@ -262,6 +262,10 @@ from graspil_ros.control.servo import ServoGains  # noqa: E402
 from graspil_ros.sim.bounds import OBJECT_RANGES  # noqa: E402
 from graspil_ros.sim.world import ObjectParams  # noqa: E402
 
+#: Parameters for torque control from another process (controller, tests, demo):
+#: lock-step stepping, and an effort command older than 5 ms is not reapplied.
+HAND_SIM_LOCKSTEP = {'lockstep': True, 'command_timeout': 0.005, 'marker_rate': 0.0}
+
 #: hand_sim (nodes/hand_sim.py)
 HAND_SIM = [
     Param('physics_rate', 1000.0, 'physics steps per second of sim time (1 kHz in the paper)',

@@ -30,6 +30,7 @@ from graspil_ros.bags.discovery import BagPathError, find_bags, STORAGE_SUFFIXES
 from graspil_ros.bags.recover import BagInUseError, ensure_readable, RecoverError
 from graspil_ros.bags.typestore import typestore
 from graspil_ros.bags.writer import read_sidecar
+from graspil_ros.demos.loading import DemonstrationError, load_demonstration
 
 DEFAULT_TASK = ('two-finger precision grasp of a sphere with thumb and index: reach, '
                 'grasp, lift and hold')
@@ -141,7 +142,6 @@ def export_csv(bags, out, mode='tension', fps=100.0, overwrite=False):
 
     ``out`` must be new or empty, unless ``overwrite``.
     """
-    from graspil_ros.demos.loading import DemonstrationError, load_demonstration
     bag_dirs = find_bag_dirs(bags)
     written = []
 
