@@ -98,9 +98,9 @@ def test_a_lock_held_in_this_process_also_refuses():
 
 
 def test_a_long_name_is_refused_with_the_limit():
-    error = check_bag_name('x' * 200)
-    assert error and '200 characters' in error and str(MAX_NAME) in error
-    assert check_bag_name('x' * MAX_NAME) is None
+    with pytest.raises(BagError, match=f'200 characters; the limit is {MAX_NAME}'):
+        check_bag_name('x' * 200)
+    check_bag_name('x' * MAX_NAME)          # at the limit: accepted
 
 
 @pytest.mark.ros

@@ -140,8 +140,9 @@ def test_object_parameters_and_set_object_share_one_table():
     assert set(rows) == set(OBJECT_RANGES)
     for name, (low, high, _, _) in OBJECT_RANGES.items():
         assert (rows[name].low, rows[name].high) == (low, high)
-        assert ObjectParams(**{name: rows[name].default}).check() is None
-        assert ObjectParams(**{name: high * 1.01 + 1e-3}).check()
+        ObjectParams(**{name: rows[name].default}).check()        # valid: no error
+        with pytest.raises(ValueError, match=f'{name} .* must lie in'):
+            ObjectParams(**{name: high * 1.01 + 1e-3}).check()
 
 
 def test_a_reproduction_that_hit_divergences_says_how_many():

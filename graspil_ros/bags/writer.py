@@ -49,6 +49,7 @@ from rosbags.rosbag2.errors import WriterError
 import yaml
 
 from graspil_ros import __version__
+from graspil_ros.bags.discovery import storage_files
 from graspil_ros.bags.lock import BagLock, BagLockedError
 from graspil_ros.bags.typestore import typestore
 
@@ -78,7 +79,7 @@ class BagError(Exception):
 
 
 def check_bag_name(name):
-    """Return an error text if ``name`` is not a safe bag name, else None.
+    """Raise :class:`BagError`, saying what to change, if ``name`` is not a safe bag name.
 
     A bag name is one path component: letters, digits, ``_``, ``-`` and ``.``, not
     starting with ``.`` or ``-``, no path separator and no ``..``, at most
@@ -86,30 +87,29 @@ def check_bag_name(name):
     ``<name>_<k>.mcap`` must still be valid file names).
     """
     if not isinstance(name, str) or not name:
-        return 'the bag name is empty; give a name such as "demo_01"'
+        raise BagError('the bag name is empty; give a name such as "demo_01"')
     if '/' in name or '\\' in name or os.sep in name:
-        return f'bag name {name!r} contains a path separator; give a plain name'
+        raise BagError(f'bag name {name!r} contains a path separator; give a plain name')
     if '..' in name:
-        return f'bag name {name!r} contains ".."; give a plain name'
+        raise BagError(f'bag name {name!r} contains ".."; give a plain name')
     if len(name) > MAX_NAME:
-        return (f'bag name {name[:24]!r}... has {len(name)} characters; the limit is '
-                f'{MAX_NAME} (a split adds "_<k>" and the storage file its suffix): give a '
-                'shorter name')
+        raise BagError(f'bag name {name[:24]!r}... has {len(name)} characters; the limit is '
+                       f'{MAX_NAME} (a split adds "_<k>" and the storage file its suffix): '
+                       'give a shorter name')
     if not _NAME_RE.match(name):
-        return (f'bag name {name!r} may only contain letters, digits, "_", "-" and "." '
-                'and must not start with "." or "-"')
-    return None
+        raise BagError(f'bag name {name!r} may only contain letters, digits, "_", "-" and '
+                       '"." and must not start with "." or "-"')
 
 
 def check_demo_fields(object_radius, object_mass, role=''):
-    """Return an error text for a bad object radius / mass (m, kg; 0 = unknown) or role."""
+    """Raise :class:`BagError` for a bad object radius / mass (m, kg; 0 = unknown) or role."""
     for name, value in (('object_radius', object_radius), ('object_mass', object_mass)):
         if not math.isfinite(value) or value < 0:
-            return (f'{name} is {value}; give a finite number >= 0 (0 = unknown) in SI units '
-                    '(m, kg)')
+            raise BagError(f'{name} is {value}; give a finite number >= 0 (0 = unknown) in SI '
+                           'units (m, kg)')
     if role and role not in ROLES:
-        return f'role {role!r} is unknown; use one of {list(ROLES)} ("" = {DEMONSTRATION})'
-    return None
+        raise BagError(f'role {role!r} is unknown; use one of {list(ROLES)} ("" = '
+                       f'{DEMONSTRATION})')
 
 
 def bag_role(bag):
@@ -137,12 +137,12 @@ def _metadata_yaml(bag):
 
 
 def check_storage(storage, compression='none'):
-    """Return an error text for an unknown storage plugin or compression, else None."""
+    """Raise :class:`BagError` for an unknown storage plugin or compression."""
     if storage not in STORAGES:
-        return (f'unknown storage plugin {storage!r}; use one of {sorted(STORAGES)}')
+        raise BagError(f'unknown storage plugin {storage!r}; use one of {sorted(STORAGES)}')
     if compression not in COMPRESSIONS:
-        return f'unknown compression {compression!r}; use one of {list(COMPRESSIONS)}'
-    return None
+        raise BagError(f'unknown compression {compression!r}; use one of '
+                       f'{list(COMPRESSIONS)}')
 
 
 def software_versions():
@@ -267,9 +267,8 @@ class BagWriter:
     # -- life cycle -------------------------------------------------------------------
     def open(self):
         """Create the bag directory and storage file; raise :class:`BagError` on failure."""
-        error = check_bag_name(self.path.name) or check_storage(self.storage, self.compression)
-        if error:
-            raise BagError(error)
+        check_bag_name(self.path.name)
+        check_storage(self.storage, self.compression)
         if self.path.exists():
             raise BagError(f'{self.path} exists already; it is never overwritten, '
                            'choose another name')
@@ -304,7 +303,7 @@ class BagWriter:
         return self
 
     def _storage_inode(self):
-        files = sorted(self.path.glob('*.mcap')) + sorted(self.path.glob('*.db3'))
+        files = storage_files(self.path)
         return (files[0], files[0].stat().st_ino) if files else None
 
     def add_topic(self, topic, msgtype, offered_qos=()):

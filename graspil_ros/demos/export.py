@@ -26,7 +26,7 @@ import numpy as np
 from rosbags.highlevel import AnyReader
 
 from graspil_ros import __version__
-from graspil_ros.bags.discovery import BagPathError, find_bags, STORAGE_SUFFIXES
+from graspil_ros.bags.discovery import BagPathError, find_bags, is_bag
 from graspil_ros.bags.recover import BagInUseError, ensure_readable, RecoverError
 from graspil_ros.bags.typestore import typestore
 from graspil_ros.bags.writer import read_sidecar
@@ -79,7 +79,7 @@ def _into(out, overwrite, write):
     if full and not overwrite:
         raise ExportError(f'{out} exists and is not empty; give a new --out directory, or '
                           '--overwrite to replace it')
-    if full and any(p.suffix in STORAGE_SUFFIXES for p in out.rglob('*')):
+    if full and (is_bag(out) or any(is_bag(p) for p in out.rglob('*') if p.is_dir())):
         raise ExportError(f'{out} holds rosbag2 storage files; an export never replaces '
                           'recordings, give another --out directory')
     if not full:

@@ -58,7 +58,7 @@ def step_response(world, gains, delay, situation, hold=0.6):
     from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS
     from graspil_ros.reproduction.controller import REST_POSTURE
     from graspil_ros.reproduction.demonstrate import OPENING, pinch_posture
-    from graspil_ros.sim.world import SimulationDiverged
+    from graspil_ros.sim.world import SimulationDivergedError
 
     kin = world.kin
     idx = [ACTUATORS.index(a) for a in GRASP_ACTUATORS]
@@ -95,7 +95,7 @@ def step_response(world, gains, delay, situation, hold=0.6):
                 sat_end += int(clipped > 0)
                 qd_end.append(world.actuator_state_lists()[1])
             world.step(u.tolist())
-        except SimulationDiverged as error:
+        except SimulationDivergedError as error:
             diverged = error.reason
             break
     rms = (float(np.sqrt(np.mean(np.square(np.asarray(qd_end)[:, idx]))))

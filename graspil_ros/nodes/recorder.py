@@ -41,7 +41,8 @@ from rclpy.qos import (
 from std_srvs.srv import Trigger
 
 from graspil_interfaces.srv import StartRecording, StopRecording
-from graspil_ros.bags.recover import BagInUseError, is_complete, recover, RecoverError
+from graspil_ros.bags.discovery import is_bag, is_complete
+from graspil_ros.bags.recover import BagInUseError, recover, RecoverError
 from graspil_ros.bags.writer import (
     BagError,
     BagWriter,
@@ -132,8 +133,10 @@ def adapted_qos(offered, depth):
 
 def _check(p):
     """Cross-field check of the recorder's parameters: an error text or None."""
-    if p.storage not in STORAGES or p.compression not in COMPRESSIONS:
-        return check_storage(p.storage, p.compression)
+    try:
+        check_storage(p.storage, p.compression)
+    except BagError as error:
+        return str(error)        # the parameter protocol of ros/params.declare: a text
     return None
 
 
@@ -284,11 +287,12 @@ class Recorder(Node):
             'demo_%Y%m%d_%H%M%S')
         storage = meta.get('storage', self.p.storage)
         compression = meta.get('compression', self.p.compression)
-        error = check_bag_name(name) or check_storage(storage, compression)
-        error = error or check_demo_fields(request.object_radius, request.object_mass,
-                                           request.role)
-        if error:
-            response.message = error
+        try:
+            check_bag_name(name)
+            check_storage(storage, compression)
+            check_demo_fields(request.object_radius, request.object_mass, request.role)
+        except BagError as error:
+            response.message = str(error)
             return response
         metadata = {'operator': request.operator_name,
                     'object_radius': float(request.object_radius),
@@ -421,7 +425,7 @@ class Recorder(Node):
         if not directory.is_dir():
             return
         for bag in sorted(p for p in directory.iterdir() if p.is_dir()):
-            if is_complete(bag) or not (list(bag.glob('*.mcap')) or list(bag.glob('*.db3'))):
+            if is_complete(bag) or not is_bag(bag):
                 continue
             try:
                 self.get_logger().warning(f'recovery at start-up: {recover(bag).text}')

@@ -28,7 +28,7 @@ from graspil_ros.hand.layout import ACTUATORS, FINGERS, GRASP_ACTUATORS, GRASP_F
 from graspil_ros.reproduction.controller import ControllerParams, GraspController, REST_POSTURE
 from graspil_ros.reproduction.runner import hand_state
 from graspil_ros.reproduction.skill import SkillTrajectory
-from graspil_ros.sim.world import ObjectParams, PALM_DOWN, SimulationDiverged, World
+from graspil_ros.sim.world import ObjectParams, PALM_DOWN, SimulationDivergedError, World
 
 #: The demonstrated sphere: the paper's 4.0 cm, 0.40 kg; fingertip friction 1.0, the one
 #: value of every sphere (FRICTION in experiments/_common.py says why).
@@ -186,7 +186,7 @@ def demonstrate(operator, obj=None, world=None, rate=100.0, gains=None):
             world.set_palm_target(tuple(cmd.palm_position), tuple(cmd.palm_orientation))
             try:
                 world.step(cmd.u.tolist())
-            except SimulationDiverged as error:
+            except SimulationDivergedError as error:
                 diverged = error.reason
                 break
         out = {k: np.asarray(v, float) for k, v in rec.items()}

@@ -26,20 +26,6 @@ from graspil_ros.reproduction.skill import SkillTrajectory
 SOURCES = ('auto', 'bags', 'simulated', 'synthetic')
 
 
-def find_bags(directory):
-    """Complete bag directories at any depth under ``directory`` ([] if it holds none).
-
-    :func:`graspil_ros.bags.discovery.find_bags`; a bag still being recorded (no
-    metadata.yaml yet) is left out.
-    """
-    if not Path(directory).is_dir():
-        return []
-    try:
-        return discovery.find_bags([directory], recursive=True)
-    except discovery.BagPathError:
-        return []
-
-
 class Demonstrations:
     """The same demonstrations as learning arrays for every mode, and where they came from."""
 
@@ -71,7 +57,12 @@ def demonstration_vectors(source='auto', bags_dir='bags/paper', n=4, seed=0, pro
     if source not in SOURCES:
         raise ValueError(f'unknown demonstration source {source!r}; use one of {list(SOURCES)}')
     say = progress or (lambda text: None)
-    bags = find_bags(bags_dir) if source in ('auto', 'bags') else []
+    bags = []
+    if source in ('auto', 'bags') and Path(bags_dir).is_dir():
+        try:        # complete bags at any depth; one still being recorded is left out
+            bags = discovery.find_bags([bags_dir], recursive=True)
+        except discovery.BagPathError:
+            bags = []
     if source == 'bags' and not bags:
         raise FileNotFoundError(f'no demonstration bags in {bags_dir}')
     if bags:

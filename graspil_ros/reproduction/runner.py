@@ -30,7 +30,7 @@ from graspil_ros.hand.layout import FINGERS, GRASP_FINGERS
 from graspil_ros.reproduction.controller import GraspController, HandState
 from graspil_ros.reproduction.metrics import evaluate, MetricParams
 from graspil_ros.sim.grasp_state import thumb_index
-from graspil_ros.sim.world import ObjectParams, SimulationDiverged, World
+from graspil_ros.sim.world import ObjectParams, SimulationDivergedError, World
 
 _FI = [FINGERS.index(f) for f in GRASP_FINGERS]
 
@@ -123,9 +123,7 @@ def reproduce(trajectory, obj, mode='tension', params=None, hold=1.5, world=None
     computed from and the step it is applied to (0 = none; a distributed controller sees
     1-3).
     """
-    err = obj.check()
-    if err:
-        raise ValueError(err)
+    obj.check()
     if int(record_every) < 1:
         raise ValueError(f'record_every must be >= 1, got {record_every}')
     record_every = int(record_every)
@@ -152,7 +150,7 @@ def reproduce(trajectory, obj, mode='tension', params=None, hold=1.5, world=None
         for k in range(n):
             try:
                 state = hand_state(world)
-            except SimulationDiverged as error:
+            except SimulationDivergedError as error:
                 diverged = error.reason
                 break
             t = world.time
@@ -179,7 +177,7 @@ def reproduce(trajectory, obj, mode='tension', params=None, hold=1.5, world=None
             world.set_palm_target(cmd.palm_position.tolist(), cmd.palm_orientation.tolist())
             try:
                 world.step(cmd.u.tolist())
-            except SimulationDiverged as error:
+            except SimulationDivergedError as error:
                 diverged = error.reason
                 break
             if progress and k % every_progress == 0:

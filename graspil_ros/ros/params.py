@@ -359,8 +359,11 @@ def hand_sim_check(p):
     """Check hand_sim's parameter values: an error text or None."""
     if len(p.palm_start) == 1 and list(p.palm_start) != [0.0]:
         return 'palm_start must be [x, y, z] or [0.0]'
-    error = hand_sim_object(p).check()
-    return f'object: {error}' if error else None
+    try:
+        hand_sim_object(p).check()
+    except ValueError as error:
+        return f'object: {error}'
+    return None
 
 
 def hand_sim_world(p):

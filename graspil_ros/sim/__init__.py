@@ -5,12 +5,10 @@ from graspil_ros.sim.world import (
     ContactInfo,
     ObjectParams,
     PALM_DOWN,
-    SimulationDiverged,
     SimulationDivergedError,
     World,
     WorldParams,
 )
 
-__all__ = ['ContactInfo', 'ContactParams', 'ObjectParams', 'PALM_DOWN', 'SimulationDiverged',
-           'SimulationDivergedError',
-           'World', 'WorldParams']
+__all__ = ['ContactInfo', 'ContactParams', 'ObjectParams', 'PALM_DOWN',
+           'SimulationDivergedError', 'World', 'WorldParams']

@@ -49,16 +49,18 @@ OBJECT_RANGES = {
 
 
 def check_object_field(name, value):
-    """Return an error text if ``value`` is outside :data:`OBJECT_RANGES` ``name``, else None."""
+    """Raise ValueError, saying what to change, if ``value`` is outside its range.
+
+    The range is :data:`OBJECT_RANGES` ``[name]``.
+    """
     low, high, unit, text = OBJECT_RANGES[name]
     unit = f' {unit}' if unit else ''
     if isinstance(value, bool) or not isinstance(value, Real) or not math.isfinite(value):
-        return (f'{name} ({text}) must be a finite number in [{low:g}, {high:g}]{unit}, got '
-                f'{value!r}')
+        raise ValueError(f'{name} ({text}) must be a finite number in [{low:g}, {high:g}]'
+                         f'{unit}, got {value!r}')
     if not low <= value <= high:
-        return (f'{name} ({text}) must lie in [{low:g}, {high:g}]{unit}, got {value:g}; '
-                'the simulator is built for that range')
-    return None
+        raise ValueError(f'{name} ({text}) must lie in [{low:g}, {high:g}]{unit}, got '
+                         f'{value:g}; the simulator is built for that range')
 
 
 def all_finite(values):

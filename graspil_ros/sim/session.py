@@ -85,8 +85,9 @@ class SimSession:
 
     def set_object(self, obj):
         """Replace the sphere (and reset); return (ok, message). Refuses bad parameters."""
-        error = obj.check()
-        if error:
+        try:
+            obj.check()
+        except ValueError as error:
             return False, f'object refused: {error}'
         self._clock_offset += self.world.time
         self.world.set_object(obj)

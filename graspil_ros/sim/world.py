@@ -75,9 +75,6 @@ class SimulationDivergedError(RuntimeError):
         self.time = time
 
 
-#: Former name, kept for callers.
-SimulationDiverged = SimulationDivergedError
-
 
 @dataclass
 class ObjectParams:
@@ -90,17 +87,14 @@ class ObjectParams:
     friction: float = 1.0        # static fingertip-sphere coefficient mu_s
 
     def check(self):
-        """Return an error text telling what to change, or None if valid.
+        """Raise ValueError, saying what to change, unless every field is valid.
 
         Every field must lie in its physical range,
         :data:`graspil_ros.sim.bounds.OBJECT_RANGES` (the table the hand_sim node's
         ``object.*`` parameter descriptors are built from too).
         """
         for name in OBJECT_RANGES:
-            error = check_object_field(name, getattr(self, name))
-            if error:
-                return error
-        return None
+            check_object_field(name, getattr(self, name))
 
 
 @dataclass
@@ -162,9 +156,7 @@ class World:
     def __init__(self, obj=None, params=None, kin=None, palm_position=None,
                  palm_orientation=PALM_DOWN, q_act=None):
         self.obj = obj or ObjectParams()
-        err = self.obj.check()
-        if err:
-            raise ValueError(err)
+        self.obj.check()
         self.params = params or WorldParams()
         self.contact_params = self.params.contact
         self.kin = kin or kinematics.load()
@@ -511,9 +503,7 @@ class World:
 
     def set_object(self, obj):
         """Replace the sphere (validated; ValueError says what to change) and reset."""
-        err = obj.check()
-        if err:
-            raise ValueError(err)
+        obj.check()
         self.obj = replace(obj)
         self._make_sphere()
         self.reset()
