@@ -11,6 +11,20 @@ god-object proxies and the sphere-ground force from the single-point spring-damp
 equation (3) of the paper, are PyBullet's multibody (inertia, gravity, coupling constraints,
 the rendered J^T f).
 
+:class:`World` is the facade its callers use (``sim/session.py``, the experiments, the
+reproduction); it is put together from one class per job, each in its own module:
+
+* :mod:`.scene` - building the scene (ground, palm, finger bodies and their gear
+  constraints, the sphere) and its settings, :class:`ObjectParams` and :class:`WorldParams`;
+* :mod:`.sleeping` - sleeping and waking the still fingers outside the grasp;
+* :mod:`.stepping` - the step loop: contacts, torques, integration, the per-step state
+  reads, joint limits, :class:`SimulationDivergedError`;
+* :mod:`.analysis` - grasp analysis of the rendered contacts: :class:`ContactInfo`, the
+  forces on the sphere, the virtual linkage.
+
+This module holds the episode (:meth:`World.reset`), the palm target and the sphere, and
+the state a controller reads (joints, fingertips, Jacobians, poses).
+
 Usage without ROS::
 
     world = World(ObjectParams(radius=0.04, mass=0.40, friction=1.0))
@@ -24,133 +38,33 @@ A step that diverges (deep penetration, runaway speed, NaN) raises
 :class:`SimulationDivergedError`; call :meth:`World.reset` before stepping again.
 """
 
-from collections import deque
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 import math
-from operator import itemgetter
-import os
-import tempfile
 
 import numpy as np
 import pybullet as pb
 
-from graspil_ros.grasp import decompose, virtual_linkage
 from graspil_ros.hand import kinematics
-from graspil_ros.hand.chain import FingerChain, fk_tuples, FK_WIDTH, palm_row, PALM_VEL
-from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
-from graspil_ros.hand.urdf import fingers_urdf
-from graspil_ros.sim.bounds import check_object_field, OBJECT_RANGES
-from graspil_ros.sim.haptics import (
-    ContactParams,
-    Proxy,
-    PROXY_WIDTH,
+from graspil_ros.hand.chain import palm_row
+from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS
+from graspil_ros.sim.analysis import ContactInfo, GraspAnalysis
+from graspil_ros.sim.haptics import Proxy, PROXY_WIDTH
+from graspil_ros.sim.kernels import finger_jacobian_transpose, O_MU
+from graspil_ros.sim.scene import (
+    default_palm_position,
+    ObjectParams,
+    PALM_DOWN,
+    SceneBuilding,
+    WorldParams,
 )
-from graspil_ros.sim.kernels import (
-    FELL_THROUGH,
-    finger_jacobian_transpose,
-    finger_kinematics,
-    O_MU,
-    OBJ_WIDTH,
-    pair_link,
-    read_masters,
-    render_contacts,
-    TOO_FAST,
-)
-from graspil_ros.sim.sphere import B_VEL, SphereBody
+from graspil_ros.sim.sleeping import FingerSleep, SLEEP_STATE, WAKE_STATE
+from graspil_ros.sim.stepping import SimulationDivergedError, StepLoop
 
-#: Palm facing the ground, fingers along world +x (180 degrees about x).
-PALM_DOWN = (1.0, 0.0, 0.0, 0.0)
-_POS, _VEL = itemgetter(0), itemgetter(1)
-#: PyBullet activation states the world puts a finger body to sleep and wakes it with.
-SLEEP_STATE = pb.ACTIVATION_STATE_ENABLE_SLEEPING | pb.ACTIVATION_STATE_SLEEP
-WAKE_STATE = pb.ACTIVATION_STATE_DISABLE_SLEEPING | pb.ACTIVATION_STATE_WAKE_UP
+__all__ = ['ContactInfo', 'default_palm_position', 'ObjectParams', 'PALM_DOWN', 'SLEEP_STATE',
+           'SimulationDivergedError', 'WAKE_STATE', 'World', 'WorldParams']
 
 
-class SimulationDivergedError(RuntimeError):
-    """The simulation blew up; ``reason`` says how. Reset the world before stepping again."""
-
-    def __init__(self, reason, time):
-        super().__init__(f'simulation diverged at t = {time:.3f} s: {reason}')
-        self.reason = reason
-        self.time = time
-
-
-
-@dataclass
-class ObjectParams:
-    """The sphere: SI units; ``stiffness``/``damping`` are the sphere-ground c_s / d_s."""
-
-    radius: float = 0.04
-    mass: float = 0.40
-    stiffness: float = 20000.0
-    damping: float = 40.0
-    friction: float = 1.0        # static fingertip-sphere coefficient mu_s
-
-    def check(self):
-        """Raise ValueError, saying what to change, unless every field is valid.
-
-        Every field must lie in its physical range,
-        :data:`graspil_ros.sim.bounds.OBJECT_RANGES` (the table the hand_sim node's
-        ``object.*`` parameter descriptors are built from too).
-        """
-        for name in OBJECT_RANGES:
-            check_object_field(name, getattr(self, name))
-
-
-@dataclass
-class WorldParams:
-    """Integration and safety settings."""
-
-    dt: float = 1e-3
-    gravity: float = 9.81
-    solver_iterations: int = 10
-    palm_max_force: float = 400.0    # N, of the palm constraint
-    gear_max_force: float = 50.0     # N m, of each coupling constraint
-    gear_erp: float = 0.5            # drift correction of the coupling constraints
-    limit_max_torque: float = 5.0    # N m, of the motor that holds a joint at its limit
-    max_object_speed: float = 5.0    # m/s, faster = diverged
-    max_joint_speed: float = 80.0    # rad/s, faster = diverged
-    check_every: int = 5             # steps between limit/speed checks nobody asked for
-    #: fingers per fixed-base simulation body (FINGERS order). One body per finger: the
-    #: gear constraints of a body's solver rows interact, so small bodies cost least per
-    #: step and keep the couplings tight (docs/simulator.md, Benchmark).
-    finger_bodies: tuple = (('thumb',), ('index',), ('middle',), ('ring',), ('little',))
-    #: fingers whose bodies may sleep (Bullet's deactivation): a body whose masters all move
-    #: slower than ``sleep_speed`` under an unchanged torque command for ``sleep_after``
-    #: seconds is put to sleep (frozen in joint space, not integrated); a changed command
-    #: (by more than ``wake_torque`` on any of its actuators) or a fingertip contact wakes
-    #: it, and it moves again from the next step. Default: the fingers outside the
-    #: thumb-index precision grasp. ``()`` keeps every finger awake.
-    sleep_fingers: tuple = ('middle', 'ring', 'little')
-    sleep_speed: float = 1e-3        # rad/s
-    sleep_after: float = 0.05        # s
-    wake_torque: float = 1e-6        # N m
-    object_start: tuple = (0.0, 0.0)     # sphere x, y on the ground at reset
-    contact: ContactParams = field(default_factory=ContactParams)
-
-
-@dataclass
-class ContactInfo:
-    """One fingertip's rendered contact (world frame, SI)."""
-
-    finger: str
-    in_contact: bool
-    sliding: bool
-    point: np.ndarray          # on the sphere surface
-    proxy: np.ndarray
-    normal: np.ndarray         # outward unit normal
-    normal_force: float
-    friction_force: np.ndarray  # tangential spring force on the fingertip
-    force: np.ndarray          # total force on the fingertip (the object gets -force)
-    penetration: float
-
-
-def default_palm_position(obj, kin=None):
-    """Return a palm position hovering over the sphere resting at the origin."""
-    return (-0.105, 0.028, 2 * obj.radius + 0.045)
-
-
-class World:
+class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
     """Hand, sphere and ground in one PyBullet client; see the module docstring."""
 
     def __init__(self, obj=None, params=None, kin=None, palm_position=None,
@@ -168,181 +82,6 @@ class World:
         self.proxies = [Proxy(f, self._px[i]) for i, f in enumerate(FINGERS)]
         self._make_sphere()
         self.reset(palm_position, palm_orientation, q_act)
-
-    # -- building ---------------------------------------------------------------------
-    def _build_scene(self):
-        c = self._cid
-        kin = self.kin
-        pb.resetSimulation(physicsClientId=c)
-        pb.setGravity(0, 0, -self.params.gravity, physicsClientId=c)
-        pb.setTimeStep(self.dt, physicsClientId=c)
-        pb.setPhysicsEngineParameter(numSolverIterations=self.params.solver_iterations,
-                                     numSubSteps=0, physicsClientId=c)
-        vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[1.0, 1.0, 0.001],
-                                   rgbaColor=[0.78, 0.80, 0.74, 1], physicsClientId=c)
-        self._ground = pb.createMultiBody(0, -1, vis, [0, 0, -0.001], physicsClientId=c)
-        # palm: a free rigid body (origin = palm frame = its centre of mass) that a fixed
-        # constraint pulls to the tracker target
-        sx, sy, sz = kin.palm_size
-        vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[sx / 2, sy / 2, sz / 2],
-                                   visualFramePosition=[sx / 2, 0, 0],
-                                   rgbaColor=[0.55, 0.57, 0.62, 1], physicsClientId=c)
-        self._palm = pb.createMultiBody(kin.palm_mass, -1, vis, [0, 0, 0.3], PALM_DOWN,
-                                        physicsClientId=c)
-        m = kin.palm_mass
-        pb.changeDynamics(self._palm, -1, localInertiaDiagonal=[
-            m * (sy * sy + sz * sz) / 12, m * (sx * sx + sz * sz) / 12,
-            m * (sx * sx + sy * sy) / 12], physicsClientId=c)
-        self._palm_constraint = pb.createConstraint(
-            self._palm, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], [0, 0, 0.3],
-            childFrameOrientation=PALM_DOWN, physicsClientId=c)
-        pb.changeConstraint(self._palm_constraint, maxForce=self.params.palm_max_force,
-                            physicsClientId=c)
-        groups = tuple(tuple(g) for g in self.params.finger_bodies)
-        if tuple(f for g in groups for f in g) != FINGERS or not all(groups):
-            raise ValueError(f'finger_bodies {groups} must split {FINGERS} into non-empty '
-                             'groups in that order')
-        sleep = tuple(self.params.sleep_fingers)
-        if set(sleep) - set(FINGERS):
-            raise ValueError(f'sleep_fingers {sleep} names unknown fingers; use {FINGERS}')
-        # fingers: fixed-base multibodies (a group of fingers each); the world computes
-        # their kinematics itself (hand/chain.py) from the joint states it reads
-        self._bodies = []           # body id per group
-        self._finger_body = []      # body id per finger
-        self._finger_links = []     # per finger: link index of each of its 4 joints
-        self._links = {}            # JOINTS index -> (body, link)
-        self._body_links = []       # per body: links of its movable joints (one read)
-        self._body_rows = []        # per body: the JOINTS rows of those links
-        self._torque_plan = []      # per body: (bi, body, master links, a, b, sleepable, pos)
-        start = 0
-        for bi, group in enumerate(groups):
-            fd, path = tempfile.mkstemp(suffix='.urdf', prefix='graspil_fingers_')
-            with os.fdopen(fd, 'w') as fh:
-                fh.write(fingers_urdf(kin, group))
-            try:
-                body = pb.loadURDF(path, [0, 0, 0.3], PALM_DOWN, useFixedBase=True,
-                                   flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
-            finally:
-                os.unlink(path)
-            self._bodies.append(body)
-            n = pb.getNumJoints(body, physicsClientId=c)
-            info = [pb.getJointInfo(body, k, physicsClientId=c) for k in range(n)]
-            by_name = {i[1].decode(): i[0] for i in info}
-            revolute = [i[0] for i in info if i[2] == pb.JOINT_REVOLUTE]
-            for link in range(-1, n):
-                pb.setCollisionFilterGroupMask(body, link, 0, 0, physicsClientId=c)
-            pb.setJointMotorControlArray(body, revolute, pb.VELOCITY_CONTROL,
-                                         forces=[0.0] * len(revolute), physicsClientId=c)
-            masters, links, rows = [], [], []
-            for finger in group:
-                self._finger_body.append(body)
-                self._finger_links.append([by_name[JOINTS[i]] for i in kin.finger_joints(finger)])
-                for i in kin.finger_joints(finger):
-                    self._links[i] = (body, by_name[JOINTS[i]])
-                    j = kin.joints[i]
-                    if j.master == j.name:
-                        masters.append(by_name[j.name])
-                    elif j.ratio == 0.0:     # a fixed joint in the body's URDF
-                        continue
-                    else:
-                        g = pb.createConstraint(body, by_name[j.name], body,
-                                                by_name[j.master], pb.JOINT_GEAR, [0, 1, 0],
-                                                [0, 0, 0], [0, 0, 0], physicsClientId=c)
-                        # PyBullet's gear rule is q_a + gearRatio * q_b = 0
-                        pb.changeConstraint(g, gearRatio=-j.ratio,
-                                            maxForce=self.params.gear_max_force,
-                                            erp=self.params.gear_erp, physicsClientId=c)
-                    links.append(by_name[j.name])
-                    rows.append(i)
-            self._body_links.append(links)
-            self._body_rows.append(rows)
-            sleepable = all(f in sleep for f in group)
-            if sleepable:   # Bullet's own motion test never wakes it; the world decides
-                pb.changeDynamics(body, -1, sleepThreshold=1e9, physicsClientId=c)
-            self._torque_plan.append((bi, body, masters, start, start + len(masters),
-                                      sleepable, [links.index(k) for k in masters]))
-            start += len(masters)
-        if start != len(ACTUATORS):
-            raise ValueError('the coupling does not leave exactly 9 actuated joints')
-        order = [JOINTS[i] for g in groups for f in g for i in kin.finger_joints(f)
-                 if kin.joints[i].master == JOINTS[i]]
-        if order != [MASTER_JOINT[a] for a in ACTUATORS]:
-            raise ValueError(f'actuated joints {order} are not in ACTUATORS order')
-        self._coupling = kin.coupling
-        self._max_torque = kin.max_torque.tolist()
-        self._min_limit = min(self._max_torque)
-        self._master_rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
-        self._limit_pairs = [(kin.joints[r].lower, kin.joints[r].upper)
-                             for r in self._master_rows]
-        self._limit_on = [0] * len(ACTUATORS)
-        self._limits_engaged = False
-        self._lower = np.array([lo for lo, _ in self._limit_pairs], float)
-        self._upper = np.array([hi for _, hi in self._limit_pairs], float)
-        # (finger, joint) of each master in the per-finger rows Q / QD (JOINTS: 4 per finger)
-        self._master_fj = np.array([divmod(r, 4) for r in self._master_rows], np.int64)
-        self._qa_arr, self._qda_arr = np.zeros(len(ACTUATORS)), np.zeros(len(ACTUATORS))
-        self._master_where = [self._links[r] for r in self._master_rows]
-        # per finger: its chain, its body and where its 4 joints sit in the body's reads
-        self._finger_bi = [self._bodies.index(b) for b in self._finger_body]
-        self._finger_cols = []      # per finger, per joint: index into the body read or -1
-        for f, finger in enumerate(FINGERS):
-            rows = self._body_rows[self._finger_bi[f]]
-            self._finger_cols.append([rows.index(i) if i in rows else -1
-                                      for i in kin.finger_joints(finger)])
-        # per finger: its 4 rows of the joint coupling (20 x 9)
-        self._finger_coupling = np.ascontiguousarray(
-            np.asarray(kin.coupling, float).reshape(len(FINGERS), 4, len(ACTUATORS)))
-        self._finger_index = {f: i for i, f in enumerate(FINGERS)}
-        nb = len(self._bodies)
-        self._sleep_steps = max(int(round(self.params.sleep_after / self.dt)), 1)
-        self._asleep = [False] * nb
-        # joint-state lists carry a trailing 0.0: index -1 reads a held joint as 0
-        self._finger_pick = [itemgetter(*where) for where in self._finger_cols]
-        self._falling_asleep = []           # bodies sent to sleep in this step
-        self._sleep_candidates = [(bi, a, b) for bi, _, _, a, b, can, _ in self._torque_plan
-                                  if can]
-        #: recent (step, body index, asleep) changes, oldest first (bench and tests)
-        self.sleep_events = deque(maxlen=1000)
-        # the state arrays of the compiled contact step (sim/kernels.py); Q / QD hold the
-        # joints per finger, so flattened they are in JOINTS order
-        nf = len(FINGERS)
-        if [kin.finger_joints(f) for f in FINGERS] != [list(range(4 * i, 4 * i + 4))
-                                                       for i in range(nf)]:
-            raise ValueError('JOINTS must list each finger as 4 joints in a row, FINGERS order')
-        self._specs = np.stack([FingerChain(kin, f).spec for f in FINGERS])
-        self._Q, self._QD = np.zeros((nf, 4)), np.zeros((nf, 4))   # joint states per finger
-        self._fk_rows = np.zeros((nf, FK_WIDTH))          # kinematics per finger, and its step
-        self._fk_at = np.full(nf, -1, np.int64)
-        self._tip_rows = np.zeros((nf, 3))           # fingertips as last rendered, and when
-        self._tips_at = np.full(nf, -10, np.int64)
-        self._next_check = np.zeros(nf, np.int64)    # step to look at a far fingertip again
-        self._finger_bi_arr = np.array(self._finger_bi, np.int64)
-        self._finger_cols_arr = np.array(self._finger_cols, np.int64)
-        self._ext = np.zeros((nb, max(len(links) for links in self._body_links)))
-        self._touched = np.zeros(nb, np.bool_)
-        self._ground = np.zeros(3)
-        self._cp = self.contact_params.array()
-        # per body: the fingers it carries (rows of Q) and their pickers from its reads
-        self._body_fingers = [[f for f in range(nf) if self._finger_bi[f] == bi]
-                              for bi in range(nb)]
-
-    def _make_sphere(self):
-        """Make the sphere: a :class:`SphereBody` the world integrates, a PyBullet visual."""
-        c = self._cid
-        if self._sphere is not None:
-            pb.removeBody(self._sphere, physicsClientId=c)
-        r, m = self.obj.radius, self.obj.mass
-        vis = pb.createVisualShape(pb.GEOM_SPHERE, radius=r, rgbaColor=[0.2, 0.45, 0.85, 1],
-                                   physicsClientId=c)
-        # mass 0: a static visual; PyBullet neither integrates nor collides it
-        self._sphere = pb.createMultiBody(0, -1, vis, [0, 0, r], physicsClientId=c)
-        self._ball = SphereBody(m, r, self.params.gravity)
-        self._ball_drawn = None
-        obj = np.zeros(OBJ_WIDTH)
-        obj[:] = (r, self.kin.fingertip_radius, self.obj.friction, self.obj.stiffness,
-                  self.obj.damping, m, self._ball.inertia, self.params.gravity,
-                  self.params.max_object_speed)
-        self._obj = obj
 
     # -- episode ----------------------------------------------------------------------
     def reset(self, palm_position=None, palm_orientation=PALM_DOWN, q_act=None,
@@ -419,28 +158,6 @@ class World:
         self._palm_state = (position, orientation)
         self._palm_row = palm_row(position, orientation, *velocity)
 
-    def sync_bodies(self):
-        """Put every finger body's PyBullet base on the palm (for rendering and reads).
-
-        The dynamics of a fixed-base finger depend on its base's orientation only (gravity);
-        the world moves the bases when the palm turns and leaves pure translations to this.
-        """
-        pose = self._palm_state
-        if pose != self._body_pose:
-            for body in self._bodies:
-                pb.resetBasePositionAndOrientation(body, pose[0], pose[1],
-                                                   physicsClientId=self._cid)
-            self._body_pose = pose
-        self._draw_sphere()
-
-    def _draw_sphere(self):
-        """Move the sphere's PyBullet visual to the integrated pose."""
-        pose = (self._ball.position, self._ball.orientation)
-        if pose != self._ball_drawn:
-            pb.resetBasePositionAndOrientation(self._sphere, pose[0], pose[1],
-                                               physicsClientId=self._cid)
-            self._ball_drawn = pose
-
     def set_object_state(self, position=None, orientation=None, velocity=None,
                          angular_velocity=None):
         """Move the sphere or set its velocity (what is not given is kept); see invalidate.
@@ -455,52 +172,7 @@ class World:
                 b.angular_velocity if angular_velocity is None else angular_velocity)
         self.invalidate()
 
-    # -- sleeping bodies ----------------------------------------------------------------
-    def _wake_all(self):
-        for bi, asleep in enumerate(self._asleep):
-            if asleep or bi in self._falling_asleep:
-                self._wake(bi)
-
-    def _wake(self, bi):
-        """Wake body ``bi``: Bullet integrates it again from the step after the next."""
-        pb.changeDynamics(self._bodies[bi], -1, activationState=WAKE_STATE,
-                          physicsClientId=self._cid)
-        self._asleep[bi] = False
-        self._calm_since[bi] = self.steps
-        self._state_at[bi] = -1
-        self.sleep_events.append((self.steps, bi, False))
-        if bi in self._falling_asleep:
-            self._falling_asleep.remove(bi)
-
-    def _sleep(self, bi):
-        """Put body ``bi`` to sleep.
-
-        Bullet still integrates it in the next step (its command keeps being applied then);
-        after that step its joint states are frozen (:meth:`_frozen_state`, velocities 0).
-        """
-        pb.changeDynamics(self._bodies[bi], -1, activationState=SLEEP_STATE,
-                          physicsClientId=self._cid)
-        self._falling_asleep.append(bi)
-        self.sleep_events.append((self.steps, bi, True))
-
-    def _frozen_state(self):
-        """Record the joint positions of the bodies that fell asleep in this step."""
-        for bi in self._falling_asleep:
-            states = pb.getJointStates(self._bodies[bi], self._body_links[bi],
-                                       physicsClientId=self._cid)
-            q = [*map(_POS, states), 0.0]
-            for f in self._body_fingers[bi]:
-                self._Q[f] = self._finger_pick[f](q)
-                self._QD[f] = 0.0
-            self._asleep[bi] = True
-            self._sleep_orn = self._palm_state[1]
-        self._falling_asleep = []
-
-    @property
-    def sleeping(self):
-        """Fingers whose bodies sleep now (see ``WorldParams.sleep_fingers``)."""
-        return [f for f in FINGERS if self._asleep[self._finger_bi[FINGERS.index(f)]]]
-
+    # -- the sphere and the palm target ------------------------------------------------
     def set_object(self, obj):
         """Replace the sphere (validated; ValueError says what to change) and reset."""
         obj.check()
@@ -523,229 +195,6 @@ class World:
                                 maxForce=self.params.palm_max_force, physicsClientId=self._cid)
             self.palm_target = target
             self._palm_watch = 500    # steps to watch the palm settle after a new target
-
-    # -- stepping ---------------------------------------------------------------------
-    def step(self, torques=None):
-        """Advance one ``dt``: render the contacts, apply forces and torques, integrate.
-
-        ``torques``: 9 values (N m) in ACTUATORS order, saturated at the configured limits;
-        None applies zero torque. Raises ValueError for a wrong length or a non-finite value
-        (nothing is applied) and :class:`SimulationDivergedError` when the step blew up.
-        """
-        c = self._cid
-        if torques is None:
-            tau = [0.0] * 9
-        else:
-            tau = torques if type(torques) is list else list(torques)
-            if len(tau) != 9:
-                raise ValueError(f'expected 9 torques (ACTUATORS order), got {len(tau)}')
-            total = sum(tau)
-            if (total != total or total in (math.inf, -math.inf)) and not all(
-                    math.isfinite(v) for v in tau):      # (finite values may overflow a sum)
-                raise ValueError('torques must be finite (NaN or inf given)')
-            lim = self._max_torque
-            if max(tau) > self._min_limit or min(tau) < -self._min_limit:
-                clipped = None
-                for k in range(9):
-                    v = tau[k]
-                    if v > lim[k] or v < -lim[k]:
-                        if clipped is None:
-                            clipped = [float(x) for x in tau]
-                        clipped[k] = lim[k] if v > 0 else -lim[k]
-                if clipped is not None:
-                    self.saturated += 1
-                    tau = clipped
-        self.torques = tau
-        steps = self.steps
-        self._read_awake()
-        asleep = self._asleep
-        ext, touched = self._ext, self._touched
-        code = render_contacts(self._specs, self._Q, self._QD, self._palm_row, self._fk_rows,
-                               self._fk_at, self._tip_rows, self._tips_at, self._next_check,
-                               self._px, self._ball.state, self._obj, self._cp, steps,
-                               self.dt, self._finger_bi_arr, self._finger_cols_arr, ext,
-                               touched, self._ground)
-        if code >= 0:
-            proxy = self.proxies[code]
-            raise SimulationDivergedError(
-                f'{proxy.name} fingertip {proxy.penetration * 1e3:.1f} mm deep in the sphere',
-                self.time)
-        wt = self.params.wake_torque
-        for bi, body, links, a, b, can, pos in self._torque_plan:
-            hit = touched[bi]
-            if hit and asleep[bi]:
-                self._wake(bi)
-            part = tau[a:b]
-            if can:     # a changed command wakes a sleeping body; an unchanged one is moot
-                for x, y in zip(part, self._calm_tau[bi]):
-                    if x - y > wt or y - x > wt:
-                        self._calm_tau[bi] = part
-                        self._calm_since[bi] = steps
-                        if asleep[bi]:
-                            self._wake(bi)
-                        break
-                else:
-                    if asleep[bi]:
-                        continue
-            if hit:     # plus the rendered force's J^T f
-                forces = ext[bi, :len(self._body_links[bi])].tolist()
-                for k, v in zip(pos, part):
-                    forces[k] += v
-                pb.setJointMotorControlArray(body, self._body_links[bi], pb.TORQUE_CONTROL,
-                                             forces=forces, physicsClientId=c)
-            elif any(part):     # TORQUE_CONTROL lasts one step: zero needs no call
-                pb.setJointMotorControlArray(body, links, pb.TORQUE_CONTROL, forces=part,
-                                             physicsClientId=c)
-        pb.stepSimulation(physicsClientId=c)
-        self.steps = steps = steps + 1
-        self.time = steps * self.dt
-        if self._falling_asleep:
-            self._frozen_state()
-        # palm: while it may move, read its pose; the finger bases move with it
-        if self._palm_watch > 0:
-            self._palm_watch -= 1
-            palm_pos, palm_orn = self._palm_state
-            pos, porn = pb.getBasePositionAndOrientation(self._palm, physicsClientId=c)
-            turn = (abs(porn[0] - palm_orn[0]) + abs(porn[1] - palm_orn[1])
-                    + abs(porn[2] - palm_orn[2]) + abs(porn[3] - palm_orn[3]))
-            if (abs(pos[0] - palm_pos[0]) + abs(pos[1] - palm_pos[1])
-                    + abs(pos[2] - palm_pos[2]) + turn > 1e-7):   # moved by more than ~0.1 um
-                self._set_palm_state(pos, porn, pb.getBaseVelocity(self._palm,
-                                                                   physicsClientId=c))
-                self._palm_moving = True
-                self._palm_watch = max(self._palm_watch, 50)
-                if turn > 1e-9:
-                    self._turn_bodies(porn)
-            elif self._palm_moving:
-                self._palm_row[PALM_VEL:] = 0.0
-                self._palm_moving = False
-        if steps % self.params.check_every == 0:
-            self._read_masters()   # joint limits and runaway speeds, also when nobody reads
-        if code == TOO_FAST:
-            v = self._ball.state[B_VEL:B_VEL + 3]
-            raise SimulationDivergedError(f'sphere speed {math.sqrt(v @ v)} m/s', self.time)
-        if code == FELL_THROUGH:
-            raise SimulationDivergedError('the sphere fell through the ground', self.time)
-
-    def _turn_bodies(self, orientation):
-        """Turn the finger bases with the palm (gravity) and wake the fingers it disturbs."""
-        pose = self._palm_state
-        c = self._cid
-        for bi, body in enumerate(self._bodies):
-            pb.resetBasePositionAndOrientation(body, pose[0], pose[1], physicsClientId=c)
-            if self._asleep[bi]:
-                so = self._sleep_orn
-                if (abs(so[0] - orientation[0]) + abs(so[1] - orientation[1])
-                        + abs(so[2] - orientation[2]) + abs(so[3] - orientation[3])) > 1e-3:
-                    self._wake(bi)
-        self._body_pose = pose
-
-    def _read_body(self, bi):
-        """Bring body ``bi``'s fingers' rows of ``_Q``/``_QD`` to now (one read per step).
-
-        The rows are each finger's 4 joints (JOINTS order; a held joint reads 0); a sleeping
-        body's hold its frozen positions and zero velocities.
-        """
-        if self._state_at[bi] == self.steps or self._asleep[bi]:
-            return
-        states = pb.getJointStates(self._bodies[bi], self._body_links[bi],
-                                   physicsClientId=self._cid)
-        q = [*map(_POS, states), 0.0]     # index -1 picks a held joint's 0
-        qd = [*map(_VEL, states), 0.0]
-        self._state_at[bi] = self.steps
-        for f in self._body_fingers[bi]:
-            pick = self._finger_pick[f]
-            self._Q[f] = pick(q)
-            self._QD[f] = pick(qd)
-
-    def _read_awake(self):
-        """Bring every awake body's rows of ``_Q``/``_QD`` to now."""
-        asleep, state_at, steps = self._asleep, self._state_at, self.steps
-        for bi in range(len(asleep)):
-            if not asleep[bi] and state_at[bi] != steps:
-                self._read_body(bi)
-
-    def _fk(self, f):
-        """Finger ``f`` now: (tip, tip velocity, Jacobian columns, joint origins).
-
-        World frame, 3-tuples; the velocity includes the palm's motion; the 4 columns are
-        ``axis_k x (tip - origin_k)`` (the held joints' too).
-        """
-        if self._fk_at[f] != self.steps:
-            self._read_body(self._finger_bi[f])
-            finger_kinematics(self._specs, f, self._Q, self._QD, self._palm_row, self._fk_rows,
-                              self._fk_at, self.steps)
-        return fk_tuples(self._fk_rows[f])
-
-    def _read_masters(self):
-        """Read the 9 actuated joints, enforce their limits and check for runaway speeds.
-
-        Runs at most once per step: when a reader asks, and every ``check_every`` steps
-        otherwise.
-        """
-        if self._masters_step == self.steps:
-            return
-        self._masters_step = steps = self.steps
-        self._read_awake()
-        asleep = self._asleep
-        top, bad, beyond = read_masters(self._Q, self._QD, self._master_fj, self._lower,
-                                        self._upper, self.params.max_joint_speed,
-                                        self._qa_arr, self._qda_arr)
-        if bad:
-            raise SimulationDivergedError(
-                f'joint speed {top if top > self.params.max_joint_speed else math.nan:.1f} '
-                'rad/s', self.time)
-        if self._limits_engaged or beyond:
-            qa = self._qa_arr.tolist()
-            on = self._limit_on
-            for k, (lo, hi) in enumerate(self._limit_pairs):
-                x = qa[k]
-                if x > hi:
-                    self._set_limit(k, 1, x - hi)
-                elif x < lo:
-                    self._set_limit(k, -1, x - lo)
-                elif on[k]:
-                    self._set_limit(k, 0, 0.0)
-            self._limits_engaged = any(on)
-        if self._sleep_candidates and steps % self.params.check_every == 0:
-            s = self.params.sleep_speed
-            qda = self._qda_arr.tolist()
-            for bi, a, b in self._sleep_candidates:
-                if asleep[bi]:
-                    continue
-                v = qda[a:b]
-                if max(v) < s and -min(v) < s:
-                    if (self.steps - self._calm_since[bi] >= self._sleep_steps
-                            and bi not in self._falling_asleep):
-                        self._sleep(bi)
-                else:
-                    self._calm_since[bi] = self.steps
-
-    def _read_joints(self):
-        """Take all 20 joint states (at most once per step) from the per-finger rows."""
-        self._read_masters()
-        if self._joints_step == self.steps:
-            return
-        self._joints_step = self.steps
-        self._q_np = (self._Q.flatten(), self._QD.flatten())   # copies, in JOINTS order
-
-    def _set_limit(self, k, state, err):
-        """Engage (state +-1, ``err`` past the limit) or release (0) a joint-limit motor."""
-        body, link = self._master_where[k]
-        if state:
-            pb.setJointMotorControl2(body, link, pb.VELOCITY_CONTROL,
-                                     targetVelocity=-err / (5 * self.dt),
-                                     force=self.params.limit_max_torque,
-                                     physicsClientId=self._cid)
-        else:
-            pb.setJointMotorControl2(body, link, pb.VELOCITY_CONTROL, force=0.0,
-                                     physicsClientId=self._cid)
-        self._limit_on[k] = state
-
-    def run(self, n, controller=None):
-        """Step ``n`` times; ``controller(world)`` returns each step's 9 torques (or None)."""
-        for _ in range(int(n)):
-            self.step(controller(self) if controller else None)
 
     # -- state ------------------------------------------------------------------------
     def _arrays(self):
@@ -810,27 +259,6 @@ class World:
                                          self._finger_coupling, float(fx), float(fy),
                                          float(fz)).tolist()
 
-    def sigma(self):
-        """Thumb-index internal tension (N) by the two-contact virtual linkage, fast.
-
-        Same value as ``tension().sigma[0]``; 0 unless both fingertips touch.
-        """
-        return pair_link(self._px, 0, 1)[0]
-
-    def virtual_link(self):
-        """Thumb-index ``(sigma, e12)``: the tension (N) and the unit vector thumb -> index.
-
-        The virtual linkage of the two contacts (``sigma`` as :meth:`sigma`); ``(0.0, (0.0,
-        0.0, 0.0))`` unless both fingertips touch.
-        """
-        sigma, ex, ey, ez = pair_link(self._px, 0, 1)
-        return sigma, (ex, ey, ez)
-
-    @property
-    def ground_force(self):
-        """The ground's force (3-tuple, N) on the sphere in the last step."""
-        return tuple(self._ground.tolist())
-
     def object_pose(self):
         """Sphere position (3,) and quaternion (x, y, z, w)."""
         return np.array(self._ball.position), np.array(self._ball.orientation)
@@ -853,50 +281,7 @@ class World:
             out.append(np.array([base] + list(origins) + [tip]))
         return out
 
-    def contacts(self):
-        """Return the rendered contact of every fingertip (:class:`ContactInfo` list)."""
-        out = []
-        # fingertips rendered in the last step are current (they ran before the step, so
-        # they match the proxies); the others are read fresh
-        last = self.steps - 1
-        tips = [self._tip_rows[f].copy() if self._tips_at[f] == last
-                else np.array(self._fk(f)[0]) for f in range(len(FINGERS))]
-        for proxy, tip in zip(self.proxies, tips):
-            on = proxy.in_contact
-            zero = np.zeros(3)
-            out.append(ContactInfo(
-                finger=proxy.name, in_contact=on, sliding=on and proxy.sliding,
-                point=np.array(proxy.point) if on else tip.copy(),
-                proxy=np.array(proxy.proxy) if on else tip.copy(),
-                normal=np.array(proxy.normal) if on else zero.copy(),
-                normal_force=proxy.normal_force if on else 0.0,
-                friction_force=np.array(proxy.friction) if on else zero.copy(),
-                force=np.array(proxy.force) if on else zero.copy(),
-                penetration=proxy.penetration if on else 0.0))
-        return out
-
-    def object_forces(self, fingers=FINGERS):
-        """Contact points (n, 3) and the forces (n, 3) the fingers apply to the object."""
-        cs = [c for c in self.contacts() if c.finger in fingers]
-        return (np.array([c.point for c in cs]), -np.array([c.force for c in cs]))
-
-    def tension(self, fingers=('thumb', 'index')):
-        """Virtual-linkage decomposition of the given fingers' contact forces.
-
-        Two fingers: section IV's min-rule (sigma = 0 unless both touch); more: E^+.
-        Link order is that of the ``fingers`` pairs (thumb-index first by default).
-        """
-        points, forces = self.object_forces(fingers)
-        if len(fingers) == 2:
-            if np.linalg.norm(points[1] - points[0]) < 1e-9:
-                points = points + np.array([[0, 0, 0], [1e-6, 0, 0]])
-            return virtual_linkage(points[0], points[1], forces[0], forces[1])
-        return decompose(points, forces)
-
-    def in_contact(self, finger):
-        """Return True if ``finger``'s proxy is on the sphere."""
-        return self.proxies[FINGERS.index(finger)].in_contact
-
+    # -- the PyBullet client ----------------------------------------------------------
     def close(self):
         """Disconnect the PyBullet client."""
         if getattr(self, '_cid', None) is not None and pb.isConnected(self._cid):

@@ -1,0 +1,101 @@
+"""Grasp analysis of the World's rendered contacts: contact list, object forces, tension.
+
+:class:`GraspAnalysis` is the part of :class:`~graspil_ros.sim.world.World` that reads the
+god-object proxies after a step: every fingertip's :class:`ContactInfo`, the forces on the
+sphere, the virtual-linkage decomposition of section IV (:mod:`graspil_ros.grasp`), and
+the fast thumb-index tension of the compiled :func:`~graspil_ros.sim.kernels.pair_link`.
+:mod:`.grasp_state` builds the controller's and hand_sim's views of the grasp from these.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from graspil_ros.grasp import decompose, virtual_linkage
+from graspil_ros.hand.layout import FINGERS
+from graspil_ros.sim.kernels import pair_link
+
+
+@dataclass
+class ContactInfo:
+    """One fingertip's rendered contact (world frame, SI)."""
+
+    finger: str
+    in_contact: bool
+    sliding: bool
+    point: np.ndarray          # on the sphere surface
+    proxy: np.ndarray
+    normal: np.ndarray         # outward unit normal
+    normal_force: float
+    friction_force: np.ndarray  # tangential spring force on the fingertip
+    force: np.ndarray          # total force on the fingertip (the object gets -force)
+    penetration: float
+
+
+class GraspAnalysis:
+    """The rendered grasp (a part of :class:`~graspil_ros.sim.world.World`)."""
+
+    def sigma(self):
+        """Thumb-index internal tension (N) by the two-contact virtual linkage, fast.
+
+        Same value as ``tension().sigma[0]``; 0 unless both fingertips touch.
+        """
+        return pair_link(self._px, 0, 1)[0]
+
+    def virtual_link(self):
+        """Thumb-index ``(sigma, e12)``: the tension (N) and the unit vector thumb -> index.
+
+        The virtual linkage of the two contacts (``sigma`` as :meth:`sigma`); ``(0.0, (0.0,
+        0.0, 0.0))`` unless both fingertips touch.
+        """
+        sigma, ex, ey, ez = pair_link(self._px, 0, 1)
+        return sigma, (ex, ey, ez)
+
+    @property
+    def ground_force(self):
+        """The ground's force (3-tuple, N) on the sphere in the last step."""
+        return tuple(self._ground.tolist())
+
+    def contacts(self):
+        """Return the rendered contact of every fingertip (:class:`ContactInfo` list)."""
+        out = []
+        # fingertips rendered in the last step are current (they ran before the step, so
+        # they match the proxies); the others are read fresh
+        last = self.steps - 1
+        tips = [self._tip_rows[f].copy() if self._tips_at[f] == last
+                else np.array(self._fk(f)[0]) for f in range(len(FINGERS))]
+        for proxy, tip in zip(self.proxies, tips):
+            on = proxy.in_contact
+            zero = np.zeros(3)
+            out.append(ContactInfo(
+                finger=proxy.name, in_contact=on, sliding=on and proxy.sliding,
+                point=np.array(proxy.point) if on else tip.copy(),
+                proxy=np.array(proxy.proxy) if on else tip.copy(),
+                normal=np.array(proxy.normal) if on else zero.copy(),
+                normal_force=proxy.normal_force if on else 0.0,
+                friction_force=np.array(proxy.friction) if on else zero.copy(),
+                force=np.array(proxy.force) if on else zero.copy(),
+                penetration=proxy.penetration if on else 0.0))
+        return out
+
+    def object_forces(self, fingers=FINGERS):
+        """Contact points (n, 3) and the forces (n, 3) the fingers apply to the object."""
+        cs = [c for c in self.contacts() if c.finger in fingers]
+        return (np.array([c.point for c in cs]), -np.array([c.force for c in cs]))
+
+    def tension(self, fingers=('thumb', 'index')):
+        """Virtual-linkage decomposition of the given fingers' contact forces.
+
+        Two fingers: section IV's min-rule (sigma = 0 unless both touch); more: E^+.
+        Link order is that of the ``fingers`` pairs (thumb-index first by default).
+        """
+        points, forces = self.object_forces(fingers)
+        if len(fingers) == 2:
+            if np.linalg.norm(points[1] - points[0]) < 1e-9:
+                points = points + np.array([[0, 0, 0], [1e-6, 0, 0]])
+            return virtual_linkage(points[0], points[1], forces[0], forces[1])
+        return decompose(points, forces)
+
+    def in_contact(self, finger):
+        """Return True if ``finger``'s proxy is on the sphere."""
+        return self.proxies[FINGERS.index(finger)].in_contact

@@ -1,0 +1,248 @@
+"""The World's step loop: contacts, torques, integration, state reads, limits, divergence.
+
+:class:`StepLoop` is the part of :class:`~graspil_ros.sim.world.World` that advances one
+``dt`` (:meth:`step`: the compiled contact rendering of :mod:`.kernels`, the torques and
+the rendered J^T f applied, ``stepSimulation``, the palm followed), reads the joint states
+at most once per step, enforces the joint limits and raises
+:class:`SimulationDivergedError` when a step blew up.
+"""
+
+import math
+from operator import itemgetter
+
+import pybullet as pb
+
+from graspil_ros.hand.chain import fk_tuples, PALM_VEL
+from graspil_ros.sim.kernels import (
+    FELL_THROUGH,
+    finger_kinematics,
+    read_masters,
+    render_contacts,
+    TOO_FAST,
+)
+from graspil_ros.sim.sphere import B_VEL
+
+_POS, _VEL = itemgetter(0), itemgetter(1)
+
+
+class SimulationDivergedError(RuntimeError):
+    """The simulation blew up; ``reason`` says how. Reset the world before stepping again."""
+
+    def __init__(self, reason, time):
+        super().__init__(f'simulation diverged at t = {time:.3f} s: {reason}')
+        self.reason = reason
+        self.time = time
+
+
+class StepLoop:
+    """Stepping and the per-step reads (a part of :class:`~graspil_ros.sim.world.World`)."""
+
+    def step(self, torques=None):
+        """Advance one ``dt``: render the contacts, apply forces and torques, integrate.
+
+        ``torques``: 9 values (N m) in ACTUATORS order, saturated at the configured limits;
+        None applies zero torque. Raises ValueError for a wrong length or a non-finite value
+        (nothing is applied) and :class:`SimulationDivergedError` when the step blew up.
+        """
+        c = self._cid
+        if torques is None:
+            tau = [0.0] * 9
+        else:
+            tau = torques if type(torques) is list else list(torques)
+            if len(tau) != 9:
+                raise ValueError(f'expected 9 torques (ACTUATORS order), got {len(tau)}')
+            total = sum(tau)
+            if (total != total or total in (math.inf, -math.inf)) and not all(
+                    math.isfinite(v) for v in tau):      # (finite values may overflow a sum)
+                raise ValueError('torques must be finite (NaN or inf given)')
+            lim = self._max_torque
+            if max(tau) > self._min_limit or min(tau) < -self._min_limit:
+                clipped = None
+                for k in range(9):
+                    v = tau[k]
+                    if v > lim[k] or v < -lim[k]:
+                        if clipped is None:
+                            clipped = [float(x) for x in tau]
+                        clipped[k] = lim[k] if v > 0 else -lim[k]
+                if clipped is not None:
+                    self.saturated += 1
+                    tau = clipped
+        self.torques = tau
+        steps = self.steps
+        self._read_awake()
+        asleep = self._asleep
+        ext, touched = self._ext, self._touched
+        code = render_contacts(self._specs, self._Q, self._QD, self._palm_row, self._fk_rows,
+                               self._fk_at, self._tip_rows, self._tips_at, self._next_check,
+                               self._px, self._ball.state, self._obj, self._cp, steps,
+                               self.dt, self._finger_bi_arr, self._finger_cols_arr, ext,
+                               touched, self._ground)
+        if code >= 0:
+            proxy = self.proxies[code]
+            raise SimulationDivergedError(
+                f'{proxy.name} fingertip {proxy.penetration * 1e3:.1f} mm deep in the sphere',
+                self.time)
+        wt = self.params.wake_torque
+        for bi, body, links, a, b, can, pos in self._torque_plan:
+            hit = touched[bi]
+            if hit and asleep[bi]:
+                self._wake(bi)
+            part = tau[a:b]
+            if can:     # a changed command wakes a sleeping body; an unchanged one is moot
+                for x, y in zip(part, self._calm_tau[bi]):
+                    if x - y > wt or y - x > wt:
+                        self._calm_tau[bi] = part
+                        self._calm_since[bi] = steps
+                        if asleep[bi]:
+                            self._wake(bi)
+                        break
+                else:
+                    if asleep[bi]:
+                        continue
+            if hit:     # plus the rendered force's J^T f
+                forces = ext[bi, :len(self._body_links[bi])].tolist()
+                for k, v in zip(pos, part):
+                    forces[k] += v
+                pb.setJointMotorControlArray(body, self._body_links[bi], pb.TORQUE_CONTROL,
+                                             forces=forces, physicsClientId=c)
+            elif any(part):     # TORQUE_CONTROL lasts one step: zero needs no call
+                pb.setJointMotorControlArray(body, links, pb.TORQUE_CONTROL, forces=part,
+                                             physicsClientId=c)
+        pb.stepSimulation(physicsClientId=c)
+        self.steps = steps = steps + 1
+        self.time = steps * self.dt
+        if self._falling_asleep:
+            self._frozen_state()
+        # palm: while it may move, read its pose; the finger bases move with it
+        if self._palm_watch > 0:
+            self._palm_watch -= 1
+            palm_pos, palm_orn = self._palm_state
+            pos, porn = pb.getBasePositionAndOrientation(self._palm, physicsClientId=c)
+            turn = (abs(porn[0] - palm_orn[0]) + abs(porn[1] - palm_orn[1])
+                    + abs(porn[2] - palm_orn[2]) + abs(porn[3] - palm_orn[3]))
+            if (abs(pos[0] - palm_pos[0]) + abs(pos[1] - palm_pos[1])
+                    + abs(pos[2] - palm_pos[2]) + turn > 1e-7):   # moved by more than ~0.1 um
+                self._set_palm_state(pos, porn, pb.getBaseVelocity(self._palm,
+                                                                   physicsClientId=c))
+                self._palm_moving = True
+                self._palm_watch = max(self._palm_watch, 50)
+                if turn > 1e-9:
+                    self._turn_bodies(porn)
+            elif self._palm_moving:
+                self._palm_row[PALM_VEL:] = 0.0
+                self._palm_moving = False
+        if steps % self.params.check_every == 0:
+            self._read_masters()   # joint limits and runaway speeds, also when nobody reads
+        if code == TOO_FAST:
+            v = self._ball.state[B_VEL:B_VEL + 3]
+            raise SimulationDivergedError(f'sphere speed {math.sqrt(v @ v)} m/s', self.time)
+        if code == FELL_THROUGH:
+            raise SimulationDivergedError('the sphere fell through the ground', self.time)
+
+    def _turn_bodies(self, orientation):
+        """Turn the finger bases with the palm (gravity) and wake the fingers it disturbs."""
+        pose = self._palm_state
+        c = self._cid
+        for bi, body in enumerate(self._bodies):
+            pb.resetBasePositionAndOrientation(body, pose[0], pose[1], physicsClientId=c)
+            if self._asleep[bi]:
+                so = self._sleep_orn
+                if (abs(so[0] - orientation[0]) + abs(so[1] - orientation[1])
+                        + abs(so[2] - orientation[2]) + abs(so[3] - orientation[3])) > 1e-3:
+                    self._wake(bi)
+        self._body_pose = pose
+
+    def _read_body(self, bi):
+        """Bring body ``bi``'s fingers' rows of ``_Q``/``_QD`` to now (one read per step).
+
+        The rows are each finger's 4 joints (JOINTS order; a held joint reads 0); a sleeping
+        body's hold its frozen positions and zero velocities.
+        """
+        if self._state_at[bi] == self.steps or self._asleep[bi]:
+            return
+        states = pb.getJointStates(self._bodies[bi], self._body_links[bi],
+                                   physicsClientId=self._cid)
+        q = [*map(_POS, states), 0.0]     # index -1 picks a held joint's 0
+        qd = [*map(_VEL, states), 0.0]
+        self._state_at[bi] = self.steps
+        for f in self._body_fingers[bi]:
+            pick = self._finger_pick[f]
+            self._Q[f] = pick(q)
+            self._QD[f] = pick(qd)
+
+    def _read_awake(self):
+        """Bring every awake body's rows of ``_Q``/``_QD`` to now."""
+        asleep, state_at, steps = self._asleep, self._state_at, self.steps
+        for bi in range(len(asleep)):
+            if not asleep[bi] and state_at[bi] != steps:
+                self._read_body(bi)
+
+    def _fk(self, f):
+        """Finger ``f`` now: (tip, tip velocity, Jacobian columns, joint origins).
+
+        World frame, 3-tuples; the velocity includes the palm's motion; the 4 columns are
+        ``axis_k x (tip - origin_k)`` (the held joints' too).
+        """
+        if self._fk_at[f] != self.steps:
+            self._read_body(self._finger_bi[f])
+            finger_kinematics(self._specs, f, self._Q, self._QD, self._palm_row, self._fk_rows,
+                              self._fk_at, self.steps)
+        return fk_tuples(self._fk_rows[f])
+
+    def _read_masters(self):
+        """Read the 9 actuated joints, enforce their limits and check for runaway speeds.
+
+        Runs at most once per step: when a reader asks, and every ``check_every`` steps
+        otherwise.
+        """
+        if self._masters_step == self.steps:
+            return
+        self._masters_step = steps = self.steps
+        self._read_awake()
+        top, bad, beyond = read_masters(self._Q, self._QD, self._master_fj, self._lower,
+                                        self._upper, self.params.max_joint_speed,
+                                        self._qa_arr, self._qda_arr)
+        if bad:
+            raise SimulationDivergedError(
+                f'joint speed {top if top > self.params.max_joint_speed else math.nan:.1f} '
+                'rad/s', self.time)
+        if self._limits_engaged or beyond:
+            qa = self._qa_arr.tolist()
+            on = self._limit_on
+            for k, (lo, hi) in enumerate(self._limit_pairs):
+                x = qa[k]
+                if x > hi:
+                    self._set_limit(k, 1, x - hi)
+                elif x < lo:
+                    self._set_limit(k, -1, x - lo)
+                elif on[k]:
+                    self._set_limit(k, 0, 0.0)
+            self._limits_engaged = any(on)
+        if self._sleep_candidates and steps % self.params.check_every == 0:
+            self._settle_sleepers()
+
+    def _read_joints(self):
+        """Take all 20 joint states (at most once per step) from the per-finger rows."""
+        self._read_masters()
+        if self._joints_step == self.steps:
+            return
+        self._joints_step = self.steps
+        self._q_np = (self._Q.flatten(), self._QD.flatten())   # copies, in JOINTS order
+
+    def _set_limit(self, k, state, err):
+        """Engage (state +-1, ``err`` past the limit) or release (0) a joint-limit motor."""
+        body, link = self._master_where[k]
+        if state:
+            pb.setJointMotorControl2(body, link, pb.VELOCITY_CONTROL,
+                                     targetVelocity=-err / (5 * self.dt),
+                                     force=self.params.limit_max_torque,
+                                     physicsClientId=self._cid)
+        else:
+            pb.setJointMotorControl2(body, link, pb.VELOCITY_CONTROL, force=0.0,
+                                     physicsClientId=self._cid)
+        self._limit_on[k] = state
+
+    def run(self, n, controller=None):
+        """Step ``n`` times; ``controller(world)`` returns each step's 9 torques (or None)."""
+        for _ in range(int(n)):
+            self.step(controller(self) if controller else None)
