@@ -5,10 +5,10 @@ import time
 import numpy as np
 import pytest
 
+from graspil_ros.demos.operator import Operator
 from graspil_ros.devices import cyberglove, cybergrasp, fob
 from graspil_ros.devices.emulators import FobEmulator, GloveEmulator, GraspEmulator, PtyEndpoint
 from graspil_ros.devices.link import DeviceLink
-from graspil_ros.devices.motion import HumanMotion
 from graspil_ros.devices.transports import TransportConfig
 from graspil_ros.mapping.palm import palm_pose, quaternion_from_fob_angles
 
@@ -21,18 +21,27 @@ def _read(link, n, timeout=5.0):
     return got
 
 
-def test_motion_script_phases_and_grasp():
-    m = HumanMotion(loop=False)
-    assert m.phase(0.1)[0] == 'reach' and m.phase(2.5)[0] == 'grasp'
-    assert m.phase(4.0)[0] == 'lift' and m.phase(6.0)[0] == 'hold'
+def test_stand_alone_operator_phases_and_grasp():
+    m = Operator.stand_alone(cyberglove.SENSORS_22, loop=False)
+    p = m.plan
+    reach, grasp, lift = p.reach_s, p.reach_s + p.grasp_s, p.reach_s + p.grasp_s + p.lift_s
+    assert m.phase(0.1)[0] == 'reach' and m.phase(reach + 0.5)[0] == 'grasp'
+    assert m.phase(grasp + 0.5)[0] == 'lift' and m.phase(lift + 0.5)[0] == 'hold'
     i = cyberglove.SENSORS_22.index('index_mcp')
-    assert m.glove_angles(0.0)[i] < 0.1 < 0.7 < m.glove_angles(5.0)[i]
+    assert m.glove_angles(0.0)[i] < 0.1 < 0.7 < m.glove_angles(grasp + 0.5)[i]
     assert m.palm_position(0.0) == pytest.approx(m.start_position)
-    assert m.palm_position(3.0) == pytest.approx(m.grasp_position)
-    lifted = np.array(m.grasp_position) + [0, 0, m.lift_height]
-    assert m.palm_position(7.0) == pytest.approx(lifted)
-    looping = HumanMotion()
+    assert m.palm_position(reach + 0.5) == pytest.approx(m.grasp_position)
+    # the reach comes down onto the grasp from above
+    assert m.palm_position(0.7 * reach)[2] == pytest.approx(m.grasp_position[2] + 0.06)
+    lifted = m.grasp_position + [0, 0, m.lift_height]
+    assert m.palm_position(lift + 0.5) == pytest.approx(lifted)
+    looping = Operator.stand_alone(cyberglove.SENSORS_22)
+    assert looping.phase(p.duration + 0.5)[0] == 'release'
     assert looping.palm_position(looping.period + 0.0) == pytest.approx(m.start_position)
+    assert looping.glove_angles(looping.period + 0.0)[i] == pytest.approx(
+        m.glove_angles(0.0)[i])
+    with pytest.raises(ValueError, match='open loop'):
+        Operator.stand_alone(cyberglove.SENSORS_22, felt=lambda: (0.0, 0.0))
 
 
 @pytest.mark.parametrize('fmt', ['position_angles', 'position_quaternion', 'position_matrix'])

@@ -7,10 +7,11 @@ import pytest
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from support.diagnostics import diag_values
 
+from graspil_ros.demos.operator import Operator
 from graspil_ros.devices import fob
 from graspil_ros.devices.capture import write_capture
+from graspil_ros.devices.cyberglove import SENSORS_22
 from graspil_ros.devices.emulators import EmulatorProcess
-from graspil_ros.devices.motion import HumanMotion
 from graspil_ros.ros import qos
 
 pytestmark = pytest.mark.ros
@@ -39,7 +40,7 @@ def test_palm_pose_follows_the_emulated_arm_and_reaches_hand_mapper(ros_graph, t
         ros_graph.start('hand_mapper', params={'palm.offset': [0.0, 0.0, 0.01]},
                         wait_topics=['/hand_sim/palm_target'])
         assert ros_graph.spin_until(lambda: len(poses) > 40 and len(targets) > 5, 20)
-        motion = HumanMotion()
+        motion = Operator.stand_alone(SENSORS_22)
         for msg in poses[-40::8]:
             p = msg.pose.position
             assert msg.header.frame_id == 'world'

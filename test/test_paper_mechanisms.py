@@ -13,8 +13,10 @@ import numpy as np
 import pytest
 
 from graspil_ros.control.tension import TensionPI
+from graspil_ros.demos.operator import min_jerk, plan_grasp
 from graspil_ros.demos.vector import dimensions
-from graspil_ros.reproduction.demonstrate import OPENING, pinch_posture
+from graspil_ros.experiments.servo import PINCH_HEIGHT
+from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS
 from graspil_ros.reproduction.runner import reproduce
 from graspil_ros.reproduction.skill import SkillTrajectory
 from graspil_ros.sim.world import ObjectParams, PALM_DOWN, World
@@ -79,13 +81,15 @@ def test_unbalanced_fingertip_forces_wind_the_integrals_apart_without_a_clamp():
 # -- the hand on spheres: operator's angles with position control, and the tension loop ---
 
 def constant_skill(kin, mode, sigma=None, squeeze=0.1, radius=0.04):
-    """A 1.5 s skill: open, close to ``squeeze`` rad beyond the pinch of ``radius``, hold."""
-    palm, pinch = pinch_posture(kin, radius)
+    """A 1.5 s skill: open (the planned pre-grasp), close to ``squeeze`` rad beyond the pinch
+    of ``radius``, hold."""
+    plan = plan_grasp(kin, radius, height=PINCH_HEIGHT)
+    idx = [ACTUATORS.index(a) for a in GRASP_ACTUATORS]
+    palm, pinch, opening = plan.palm_position, plan.q_touch[idx], plan.q_open[idx]
     closed = pinch + squeeze * np.array([0.3, 0.3, 1.0, 1.0, 1.0])
     t = np.linspace(0.0, 1.5, 301)
-    s = np.clip(t / 0.8, 0.0, 1.0)
-    s = s ** 3 * (10 - 15 * s + 6 * s * s)
-    a = (pinch + OPENING)[None, :] + s[:, None] * (closed - pinch - OPENING)[None, :]
+    s = min_jerk(t / 0.8)
+    a = opening[None, :] + s[:, None] * (closed - opening)[None, :]
     cols = [a]
     if mode == 'tension':
         cols.append(np.full((len(t), 1), sigma))

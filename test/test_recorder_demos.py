@@ -1,18 +1,21 @@
 """The scripted operator of ``graspil record-demos`` and, slow, one demonstration end to end."""
 
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
 
-from graspil_ros.commands.record_demos import (
-    grasp_geometry,
+from graspil_ros.demos.operator import (
+    glove_geometry,
     mapper_ranges,
     MAX_WAIT_S,
+    Operator,
+    OperatorPlan,
     sample_plan,
-    ScriptedOperator,
 )
+from graspil_ros.devices.cyberglove import SENSORS_22
 
 ROOT = Path(__file__).resolve().parents[1]
 MAPPING = yaml.safe_load((ROOT / 'config' / 'hand_mapper.yaml').read_text())[
@@ -24,6 +27,9 @@ def test_plans_vary_within_their_ranges_and_are_reproducible():
     plans = [sample_plan(rng, i) for i in range(50)]
     again = [sample_plan(np.random.default_rng(3), 0)]
     assert again[0] == plans[0]
+    assert OperatorPlan.from_dict(asdict(plans[1])) == plans[1]     # as the metadata holds it
+    with pytest.raises(ValueError, match='unknown operator plan fields'):
+        OperatorPlan.from_dict({**asdict(plans[1]), 'speed': 2.0})
     for field, low, high in (('reach_s', 1.5, 2.6), ('lift_s', 2.4, 3.6),
                              ('squeeze_n', 2.6, 3.6), ('tremor_hz', 8.0, 12.0),
                              ('closure', 0.9, 1.1), ('lift_height', 0.06, 0.10)):
@@ -34,7 +40,7 @@ def test_plans_vary_within_their_ranges_and_are_reproducible():
 
 @pytest.fixture(scope='module')
 def geo():
-    return grasp_geometry(0.04, MAPPING)       # inverse kinematics: compute it once
+    return glove_geometry(0.04, MAPPING)       # inverse kinematics: compute it once
 
 
 def test_geometry_maps_back_through_the_mapper(geo):
@@ -56,8 +62,7 @@ class Clock:
 def test_operator_waits_for_a_firm_grip_and_only_tightens(geo):
     clock = Clock()
     felt = [0.0, 0.0]
-    op = ScriptedOperator(geo, felt=lambda: felt)
-    op.now = lambda: clock.t
+    op = Operator.from_geometry(geo, SENSORS_22, felt=lambda: felt, clock=lambda: clock.t)
     plan = sample_plan(np.random.default_rng(1), 1)
     firm = []
     op.on_firm = firm.append
@@ -71,7 +76,7 @@ def test_operator_waits_for_a_firm_grip_and_only_tightens(geo):
         felt[:] = [max(0.0, min(0.5 + 2.0 * contact, 0.9 * plan.squeeze_n))] * 2 \
             if contact > 0 else [0.0, 0.0]
         op.glove_angles()
-        trace.append(op._closure)
+        trace.append(op.closure)
         palm_z.append(op.palm_pose()[0][2])
     assert trace[0] == trace[50] == 0.0                          # rests open before t0
     # waited for the grip: the lift starts later than the nominal plan says

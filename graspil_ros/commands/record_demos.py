@@ -41,7 +41,7 @@ The sets: ``bags/paper/demo_01..04`` (four demonstrations, as in paper section V
 ``bags/set10/demo_01..10``. ``--max-mb`` (default 8) is checked at the end.
 """
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 import json
 import math
 from pathlib import Path
@@ -51,17 +51,25 @@ import signal
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 
 import numpy as np
+
+from graspil_ros.demos.operator import (
+    FollowedClock,
+    glove_geometry,
+    mapper_ranges,
+    MAX_WAIT_S,
+    Operator,
+    OperatorPlan,
+    sample_plan,
+)
 
 NAME = 'record-demos'
 HELP = ('record the demonstration set (scripted synthetic operator -> emulated devices -> '
         'drivers -> mapper -> simulator -> recorder)')
 
 SETS = (('paper', 4), ('set10', 10))
-MAX_WAIT_S = 2.0      # longest the operator waits for a firm grip before lifting
 OBJECT_RADIUS = 0.04
 OBJECT_MASS = 0.24
 #: hand_sim parameters of the demonstrations: 30 Hz state topics keep the 14 bags under
@@ -73,265 +81,10 @@ OBJECT_MASS = 0.24
 SIM_PARAMS = {'state_rate': 30.0, 'marker_rate': 0.0, 'max_catch_up': 5}
 
 
-# -- the operator model (no ROS) ---------------------------------------------------------------
-@dataclass
-class OperatorPlan:
-    """One demonstration as the scripted operator will perform it."""
-
-    seed: int
-    reach_s: float
-    grasp_s: float
-    lift_s: float
-    hold_s: float
-    start_position: tuple
-    aim_offset: tuple
-    lift_height: float
-    closure: float           # how far the fingers close before contact (1 = nominal)
-    finger_bias: float       # index closes (1 + b/2), thumb (1 - b/2) times the closure
-    squeeze_n: float         # target grip force the operator regulates by feel
-    reaction_s: float
-    tremor_rad: float
-    tremor_hz: float
-    palm_tremor_m: float
-
-    @property
-    def duration(self):
-        """Seconds from the start of the reach to the end of the hold."""
-        return self.reach_s + self.grasp_s + self.lift_s + self.hold_s
-
-
-def sample_plan(rng, seed):
-    """Draw one demonstration's variability from ``rng`` (numpy Generator)."""
-    def normal(mean, sd, low, high):
-        return float(np.clip(rng.normal(mean, sd), low, high))
-    return OperatorPlan(
-        seed=int(seed),
-        reach_s=normal(2.0, 0.25, 1.5, 2.6), grasp_s=normal(1.5, 0.2, 1.1, 2.0),
-        lift_s=normal(3.0, 0.3, 2.4, 3.6), hold_s=normal(2.0, 0.25, 1.5, 2.6),
-        start_position=(float(-0.25 + rng.uniform(-0.03, 0.03)),
-                        float(rng.uniform(-0.03, 0.03)), float(0.30 + rng.uniform(-0.02, 0.02))),
-        aim_offset=(float(rng.uniform(-0.003, 0.003)), float(rng.uniform(-0.003, 0.003)),
-                    float(rng.uniform(-0.007, -0.003))),
-        lift_height=float(rng.uniform(0.06, 0.10)),
-        closure=float(rng.uniform(0.9, 1.1)),
-        finger_bias=normal(0.0, 0.1, -0.25, 0.25),
-        squeeze_n=float(rng.uniform(2.6, 3.6)),
-        reaction_s=float(rng.uniform(0.12, 0.25)),
-        tremor_rad=float(rng.uniform(0.0005, 0.0015)),
-        tremor_hz=float(rng.uniform(8.0, 12.0)),
-        palm_tremor_m=float(rng.uniform(0.0001, 0.0003)),
-    )
-
-
-def grasp_geometry(radius, mapping, calibration=None):
-    """Where and how the operator grasps a sphere of ``radius`` resting on the ground.
-
-    The simulator's own grasp planner (:func:`graspil_ros.sim.scripted.plan_grasp`, inverse
-    kinematics of the hand) gives the palm position and the thumb-index postures with the
-    fingertips outside, on and inside the sphere; they are turned into the glove joint
-    angles that the hand_mapper ``mapping`` (actuator = weighted sum of glove sensors)
-    maps back onto them, clipped to what the glove can measure. Return a dict with
-    ``palm`` (world, m), ``open`` and ``closed`` ({glove sensor: rad}).
-    """
-    from graspil_ros.hand import kinematics
-    from graspil_ros.hand.layout import ACTUATORS
-    from graspil_ros.mapping.calibration import Calibration
-    from graspil_ros.sim.scripted import plan_grasp
-    kin = kinematics.load()
-    plan = plan_grasp(kin, radius)
-    cal = calibration or Calibration.load()
-    lo = dict(zip(cal.sensors, cal.offset))
-    hi = dict(zip(cal.sensors, np.asarray(cal.offset) + np.asarray(cal.gain)))
-
-    def glove(q_act):
-        out = {}
-        for name, value in zip(ACTUATORS, q_act):
-            rule = mapping[name]
-            total = float(sum(rule['weights']))
-            for sensor in rule['sensors']:
-                v = (float(value) - float(rule.get('offset', 0.0))) / total
-                out[sensor] = float(np.clip(v, lo[sensor] + 0.02, hi[sensor] - 0.02))
-        return out
-    return {'palm': np.asarray(plan.palm_position, float), 'open': glove(plan.q_open),
-            'closed': glove(plan.q_inside)}
-
-
-def mapper_ranges(mapping, geometry):
-    """hand_mapper parameter overrides so that no grasp posture is clipped by its limits."""
-    out = {}
-    for name, rule in mapping.items():
-        values = [sum(w * g[s] for s, w in zip(rule['sensors'], rule['weights']))
-                  for g in (geometry['open'], geometry['closed'])]
-        if min(values) < rule['low']:
-            out[f'mapping.{name}.low'] = round(min(values) - 0.05, 3)
-        if max(values) > rule['high']:
-            out[f'mapping.{name}.high'] = round(max(values) + 0.05, 3)
-    return out
-
-
-class ScriptedOperator:
-    """The motion source of the three emulators: glove angles and palm pose over time.
-
-    Time is the simulator's clock when :meth:`set_clock` is fed (the orchestrator
-    forwards ``/clock``), so a simulator slowed down by a loaded machine sees the motion it
-    would see in real time; otherwise wall time. Before a plan starts (and between
-    demonstrations) the hand rests open at the start position. ``felt`` returns the
-    forces (N) the exoskeleton applies to thumb and index now.
-    """
-
-    def __init__(self, geometry, felt=None):
-        from graspil_ros.devices.cyberglove import SENSORS_22
-        self.names = list(SENSORS_22)
-        self._open = np.array([geometry['open'].get(n, 0.0) for n in self.names])
-        self._closed = np.array([geometry['closed'].get(n, geometry['open'].get(n, 0.0))
-                                 for n in self.names])
-        self._grasp = np.asarray(geometry['palm'], float)
-        self.orientation = np.array((1.0, 0.0, 0.0, 0.0))        # palm down
-        self.felt = felt or (lambda: (0.0, 0.0))
-        self.on_firm = lambda wait: None      # called once per plan with the wait (s)
-        self._lock = threading.Lock()
-        self.plan = None
-        self.t0 = None
-        self._closure = 0.0
-        self._last = None
-        self._felt_log = []
-        self._rng = np.random.default_rng(0)
-        self._phase = np.zeros(len(self.names))
-        self._finger = np.array([-0.5 if n.startswith('thumb') else
-                                 0.5 if n.startswith('index') else 0.0 for n in self.names])
-        self._scale = np.ones(len(self.names))
-        self._clock = None            # (sim time, wall time, rate)
-        self._wait, self._firm, self._felt_now = 0.0, False, 0.0
-        self._now = 0.0
-        self._start = np.array((-0.25, 0.0, 0.30))
-
-    # clock ------------------------------------------------------------------------------
-    def set_clock(self, sim, wall):
-        """Take a simulator clock reading ``sim`` (s) taken at wall time ``wall``."""
-        with self._lock:
-            rate = 1.0 if self._clock is None else self._clock[2]
-            if self._clock is not None and wall > self._clock[1]:
-                measured = float(np.clip((sim - self._clock[0]) / (wall - self._clock[1]),
-                                         0.0, 2.0))
-                rate = 0.8 * rate + 0.2 * measured          # smooth: no jumps in the motion
-            self._clock = (float(sim), float(wall), rate)
-
-    def now(self):
-        """Return the time on the operator's clock (simulator time if fed, else wall)."""
-        wall = time.time()
-        if self._clock is None:
-            return wall
-        sim, at, rate = self._clock
-        t = sim + min(0.03, (wall - at) * rate)
-        self._now = max(self._now, t)
-        return self._now
-
-    def set_plan(self, plan, t0):
-        """Perform ``plan`` starting at ``t0`` on the operator's clock."""
-        with self._lock:
-            self.plan, self.t0 = plan, float(t0)
-            self._closure, self._last = 0.0, None
-            self._wait, self._firm, self._felt_now = 0.0, False, 0.0
-            self._felt_log.clear()
-            self._rng = np.random.default_rng(plan.seed)
-            self._phase = self._rng.uniform(0, 2 * math.pi, len(self.names))
-            self._scale = 1.0 + plan.finger_bias * self._finger
-            self._start = np.asarray(plan.start_position, float)
-
-    # motion -------------------------------------------------------------------------------
-    def _progress(self, now):
-        """Return (phase, progress 0..1, seconds since the plan started) at ``now``.
-
-        Like a person with haptic feedback, the operator does not lift before the grip
-        feels firm: the end of the grasp phase waits (at most ``MAX_WAIT_S``) until the
-        felt force reaches 85 % of the target squeeze; the whole plan shifts by the wait.
-        """
-        p = self.plan
-        if p is None or now < self.t0:
-            return 'rest', 0.0, 0.0
-        since = now - self.t0
-        t = since - self._wait
-        grasped = p.reach_s + p.grasp_s
-        if t > grasped and not self._firm:
-            if self._felt_now >= 0.85 * p.squeeze_n or self._wait >= MAX_WAIT_S:
-                self._firm = True
-                self.on_firm(self._wait)
-            else:
-                self._wait = min(MAX_WAIT_S, since - grasped)
-                t = grasped
-        for name, length in (('reach', p.reach_s), ('grasp', p.grasp_s),
-                             ('lift', p.lift_s), ('hold', p.hold_s)):
-            if t < length:
-                return name, min(1.0, t / length), since
-            t -= length
-        return 'hold', 1.0, since
-
-    def _felt_delayed(self, now):
-        force = float(np.mean(self.felt()))
-        self._felt_log.append((now, force))
-        while len(self._felt_log) > 2 and self._felt_log[1][0] <= now - self.plan.reaction_s:
-            self._felt_log.pop(0)
-        return self._felt_log[0][1]
-
-    def glove_angles(self, _t=None):
-        """22 glove joint angles (rad) now (the emulator's own clock is not used)."""
-        from graspil_ros.devices.motion import min_jerk
-        now = self.now()
-        with self._lock:
-            phase, s, t = self._progress(now)
-            if phase == 'rest':
-                return self._open.copy()
-            p = self.plan
-            dt = 0.0 if self._last is None else min(0.05, max(0.0, now - self._last))
-            self._last = now
-            felt = self._felt_delayed(now)
-            self._felt_now = felt
-            if phase == 'reach':
-                self._closure = 0.0
-            elif felt > 0.2:                    # in contact: tighten until it feels firm
-                self._closure += 0.8 * max(0.0, p.squeeze_n - felt) * dt
-            else:
-                nominal = p.closure * (min_jerk(s) if phase == 'grasp' else 1.0)
-                self._closure = max(self._closure, nominal)
-            self._closure = float(np.clip(self._closure, 0.0, 1.6))
-            q = self._open + self._closure * self._scale * (self._closed - self._open)
-            tremor = p.tremor_rad * np.sin(2 * math.pi * p.tremor_hz * t + self._phase)
-            return q + tremor + self._rng.normal(0.0, 0.2 * p.tremor_rad, q.shape)
-
-    def palm_pose(self, _t=None):
-        """(position m, quaternion x y z w) of the palm in the world now."""
-        from graspil_ros.devices.motion import min_jerk
-        now = self.now()
-        with self._lock:
-            p = self.plan
-            if p is None:
-                return self._start.copy(), self.orientation.copy()
-            grasp = self._grasp + np.asarray(p.aim_offset)
-            above = grasp + np.array([0.0, 0.0, 0.06])       # approach from above
-            lifted = grasp + np.array([0.0, 0.0, p.lift_height])
-            phase, s, t = self._progress(now)
-            if phase == 'rest':
-                pos = self._start
-            elif phase == 'reach':
-                if s < 0.7:
-                    pos = self._start + min_jerk(s / 0.7) * (above - self._start)
-                else:
-                    pos = above + min_jerk((s - 0.7) / 0.3) * (grasp - above)
-            elif phase == 'grasp':
-                pos = grasp
-            elif phase == 'lift':
-                pos = grasp + min_jerk(s) * (lifted - grasp)
-            else:
-                pos = lifted
-            if phase != 'rest':
-                w = 2 * math.pi * p.tremor_hz * t
-                pos = pos + p.palm_tremor_m * np.array([math.sin(w), math.sin(w + 2.1),
-                                                        math.sin(w + 4.2)])
-            return np.array(pos, float), self.orientation.copy()
-
-
+# -- the operator model lives in graspil_ros.demos.operator ----------------------------------
 def operator_main(argv):
     """Operator process: the three emulated devices on pty links; plans, clock on stdin."""
+    from graspil_ros.devices.cyberglove import SENSORS_22
     from graspil_ros.devices.emulators import (
         FobEmulator,
         GloveEmulator,
@@ -342,7 +95,9 @@ def operator_main(argv):
     glove_link, fob_link, grasp_link, geometry_json = argv
     geometry = json.loads(geometry_json)
     grasp = GraspEmulator(PtyEndpoint(grasp_link), rate_hz=50.0)
-    operator = ScriptedOperator(geometry, felt=lambda: grasp.applied[:2])
+    clock = FollowedClock()
+    operator = Operator.from_geometry(geometry, SENSORS_22, felt=lambda: grasp.applied[:2],
+                                      clock=clock.now)
     operator.on_firm = lambda wait: print(f'FIRM {wait:.4f}', flush=True)
     glove = GloveEmulator(PtyEndpoint(glove_link), operator, Calibration.load(), rate_hz=50.0)
     fob = FobEmulator(PtyEndpoint(fob_link), operator, rate_hz=100.0)
@@ -355,10 +110,9 @@ def operator_main(argv):
             if msg.get('quit'):
                 break
             if 'clock' in msg:
-                operator.set_clock(msg['clock'], msg['wall'])
+                clock.update(msg['clock'], msg['wall'])
                 continue
-            plan = OperatorPlan(**{k: tuple(v) if isinstance(v, list) else v
-                                   for k, v in msg['plan'].items()})
+            plan = OperatorPlan.from_dict(msg['plan'])
             operator.set_plan(plan, msg['t0'])
             print(f'PLAN {plan.seed}', flush=True)
     finally:
@@ -616,7 +370,7 @@ def record_one(graph, operator, clock, plan, name, set_name, radius, mass, sim=T
     patience = 60.0 + 20.0 * (LEAD_S + plan.duration + MAX_WAIT_S)   # a slow simulator
     graph.spin_until(lambda: clock.now() >= t0 - 0.3, patience)
     meta = {'synthetic': 'true', 'set': set_name,
-            'operator_model': 'graspil_ros.commands.record_demos.ScriptedOperator'}
+            'operator_model': 'graspil_ros.demos.operator.Operator'}
     meta.update({f'plan.{k}': json.dumps(v) for k, v in asdict(plan).items()})
     res = graph.call(StartRecording, '/recorder/start', StartRecording.Request(
         name=name, operator_name=f'scripted-operator-{plan.seed}', object_radius=radius,
@@ -679,7 +433,7 @@ def record_sets(out, plans, logs, storage='mcap', compression='zstd', sim_params
     from graspil_ros.ros.launch import config_file
     mapping = yaml.safe_load(config_file('hand_mapper').read_text())[
         'hand_mapper']['ros__parameters']['mapping']
-    geometry = grasp_geometry(object_radius, mapping)
+    geometry = glove_geometry(object_radius, mapping)
     command = operator_command or [sys.executable, '-m', __name__, '--operator']
     operator = _Operator(command, links + [json.dumps(
         {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in geometry.items()})])

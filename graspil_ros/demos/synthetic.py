@@ -3,7 +3,9 @@
 A smooth profile of the paper's two-finger precision grasp (section V): the palm reaches
 towards the sphere and turns (reach), thumb and index close until contact and the
 internal tension rises to its holding value (grasp), the palm lifts (lift), everything
-stays (hold). Each phase blends with a minimum-jerk polynomial. :class:`Variation` makes
+stays (hold). The timeline and the minimum-jerk blend of each phase are the one operator
+model's (:mod:`graspil_ros.demos.operator`); the profile's own shapes (joint amplitudes,
+tension, normal forces) are ground truth of the learning tests. :class:`Variation` makes
 demonstrations differ the way human ones do: overall speed, phase durations, amplitudes,
 holding tension, a little sensor noise.
 
@@ -27,6 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
+from graspil_ros.demos.operator import min_jerk, phase_progress
+from graspil_ros.demos.operator import PHASES as PHASES_NAMES
 from graspil_ros.demos.vector import dimensions
 from graspil_ros.hand.layout import ACTUATORS, JOINTS, MASTER_JOINT
 
@@ -74,20 +78,17 @@ class Variation:
                    noise=noise, seed=int(rng.integers(2**31)))
 
 
-def _minjerk(s):
-    s = np.clip(s, 0.0, 1.0)
-    return s ** 3 * (10.0 - 15.0 * s + 6.0 * s * s)
-
-
 def _phase_blends(t, v):
-    edges = np.concatenate([[0.0], np.cumsum(v.phases)]) / v.speed
-    reach = _minjerk(t / (edges[1] - edges[0]))
-    # fingers close over the grasp phase, contact at 60 % of it
-    grasp = _minjerk((t - edges[1]) / (edges[2] - edges[1]))
-    contact_t = edges[1] + 0.6 * (edges[2] - edges[1])
-    squeeze = _minjerk((t - contact_t) / (edges[2] - contact_t))
-    lift = _minjerk((t - edges[2]) / (edges[3] - edges[2]))
-    return reach, grasp, squeeze, lift
+    """Return the min-jerk blends (T,) of reach, grasp, squeeze and lift at ``t``.
+
+    The operator model's timeline with the phases of ``v``; the squeeze starts at contact,
+    60 % into the grasp.
+    """
+    progress = phase_progress(t, [(name, length / v.speed)
+                                  for name, length in zip(PHASES_NAMES, v.phases)])
+    squeeze = min_jerk((progress['grasp'] - 0.6) / 0.4)
+    return (min_jerk(progress['reach']), min_jerk(progress['grasp']), squeeze,
+            min_jerk(progress['lift']))
 
 
 def profile(t, variation=None):

@@ -1,7 +1,8 @@
 """Emulated CyberGlove, Flock of Birds and CyberGrasp on a pseudo-terminal or a CAN bus.
 
 Each emulator answers its device's commands (see the codec modules) and, driven by a scripted
-human reach-grasp-lift-hold motion (:class:`~.motion.HumanMotion`), streams what the real
+human reach-grasp-lift-hold motion (the one operator model,
+:class:`graspil_ros.demos.operator.Operator`), streams what the real
 device would. They are the hardware of the tests and of the demo; they can inject garbage
 bytes and flipped bits to exercise the drivers' resynchronisation.
 
@@ -32,9 +33,9 @@ import tty
 
 import numpy as np
 
+from graspil_ros.demos.operator import Operator
 from graspil_ros.devices import canmap, cyberglove, cybergrasp, fob
 from graspil_ros.devices.capture import CaptureWriter
-from graspil_ros.devices.motion import HumanMotion
 from graspil_ros.mapping.calibration import Calibration
 from graspil_ros.mapping.palm import fob_angles_from_quaternion, FOB_TO_WORLD, Transform
 
@@ -246,7 +247,7 @@ class GloveEmulator(Emulator):
                  rate_hz=100.0, stream=False, unplugged=False, **kw):
         super().__init__(endpoint, rate_hz, **kw)
         self.proto = proto
-        self.motion = motion or HumanMotion()
+        self.motion = motion or Operator.stand_alone(cyberglove.SENSORS_22)
         cal = calibration or Calibration.load()
         self.names = cyberglove.sensor_names(proto.n_sensors)
         self.calibration = cal.subset(self.names)
@@ -330,7 +331,7 @@ class FobEmulator(Emulator):
                  stream=False, **kw):
         super().__init__(endpoint, rate_hz, **kw)
         self.proto = proto
-        self.motion = motion or HumanMotion()
+        self.motion = motion or Operator.stand_alone(cyberglove.SENSORS_22)
         self.world_to_tracker = tracker_to_world.inverse()
         self.palm_to_sensor = (sensor_to_palm or Transform()).inverse()
         self.layout = fob.RecordLayout()
@@ -510,7 +511,8 @@ class EmulatorProcess:
 # -- process entry point --------------------------------------------------------------------
 def build(device, endpoint, args):
     """Build the emulator ``device`` on ``endpoint`` from parsed arguments."""
-    motion = HumanMotion(loop=not args.no_loop, jitter=args.jitter, seed=args.seed)
+    motion = Operator.stand_alone(cyberglove.SENSORS_22, loop=not args.no_loop,
+                                  tremor_rad=args.jitter, seed=args.seed)
     kw = {'garbage_rate': args.garbage_rate, 'corrupt_rate': args.corrupt_rate,
           'seed': args.seed}
     if device == 'cyberglove':
@@ -537,7 +539,9 @@ def add_arguments(parser):
     parser.add_argument('--stream', action='store_true',
                         help='stream from power-on (no start command needed)')
     parser.add_argument('--no-loop', action='store_true', help='one motion cycle, then hold')
-    parser.add_argument('--jitter', type=float, default=0.0, help='tremor, rad')
+    parser.add_argument('--jitter', type=float, default=0.0,
+                        help='physiological tremor at the finger joints, rad (the palm '
+                        'trembles 0.2 m/rad of it, at 10 Hz)')
     parser.add_argument('--garbage-rate', type=float, default=0.0,
                         help='probability per frame of garbage bytes before it')
     parser.add_argument('--corrupt-rate', type=float, default=0.0,

@@ -7,7 +7,9 @@ late. This study steps the in-process World with the servo's command computed fr
 state ``d`` periods old (``d`` = 0, 1, 2) for a grid of gains, in two situations:
 
 * **free**: the palm held high above the sphere, the five grasp actuators commanded from
-  the open hand to a pinch (a 0.3-0.5 rad step each) and held 0.6 s;
+  the planned open posture (fingertips 2.5 cm outside the sphere) to the pinch (a
+  0.1-0.5 rad step each; the one operator model's pinch, :mod:`graspil_ros.demos.operator`)
+  and held 0.6 s;
 * **contact**: the same hand closing on the sphere (the pinch posture of a 4.0 cm sphere
   commanded 0.1 rad beyond its surface, the fingers pressing on it through the god-object
   springs, which stiffen the loop) and held.
@@ -33,6 +35,8 @@ KD = (0.003, 0.006, 0.012, 0.024)
 DELAYS = (0, 1, 2)
 SETTLE_WINDOW = 0.3      # s at the end where stability is judged
 SETTLED_RMS = 0.05       # rad/s
+#: m, the pinch line of the study above the sphere's centre.
+PINCH_HEIGHT = 0.005
 
 
 def add_arguments(parser):
@@ -55,9 +59,9 @@ def step_response(world, gains, delay, situation, hold=0.6):
     """
     from graspil_ros.control.actuation import saturate
     from graspil_ros.control.servo import HandServo
+    from graspil_ros.demos.operator import plan_grasp
     from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS
     from graspil_ros.reproduction.controller import REST_POSTURE
-    from graspil_ros.reproduction.demonstrate import OPENING, pinch_posture
     from graspil_ros.sim.world import SimulationDiverged
 
     kin = world.kin
@@ -65,9 +69,10 @@ def step_response(world, gains, delay, situation, hold=0.6):
     rest = np.zeros(len(ACTUATORS))
     for name, v in REST_POSTURE.items():
         rest[ACTUATORS.index(name)] = v
-    palm, pinch = pinch_posture(kin, world.obj.radius)
+    plan = plan_grasp(kin, world.obj.radius, height=PINCH_HEIGHT)
+    palm, pinch = plan.palm_position, plan.q_touch[idx]
     start, target = rest.copy(), rest.copy()
-    start[idx] = pinch + OPENING
+    start[idx] = plan.q_open[idx]
     if situation == 'free':
         palm = palm + np.array([0.0, 0.0, 0.25])
         target[idx] = pinch

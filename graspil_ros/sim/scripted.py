@@ -2,9 +2,9 @@
 
 Used by the tests, the benchmark and as a reference controller for the simulator:
 
-* :func:`plan_grasp` solves the hand's inverse kinematics (numpy forward kinematics,
-  scipy least squares) for a palm pose above the sphere and a thumb-index posture with the
-  fingertips on opposite sides of it, along the palm's x axis (tilted if it must be).
+* :func:`~graspil_ros.demos.operator.plan_grasp` (the one operator model's pinch posture)
+  gives a palm pose above the sphere and a thumb-index posture with the fingertips on
+  opposite sides of it; the closing and the lift blend with its min-jerk profile.
 * :class:`ScriptedGrasp` is a per-step controller ``controller(world) -> 9 torques``:
   PD position control (paper equation (4)) towards the closing posture; once both
   fingertips touch, a PI tension term ``J_thumb^T (sigma_c e12) - J_index^T (sigma_c e12)``
@@ -17,106 +17,15 @@ Used by the tests, the benchmark and as a reference controller for the simulator
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import least_squares
 
-from graspil_ros.hand.layout import ACTUATORS
+# plan_grasp and GraspPlan are the one operator model's pinch posture, re-exported here
+# for the callers of the scripted grasp.
+from graspil_ros.demos.operator import GraspPlan, min_jerk, plan_grasp  # noqa: F401
 from graspil_ros.sim.world import PALM_DOWN
-
-_GRASP = [ACTUATORS.index(a) for a in ('thumb_rotation', 'thumb_abduction', 'thumb_flexion',
-                                       'index_mcp', 'index_pip')]
-_PALM_R = np.diag([1.0, -1.0, -1.0])      # PALM_DOWN as a rotation matrix
 
 #: Default PD gains per actuator (N m/rad, N m s/rad), ACTUATORS order.
 KP = (1.5, 2.0, 1.5, 1.5, 0.6, 1.5, 0.6, 1.5, 1.0)
 KD = (0.015, 0.03, 0.02, 0.025, 0.01, 0.025, 0.01, 0.03, 0.02)
-
-
-@dataclass
-class GraspPlan:
-    """Palm position and the open / touching / inside postures for one sphere."""
-
-    palm_position: np.ndarray
-    q_open: np.ndarray       # (9,) fingertips `clearance` outside the surface
-    q_touch: np.ndarray      # (9,) fingertips on the surface
-    q_inside: np.ndarray     # (9,) fingertips `depth` inside (the closing target)
-    centre_palm: np.ndarray  # sphere centre in the palm frame
-
-
-def _solve(kin, rho, x0):
-    """Actuator posture with the thumb and index tips at -+rho e_x around a free centre."""
-    lo = [kin.joints[kin.finger_joints('thumb')[k]].lower for k in range(3)] + \
-        [kin.joints[kin.finger_joints('index')[k]].lower for k in (1, 2)]
-    hi = [kin.joints[kin.finger_joints('thumb')[k]].upper for k in range(3)] + \
-        [kin.joints[kin.finger_joints('index')[k]].upper for k in (1, 2)]
-    y = kin.joints[kin.finger_joints('index')[0]].xyz[1]
-    palm_face = kin.palm_size[2] / 2
-
-    def residual(x):
-        qa = np.zeros(len(ACTUATORS))
-        qa[_GRASP] = x[:5]
-        tips = kin.fingertips(kin.coupled(qa))
-        c = np.array([x[5], y, x[6]])
-        e = np.array([np.cos(x[7]), 0.0, np.sin(x[7])])
-        return np.concatenate([tips[0] - (c - rho * e), tips[1] - (c + rho * e),
-                               [0.02 * x[7]],
-                               0.003 * (x[:5] - np.array([0.5, 0.5, 1.2, 0.5, 0.5]))])
-
-    bounds = (lo + [-0.1, palm_face + rho, -0.6], hi + [0.3, 0.3, 0.6])
-    x0 = np.clip(x0, np.array(bounds[0]) + 1e-6, np.array(bounds[1]) - 1e-6)
-    sol = least_squares(residual, x0, bounds=bounds)
-    return sol
-
-
-def plan_grasp(kin, radius, object_position=(0.0, 0.0, None), clearance=0.025, depth=0.006):
-    """Plan a thumb-index grasp of a sphere of ``radius`` resting at ``object_position``.
-
-    Raises ValueError when the fingertips cannot reach opposite sides of the sphere.
-    """
-    r_tip = kin.fingertip_radius
-    rho = radius + r_tip
-    best = None
-    for x0 in ([0.5, 0.4, 1.3, 0.4, 0.4, 0.12, rho + 0.02, 0.0],
-               [0.0, 1.0, 1.4, 0.6, 0.2, 0.11, rho + 0.03, 0.0],
-               [-0.5, 1.6, 1.3, 0.7, 0.2, 0.09, rho + 0.04, -0.05]):
-        sol = _solve(kin, rho, np.array(x0))
-        if best is None or sol.cost < best.cost:
-            best = sol
-    err = np.abs(best.fun[:6]).max()
-    if err > 2e-3:
-        raise ValueError(f'cannot plan a thumb-index grasp of a {radius * 100:.1f} cm sphere '
-                         f'(fingertip error {err * 1e3:.1f} mm)')
-    x = best.x
-    centre_palm = np.array([x[5], kin.joints[kin.finger_joints('index')[0]].xyz[1], x[6]])
-
-    q_touch = np.zeros(len(ACTUATORS))
-    q_touch[_GRASP] = x[:5]
-    e12 = np.array([np.cos(x[7]), 0.0, np.sin(x[7])])
-    q_open = _posture_at(kin, rho + clearance, centre_palm, e12, q_touch)
-    q_inside = _posture_at(kin, rho - depth, centre_palm, e12, q_touch)
-    z = radius if object_position[2] is None else object_position[2]
-    centre_world = np.array([object_position[0], object_position[1], z])
-    palm = centre_world - _PALM_R @ centre_palm
-    return GraspPlan(palm_position=palm, q_open=q_open, q_touch=q_touch, q_inside=q_inside,
-                     centre_palm=centre_palm)
-
-
-def _posture_at(kin, rho, centre, e, q0):
-    """Posture with the two tips at -+rho e around a fixed centre (palm frame)."""
-    def residual(x):
-        qa = q0.copy()
-        qa[_GRASP] = x
-        tips = kin.fingertips(kin.coupled(qa))
-        return np.concatenate([tips[0] - (centre - rho * e), tips[1] - (centre + rho * e),
-                               0.003 * (x - q0[_GRASP])])
-
-    lo = np.array([kin.joints[kin.finger_joints('thumb')[k]].lower for k in range(3)]
-                  + [kin.joints[kin.finger_joints('index')[k]].lower for k in (1, 2)])
-    hi = np.array([kin.joints[kin.finger_joints('thumb')[k]].upper for k in range(3)]
-                  + [kin.joints[kin.finger_joints('index')[k]].upper for k in (1, 2)])
-    sol = least_squares(residual, np.clip(q0[_GRASP], lo + 1e-6, hi - 1e-6), bounds=(lo, hi))
-    qa = q0.copy()
-    qa[_GRASP] = sol.x
-    return qa
 
 
 @dataclass
@@ -155,8 +64,7 @@ class ScriptedGrasp:
         q, qd = world.actuator_state_lists()
         p = self.plan
         if self.phase == 'close':
-            s = min(1.0, (t - self._t_phase) / self.close_time)
-            s = s * s * (3 - 2 * s)
+            s = min_jerk((t - self._t_phase) / self.close_time)
             qo, qi = p.q_open, p.q_inside
             self._q_d = [qo[k] + s * (qi[k] - qo[k]) for k in range(9)]
             if world.in_contact('thumb') and world.in_contact('index'):
@@ -176,8 +84,7 @@ class ScriptedGrasp:
             if self.phase == 'squeeze' and t - self._t_phase >= self.squeeze_time:
                 self._enter('lift', t)
             elif self.phase == 'lift':
-                s = min(1.0, (t - self._t_phase) / self.lift_time)
-                s = s * s * (3 - 2 * s)
+                s = min_jerk((t - self._t_phase) / self.lift_time)
                 x0, y0, z0 = self._palm0
                 world.set_palm_target((x0, y0, z0 + self.lift_height * s), PALM_DOWN)
                 if s >= 1.0:
