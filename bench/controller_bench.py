@@ -141,6 +141,7 @@ def floor(env, executor, seconds):
 # -- the codec ---------------------------------------------------------------------------
 def codec_table(n=2000, repeats=5):
     """Time per message (us): rclpy against the generated codec, build + encode / decode."""
+    from builtin_interfaces.msg import Time
     from geometry_msgs.msg import Point, Vector3
     from rclpy.serialization import deserialize_message, serialize_message
 
@@ -187,12 +188,26 @@ def codec_table(n=2000, repeats=5):
             finger_names=['thumb', 'index'], internal_forces=[Vector3(x=1.0), Vector3(x=-1.0)],
             external_force=Vector3(z=1.0)))
 
+    from geometry_msgs.msg import PoseStamped
+
+    from graspil_ros.ros.messages import grasp_tension
+    from graspil_ros.sim.grasp_state import TensionReport
+    report = TensionReport(['thumb'], ['index'], [1.0], [(1.0, 0.0, 0.0)], ['thumb', 'index'],
+                           [(1.0, 0.0, 0.0), (-1.0, 0.0, 0.0)], (0.0, 0.0, 1.0))
+    stamp = Time(sec=1, nanosec=2)
+
     data_cs, data_t = rclpy_contacts(), rclpy_tension()
+    data_p = serialize_message(PoseStamped())
     rows = {
         'ContactState encode': (best(rclpy_contacts), best(generated_contacts)),
         'ContactState decode': (
             best(lambda: deserialize_message(data_cs, ContactState)),
             best(lambda: codec.decoder(ContactState, generated=True)(data_cs))),
+        'GraspTension encode': (best(rclpy_tension),
+                                best(lambda: grasp_tension(report, stamp, 'world'))),
+        'PoseStamped decode': (
+            best(lambda: deserialize_message(data_p, PoseStamped)),
+            best(lambda: codec.decoder(PoseStamped, generated=True)(data_p))),
         'GraspTension decode': (
             best(lambda: deserialize_message(data_t, GraspTension)),
             best(lambda: codec.decoder(GraspTension, generated=True)(data_t))),

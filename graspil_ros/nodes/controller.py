@@ -39,6 +39,7 @@ from graspil_ros.ros import codec, qos
 from graspil_ros.ros.blocking import BlockingServices, wait
 from graspil_ros.ros.diagnostics import publish_status
 from graspil_ros.ros.markers import pose
+from graspil_ros.ros.messages import doubles
 from graspil_ros.ros.params import CONTROLLER as PARAMS
 from graspil_ros.ros.params import controller_gains as gains
 from graspil_ros.ros.params import declare, GAINS
@@ -90,7 +91,7 @@ class Controller(Node):
                                  p.lockstep)
         self.pacer = Pacer(p.resend_after)
         self._lock = threading.Lock()
-        self.timer = self.create_timer(1.0 / p.rate, self._tick)
+        self.timer = self.create_timer(Pacer.TICK if p.lockstep else 1.0 / p.rate, self._tick)
         self.diag_timer = self.create_timer(p.diagnostics_period, self._publish_diagnostics)
         self.session = None
         self.joint_wall = None
@@ -216,7 +217,7 @@ class Controller(Node):
             self._palm_cycle = self.cycles
             self.pub_palm.publish(pose(self.get_clock().now().to_msg(), 'world',
                                        cmd.palm_position, cmd.palm_orientation))
-        msg = Float64MultiArray(data=[float(v) for v in u])
+        msg = Float64MultiArray(data=doubles(u))
         s = self.session
         if s is not None and s.bag is not None:
             data = serialize_message(msg)         # serialized once: DDS and the bag

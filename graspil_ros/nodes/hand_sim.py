@@ -33,7 +33,7 @@ from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.ros import qos
 from graspil_ros.ros.diagnostics import publish_status
 from graspil_ros.ros.markers import pose, world_markers
-from graspil_ros.ros.messages import contact_state, grasp_tension
+from graspil_ros.ros.messages import contact_state, doubles, grasp_tension
 from graspil_ros.ros.params import (
     declare,
     hand_sim_check,
@@ -111,7 +111,9 @@ class HandSim(Node):
 
     def _tick_period(self):
         p = self.p
-        return p.tick_period if (p.realtime or p.lockstep) else 0.0
+        if p.lockstep:          # the timer only shows life between commands: no need for more
+            return max(p.tick_period, LOCKSTEP_IDLE / 4)
+        return p.tick_period if p.realtime else 0.0
 
     def _rates(self):
         p = self.p
@@ -243,11 +245,11 @@ class HandSim(Node):
         self.pub_clock.publish(Clock(clock=stamp))
         js = self._js
         js.header.stamp = stamp
-        js.position = w.joint_positions().tolist()
-        js.velocity = w.joint_velocities().tolist()
+        js.position = doubles(w.joint_positions())
+        js.velocity = doubles(w.joint_velocities())
         for r, t in zip(self._master_rows, w.torques):
             self._effort[r] = float(t)
-        js.effort = self._effort
+        js.effort = doubles(self._effort)
         self.pub_joints.publish(js)
         if full:
             self.pub_palm.publish(pose(stamp, frame, *w.palm_pose()))

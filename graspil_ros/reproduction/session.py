@@ -146,6 +146,12 @@ class Pacer:
     (a late answer would make a second step, so not sooner).
     """
 
+    #: s between the lock-step controller's timer checks (watchdog, resend, a tension that
+    #: did not come); each state is answered in its own callback, not by the timer, so a
+    #: 1 kHz timer would only take CPU from the loop (``tension_wait`` and the watchdog's
+    #: timeout are 10x longer)
+    TICK = 0.005
+
     def __init__(self, resend_after, tension_wait=0.05):
         self.resend_after = resend_after
         self.tension_wait = tension_wait

@@ -20,7 +20,8 @@ from graspil_ros.bags.typestore import typestore
 
 #: types whose rclpy (de)serialization measured >= 1.5x slower than the generated codec
 GENERATED = frozenset({'graspil_interfaces/msg/ContactState',
-                       'graspil_interfaces/msg/GraspTension'})
+                       'graspil_interfaces/msg/GraspTension',
+                       'geometry_msgs/msg/PoseStamped'})
 
 
 def type_name(cls):

@@ -1,20 +1,46 @@
 """Messages of the simulator's state built for publishing (rclpy's, or the generated codec's)."""
 
+from array import array
+
+import numpy as np
+
 from graspil_interfaces.msg import ContactState, GraspTension
 from graspil_ros.ros import codec
-from graspil_ros.ros.markers import vector
 
-_encode_contacts = None
+_encode_contacts = _encode_tension = None
+
+
+def doubles(values):
+    """Return float64 ``values`` (an array or a list) as the ``array('d')`` a message field keeps.
+
+    rclpy's setter of a ``float64[]`` field takes an ``array('d')`` as it is; a list is
+    checked element by element in Python first.
+    """
+    return array('d', np.asarray(values, float).tobytes())
 
 
 def grasp_tension(report, stamp, frame):
-    """Return the GraspTension of a :class:`graspil_ros.sim.grasp_state.TensionReport`."""
-    msg = GraspTension(link_a=report.link_a, link_b=report.link_b, sigma=report.sigma,
-                       e12=[vector(e) for e in report.e12], finger_names=report.finger_names,
-                       internal_forces=[vector(f) for f in report.internal_forces],
-                       external_force=vector(report.external_force))
-    msg.header.stamp, msg.header.frame_id = stamp, frame
-    return msg
+    """Return the serialized GraspTension of a :class:`~graspil_ros.sim.grasp_state.TensionReport`.
+
+    Built with the generated codec: ``bench/controller_bench.py`` measured rclpy's build and
+    serialization >= 1.5x slower (the codec table's ``GraspTension encode`` row).
+    """
+    global _encode_tension
+    if _encode_tension is None:
+        _encode_tension = codec.encoder(GraspTension)
+    g = codec.generated_types()
+    V = g['geometry_msgs/msg/Vector3']
+    return _encode_tension(g['graspil_interfaces/msg/GraspTension'](
+        header=_header(g, stamp, frame), link_a=report.link_a, link_b=report.link_b,
+        sigma=np.asarray(report.sigma, float), e12=[V(*e) for e in report.e12],
+        finger_names=report.finger_names,
+        internal_forces=[V(*f) for f in report.internal_forces],
+        external_force=V(*report.external_force)))
+
+
+def _header(g, stamp, frame):
+    return g['std_msgs/msg/Header'](stamp=g['builtin_interfaces/msg/Time'](
+        sec=stamp.sec, nanosec=stamp.nanosec), frame_id=frame)
 
 
 def contact_state(stamp, frame, contacts, ground_force):
@@ -28,8 +54,7 @@ def contact_state(stamp, frame, contacts, ground_force):
     g = codec.generated_types()
     P, V = g['geometry_msgs/msg/Point'], g['geometry_msgs/msg/Vector3']
     contact = g['graspil_interfaces/msg/Contact']
-    header = g['std_msgs/msg/Header'](stamp=g['builtin_interfaces/msg/Time'](
-        sec=stamp.sec, nanosec=stamp.nanosec), frame_id=frame)
+    header = _header(g, stamp, frame)
     return _encode_contacts(g['graspil_interfaces/msg/ContactState'](
         header=header, contacts=[contact(
             finger=c.finger, in_contact=bool(c.in_contact), sliding=bool(c.sliding),

@@ -63,8 +63,12 @@ def check_object_field(name, value):
 
 def all_finite(values):
     """Tell whether every value is a finite real number (a bool is not a number here)."""
+    isfinite = math.isfinite
     for v in values:
-        if isinstance(v, bool) or not isinstance(v, Real) or not math.isfinite(v):
+        if type(v) is float:             # the common case, without the ABC check
+            if not isfinite(v):
+                return False
+        elif isinstance(v, bool) or not isinstance(v, Real) or not isfinite(v):
             return False
     return True
 

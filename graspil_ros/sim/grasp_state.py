@@ -38,9 +38,8 @@ def thumb_index(world):
     if touching[0] and touching[1]:
         pa, pb = tuple(a.point), tuple(b.point)
     else:
-        tips = world.fingertip_positions()
-        pa = tuple(a.point) if touching[0] else tuple(tips[_FI[0]].tolist())
-        pb = tuple(b.point) if touching[1] else tuple(tips[_FI[1]].tolist())
+        pa = tuple(a.point) if touching[0] else tuple(world.fingertip_position(_FI[0]))
+        pb = tuple(b.point) if touching[1] else tuple(world.fingertip_position(_FI[1]))
     # the proxies hold the forces on the fingertips; the object gets their negatives
     fa = tuple(-v for v in a.force) if touching[0] else _ZERO
     fb = tuple(-v for v in b.force) if touching[1] else _ZERO

@@ -785,6 +785,10 @@ class World:
         self._read_masters()
         return self._qa_arr.tolist(), self._qda_arr.tolist()
 
+    def fingertip_position(self, finger):
+        """Fingertip point of finger index ``finger`` (FINGERS order), current: a 3-tuple, m."""
+        return self._fk(finger)[0]
+
     def fingertip_positions(self):
         """Fingertip points (5, 3) in FINGERS order, current."""
         return np.array([self._fk(f)[0] for f in range(len(FINGERS))])
