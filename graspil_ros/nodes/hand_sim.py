@@ -33,7 +33,7 @@ from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.ros import qos
 from graspil_ros.ros.diagnostics import publish_status
 from graspil_ros.ros.markers import pose, world_markers
-from graspil_ros.ros.messages import contact_state, grasp_tension
+from graspil_ros.ros.messages import contact_state, doubles, grasp_tension
 from graspil_ros.ros.params import (
     declare,
     hand_sim_check,
@@ -43,16 +43,13 @@ from graspil_ros.ros.params import (
     hand_sim_world,
 )
 from graspil_ros.ros.params import HAND_SIM as PARAMS
+from graspil_ros.ros.params import HAND_SIM_LOCKSTEP as LOCKSTEP_PARAMS  # noqa: F401
 from graspil_ros.ros.run import run_node
 from graspil_ros.sim.bounds import OBJECT_RANGES
 from graspil_ros.sim.grasp_state import tension_report
 from graspil_ros.sim.session import DIVERGENCES, SessionParams, SimSession
 from graspil_ros.sim.status import SimStatus
 from graspil_ros.sim.viewer import LiveView
-
-#: Parameters for torque control from another process (controller, tests, demo):
-#: lock-step stepping, and an effort command older than 5 ms is not reapplied.
-LOCKSTEP_PARAMS = {'lockstep': True, 'command_timeout': 0.005, 'marker_rate': 0.0}
 
 #: Lock-step: the command gap (wall s) after which the frozen state is republished.
 LOCKSTEP_IDLE = 0.02
@@ -111,7 +108,9 @@ class HandSim(Node):
 
     def _tick_period(self):
         p = self.p
-        return p.tick_period if (p.realtime or p.lockstep) else 0.0
+        if p.lockstep:          # the timer only shows life between commands: no need for more
+            return max(p.tick_period, LOCKSTEP_IDLE / 4)
+        return p.tick_period if p.realtime else 0.0
 
     def _rates(self):
         p = self.p
@@ -243,11 +242,11 @@ class HandSim(Node):
         self.pub_clock.publish(Clock(clock=stamp))
         js = self._js
         js.header.stamp = stamp
-        js.position = w.joint_positions().tolist()
-        js.velocity = w.joint_velocities().tolist()
+        js.position = doubles(w.joint_positions())
+        js.velocity = doubles(w.joint_velocities())
         for r, t in zip(self._master_rows, w.torques):
             self._effort[r] = float(t)
-        js.effort = self._effort
+        js.effort = doubles(self._effort)
         self.pub_joints.publish(js)
         if full:
             self.pub_palm.publish(pose(stamp, frame, *w.palm_pose()))
