@@ -5,12 +5,12 @@ import time
 import numpy as np
 import pytest
 
-from graspil_ros.demos.operator import Operator
 from graspil_ros.devices import cyberglove, cybergrasp, fob
 from graspil_ros.devices.emulators import FobEmulator, GloveEmulator, GraspEmulator, PtyEndpoint
 from graspil_ros.devices.link import DeviceLink
 from graspil_ros.devices.transports import TransportConfig
 from graspil_ros.mapping.palm import palm_pose, quaternion_from_fob_angles
+from graspil_ros.operator.model import Operator
 
 
 def _read(link, n, timeout=5.0):

@@ -7,11 +7,11 @@ import pytest
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from support.diagnostics import diag_values
 
-from graspil_ros.demos.operator import Operator
 from graspil_ros.devices import fob
 from graspil_ros.devices.capture import write_capture
 from graspil_ros.devices.cyberglove import SENSORS_22
 from graspil_ros.devices.emulators import EmulatorProcess
+from graspil_ros.operator.model import Operator
 from graspil_ros.ros import qos
 
 pytestmark = pytest.mark.ros

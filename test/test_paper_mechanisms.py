@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 
 from graspil_ros.control.tension import TensionPI
-from graspil_ros.demos.operator import min_jerk, plan_grasp
 from graspil_ros.demos.vector import dimensions
 from graspil_ros.experiments.servo import PINCH_HEIGHT
 from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS
+from graspil_ros.operator.model import min_jerk, plan_grasp
 from graspil_ros.reproduction.runner import reproduce
 from graspil_ros.reproduction.skill import SkillTrajectory
 from graspil_ros.sim.world import ObjectParams, PALM_DOWN, World

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 import yaml
 
-from graspil_ros.demos.operator import (
+from graspil_ros.devices.cyberglove import SENSORS_22
+from graspil_ros.operator.model import (
     glove_geometry,
     mapper_ranges,
     MAX_WAIT_S,
@@ -15,7 +16,6 @@ from graspil_ros.demos.operator import (
     OperatorPlan,
     sample_plan,
 )
-from graspil_ros.devices.cyberglove import SENSORS_22
 
 ROOT = Path(__file__).resolve().parents[1]
 MAPPING = yaml.safe_load((ROOT / 'config' / 'hand_mapper.yaml').read_text())[

@@ -55,7 +55,7 @@ import time
 
 import numpy as np
 
-from graspil_ros.demos.operator import (
+from graspil_ros.operator.model import (
     FollowedClock,
     glove_geometry,
     mapper_ranges,
@@ -81,7 +81,7 @@ OBJECT_MASS = 0.24
 SIM_PARAMS = {'state_rate': 30.0, 'marker_rate': 0.0, 'max_catch_up': 5}
 
 
-# -- the operator model lives in graspil_ros.demos.operator ----------------------------------
+# -- the operator model lives in graspil_ros.operator.model ----------------------------------
 def operator_main(argv):
     """Operator process: the three emulated devices on pty links; plans, clock on stdin."""
     from graspil_ros.devices.cyberglove import SENSORS_22
@@ -370,7 +370,7 @@ def record_one(graph, operator, clock, plan, name, set_name, radius, mass, sim=T
     patience = 60.0 + 20.0 * (LEAD_S + plan.duration + MAX_WAIT_S)   # a slow simulator
     graph.spin_until(lambda: clock.now() >= t0 - 0.3, patience)
     meta = {'synthetic': 'true', 'set': set_name,
-            'operator_model': 'graspil_ros.demos.operator.Operator'}
+            'operator_model': 'graspil_ros.operator.model.Operator'}
     meta.update({f'plan.{k}': json.dumps(v) for k, v in asdict(plan).items()})
     res = graph.call(StartRecording, '/recorder/start', StartRecording.Request(
         name=name, operator_name=f'scripted-operator-{plan.seed}', object_radius=radius,

@@ -4,7 +4,7 @@ A smooth profile of the paper's two-finger precision grasp (section V): the palm
 towards the sphere and turns (reach), thumb and index close until contact and the
 internal tension rises to its holding value (grasp), the palm lifts (lift), everything
 stays (hold). The timeline and the minimum-jerk blend of each phase are the one operator
-model's (:mod:`graspil_ros.demos.operator`); the profile's own shapes (joint amplitudes,
+model's (:mod:`graspil_ros.operator.model`); the profile's own shapes (joint amplitudes,
 tension, normal forces) are ground truth of the learning tests. :class:`Variation` makes
 demonstrations differ the way human ones do: overall speed, phase durations, amplitudes,
 holding tension, a little sensor noise.
@@ -29,10 +29,10 @@ from pathlib import Path
 
 import numpy as np
 
-from graspil_ros.demos.operator import min_jerk, phase_progress
-from graspil_ros.demos.operator import PHASES as PHASES_NAMES
 from graspil_ros.demos.vector import dimensions
 from graspil_ros.hand.layout import ACTUATORS, JOINTS, MASTER_JOINT
+from graspil_ros.operator.model import min_jerk, phase_progress
+from graspil_ros.operator.model import PHASES as PHASES_NAMES
 
 _MASTERS = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
 

@@ -2,7 +2,7 @@
 
 Each emulator answers its device's commands (see the codec modules) and, driven by a scripted
 human reach-grasp-lift-hold motion (the one operator model,
-:class:`graspil_ros.demos.operator.Operator`), streams what the real
+:class:`graspil_ros.operator.model.Operator`), streams what the real
 device would. They are the hardware of the tests and of the demo; they can inject garbage
 bytes and flipped bits to exercise the drivers' resynchronisation.
 
@@ -33,11 +33,11 @@ import tty
 
 import numpy as np
 
-from graspil_ros.demos.operator import Operator
 from graspil_ros.devices import canmap, cyberglove, cybergrasp, fob
 from graspil_ros.devices.capture import CaptureWriter
 from graspil_ros.mapping.calibration import Calibration
 from graspil_ros.mapping.palm import fob_angles_from_quaternion, FOB_TO_WORLD, Transform
+from graspil_ros.operator.model import Operator
 
 
 # -- endpoints ------------------------------------------------------------------------------

@@ -8,7 +8,7 @@ state ``d`` periods old (``d`` = 0, 1, 2) for a grid of gains, in two situations
 
 * **free**: the palm held high above the sphere, the five grasp actuators commanded from
   the planned open posture (fingertips 2.5 cm outside the sphere) to the pinch (a
-  0.1-0.5 rad step each; the one operator model's pinch, :mod:`graspil_ros.demos.operator`)
+  0.1-0.5 rad step each; the one operator model's pinch, :mod:`graspil_ros.operator.model`)
   and held 0.6 s;
 * **contact**: the same hand closing on the sphere (the pinch posture of a 4.0 cm sphere
   commanded 0.1 rad beyond its surface, the fingers pressing on it through the god-object
@@ -59,8 +59,8 @@ def step_response(world, gains, delay, situation, hold=0.6):
     """
     from graspil_ros.control.actuation import saturate
     from graspil_ros.control.servo import HandServo
-    from graspil_ros.demos.operator import plan_grasp
     from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS
+    from graspil_ros.operator.model import plan_grasp
     from graspil_ros.reproduction.controller import REST_POSTURE
     from graspil_ros.sim.world import SimulationDiverged
 

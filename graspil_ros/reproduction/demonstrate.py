@@ -1,13 +1,13 @@
 """Scripted demonstrations recorded in the simulator, as the teleoperation would record them.
 
-The one operator model (:class:`graspil_ros.demos.operator.Operator`, in place of the human
+The one operator model (:class:`graspil_ros.operator.model.Operator`, in place of the human
 with glove, tracker and exoskeleton) performs a reach-grasp-lift-hold of the sphere with the
-person's variability of :func:`~graspil_ros.demos.operator.sample_plan` (the sourced
+person's variability of :func:`~graspil_ros.operator.model.sample_plan` (the sourced
 parameters of docs/recording.md: phase timing, start of the arm, aim error, lift height,
 closure, per-finger bias, target grip force, reaction time, tremor), exactly as in
 ``graspil record-demos`` but in-process: no glove, mapper or DDS between them. The
 operator's posture is the 9 actuator angles of the planned pinch
-(:func:`~graspil_ros.demos.operator.plan_grasp`: open with the fingertips 2.5 cm outside
+(:func:`~graspil_ros.operator.model.plan_grasp`: open with the fingertips 2.5 cm outside
 the sphere, closure 1 at 6 mm inside), sent every 10 ms to the simulator's teleoperation
 core (:class:`graspil_ros.sim.session.SimSession`: position targets tracked by the hand's
 one servo, equation (4), the paper's demonstration phase) with the palm pose; it feels
@@ -27,10 +27,10 @@ from typing import Callable, List, Optional
 import numpy as np
 
 from graspil_ros.control.servo import SERVO_GAINS, ServoGains
-from graspil_ros.demos.operator import Operator, OperatorPlan, plan_grasp, sample_plan
 from graspil_ros.demos.vector import dimensions
 from graspil_ros.devices.cybergrasp import DEFAULT as CYBERGRASP
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, GRASP_ACTUATORS, GRASP_FINGERS
+from graspil_ros.operator.model import Operator, OperatorPlan, plan_grasp, sample_plan
 from graspil_ros.reproduction.runner import hand_state
 from graspil_ros.sim.session import SessionParams, SimSession
 from graspil_ros.sim.world import ObjectParams, PALM_DOWN, World

@@ -2,7 +2,7 @@
 
 Used by the tests, the benchmark and as a reference controller for the simulator:
 
-* :func:`~graspil_ros.demos.operator.plan_grasp` (the one operator model's pinch posture)
+* :func:`~graspil_ros.operator.model.plan_grasp` (the one operator model's pinch posture)
   gives a palm pose above the sphere and a thumb-index posture with the fingertips on
   opposite sides of it; the closing and the lift blend with its min-jerk profile.
 * :class:`ScriptedGrasp` is a per-step controller ``controller(world) -> 9 torques``:
@@ -20,7 +20,7 @@ import numpy as np
 
 # plan_grasp and GraspPlan are the one operator model's pinch posture, re-exported here
 # for the callers of the scripted grasp.
-from graspil_ros.demos.operator import GraspPlan, min_jerk, plan_grasp  # noqa: F401
+from graspil_ros.operator.model import GraspPlan, min_jerk, plan_grasp  # noqa: F401
 from graspil_ros.sim.world import PALM_DOWN
 
 #: Default PD gains per actuator (N m/rad, N m s/rad), ACTUATORS order.
