@@ -13,6 +13,7 @@ from graspil_ros.learning import (
     hmm,
     initialisation,
     ModelFormatError,
+    NotFittedError,
     SkillModel,
     topology,
 )
@@ -225,7 +226,7 @@ def test_gmr_covariance_and_exact_derivatives(table1_models):
 
 def test_regression_at_epsilon_1_stays_close_to_the_mean_of_aligned_demos(table1_models):
     model = table1_models['dtw']
-    aligned = model.aligned_
+    aligned = alignment.align(table1_demos(), 'dtw', None, model.dtw_window)   # as fit() does
     t = aligned[0][:, 0]
     mean = np.mean([d[:, 1] for d in aligned], axis=0)
     x = model.predict(t, smoothing=1.0)[:, 0]
@@ -291,6 +292,85 @@ def test_too_many_states_and_bad_hyper_parameters():
         SkillModel(smoothing=0).fit(demos)
     with pytest.raises(ValueError, match='not fitted'):
         SkillModel().predict([0.0])
+
+
+# -- the estimator contract (scikit-learn's) -------------------------------------------------
+def test_constructor_only_stores_hyper_parameters_and_get_params_reads_them():
+    model = SkillModel(n_states=3, smoothing=2.0)
+    assert vars(model) == model.get_params() == model.get_params(deep=False)
+    assert model.get_params(deep=True)['n_states'] == 3
+    copy = SkillModel(**model.get_params())
+    assert copy.get_params() == model.get_params()
+    assert repr(model) == 'SkillModel(n_states=3, smoothing=2.0)'
+
+
+def test_set_params_validates_all_or_nothing():
+    model = SkillModel()
+    assert model.set_params(n_states=4, align='none') is model
+    assert (model.n_states, model.align) == (4, 'none')
+    with pytest.raises(ValueError, match=r"invalid parameter\(s\) \['states'\]"):
+        model.set_params(states=3)
+    with pytest.raises(ValueError, match='unknown align'):
+        model.set_params(n_states=5, align='warp')
+    assert (model.n_states, model.align) == (4, 'none')      # nothing changed
+    for bad, match in (({'smoothing': -1.0}, 'smoothing'), ({'min_states': 0}, 'min_states'),
+                       ({'min_states': 9, 'max_states': 3}, 'larger than max_states'),
+                       ({'tol': float('nan')}, 'tol'), ({'dtw_window': 0}, 'dtw_window')):
+        with pytest.raises(ValueError, match=match):
+            SkillModel().set_params(**bad)
+
+
+@pytest.mark.parametrize('call', [
+    lambda m: m.predict([0.0]), lambda m: m.derivatives([0.0]), lambda m: m.trajectory(),
+    lambda m: m.score([np.ones((3, 2))]), lambda m: m.bic([np.ones((3, 2))]),
+    lambda m: m.save('never.npz'), lambda m: m.n_states_,
+])
+def test_every_public_method_of_an_unfitted_model_raises_not_fitted(call, tmp_path):
+    with pytest.raises(NotFittedError, match='not fitted yet; call fit'):
+        call(SkillModel())
+    assert issubclass(NotFittedError, ValueError) and issubclass(NotFittedError, AttributeError)
+    assert not (tmp_path / 'never.npz').exists()
+
+
+def test_fit_and_load_give_the_same_fitted_attributes(tmp_path):
+    from graspil_ros.learning.model import FITTED_ATTRIBUTES
+    fitted = SkillModel(n_states=3).fit(smooth_demos(n=3, T=60, D=2), names=['a', 'b'])
+    loaded = SkillModel.load(fitted.save(tmp_path / 'm.npz'))
+
+    def learned(m):
+        return {k for k in vars(m) if k.endswith('_') and not k.startswith('_')}
+    assert learned(fitted) == learned(loaded) == set(FITTED_ATTRIBUTES)
+    for name in FITTED_ATTRIBUTES:
+        a, b = getattr(fitted, name), getattr(loaded, name)
+        assert type(a) is type(b), name
+        if isinstance(a, np.ndarray):
+            assert np.array_equal(a, b), name
+        else:
+            assert a == b, name
+    assert loaded.get_params() == fitted.get_params()
+
+
+def test_every_public_method_checks_its_arguments(tmp_path):
+    model = SkillModel(n_states=3).fit(smooth_demos(n=3, T=60, D=2))
+    for bad in (0.0, -1.0, float('nan'), float('inf'), 'x'):
+        with pytest.raises(ValueError, match='smoothing must be a finite number > 0'):
+            model.predict([0.5], smoothing=bad)
+        with pytest.raises(ValueError, match='smoothing must be a finite number > 0'):
+            model.derivatives([0.5], smoothing=bad)
+    with pytest.raises(ValueError, match='finite times'):
+        model.derivatives([[0.1, float('nan')]])
+    for bad in (0, -5.0, float('nan'), True):
+        with pytest.raises(ValueError, match='rate must be'):
+            model.trajectory(rate=bad)
+    with pytest.raises(ValueError, match='dimensions'):
+        model.bic([np.column_stack([np.arange(5.0)] * 4)])
+    with pytest.raises(ValueError, match='metadata must be a dict'):
+        model.save(tmp_path / 'a.npz', metadata=['x'])
+    with pytest.raises(ValueError, match='JSON-serialisable'):
+        model.save(tmp_path / 'b.npz', metadata={'x': object()})
+    assert not list(tmp_path.iterdir())
+    model.save(tmp_path / 'c.npz', metadata={'mode': 'test'})
+    assert model.metadata_ == {'mode': 'test'}        # as load gives it back
 
 
 # -- files -------------------------------------------------------------------------------------

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from graspil_ros.experiments import table1
-from graspil_ros.learning import initialisation
+from graspil_ros.learning import alignment, initialisation
 
 
 @pytest.fixture(scope='module')
@@ -52,9 +52,10 @@ def test_em_makes_the_first_crossing_state_narrow_and_steep(model, demos):
     assert all(a['state_t_std'] > 0.115 for a in later)
     assert all(abs(a['state_slope']) < 0.66 * abs(first['state_slope']) for a in later)
     # narrow within each demonstration: not an artefact of pooling the three
-    fitted = model._fit_fixed(model.aligned_, model.n_states_)
+    aligned = alignment.align(demos, model.align, None, model.dtw_window)   # as fit() does
+    fitted = model._fit_fixed(aligned, model.n_states_)
     gamma = fitted.hmm.final.gamma[:, :, first['state']]
-    t = model.aligned_[0][:, 0]
+    t = aligned[0][:, 0]
     for e in range(3):
         g = gamma[:, e] / gamma[:, e].sum()
         assert np.sqrt(g @ (t - g @ t) ** 2) < 0.1

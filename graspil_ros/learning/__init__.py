@@ -3,6 +3,6 @@
 Plain numpy/scipy, no ROS: ``from graspil_ros.learning import SkillModel``.
 """
 
-from graspil_ros.learning.model import ModelFormatError, SkillModel
+from graspil_ros.learning.model import ModelFormatError, NotFittedError, SkillModel
 
-__all__ = ['ModelFormatError', 'SkillModel']
+__all__ = ['ModelFormatError', 'NotFittedError', 'SkillModel']

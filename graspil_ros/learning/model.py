@@ -13,6 +13,14 @@ mean, tt and ts blocks (and the spatial mean and ss block from the same gamma, s
 regression is exactly consistent). ``n_states=0`` (or None) chooses the topology by
 ``selection='bic'`` or ``'cv'`` (:mod:`.topology`).
 
+The estimator contract is scikit-learn's: the constructor only stores the
+hyper-parameters (:meth:`SkillModel.get_params` reads them from its signature,
+:meth:`SkillModel.set_params` changes them, validated); :meth:`SkillModel.fit` learns and
+returns the model; what it learned lives in attributes whose names end in ``_``, the same
+set after ``fit`` and after ``load`` (:data:`FITTED_ATTRIBUTES`); every other public method
+of a model that is neither fitted nor loaded raises :class:`NotFittedError` (a ValueError
+and an AttributeError, as scikit-learn's), and every public method checks its arguments.
+
 Files: ``save`` writes an ``.npz`` of plain float arrays plus a JSON header (format name,
 format version, hyper-parameters, dimension names and types, a SHA-256 of every array);
 ``load`` reads it with ``allow_pickle=False`` and checks all of it, so a tampered file or
@@ -21,7 +29,9 @@ one of another version fails with :class:`ModelFormatError` and nothing is execu
 
 from dataclasses import dataclass
 import hashlib
+import inspect
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -39,8 +49,23 @@ _ARRAYS = ('startprob', 'transmat', 'means', 'covars', 'gmm_means', 'gmm_covars'
            'history')
 
 
+#: What ``fit`` learns and ``load`` restores: the same attributes, either way.
+FITTED_ATTRIBUTES = (
+    'n_states_', 'n_features_in_', 'n_demonstrations_', 'startprob_', 'transmat_', 'means_',
+    'covars_', 'gmm_means_', 'gmm_covars_', 'log_likelihood_', 'history_', 'n_iter_',
+    'converged_', 'dimension_names_', 'dimension_types_', 'duration_', 'selection_scores_',
+    'metadata_')
+
+
 class ModelFormatError(ValueError):
     """A model file is not a valid graspil skill model of this format version."""
+
+
+class NotFittedError(ValueError, AttributeError):
+    """A model method that needs a fitted model was called before ``fit`` or ``load``.
+
+    A ValueError and an AttributeError, as scikit-learn's ``NotFittedError``.
+    """
 
 
 @dataclass
@@ -146,6 +171,23 @@ class SkillModel:
         Candidate range of the automatic selection.
     dtw_window : int or None
         Optional Sakoe-Chiba band of the DTW, in samples.
+
+    Attributes (after :meth:`fit` or :meth:`load`, :data:`FITTED_ATTRIBUTES`)
+    -------------------------------------------------------------------------
+    n_states_, n_features_in_ (D), n_demonstrations_ : int
+    startprob_ (K,), transmat_ (K, K), means_ (K, D), covars_ (K, D, D) : ndarray
+        The left-right HMM over the spatial dimensions.
+    gmm_means_ (K, 1 + D), gmm_covars_ (K, 1 + D, 1 + D) : ndarray
+        Each state's joint Gaussian over (t, s), what GMR conditions on t.
+    log_likelihood_ : float; history_ : ndarray; n_iter_ : int; converged_ : bool
+        EM's result (the log-likelihood of every iteration, then of the final E-step).
+    dimension_names_, dimension_types_ : list of str
+    duration_ : float
+        Mean aligned demonstration length, in the demonstrations' time unit.
+    selection_scores_ : dict
+        Score of each candidate number of states (empty when ``n_states`` was given).
+    metadata_ : dict
+        What travelled with the model file (``save(path, metadata)``; ``{}`` after fit).
     """
 
     def __init__(self, n_states=11, align='dtw', smoothing=1.0, n_iter=100, tol=1e-4,
@@ -162,6 +204,52 @@ class SkillModel:
         self.max_states = max_states
         self.dtw_window = dtw_window
 
+    def __getattr__(self, name):
+        # only reached when the attribute is missing: a learned one before fit / load
+        if name in FITTED_ATTRIBUTES:
+            raise NotFittedError(f'{name}: this SkillModel is not fitted yet; call fit() or '
+                                 'load() first')
+        raise AttributeError(f'{type(self).__name__!r} object has no attribute {name!r}')
+
+    def __repr__(self):
+        changed = {k: v for k, v in self.get_params().items() if v != _DEFAULTS[k]}
+        return f'SkillModel({", ".join(f"{k}={v!r}" for k, v in changed.items())})'
+
+    # -- hyper-parameters -------------------------------------------------------------
+    @classmethod
+    def _param_names(cls):
+        return [p for p in inspect.signature(cls.__init__).parameters if p != 'self']
+
+    def get_params(self, deep=True):
+        """Hyper-parameters as a dict, read from the constructor's signature.
+
+        ``deep`` is scikit-learn's flag for nested estimators; a SkillModel has none, so
+        both values give the same dict. ``SkillModel(**m.get_params())`` is an unfitted
+        copy of ``m``.
+        """
+        return {k: getattr(self, k) for k in self._param_names()}
+
+    def set_params(self, **params):
+        """Set hyper-parameters (validated, all or nothing); return self.
+
+        A fitted model keeps what it learned until the next :meth:`fit`, as in
+        scikit-learn. ValueError names an unknown parameter or a bad value.
+        """
+        names = self._param_names()
+        unknown = sorted(set(params) - set(names))
+        if unknown:
+            raise ValueError(f'invalid parameter(s) {unknown} for SkillModel; valid: {names}')
+        old = self.get_params()
+        for k, v in params.items():
+            setattr(self, k, v)
+        try:
+            self._check_params()
+        except ValueError:
+            for k, v in old.items():
+                setattr(self, k, v)
+            raise
+        return self
+
     # -- fitting ----------------------------------------------------------------------
     def _check_params(self):
         if self.align not in alignment.ALIGNMENTS:
@@ -177,8 +265,21 @@ class SkillModel:
             raise ValueError(f'smoothing must be > 0, got {self.smoothing}')
         if int(self.n_iter) < 1:
             raise ValueError(f'n_iter must be >= 1, got {self.n_iter}')
-        if self.reg_covar < 0:
+        if not self.reg_covar >= 0:
             raise ValueError(f'reg_covar must be >= 0, got {self.reg_covar}')
+        if not self.tol >= 0:
+            raise ValueError(f'tol must be >= 0, got {self.tol}')
+        for name in ('min_states', 'max_states'):
+            v = getattr(self, name)
+            if isinstance(v, bool) or int(v) != v or v < 1:
+                raise ValueError(f'{name} must be a positive integer, got {v}')
+        if self.min_states > self.max_states:
+            raise ValueError(f'min_states {self.min_states} is larger than max_states '
+                             f'{self.max_states}')
+        if self.dtw_window is not None and (int(self.dtw_window) != self.dtw_window
+                                            or self.dtw_window < 1):
+            raise ValueError(f'dtw_window must be a positive integer or None, got '
+                             f'{self.dtw_window}')
 
     def _fit_fixed(self, demos, n_states, callback=None, n_iter=None):
         init = initialisation.initial_parameters(demos, n_states, self.reg_covar)
@@ -197,7 +298,8 @@ class SkillModel:
 
         ``names``/``types`` name and group the D dimensions (types drive the DTW
         projection). ``callback(iteration, log_likelihood)`` is called during EM;
-        ``progress(text)`` receives stage messages. Returns self. BLAS runs single-threaded
+        ``progress(text)`` receives stage messages. Returns self, with every attribute of
+        :data:`FITTED_ATTRIBUTES` set (a refit replaces them). BLAS runs single-threaded
         meanwhile (see :mod:`.threads`).
         """
         with blas_threads(1):
@@ -247,34 +349,53 @@ class SkillModel:
         self.converged_ = bool(res.converged)
         self.n_features_in_ = D
         self.n_demonstrations_ = len(demos)
-        self.dimension_names_ = names
-        self.dimension_types_ = types
+        self.dimension_names_ = [str(n) for n in names]
+        self.dimension_types_ = [str(t) for t in types]
         self.duration_ = float(np.mean([d[-1, 0] - d[0, 0] for d in aligned]))
         self.selection_scores_ = {int(k): float(v) for k, v in scores.items()}
-        self.aligned_ = aligned
+        self.metadata_ = {}
         say(f'fitted: log-likelihood {self.log_likelihood_:.3f} after {self.n_iter_} '
             f'EM iterations ({"converged" if self.converged_ else "iteration limit"})')
         return self
 
     # -- using a model ----------------------------------------------------------------
     def _check_fitted(self):
-        if not hasattr(self, 'gmm_means_'):
-            raise ValueError('this SkillModel is not fitted yet; call fit() or load()')
+        missing = [a for a in FITTED_ATTRIBUTES if not hasattr(self, a)]
+        if missing:
+            raise NotFittedError('this SkillModel is not fitted yet; call fit() or load() '
+                                 'first')
 
-    def predict(self, t, smoothing=None, return_cov=False):
-        """GMR at times ``t``: mean (len(t), D), and covariance (len(t), D, D) if asked."""
-        self._check_fitted()
+    def _smoothing(self, smoothing):
+        """Return the smoothing factor to use (``None``: the model's), validated."""
+        eps = self.smoothing if smoothing is None else smoothing
+        if isinstance(eps, bool) or not isinstance(eps, (int, float, np.number)) or not (
+                math.isfinite(eps) and eps > 0):
+            raise ValueError(f'smoothing must be a finite number > 0, got {eps!r}')
+        return float(eps)
+
+    @staticmethod
+    def _times(t):
         t = np.atleast_1d(np.asarray(t, dtype=float))
         if t.ndim != 1 or not np.all(np.isfinite(t)):
             raise ValueError('t must be a 1-D array of finite times')
-        eps = self.smoothing if smoothing is None else smoothing
+        return t
+
+    def predict(self, t, smoothing=None, return_cov=False):
+        """GMR at times ``t``: mean (len(t), D), and covariance (len(t), D, D) if asked.
+
+        ``smoothing`` (epsilon, > 0) defaults to the model's.
+        """
+        self._check_fitted()
+        t = self._times(t)
+        eps = self._smoothing(smoothing)
         with blas_threads(1):
-            return gmr.regress(t, self.gmm_means_, self.gmm_covars_, eps, return_cov)
+            return gmr.regress(t, self.gmm_means_, self.gmm_covars_, eps, bool(return_cov))
 
     def derivatives(self, t, smoothing=None):
-        """Exact ``(x, dx/dt, d2x/dt2)`` of the regression at times ``t``."""
+        """Exact ``(x, dx/dt, d2x/dt2)`` of the regression at times ``t``, each (len(t), D)."""
         self._check_fitted()
-        eps = self.smoothing if smoothing is None else smoothing
+        t = self._times(t)
+        eps = self._smoothing(smoothing)
         return gmr.derivatives(t, self.gmm_means_, self.gmm_covars_, eps)
 
     def trajectory(self, rate=100.0, smoothing=None):
@@ -283,6 +404,9 @@ class SkillModel:
         Returns ``(t, mean, variances)``, variances the diagonal of the covariance.
         """
         self._check_fitted()
+        if isinstance(rate, bool) or not isinstance(rate, (int, float, np.number)) or not (
+                math.isfinite(rate) and rate > 0):
+            raise ValueError(f'rate must be a finite number > 0, got {rate!r}')
         n = max(int(round(self.duration_ * rate)) + 1, 2)
         t = np.linspace(0.0, self.duration_, n)
         x, cov = self.predict(t, smoothing, return_cov=True)
@@ -302,19 +426,26 @@ class SkillModel:
 
     def bic(self, demos):
         """BIC of ``demos`` under this model (lower is better)."""
+        self._check_fitted()
+        score = self.score(demos)           # validates demos
         n = sum(len(d) for d in demos)
-        return topology.bic(self.score(demos), self.n_states_, self.n_features_in_, n)
+        return topology.bic(score, self.n_states_, self.n_features_in_, n)
 
     # -- files ------------------------------------------------------------------------
-    def get_params(self):
-        """Hyper-parameters, as scikit-learn's ``get_params``."""
-        return {k: getattr(self, k) for k in (
-            'n_states', 'align', 'smoothing', 'n_iter', 'tol', 'reg_covar', 'selection',
-            'min_states', 'max_states', 'dtw_window')}
-
     def save(self, path, metadata=None):
-        """Write the fitted model to ``path`` (.npz, no pickle); return the path."""
+        """Write the fitted model to ``path`` (.npz, no pickle); return the path.
+
+        ``metadata``: a JSON-serialisable dict that travels with the file; it becomes
+        :attr:`metadata_` (as :meth:`load` gives it back).
+        """
         self._check_fitted()
+        if metadata is not None and not isinstance(metadata, dict):
+            raise ValueError(f'metadata must be a dict, got {type(metadata).__name__}')
+        metadata = dict(metadata or {})
+        try:
+            json.dumps(metadata, sort_keys=True)
+        except (TypeError, ValueError) as error:
+            raise ValueError(f'metadata must be JSON-serialisable ({error})') from None
         path = Path(path)
         arrays = {
             'startprob': self.startprob_, 'transmat': self.transmat_,
@@ -332,13 +463,14 @@ class SkillModel:
             'duration': self.duration_, 'log_likelihood': self.log_likelihood_,
             'n_iter': int(self.n_iter_), 'converged': self.converged_,
             'selection_scores': {str(k): v for k, v in self.selection_scores_.items()},
-            'metadata': metadata or {},
+            'metadata': metadata,
             'sha256': {k: _digest(v) for k, v in arrays.items()},
         }
         text = json.dumps(header, sort_keys=True)
         path.parent.mkdir(parents=True, exist_ok=True)
         with open(path, 'wb') as f:
             np.savez(f, header=np.frombuffer(text.encode(), dtype=np.uint8), **arrays)
+        self.metadata_ = metadata
         return path
 
     @classmethod
@@ -429,6 +561,10 @@ class SkillModel:
         self.selection_scores_ = {int(k): float(v)
                                   for k, v in header['selection_scores'].items()}
         self.metadata_ = dict(header.get('metadata', {}))
+
+
+_DEFAULTS = {k: p.default for k, p in inspect.signature(SkillModel.__init__).parameters.items()
+             if k != 'self'}
 
 
 def _digest(array):
