@@ -2,9 +2,10 @@
 
 The control law (equations (4)-(6)) is :mod:`graspil_ros.reproduction.controller`, run
 period by period by :class:`~graspil_ros.reproduction.session.ReproductionSession`; the
-state is built from the messages by :mod:`graspil_ros.reproduction.messages`; the watchdog
-and the lock-step pacing are ``Watchdog`` and ``Pacer`` in ``reproduction/session.py``.
-This file wires them to topics, services and timers (ARCHITECTURE.md has the graph).
+state comes from the messages through :mod:`graspil_ros.reproduction.messages`; the
+watchdog and the lock-step pacing are ``Watchdog`` and ``Pacer`` in that session module;
+the ``~/reproduce`` service is :class:`~graspil_ros.reproduction.service.Reproducer`. This
+file wires them to topics, services and timers (ARCHITECTURE.md has the graph).
 
 Free-running (``lockstep: false``): one command per ``rate`` timer tick from the newest
 state. Lock-step (``lockstep: true``, with hand_sim's ``lockstep``): every new simulator
@@ -14,7 +15,6 @@ field of ``ControllerParams`` is a live parameter (``ros2 param set /controller 
 """
 
 import math
-from pathlib import Path
 import threading
 import time
 
@@ -31,10 +31,9 @@ from graspil_interfaces.msg import ContactState, GraspTension
 from graspil_interfaces.srv import Reproduce, SetObject
 from graspil_ros.hand import kinematics
 from graspil_ros.hand.layout import ACTUATORS
-from graspil_ros.reproduction.controller import GraspController
-from graspil_ros.reproduction.messages import seconds, stamp_of, StateFromMessages
-from graspil_ros.reproduction.metrics import MetricParams
-from graspil_ros.reproduction.session import Pacer, plan, ReproductionSession, Watchdog
+from graspil_ros.reproduction.messages import divergences_of, Inbox, seconds, StateFromMessages
+from graspil_ros.reproduction.service import FRESH_STATES, Reproducer, SimLink
+from graspil_ros.reproduction.session import Pacer, Watchdog
 from graspil_ros.ros import codec, qos
 from graspil_ros.ros.blocking import BlockingServices, wait
 from graspil_ros.ros.diagnostics import publish_status
@@ -50,7 +49,6 @@ _TYPES = {'joint_states': JointState, 'palm_pose': PoseStamped, 'object_pose': P
 _BAG_TOPICS = {k: codec.type_name(t) for k, t in _TYPES.items()}
 _BAG_TOPICS['commands'] = 'std_msgs/msg/Float64MultiArray'
 _EVERY = {'contacts': 4, 'palm_pose': 4, 'object_pose': 4}   # free-running: ticks per parse
-_NO_PROGRESS_S = 10.0       # s without simulator progress before a reproduction is given up
 
 
 class Controller(Node):
@@ -67,10 +65,7 @@ class Controller(Node):
         self.pub_palm = self.create_publisher(PoseStamped, f'{ns}/palm_target', qos.SENSOR)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', qos.RELIABLE)
         self.state = StateFromMessages()
-        self._decode = {k: codec.decoder(t) for k, t in _TYPES.items()}
-        self._raw = dict.fromkeys(_TYPES)
-        self._parsed = {}
-        self._parsed_tick = {}
+        self.inbox = Inbox({k: codec.decoder(t) for k, t in _TYPES.items()}, _EVERY)
         self._tension_stamp = None
         for key, msgtype in _TYPES.items():
             profile = qos.RELIABLE if key in ('contacts', 'tension') else qos.SENSOR
@@ -80,6 +75,13 @@ class Controller(Node):
         self.blocking = BlockingServices(self)
         self.cli_reset = self.blocking.client(Trigger, f'{ns}/reset')
         self.cli_object = self.blocking.client(SetObject, f'{ns}/set_object')
+        self.reproducer = Reproducer(p, lambda: self.gains, self.kin, SimLink(
+            prepare=self._prepare_sim, wait_fresh=self._wait_fresh,
+            state=lambda: (self.state.hand_state(), seconds(self.state.joint_stamp)),
+            stamp=lambda: self.state.joint_stamp, divergences=lambda: self.divergences,
+            start=self._start, finish=self._finish), ns, _BAG_TOPICS,
+            self.get_logger().info, self.get_logger().error)
+        self._reset_count = 0
         self.blocking.service(Reproduce, '~/reproduce', self._srv_reproduce)
         self.blocking.start()
         # the simulator's divergence count (hand_sim reports it on /diagnostics, at once
@@ -101,7 +103,6 @@ class Controller(Node):
         self.ticks = self.cycles = 0
         self._palm_cycle = -10
         self._last_msg = None
-        self._busy = False
         self.get_logger().info(f'ready: {"lock-step" if p.lockstep else f"{p.rate:g} Hz"} on '
                                f'{ns}/commands; call ~/reproduce')
 
@@ -121,28 +122,22 @@ class Controller(Node):
 
     # -- inputs -------------------------------------------------------------------------
     def _on_diagnostics(self, msg):
-        for st in msg.status:
-            if st.name == 'hand_sim: physics':
-                v = {kv.key: kv.value for kv in st.values}
-                if v.get('blowups', '').isdigit():
-                    self.divergences = (int(v['blowups']), v.get('last_blowup', ''))
+        for status in msg.status:
+            self.divergences = divergences_of(status) or self.divergences
 
     def _on_state(self, key, data):
         now = time.monotonic()
-        self._raw[key] = data
+        self.inbox.put(key, data)
         s = self.session
         if s is not None and s.bag is not None:
             s.write_bag(key, data)
         if key == 'joint_states':
-            if self.state.joint_states(self._decode[key](data)):
+            if self.state.joint_states(self.inbox.decode[key](data)):
                 return
             self.joint_wall = now
             self.joint_count += 1
         elif key == 'tension':
-            msg = self._decode[key](data)
-            self.state.grasp_tension(msg)
-            self._tension_stamp = stamp_of(msg)
-            self._parsed[key] = data
+            self._tension_stamp = self.state.grasp_tension(self.inbox.decode[key](data))
         else:
             return
         if self.p.lockstep and s is not None and not s.watchdog and not s.done:
@@ -156,20 +151,11 @@ class Controller(Node):
             self._control(s)
 
     def _refresh(self, force=False):
-        """Decode the newest pose and contact messages that changed.
-
-        Free-running: at most every ``_EVERY`` ticks, unless ``force``.
-        """
+        """Take the newest changed poses and contacts (free-running: every ``_EVERY`` ticks)."""
         for key in ('palm_pose', 'object_pose', 'contacts'):
-            data = self._raw[key]
-            if data is None or data is self._parsed.get(key):
-                continue
-            every = 1 if (self.p.lockstep or force) else _EVERY[key]
-            if self.ticks - self._parsed_tick.get(key, -every) < every:
-                continue
-            self._parsed_tick[key] = self.ticks
-            self._parsed[key] = data
-            getattr(self.state, key)(self._decode[key](data))
+            msg = self.inbox.fresh(key, self.ticks, force or self.p.lockstep)
+            if msg is not None:
+                getattr(self.state, key)(msg)
 
     # -- the loop -----------------------------------------------------------------------
     def _tick(self):
@@ -236,75 +222,17 @@ class Controller(Node):
         if s.event is not None:
             s.event.set()
 
-    # -- the service (on the service thread) ---------------------------------------------
+    # -- the service (on the service thread): reproduction/service.py ---------------------
     def _srv_reproduce(self, request, response):
-        response.success = False
-        response.max_sigma = response.mean_sigma = response.contact_dt = math.nan
-        response.bag_path = ''
-        with self._lock:
-            if self._busy:
-                response.message = ('another reproduction is running; wait for it to finish '
-                                    'and call again')
-                return response
-            self._busy = True
-        try:
-            response.message = self._reproduce(request, response)
-        except Exception as error:  # noqa: BLE001 - answer the caller, keep the node up
-            self.get_logger().error(f'reproduction failed: {error!r}')
-            response.success, response.message = False, f'internal error: {error!r}'
-            self.session = None
-        finally:
-            self._busy = False
+        result = self.reproducer(request)
+        for key in ('success', 'message', 'max_sigma', 'mean_sigma', 'contact_dt', 'bag_path'):
+            setattr(response, key, getattr(result, key))
         return response
 
-    def _reproduce(self, request, response):
-        p = self.p
-        try:
-            model, path, mode = plan(request, p.model_directory)
-        except (FileNotFoundError, ValueError) as error:
-            return str(error)
-        error = self._prepare_sim(request)
-        if error:
-            return error
-        # states published before the reset may still be in flight: wait for 10 new ones
-        count = self.joint_count
-        if not wait(lambda: self.joint_count >= count + 10
-                    and self._raw['palm_pose'] is not None, p.service_timeout):
-            return f'no joint state from {self.ns} after the reset'
-        self._refresh(force=True)
-        session = ReproductionSession(
-            model, path, request, mode, GraspController, self.kin, self.gains,
-            MetricParams(p.lift_height, p.hold_window, p.steady_window),
-            approach_time=p.approach_time, hold_time=p.hold_time,
-            start_state=self.state.hand_state(), start_stamp=seconds(self.state.joint_stamp),
-            object_friction=p.object_friction)
-        if p.record:
-            error = session.open_bag(Path(p.bag_directory), self.ns, _BAG_TOPICS)
-            if error:
-                self.get_logger().warning(f'no bag of this reproduction: {error}')
-        session.event = threading.Event()
-        self.periods, self._last_tick, self._last_msg = [], None, None
-        self.pacer.reset()
-        self.get_logger().info(f'reproducing {path.name} ({mode}) on r = '
-                               f'{request.object_radius} m, m = {request.object_mass} kg')
-        self.session = session
-        before = self.divergences[0]
-        session.wait(lambda: self.state.joint_stamp, self._finish, _NO_PROGRESS_S)
-        result = session.report_divergences(self.divergences[0] - before, self.divergences[1])
-        response.success = bool(result['success'])
-        for key in ('max_sigma', 'mean_sigma', 'contact_dt'):
-            setattr(response, key, float(result[key]))
-        response.bag_path = result['bag_path']
-        self.get_logger().info(f'reproduction done: {result["message"]}')
-        return result['message']
-
-    def _prepare_sim(self, request):
+    def _prepare_sim(self, radius, mass, friction):
         """Set the object and reset the simulator; return an error text or ''."""
-        friction = self.p.object_friction
-        req = SetObject.Request(radius=float(request.object_radius),
-                                mass=float(request.object_mass), stiffness=math.nan,
-                                damping=math.nan,       # NaN keeps (SetObject.srv)
-                                friction=float(friction) if friction >= 0 else math.nan)
+        req = SetObject.Request(radius=radius, mass=mass, stiffness=math.nan,
+                                damping=math.nan, friction=friction)    # NaN keeps
         res = self.blocking.call(self.cli_object, req, self.p.service_timeout)
         if res is None:
             return (f'simulator service {self.cli_object.srv_name} is not available or did '
@@ -314,7 +242,20 @@ class Controller(Node):
         res = self.blocking.call(self.cli_reset, Trigger.Request(), self.p.service_timeout)
         if res is None or not res.success:
             return f'simulator service {self.cli_reset.srv_name} failed'
+        self._reset_count = self.joint_count
         return ''
+
+    def _wait_fresh(self, timeout):
+        if not wait(lambda: self.joint_count >= self._reset_count + FRESH_STATES
+                    and self.inbox.raw['palm_pose'] is not None, timeout):
+            return False
+        self._refresh(force=True)
+        return True
+
+    def _start(self, session):
+        self.periods, self._last_tick, self._last_msg = [], None, None
+        self.pacer.reset()
+        self.session = session
 
     # -- diagnostics --------------------------------------------------------------------
     def _publish_diagnostics(self):

@@ -106,8 +106,9 @@ class StateFromMessages:
         self.contact_forces = forces
 
     def grasp_tension(self, msg):
-        """Take a GraspTension."""
+        """Take a GraspTension; return its stamp (sec, nanosec)."""
         self.tension = msg
+        return stamp_of(msg)
 
     def hand_state(self):
         """Return the :class:`HandState` of the newest messages (None before joints and palm)."""
@@ -129,3 +130,48 @@ class StateFromMessages:
                          palm_orientation=self.palm[1], touching=self.touching,
                          contact_forces=self.contact_forces, internal_forces=f_int,
                          sigma=sigma, e12=e12)
+
+
+class Inbox:
+    """The newest serialized message per state topic, decoded only when it is needed.
+
+    ``decoders``: key -> function bytes -> message. :meth:`fresh` decodes a message once,
+    when it changed since the last decode, and (unless ``every_tick``) at most every
+    ``every[key]`` ticks: a free-running 1 kHz loop reads the 250 Hz poses and contacts
+    without decoding a message it has already seen.
+    """
+
+    def __init__(self, decoders, every=None):
+        self.decode = decoders
+        self.every = every or {}
+        self.raw = dict.fromkeys(decoders)
+        self._parsed = {}
+        self._tick = {}
+
+    def put(self, key, data):
+        """Keep ``data`` (bytes) as the newest message of ``key``."""
+        self.raw[key] = data
+
+    def fresh(self, key, tick, every_tick=False):
+        """Return the decoded newest message of ``key`` if it changed and is due, else None."""
+        data = self.raw[key]
+        if data is None or data is self._parsed.get(key):
+            return None
+        every = 1 if every_tick else self.every.get(key, 1)
+        if tick - self._tick.get(key, -every) < every:
+            return None
+        self._tick[key] = tick
+        self._parsed[key] = data
+        return self.decode[key](data)
+
+
+def divergences_of(status):
+    """Return (count, last reason) of the simulator's divergences, or None.
+
+    ``status``: a DiagnosticStatus; hand_sim's ``hand_sim: physics`` one carries them as
+    ``blowups`` and ``last_blowup``.
+    """
+    values = {kv.key: kv.value for kv in status.values}
+    if status.name != 'hand_sim: physics' or not values.get('blowups', '').isdigit():
+        return None
+    return int(values['blowups']), values.get('last_blowup', '')

@@ -1,0 +1,133 @@
+"""The ``~/reproduce`` service of the controller node, without ROS: one call, start to result.
+
+:class:`Reproducer` does what a Reproduce request asks, in the service's own thread while
+the node's executor runs the 1 kHz loop: check the request and load the model
+(:func:`~.session.plan`), set the sphere and reset the simulator, wait for fresh states,
+start a :class:`~.session.ReproductionSession` for the loop to drive, block until it is
+done (or the simulator stalls) and report. What it needs from the graph comes in as a
+:class:`SimLink` of plain callables, so the node file only wires them to its clients and
+subscriptions, and this module is tested without DDS.
+"""
+
+from dataclasses import dataclass
+import math
+from pathlib import Path
+import threading
+from typing import Callable, Optional
+
+from graspil_ros.reproduction.controller import GraspController
+from graspil_ros.reproduction.metrics import MetricParams
+from graspil_ros.reproduction.session import plan, ReproductionSession
+
+#: s without simulator progress before a reproduction is given up
+NO_PROGRESS_S = 10.0
+
+#: new joint states to wait for after a reset (older ones may still be in flight)
+FRESH_STATES = 10
+
+
+@dataclass
+class SimLink:
+    """What a reproduction needs from the simulator and the loop, as callables.
+
+    ``prepare(radius m, mass kg, friction or NaN to keep)``: set the sphere and reset the
+    simulator; returns an error text or ''. ``wait_fresh(timeout s)``: True once
+    :data:`FRESH_STATES` new joint states and a palm pose came after the reset.
+    ``state()``: the newest ``(HandState, stamp s)``. ``stamp()``: the newest simulator
+    stamp (s, or None), the progress the stall check watches. ``divergences()``: the
+    simulator's divergence count and last reason. ``start(session)`` hands the session to
+    the loop; ``finish()`` ends it from here (a stall).
+    """
+
+    prepare: Callable[[float, float, float], str]
+    wait_fresh: Callable[[float], bool]
+    state: Callable[[], tuple]
+    stamp: Callable[[], Optional[float]]
+    divergences: Callable[[], tuple]
+    start: Callable[[Optional[ReproductionSession]], None]
+    finish: Callable[[], None]
+
+
+@dataclass
+class ReproduceResult:
+    """The fields of a Reproduce response (NaN where a reproduction did not run)."""
+
+    success: bool = False
+    message: str = ''
+    max_sigma: float = math.nan         # N
+    mean_sigma: float = math.nan        # N
+    contact_dt: float = math.nan        # s
+    bag_path: str = ''
+
+
+class Reproducer:
+    """One reproduction at a time over a :class:`SimLink`; see the module docstring.
+
+    ``params`` is the node's parameter namespace (``model_directory``, ``service_timeout``,
+    ``object_friction``, ``lift_height``, ``hold_window``, ``steady_window``,
+    ``approach_time``, ``hold_time``, ``record``, ``bag_directory``), read at each call so
+    parameters set at run time apply to the next reproduction. ``gains()`` returns the
+    current :class:`~.controller.ControllerParams`; ``kin`` is the hand model.
+    """
+
+    def __init__(self, params, gains: Callable, kin, link: SimLink, namespace: str,
+                 bag_topics: dict, log: Callable[[str], None] = print,
+                 warn: Callable[[str], None] = print):
+        self.p, self.gains, self.kin, self.link = params, gains, kin, link
+        self.namespace, self.bag_topics = namespace, bag_topics
+        self.log, self.warn = log, warn
+        self._lock = threading.Lock()
+        self._busy = False
+
+    def __call__(self, request) -> ReproduceResult:
+        """Run the reproduction ``request`` asks for (a Reproduce request); never raises."""
+        with self._lock:
+            if self._busy:
+                return ReproduceResult(message='another reproduction is running; wait for '
+                                       'it to finish and call again')
+            self._busy = True
+        try:
+            return self._reproduce(request)
+        except Exception as error:  # noqa: BLE001 - answer the caller, keep the node up
+            self.warn(f'reproduction failed: {error!r}')
+            self.link.start(None)                # the loop lets go of it
+            return ReproduceResult(message=f'internal error: {error!r}')
+        finally:
+            self._busy = False
+
+    def _reproduce(self, request):
+        p, link = self.p, self.link
+        try:
+            model, path, mode = plan(request, p.model_directory)
+        except (FileNotFoundError, ValueError) as error:
+            return ReproduceResult(message=str(error))
+        friction = p.object_friction
+        error = link.prepare(float(request.object_radius), float(request.object_mass),
+                             float(friction) if friction >= 0 else math.nan)
+        if error:
+            return ReproduceResult(message=error)
+        if not link.wait_fresh(p.service_timeout):
+            return ReproduceResult(message=f'no joint state from {self.namespace} after the '
+                                   'reset')
+        start_state, start_stamp = link.state()
+        session = ReproductionSession(
+            model, path, request, mode, GraspController, self.kin, self.gains(),
+            MetricParams(p.lift_height, p.hold_window, p.steady_window),
+            approach_time=p.approach_time, hold_time=p.hold_time, start_state=start_state,
+            start_stamp=start_stamp, object_friction=p.object_friction)
+        if p.record:
+            error = session.open_bag(Path(p.bag_directory), self.namespace, self.bag_topics)
+            if error:
+                self.warn(f'no bag of this reproduction: {error}')
+        session.event = threading.Event()
+        self.log(f'reproducing {path.name} ({mode}) on r = {request.object_radius} m, '
+                 f'm = {request.object_mass} kg')
+        before = link.divergences()[0]
+        link.start(session)
+        session.wait(link.stamp, link.finish, NO_PROGRESS_S)
+        count, last = link.divergences()
+        result = session.report_divergences(count - before, last)
+        self.log(f'reproduction done: {result["message"]}')
+        return ReproduceResult(bool(result['success']), result['message'],
+                               float(result['max_sigma']), float(result['mean_sigma']),
+                               float(result['contact_dt']), result['bag_path'])

@@ -1,0 +1,99 @@
+"""The reproduce service's core (reproduction/service.py) and the controller's inbox, no DDS."""
+
+import math
+from types import SimpleNamespace
+
+import pytest
+
+from graspil_ros.reproduction.messages import divergences_of, Inbox
+from graspil_ros.reproduction.service import Reproducer, SimLink
+
+
+def _params(tmp_path):
+    return SimpleNamespace(model_directory=str(tmp_path), service_timeout=0.1,
+                           object_friction=1.0, lift_height=0.02, hold_window=0.5,
+                           steady_window=1.0, approach_time=0.5, hold_time=1.5, record=False,
+                           bag_directory=str(tmp_path))
+
+
+def _link(calls, prepare_error='', fresh=True):
+    return SimLink(prepare=lambda r, m, mu: calls.append(('prepare', r, m, mu)) or prepare_error,
+                   wait_fresh=lambda timeout: fresh, state=lambda: (None, 0.0),
+                   stamp=lambda: None, divergences=lambda: (0, ''),
+                   start=lambda s: calls.append(('start', s)),
+                   finish=lambda: calls.append(('finish',)))
+
+
+def _request(model='none', radius=0.04, mass=0.4):
+    return SimpleNamespace(model=model, object_radius=radius, object_mass=mass,
+                           force_control=True, smoothing=0.0)
+
+
+def test_unknown_model_is_refused_before_the_simulator_is_touched(tmp_path):
+    calls = []
+    result = Reproducer(_params(tmp_path), lambda: None, None, _link(calls), '/hand_sim',
+                        {})(_request('missing'))
+    assert not result.success and 'unknown model' in result.message
+    assert math.isnan(result.max_sigma) and calls == []
+
+
+@pytest.mark.parametrize('radius', [0.0, -1.0, math.nan, math.inf])
+def test_bad_request_is_refused_with_its_reason(tmp_path, radius):
+    calls = []
+    result = Reproducer(_params(tmp_path), lambda: None, None, _link(calls), '/hand_sim',
+                        {})(_request(radius=radius))
+    assert not result.success and 'object_radius' in result.message and calls == []
+
+
+def test_simulator_errors_are_the_answer(tmp_path, monkeypatch):
+    import graspil_ros.reproduction.service as service
+    monkeypatch.setattr(service, 'plan', lambda request, directory: (None, None, 'tension'))
+    calls = []
+    result = Reproducer(_params(tmp_path), lambda: None, None,
+                        _link(calls, prepare_error='the simulator refused the object: x'),
+                        '/hand_sim', {})(_request())
+    assert result.message == 'the simulator refused the object: x'
+    assert calls == [('prepare', 0.04, 0.4, 1.0)]
+    result = Reproducer(_params(tmp_path), lambda: None, None, _link([], fresh=False),
+                        '/hand_sim', {})(_request())
+    assert result.message == 'no joint state from /hand_sim after the reset'
+
+
+def test_an_internal_error_is_answered_and_the_loop_lets_go(tmp_path, monkeypatch):
+    import graspil_ros.reproduction.service as service
+
+    def boom(request, directory):
+        raise RuntimeError('broken model file')
+    monkeypatch.setattr(service, 'plan', boom)
+    calls = []
+    r = Reproducer(_params(tmp_path), lambda: None, None, _link(calls), '/hand_sim', {},
+                   log=lambda m: None, warn=lambda m: None)
+    result = r(_request())
+    assert not result.success and 'internal error' in result.message
+    assert calls == [('start', None)]
+    assert 'internal error' in r(_request()).message      # the next call is served
+
+
+def test_inbox_decodes_a_message_once_and_at_most_every_n_ticks():
+    decoded = []
+    inbox = Inbox({'contacts': lambda b: decoded.append(b) or b}, {'contacts': 4})
+    assert inbox.fresh('contacts', 0) is None            # nothing yet
+    inbox.put('contacts', b'a')
+    assert inbox.fresh('contacts', 0) == b'a'
+    assert inbox.fresh('contacts', 1) is None            # unchanged
+    inbox.put('contacts', b'b')
+    assert inbox.fresh('contacts', 2) is None            # changed, but not due
+    assert inbox.fresh('contacts', 2, every_tick=True) == b'b'
+    inbox.put('contacts', b'c')
+    assert inbox.fresh('contacts', 6) == b'c'
+    assert decoded == [b'a', b'b', b'c']
+
+
+def test_divergences_are_read_from_the_simulators_status_only():
+    def status(name, **values):
+        return SimpleNamespace(name=name, values=[SimpleNamespace(key=k, value=v)
+                                                  for k, v in values.items()])
+    assert divergences_of(status('hand_sim: physics', blowups='3',
+                                 last_blowup='joint speed')) == (3, 'joint speed')
+    assert divergences_of(status('controller', blowups='3')) is None
+    assert divergences_of(status('hand_sim: physics', blowups='n/a')) is None
