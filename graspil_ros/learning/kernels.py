@@ -37,6 +37,12 @@ BLOCK = 64
 TINY = 1e-300
 #: Times per block in the GMR kernel (its 91 x GMR_BLOCK accumulators stay in L1).
 GMR_BLOCK = 32
+#: A GMR weight below exp(-GMR_NEGLIGIBLE) times the largest at that time is taken as 0:
+#: its share of the mixture is below 4.3e-18, so the mean and the covariance change by
+#: less than that times the state's |x_k - x| and |cond_k + d_k d_k'|. It skips the exp
+#: and, over a block where the state is negligible throughout, its covariance terms
+#: (42 % of the state-blocks of the 11-state model of ``bench/learn_bench.py``).
+GMR_NEGLIGIBLE = 40.0
 
 
 @njit(cache=True)
@@ -381,44 +387,57 @@ def gmr_regress(t, t_mu, var, a, slope, cond, x, cov, want_cov):
     line ``a[k] + slope[k] t`` (K, D) and the conditional covariance ``cond[k]`` (D, D).
     ``cov[n] = sum_k h_k (cond_k + d_k d_k')`` with ``d_k = x_k(t) - x(t)`` (the mixture's
     covariance), the lower triangle summed over blocks of :data:`GMR_BLOCK` times (the times
-    in the inner loop; a state whose weights underflow to 0 over a block is skipped), then
-    mirrored.
+    in the inner loop; a state whose weights are 0 over a block is skipped), then mirrored.
+    Weights below ``exp(-GMR_NEGLIGIBLE)`` of the largest are 0 (:data:`GMR_NEGLIGIBLE`).
     """
     n = len(t)
     K, D = a.shape
     h = np.empty((K, GMR_BLOCK))
+    top = np.empty(GMR_BLOCK)
+    tot = np.empty(GMR_BLOCK)
+    tb = np.empty(GMR_BLOCK)
     xb = np.empty((D, GMR_BLOCK))
     d = np.empty((D, GMR_BLOCK))
     hd = np.empty((D, GMR_BLOCK))
     acc = np.empty((D * (D + 1) // 2, GMR_BLOCK))
     lognorm = np.empty(K)
+    half_inv = np.empty(K)
     for k in range(K):
         lognorm[k] = -0.5 * math.log(2.0 * math.pi * var[k])
+        half_inv[k] = 0.5 / var[k]
     for s0 in range(0, n, GMR_BLOCK):
         nb = min(GMR_BLOCK, n - s0)
+        # the weights h[k, m], normalised over k per time (state-major: the inner loops
+        # run over the block's times)
         for m in range(nb):
-            tm = t[s0 + m]
-            top = -math.inf
-            for k in range(K):
-                dt = tm - t_mu[k]
-                v = -0.5 * dt * dt / var[k] + lognorm[k]
+            tb[m] = t[s0 + m]
+            top[m] = -math.inf
+            tot[m] = 0.0
+        for k in range(K):
+            mu, c0, c1 = t_mu[k], lognorm[k], half_inv[k]
+            for m in range(nb):
+                dt = tb[m] - mu
+                v = c0 - dt * dt * c1
                 h[k, m] = v
-                if v > top:
-                    top = v
-            tot = 0.0
-            for k in range(K):
-                v = math.exp(h[k, m] - top)
+                top[m] = max(top[m], v)
+        for k in range(K):
+            for m in range(nb):
+                v = h[k, m] - top[m]
+                v = math.exp(v) if v > -GMR_NEGLIGIBLE else 0.0
                 h[k, m] = v
-                tot += v
-            for k in range(K):
-                h[k, m] /= tot
+                tot[m] += v
+        for m in range(nb):
+            tot[m] = 1.0 / tot[m]
+        for k in range(K):
+            for m in range(nb):
+                h[k, m] *= tot[m]
         for i in range(D):
             for m in range(nb):
                 xb[i, m] = 0.0
             for k in range(K):
                 ak, sk = a[k, i], slope[k, i]
                 for m in range(nb):
-                    xb[i, m] += h[k, m] * (ak + sk * t[s0 + m])
+                    xb[i, m] += h[k, m] * (ak + sk * tb[m])
             for m in range(nb):
                 x[s0 + m, i] = xb[i, m]
         if not want_cov:
@@ -435,7 +454,7 @@ def gmr_regress(t, t_mu, var, a, slope, cond, x, cov, want_cov):
             for i in range(D):
                 ak, sk = a[k, i], slope[k, i]
                 for m in range(nb):
-                    d[i, m] = ak + sk * t[s0 + m] - xb[i, m]
+                    d[i, m] = ak + sk * tb[m] - xb[i, m]
                     hd[i, m] = h[k, m] * d[i, m]
             p = 0
             for i in range(D):
