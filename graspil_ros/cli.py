@@ -9,35 +9,15 @@ and ``graspil bag info`` therefore never import rclpy, PyBullet or numba.
 """
 
 import argparse
-import ast
 import importlib
 import importlib.util
+import inspect
 import os
-from pathlib import Path
 import pkgutil
 import sys
 
 from graspil_ros import __version__, commands
-
-
-def _constants(module_name):
-    """``NAME`` and ``HELP`` of a command module, read from its source without importing it."""
-    spec = importlib.util.find_spec(module_name)
-    origin = getattr(spec, 'origin', None)
-    if origin and origin.endswith('.py') and Path(origin).is_file():
-        found = {}
-        for node in ast.parse(Path(origin).read_text()).body:
-            if (isinstance(node, ast.Assign) and len(node.targets) == 1
-                    and isinstance(node.targets[0], ast.Name)
-                    and node.targets[0].id in ('NAME', 'HELP')):
-                try:
-                    found[node.targets[0].id] = ast.literal_eval(node.value)
-                except ValueError:
-                    break
-        if set(found) == {'NAME', 'HELP'}:
-            return found['NAME'], found['HELP']
-    module = importlib.import_module(module_name)     # not plain constants: import it
-    return module.NAME, module.HELP
+from graspil_ros.commands import chosen, module_constants
 
 
 def command_table():
@@ -46,17 +26,9 @@ def command_table():
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda i: i.name):
         if not info.name.startswith('_'):
             module_name = f'{commands.__name__}.{info.name}'
-            name, help_text = _constants(module_name)
+            name, help_text = module_constants(module_name)
             table[name] = (help_text, module_name)
     return table
-
-
-def _chosen(argv, names):
-    """Return the subcommand named in ``argv`` (its first word that is not an option)."""
-    for word in argv:
-        if not word.startswith('-'):
-            return word if word in names else None
-    return None
 
 
 def build_parser(argv=None):
@@ -71,12 +43,17 @@ def build_parser(argv=None):
     parser.add_argument('--version', action='version', version=f'graspil_ros {__version__}')
     sub = parser.add_subparsers(dest='command', metavar='COMMAND')
     table = command_table()
-    chosen = _chosen(list(sys.argv[1:] if argv is None else argv), table)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    wanted = chosen(argv, table)
     for name, (help_text, module_name) in table.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
-        if name == chosen:
+        if name == wanted:
             module = importlib.import_module(module_name)
-            module.add_arguments(p)
+            if 'argv' in inspect.signature(module.add_arguments).parameters:
+                # a command with subcommands of its own loads only the one named
+                module.add_arguments(p, argv=argv[argv.index(name) + 1:])
+            else:
+                module.add_arguments(p)
             p.set_defaults(_run=module.run)
     return parser
 

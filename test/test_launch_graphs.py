@@ -236,6 +236,26 @@ def test_cli_help_imports_neither_rclpy_nor_pybullet():
         assert f'    {command}' in out.stdout, command
 
 
+#: Commands that do not simulate: their --help, and the help of the experiments' command.
+QUIET = [['--help'], ['experiment', '--help'], ['bag', 'info', 'bags/paper/demo_01']] + [
+    [c, '--help'] for c in ('bag', 'export', 'reindex', 'learn', 'reproduce', 'record',
+                            'calibrate', 'capture', 'decode', 'emulate', 'launch', 'play',
+                            'record-demos', 'demo')]
+
+
+@pytest.mark.parametrize('argv', QUIET, ids=' '.join)
+def test_commands_that_do_not_simulate_import_neither_pybullet_nor_numba(argv):
+    probe = ('import sys\nfrom graspil_ros import cli\n'
+             f'try:\n    code = cli.main({argv!r})\nexcept SystemExit as e:\n    code = e.code\n'
+             'heavy = [m for m in ("pybullet", "numba") if m in sys.modules]\n'
+             'print("HEAVY", heavy, "CODE", code)\n')
+    out = subprocess.run([sys.executable, '-c', probe], capture_output=True, text=True,
+                         cwd=ROOT)
+    assert out.returncode == 0, out.stderr
+    assert 'HEAVY [] CODE 0' in out.stdout, out.stdout[-300:]
+    assert 'pybullet build time' not in out.stdout + out.stderr
+
+
 def test_bag_info_prints_what_ros2_bag_info_does_and_our_metadata():
     from rosbags.rosbag2 import Reader
     bag = ROOT / 'bags' / 'paper' / 'demo_01'
