@@ -1,6 +1,9 @@
 """PD position control, equation (4): tau_p* = K_p (phi_d - phi_a) + K_d (dphi_d - dphi_a)."""
 
+from typing import Sequence
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 class PDController:
@@ -9,7 +12,7 @@ class PDController:
     ``kp`` and ``kd`` are scalars or per-joint arrays (N m/rad, N m s/rad).
     """
 
-    def __init__(self, kp, kd, n=None):
+    def __init__(self, kp: ArrayLike, kd: ArrayLike, n: int | None = None) -> None:
         kp = np.asarray(kp, dtype=float)
         kd = np.asarray(kd, dtype=float)
         if n is None:
@@ -20,6 +23,7 @@ class PDController:
             raise ValueError('PD gains must be >= 0')
         self._out = np.zeros(n)
 
-    def torques(self, q_desired, qd_desired, q, qd):
+    def torques(self, q_desired: Sequence[float], qd_desired: Sequence[float], q: np.ndarray,
+                qd: np.ndarray) -> np.ndarray:
         """Return tau_p* of equation (4) (a new array)."""
         return self.kp * (np.asarray(q_desired) - q) + self.kd * (np.asarray(qd_desired) - qd)

@@ -25,8 +25,10 @@ only at stability of the servo, never at which Table II cells succeed.
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from graspil_ros.control.pd import PDController
+from graspil_ros.hand.kinematics import HandKinematics
 from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS, GRASP_FINGERS, JOINTS
 
 
@@ -63,13 +65,14 @@ def grasp_joint_mask(coupling: np.ndarray) -> np.ndarray:
     return mask | np.array([j.startswith(GRASP_FINGERS) for j in JOINTS])
 
 
-def joint_gains(coupling: np.ndarray, gains: ServoGains = SERVO_GAINS):
+def joint_gains(coupling: np.ndarray,
+                gains: ServoGains = SERVO_GAINS) -> tuple[np.ndarray, np.ndarray]:
     """Per-joint ``(kp (20,), kd (20,))`` of ``gains`` for the hand with ``coupling``."""
     mask = grasp_joint_mask(coupling)
     return (np.where(mask, gains.kp, gains.kp_rest), np.where(mask, gains.kd, gains.kd_rest))
 
 
-def joint_limits(kin) -> tuple:
+def joint_limits(kin: HandKinematics) -> tuple:
     """``(lower (20,), upper (20,))`` joint limits of a HandKinematics, rad."""
     return (np.array([j.lower for j in kin.joints], float),
             np.array([j.upper for j in kin.joints], float))
@@ -86,7 +89,7 @@ class HandServo:
     """
 
     def __init__(self, coupling: np.ndarray, gains: ServoGains = SERVO_GAINS,
-                 limits: tuple | None = None):
+                 limits: tuple | None = None) -> None:
         gains.check()
         self.gains = gains
         self.C = np.asarray(coupling, float)
@@ -98,19 +101,20 @@ class HandServo:
                                         np.asarray(limits[1], float)))
 
     @classmethod
-    def for_hand(cls, kin, gains: ServoGains = SERVO_GAINS) -> 'HandServo':
+    def for_hand(cls, kin: HandKinematics, gains: ServoGains = SERVO_GAINS) -> 'HandServo':
         """Return the servo of a HandKinematics: its coupling and joint limits."""
         return cls(kin.coupling, gains, joint_limits(kin))
 
-    def joint_targets(self, a_d) -> np.ndarray:
+    def joint_targets(self, a_d: ArrayLike) -> np.ndarray:
         """``q_d = C a_d`` (20,) inside the joint limits, rad."""
         return np.clip(self.C @ np.asarray(a_d, float), self.lower, self.upper)
 
-    def joint_torques(self, q_d, qd_d, q, qd) -> np.ndarray:
+    def joint_torques(self, q_d: ArrayLike, qd_d: ArrayLike, q: ArrayLike,
+                      qd: ArrayLike) -> np.ndarray:
         """tau_p* of equation (4) over the joints (20,), N m."""
         return self.pd.torques(q_d, qd_d, q, qd)
 
-    def torques(self, a_d, da_d, q, qd) -> np.ndarray:
+    def torques(self, a_d: ArrayLike, da_d: ArrayLike, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
         """Motor torques (9,) of equation (4) for actuator targets; see the class doc."""
         return self.CT @ self.joint_torques(self.joint_targets(a_d),
                                             self.C @ np.asarray(da_d, float), q, qd)

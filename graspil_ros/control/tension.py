@@ -17,13 +17,15 @@ the 1 kHz controller uses because numpy's per-call cost dominates on 3-vectors. 
 the same integral.
 """
 
+from typing import Sequence
+
 import numpy as np
 
 
 class TensionPI:
     """PI controller on the internal forces of two fingertips."""
 
-    def __init__(self, ki: float, kp: float = 1.0, integral_limit: float | None = None):
+    def __init__(self, ki: float, kp: float = 1.0, integral_limit: float | None = None) -> None:
         if not (ki >= 0 and kp >= 0):
             raise ValueError(f'tension gains must be >= 0, got ki={ki}, kp={kp}')
         if integral_limit is not None and not integral_limit > 0:
@@ -36,21 +38,22 @@ class TensionPI:
         self.active = False
 
     @property
-    def integral(self):
+    def integral(self) -> np.ndarray:
         """The integral of the force error per finger, (2, 3) N s (a copy)."""
         return np.array(self._integral).reshape(2, 3)
 
-    def reset(self):
+    def reset(self) -> None:
         """Forget the integral and wait for the next first contact."""
         self._integral = [0.0] * 6
         self.active = False
 
-    def desired_forces(self, sigma_d, e12):
+    def desired_forces(self, sigma_d: float, e12: np.ndarray) -> np.ndarray:
         """Return the desired internal force of each finger, shape (2, 3)."""
         e12 = np.asarray(e12, dtype=float)
         return np.stack([sigma_d * e12, -sigma_d * e12])
 
-    def finger_forces(self, f_desired, f_internal, touching, dt):
+    def finger_forces(self, f_desired: np.ndarray, f_internal: np.ndarray, touching: bool,
+                      dt: float) -> np.ndarray:
         """Return the Cartesian force command per finger (2, 3) before J^T.
 
         ``f_desired``/``f_internal`` are (2, 3); ``touching`` switches the integral on
@@ -60,7 +63,8 @@ class TensionPI:
         fi = np.asarray(f_internal, dtype=float).reshape(6).tolist()
         return np.array(self.finger_forces6(fd, fi, touching, dt)).reshape(2, 3)
 
-    def finger_forces6(self, f_desired, f_internal, touching, dt):
+    def finger_forces6(self, f_desired: Sequence[float], f_internal: Sequence[float],
+                       touching: bool, dt: float) -> list[float]:
         """:meth:`finger_forces` on two 6-float lists; return a 6-float list."""
         if touching:
             self.active = True
@@ -80,7 +84,7 @@ class TensionPI:
                 out[k] = kp * (f_desired[k] - f_internal[k]) + ki * integral[k]
         return out
 
-    def torques(self, jacobians, forces):
+    def torques(self, jacobians: Sequence[np.ndarray], forces: np.ndarray) -> np.ndarray:
         """Return tau_f* = sum_i J_i^T F_i over the fingers (joint space)."""
         tau = None
         for J, F in zip(jacobians, forces):

@@ -1,6 +1,7 @@
 """Sample a generalised trajectory (times x dimensions) for the controllers."""
 
 from bisect import bisect_right
+from typing import Sequence
 
 import numpy as np
 
@@ -15,7 +16,8 @@ class TrajectorySampler:
     differences (numpy's per-call cost dominates on 13-element rows).
     """
 
-    def __init__(self, times, means, names):
+    def __init__(self, times: Sequence[float], means: list[Sequence[float]],
+                 names: Sequence[str]) -> None:
         times = np.asarray(times, dtype=float)
         means = np.asarray(means, dtype=float)
         if times.ndim != 1 or times.size < 2 or np.any(np.diff(times) <= 0):
@@ -36,11 +38,11 @@ class TrajectorySampler:
         self._inv = (1.0 / np.diff(times)).tolist()
         self._zero = np.zeros(len(self.names))
 
-    def index(self, name):
+    def index(self, name: str) -> int:
         """Column of dimension ``name``."""
         return self.names.index(name)
 
-    def sample(self, t):
+    def sample(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Return (value, velocity) rows at time ``t`` (s from the trajectory start).
 
         Both are new arrays the caller may modify.

@@ -21,8 +21,10 @@ have zero resultant, so the external force is untouched by the internal part.
 from dataclasses import dataclass
 from itertools import combinations
 import math
+from typing import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 @dataclass
@@ -53,7 +55,7 @@ def _unit(v, what):
     return v / n
 
 
-def virtual_linkage(p1, p2, f1, f2):
+def virtual_linkage(p1: ArrayLike, p2: ArrayLike, f1: ArrayLike, f2: ArrayLike) -> 'Decomposition':
     """Two-contact decomposition of section IV; return a :class:`Decomposition`.
 
     Validates its input (finite (3,) points and forces, distinct points) and evaluates
@@ -69,7 +71,8 @@ def virtual_linkage(p1, p2, f1, f2):
                          internal_forces=np.array([sigma * e, -sigma * e]))
 
 
-def virtual_linkage_floats(p1, p2, f1, f2):
+def virtual_linkage_floats(p1: Sequence[float], p2: Sequence[float], f1: Sequence[float],
+                           f2: Sequence[float]) -> tuple[float, tuple[float, float, float]]:
     """:func:`virtual_linkage`'s sigma and e12 on plain floats, for 1 kHz loops.
 
     ``p1``, ``p2``: contact points; ``f1``, ``f2``: the forces on the object (3-sequences).
@@ -88,7 +91,8 @@ def virtual_linkage_floats(p1, p2, f1, f2):
     return sign * min(abs(a), abs(b)), (ex, ey, ez)
 
 
-def two_contact_tension(p1, p2, f1, f2):
+def two_contact_tension(p1: Sequence[float], p2: Sequence[float], f1: Sequence[float],
+                        f2: Sequence[float]) -> tuple[float, np.ndarray, np.ndarray]:
     """:func:`virtual_linkage_floats` with the internal forces, as the controller takes it.
 
     ``f1``, ``f2``: forces on the object. Return ``(internal_forces (2, 3), sigma,
@@ -99,12 +103,13 @@ def two_contact_tension(p1, p2, f1, f2):
             np.array((ex, ey, ez)))
 
 
-def links_of(n):
+def links_of(n: int) -> list[tuple[int, int]]:
     """Return the virtual links of ``n`` contacts: all pairs (a, b), a < b, in order."""
     return list(combinations(range(n), 2))
 
 
-def grasp_description_matrix(points):
+def grasp_description_matrix(
+        points: np.ndarray) -> tuple[np.ndarray, list[tuple[int, int]], np.ndarray]:
     """E (3n x L) and the links and unit vectors it was built from."""
     P = np.asarray(points, float)
     n = len(P)
@@ -119,7 +124,7 @@ def grasp_description_matrix(points):
     return E, links, e12
 
 
-def decompose(points, forces):
+def decompose(points: ArrayLike, forces: ArrayLike) -> 'Decomposition':
     """n-contact decomposition with E and its pseudoinverse; return a :class:`Decomposition`.
 
     One contact has no virtual link (sigma is empty, the internal force zero).

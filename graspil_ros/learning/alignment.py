@@ -18,12 +18,14 @@ learned dimensions after it.
 * :func:`align` dispatches on the alignment name: ``none``, ``time_scale``, ``dtw``.
 """
 
+from typing import Sequence
+
 import numpy as np
 
 ALIGNMENTS = ('none', 'time_scale', 'dtw')
 
 
-def time_scale(demos, n_samples=None):
+def time_scale(demos: Sequence[np.ndarray], n_samples: int | None = None) -> list[np.ndarray]:
     """Resample every demonstration to the mean duration and the mean sample count.
 
     Each demonstration is linearly interpolated on its own normalised time ``[0, 1]`` and
@@ -45,7 +47,7 @@ def time_scale(demos, n_samples=None):
     return out
 
 
-def projection(values, types=None):
+def projection(values: np.ndarray, types: Sequence[str] | None = None) -> np.ndarray:
     """Equation (1): fold ``values`` (T, D) into one sequence ``z`` of length T.
 
     ``types`` names the type of each of the D columns (default: all of one type).
@@ -70,7 +72,8 @@ def projection(values, types=None):
     return z
 
 
-def dtw(a, b, window=None, backend='compiled'):
+def dtw(a: np.ndarray, b: np.ndarray, window: int | None = None,
+        backend: str = 'compiled') -> tuple[float, np.ndarray]:
     """Dynamic time warping of the 1-D sequences ``a`` (n) and ``b`` (m).
 
     Returns ``(cost, path)``: the smallest cumulative absolute difference over monotone
@@ -135,7 +138,7 @@ def _backtrack(acc):
     return np.array(path[::-1], dtype=int)
 
 
-def reference_index(demos, types=None):
+def reference_index(demos: Sequence[np.ndarray], types: Sequence[str] | None = None) -> int:
     """Index of the demonstration with the largest max - min range (its reference).
 
     With several dimensions the range is summed over the dimensions of each type g,
@@ -154,7 +157,8 @@ def reference_index(demos, types=None):
     return int(np.argmax(score))
 
 
-def warp_to(reference, demo, types=None, window=None):
+def warp_to(reference: np.ndarray, demo: np.ndarray, types: Sequence[str] | None = None,
+            window: int | None = None) -> np.ndarray:
     """Warp ``demo`` onto the time axis of ``reference`` by DTW on their projections.
 
     The path built on the projections is applied to every dimension: reference sample i
@@ -172,7 +176,8 @@ def warp_to(reference, demo, types=None, window=None):
     return np.column_stack([reference[:, 0], sums / counts[:, None]])
 
 
-def dtw_align(demos, types=None, window=None):
+def dtw_align(demos: Sequence[np.ndarray], types: Sequence[str] | None = None,
+              window: int | None = None) -> tuple[list[np.ndarray], int]:
     """Time-scale, choose the reference and warp every demonstration onto it.
 
     Returns ``(aligned, reference_index)``; the reference itself is returned unchanged
@@ -185,7 +190,8 @@ def dtw_align(demos, types=None, window=None):
     return out, ref
 
 
-def align(demos, method='dtw', types=None, window=None):
+def align(demos: Sequence[np.ndarray], method: str = 'dtw', types: Sequence[str] | None = None,
+          window: int | None = None) -> list[np.ndarray]:
     """Apply the alignment ``method`` (one of :data:`ALIGNMENTS`); return a new list."""
     if method == 'none':
         out = [np.asarray(d, dtype=float).copy() for d in demos]

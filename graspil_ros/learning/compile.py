@@ -11,7 +11,7 @@ import sys
 import time
 
 
-def compile_all():
+def compile_all() -> None:
     """Call every compiled function once with the types the learning core uses."""
     import numpy as np
 
@@ -34,7 +34,7 @@ def compile_all():
     gmr.regress(t, gm, gc, 1.0, return_cov=True)
 
 
-def main():
+def main() -> int:
     """Compile, and say where to and how long it took."""
     import graspil_ros
     t0 = time.perf_counter()

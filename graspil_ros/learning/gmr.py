@@ -19,6 +19,7 @@ the exact first and second time derivatives of the mean.
 """
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 def _parts(means, covars):
@@ -30,7 +31,8 @@ def _parts(means, covars):
     return t_mu, tt, means[:, 1:], slope
 
 
-def weights(t, means, covars, smoothing=1.0):
+def weights(t: np.ndarray, means: np.ndarray, covars: np.ndarray,
+            smoothing: float = 1.0) -> np.ndarray:
     """Return the weights h_k(t), shape (len(t), K); every row sums to one."""
     if not smoothing > 0:
         raise ValueError(f'smoothing must be > 0, got {smoothing}')
@@ -46,7 +48,9 @@ def weights(t, means, covars, smoothing=1.0):
 BACKENDS = ('compiled', 'numpy')
 
 
-def regress(t, means, covars, smoothing=1.0, return_cov=False, backend='compiled'):
+def regress(t: np.ndarray, means: np.ndarray, covars: np.ndarray, smoothing: float = 1.0,
+            return_cov: bool = False,
+            backend: str = 'compiled') -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """Mean (len(t), D) of x given t, and its covariance (len(t), D, D) if asked.
 
     ``backend``: ``'compiled'`` (default) or ``'numpy'`` (:func:`regress_reference`).
@@ -74,7 +78,8 @@ def regress(t, means, covars, smoothing=1.0, return_cov=False, backend='compiled
     return (x, cov) if return_cov else x
 
 
-def regress_reference(t, means, covars, smoothing=1.0, return_cov=False):
+def regress_reference(t: ArrayLike, means: np.ndarray, covars: np.ndarray, smoothing: float = 1.0,
+                      return_cov: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """Compute :func:`regress` in numpy (the reference).
 
     With ``x_k(t) = a_k + s_k t`` (``a_k = s_mu - s_k t_mu``) the mean is
@@ -103,7 +108,8 @@ def regress_reference(t, means, covars, smoothing=1.0, return_cov=False):
     return x, cov
 
 
-def derivatives(t, means, covars, smoothing=1.0):
+def derivatives(t: np.ndarray, means: np.ndarray, covars: np.ndarray,
+                smoothing: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Exact ``(x, dx/dt, d2x/dt2)`` of the regression mean, each (len(t), D)."""
     t = np.atleast_1d(np.asarray(t, dtype=float))
     t_mu, tt, s_mu, slope = _parts(means, covars)

@@ -33,6 +33,7 @@ that receives (almost) no responsibility keeps its previous parameters.
 """
 
 from dataclasses import dataclass, field
+from typing import Callable, Sequence
 
 import numpy as np
 from scipy.linalg import solve_triangular
@@ -42,7 +43,7 @@ LOG_2PI = np.log(2.0 * np.pi)
 RENORM = 8
 
 
-def log_gaussian(X, means, covars):
+def log_gaussian(X: np.ndarray, means: np.ndarray, covars: np.ndarray) -> np.ndarray:
     """Log-densities ``(N, K)`` of the rows of ``X`` (N, D) under K full Gaussians."""
     X = np.asarray(X, dtype=float)
     n, d = X.shape
@@ -62,7 +63,7 @@ def log_gaussian(X, means, covars):
     return const - 0.5 * y.reshape(n, K, d).sum(axis=2)
 
 
-def log_gaussian_moments(moments, means, covars):
+def log_gaussian_moments(moments: 'Moments', means: np.ndarray, covars: np.ndarray) -> np.ndarray:
     """:func:`log_gaussian` of the batch behind ``moments`` by the expanded quadratic form.
 
     ``(x-mu)' P (x-mu) = <xx', P> - 2 x' P mu + mu' P mu`` in the centred coordinates of
@@ -91,7 +92,7 @@ def log_gaussian_moments(moments, means, covars):
     return out
 
 
-def bidiagonal(stay):
+def bidiagonal(stay: np.ndarray) -> np.ndarray:
     """Return the K x K transition matrix with ``stay`` on the diagonal, ``1 - stay`` above."""
     stay = np.asarray(stay, dtype=float)
     A = np.diag(stay)
@@ -99,7 +100,7 @@ def bidiagonal(stay):
     return A
 
 
-def check_left_right(transmat, atol=1e-12):
+def check_left_right(transmat: np.ndarray, atol: float = 1e-12) -> None:
     """Raise ValueError unless ``transmat`` is upper bidiagonal with rows summing to 1."""
     A = np.asarray(transmat, dtype=float)
     K = A.shape[0]
@@ -124,7 +125,7 @@ class Batch:
         self.mask = np.arange(self.X.shape[0])[:, None] < self.lengths[None, :]
 
     @classmethod
-    def from_list(cls, sequences):
+    def from_list(cls, sequences: Sequence[np.ndarray]) -> 'Batch':
         """Pad a list of (T_e, D) arrays with each one's last sample."""
         seqs = [np.asarray(s, dtype=float) for s in sequences]
         lengths = np.array([len(s) for s in seqs])
@@ -136,7 +137,7 @@ class Batch:
         return cls(X, lengths)
 
     @property
-    def flat(self):
+    def flat(self) -> np.ndarray:
         """All samples (padding included) as one (Tmax * E, D) array, time-major."""
         return self.X.reshape(-1, self.X.shape[2])
 
@@ -152,7 +153,8 @@ class EStep:
     per_demo: np.ndarray     # (E,) log-likelihood of each demonstration
 
 
-def forward_backward(logb, lengths, startprob, stay):
+def forward_backward(logb: np.ndarray, lengths: np.ndarray, startprob: np.ndarray,
+                     stay: np.ndarray) -> 'EStep':
     """Scaled forward-backward on a bidiagonal chain for all demonstrations at once.
 
     ``logb`` (Tmax, E, K) emission log-densities, ``lengths`` (E,), ``startprob`` (K,),
@@ -268,14 +270,14 @@ def _forward_backward_log(logb, startprob, stay):
     return g, s_new, m_new, ll
 
 
-def covariance_scale(X):
+def covariance_scale(X: np.ndarray) -> np.ndarray:
     """Per-dimension scale used by the covariance floor: std, constant dims get a floor."""
     std = np.asarray(X, dtype=float).std(axis=0)
     top = std.max() if std.size and std.max() > 0 else 1.0
     return np.maximum(std, 1e-3 * top)
 
 
-def floor_covariance(cov, scale, reg_covar):
+def floor_covariance(cov: np.ndarray, scale: np.ndarray, reg_covar: float) -> np.ndarray:
     """Raise the eigenvalues of ``cov`` below ``reg_covar`` (in units of ``scale``)."""
     if reg_covar <= 0:
         return cov
@@ -302,7 +304,8 @@ class FitResult:
     final: EStep
 
 
-def e_step(batch, startprob, stay, means, covars, moments=None):
+def e_step(batch: 'Batch', startprob: np.ndarray, stay: np.ndarray, means: np.ndarray,
+           covars: np.ndarray, moments: 'Moments | None' = None) -> 'EStep':
     """Emission log-densities then forward-backward; return an :class:`EStep`."""
     T, E, _ = batch.X.shape
     if moments is None:
@@ -316,7 +319,7 @@ def e_step(batch, startprob, stay, means, covars, moments=None):
 class Moments:
     """Centred samples and their outer products, computed once per fit for the M-step."""
 
-    def __init__(self, batch):
+    def __init__(self, batch: 'Batch') -> None:
         X = batch.flat
         self.center = X[batch.mask.ravel()].mean(axis=0)
         self.Xc = X - self.center
@@ -337,7 +340,7 @@ class Statistics:
     second: np.ndarray       # (K, D, D) sum of gamma (x - center)(x - center)'
 
 
-def statistics(batch, est, moments):
+def statistics(batch: 'Batch', est: 'EStep', moments: 'Moments') -> 'Statistics':
     """:class:`Statistics` of ``est`` over ``batch`` (numpy reference)."""
     T, E, K = est.gamma.shape
     D = moments.Xc.shape[1]
@@ -346,7 +349,9 @@ def statistics(batch, est, moments):
                       G.T @ moments.Xc, (G.T @ moments.outer).reshape(K, D, D))
 
 
-def maximise(stats, means, covars, center, scale, reg_covar, min_weight=1e-8):
+def maximise(stats: 'Statistics', means: np.ndarray, covars: np.ndarray, center: np.ndarray,
+             scale: np.ndarray, reg_covar: float,
+             min_weight: float = 1e-8) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """M-step from :class:`Statistics`: return ``(startprob, stay, means, covars)``.
 
     ``center`` (D,) is the point the moments are taken about; a state whose weight is at
@@ -371,7 +376,9 @@ def maximise(stats, means, covars, center, scale, reg_covar, min_weight=1e-8):
     return startprob, stay, new_means, new_covars
 
 
-def m_step(batch, est, means, covars, scale, reg_covar, moments=None, min_weight=1e-8):
+def m_step(batch: 'Batch', est: 'EStep', means: np.ndarray, covars: np.ndarray, scale: np.ndarray,
+           reg_covar: float, moments: 'Moments | None' = None,
+           min_weight: float = 1e-8) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Maximise the expected log-likelihood; return ``(startprob, stay, means, covars)``."""
     moments = moments or Moments(batch)
     return maximise(statistics(batch, est, moments), means, covars, moments.center, scale,
@@ -387,7 +394,7 @@ class CompiledEStep:
     underflows is redone by :func:`_forward_backward_log`, as in the reference.
     """
 
-    def __init__(self, sequences):
+    def __init__(self, sequences: Sequence[np.ndarray]) -> None:
         seqs = [np.asarray(s, dtype=float) for s in sequences]
         self.lengths = np.array([len(s) for s in seqs])
         self.starts = np.concatenate([[0], np.cumsum(self.lengths)]).astype(np.int64)
@@ -397,7 +404,8 @@ class CompiledEStep:
         self.scale = covariance_scale(X)
         self.n_samples = len(X)
 
-    def run(self, startprob, stay, means, covars):
+    def run(self, startprob: np.ndarray, stay: np.ndarray, means: np.ndarray,
+            covars: np.ndarray) -> 'tuple[float, Statistics]':
         """E-step at these parameters: ``(log-likelihood, Statistics)``."""
         from graspil_ros.learning import kernels
 
@@ -432,7 +440,7 @@ class CompiledEStep:
                            self.move_n, weight, first, second)
         return float(per_demo.sum()), stats
 
-    def estep(self):
+    def estep(self) -> 'EStep':
         """Return the last run as an :class:`EStep` (gamma (Tmax, E, K), zero on padding)."""
         E, K = len(self.lengths), self.gamma.shape[1]
         gamma = np.zeros((int(self.lengths.max()), E, K))
@@ -445,8 +453,10 @@ class CompiledEStep:
 BACKENDS = ('compiled', 'numpy')
 
 
-def baum_welch(sequences, startprob, transmat, means, covars, n_iter=100, tol=1e-4,
-               reg_covar=1e-6, callback=None, backend='compiled'):
+def baum_welch(sequences: Sequence[np.ndarray], startprob: np.ndarray, transmat: np.ndarray,
+               means: np.ndarray, covars: np.ndarray, n_iter: int = 100, tol: float = 1e-4,
+               reg_covar: float = 1e-6, callback: Callable[[int, float], None] | None = None,
+               backend: str = 'compiled') -> 'FitResult':
     """Fit a left-right HMM to ``sequences`` (list of (T_e, D)) from the given start.
 
     Runs at most ``n_iter`` EM iterations; stops early when the log-likelihood improves by

@@ -10,6 +10,8 @@ b) *k-means*: Lloyd iterations started from K equal time segments (deterministic
    expected stay in a state gives its self-transition probability.
 """
 
+from typing import Sequence
+
 import numpy as np
 
 from graspil_ros.learning.hmm import bidiagonal, covariance_scale, floor_covariance
@@ -17,7 +19,7 @@ from graspil_ros.learning.hmm import bidiagonal, covariance_scale, floor_covaria
 TIME_FACTOR = 10.0
 
 
-def scale_for_kmeans(points):
+def scale_for_kmeans(points: np.ndarray) -> np.ndarray:
     """Return ``points`` (N, 1 + D) scaled as in step a) (time in column 0)."""
     points = np.asarray(points, dtype=float)
     space = points[:, 1:] / covariance_scale(points[:, 1:])
@@ -29,7 +31,8 @@ def scale_for_kmeans(points):
     return np.column_stack([t, space])
 
 
-def kmeans(points, n_clusters, n_iter=100):
+def kmeans(points: np.ndarray, n_clusters: int,
+           n_iter: int = 100) -> tuple[np.ndarray, np.ndarray]:
     """Lloyd's k-means from equal time segments; return ``(centers, labels)``.
 
     ``points`` (N, 1 + D) are already scaled, time in column 0. Empty clusters are
@@ -54,7 +57,11 @@ def kmeans(points, n_clusters, n_iter=100):
     return centers, labels
 
 
-def initial_parameters(sequences, n_states, reg_covar=1e-6):
+def initial_parameters(
+        sequences: Sequence[np.ndarray],
+        n_states: int,
+        reg_covar: float = 1e-6,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Return initial ``(startprob, transmat, means, covars)`` for ``sequences`` (T_e, 1 + D).
 
     ``means`` (K, D) and ``covars`` (K, D, D) are spatial; states are ordered in time.

@@ -46,7 +46,7 @@ GMR_NEGLIGIBLE = 40.0
 
 
 @njit(cache=True)
-def inverse_cholesky(cov):
+def inverse_cholesky(cov: np.ndarray) -> tuple[np.ndarray, float]:
     """``(L^-1, sum log diag L)`` of the Cholesky factor ``L`` of ``cov`` (D, D)."""
     D = cov.shape[0]
     L = np.linalg.cholesky(cov)
@@ -64,7 +64,7 @@ def inverse_cholesky(cov):
 
 
 @njit(cache=True)
-def log_densities(X, means, covars, out):
+def log_densities(X: np.ndarray, means: np.ndarray, covars: np.ndarray, out: np.ndarray) -> None:
     """Write the log-densities of the rows of ``X`` (N, D) under K Gaussians into ``out``.
 
     ``means`` (K, D), ``covars`` (K, D, D) full, ``out`` (N, K). Raises if a covariance is
@@ -116,7 +116,9 @@ def _flush(v):
 
 
 @njit(cache=True)
-def forward_backward(logb, starts, startprob, stay, gamma, stay_n, move_n, per_demo, bad):
+def forward_backward(logb: np.ndarray, starts: np.ndarray, startprob: np.ndarray, stay: np.ndarray,
+                     gamma: np.ndarray, stay_n: np.ndarray, move_n: np.ndarray,
+                     per_demo: np.ndarray, bad: np.ndarray) -> None:
     """Scaled forward-backward on the bidiagonal chain, every demonstration in turn.
 
     ``logb`` (N, K) emission log-densities; ``starts`` (E + 1,); ``startprob`` (K,);
@@ -256,7 +258,8 @@ def forward_backward(logb, starts, startprob, stay, gamma, stay_n, move_n, per_d
 
 
 @njit(cache=True, fastmath={'reassoc', 'contract', 'nsz'})
-def moments(X, gamma, weight, first, second):
+def moments(X: np.ndarray, gamma: np.ndarray, weight: np.ndarray, first: np.ndarray,
+            second: np.ndarray) -> None:
     """Accumulate per state ``sum g``, ``sum g x`` and ``sum g x x'`` of ``X`` (N, D).
 
     ``gamma`` (N, K); outputs ``weight`` (K,), ``first`` (K, D), ``second`` (K, D, D),
@@ -303,8 +306,10 @@ def moments(X, gamma, weight, first, second):
 
 
 @njit(cache=True)
-def e_step_stats(X, starts, startprob, stay, means, covars, logb, gamma, stay_n, move_n,
-                 per_demo, bad, weight, first, second):
+def e_step_stats(X: np.ndarray, starts: np.ndarray, startprob: np.ndarray, stay: np.ndarray,
+                 means: np.ndarray, covars: np.ndarray, logb: np.ndarray, gamma: np.ndarray,
+                 stay_n: np.ndarray, move_n: np.ndarray, per_demo: np.ndarray, bad: np.ndarray,
+                 weight: np.ndarray, first: np.ndarray, second: np.ndarray) -> None:
     """One E-step with its sufficient statistics (module docstring); returns nothing.
 
     Work arrays ``logb`` and outputs ``gamma`` (N, K); ``stay_n`` (E, K), ``move_n``
@@ -318,7 +323,7 @@ def e_step_stats(X, starts, startprob, stay, means, covars, logb, gamma, stay_n,
 
 # -- dynamic time warping ------------------------------------------------------------------
 @njit(cache=True)
-def dtw_accumulate(a, b, window, acc):
+def dtw_accumulate(a: np.ndarray, b: np.ndarray, window: int, acc: np.ndarray) -> None:
     """Fill ``acc`` (n, m) with the cumulative DTW cost of ``a`` (n,) and ``b`` (m,).
 
     Steps (1, 0), (0, 1), (1, 1), cost ``|a_i - b_j|``; ``window`` (float) < 0 means no band,
@@ -352,7 +357,7 @@ def dtw_accumulate(a, b, window, acc):
 
 
 @njit(cache=True)
-def dtw_backtrack(acc):
+def dtw_backtrack(acc: np.ndarray) -> np.ndarray:
     """Return the warping path (L, 2) to the last cell of ``acc``; ties: diagonal, up, left."""
     n, m = acc.shape
     path = np.empty((n + m, 2), dtype=np.int64)
@@ -380,7 +385,8 @@ def dtw_backtrack(acc):
 
 # -- Gaussian mixture regression -----------------------------------------------------------
 @njit(cache=True)
-def gmr_regress(t, t_mu, var, a, slope, cond, x, cov, want_cov):
+def gmr_regress(t: np.ndarray, t_mu: np.ndarray, var: np.ndarray, a: np.ndarray, slope: np.ndarray,
+                cond: np.ndarray, x: np.ndarray, cov: np.ndarray, want_cov: bool) -> None:
     """GMR at times ``t`` (n,): writes the mean ``x`` (n, D) and, if ``want_cov``, ``cov``.
 
     Per state k: temporal mean ``t_mu[k]``, weight variance ``var[k]`` (epsilon tt), the

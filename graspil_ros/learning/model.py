@@ -33,8 +33,10 @@ import inspect
 import json
 import math
 from pathlib import Path
+from typing import Any, Callable, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from graspil_ros.learning import alignment, gmr, hmm, initialisation, topology
 from graspil_ros.learning.threads import blas_threads
@@ -81,7 +83,9 @@ class _Fitted:
         return gmr.regress(t, self.gmm_means, self.gmm_covars, smoothing)
 
 
-def check_demonstrations(demos, names=None, types=None, min_demos=2):
+def check_demonstrations(demos: Sequence[ArrayLike], names: Sequence[str] | None = None,
+                         types: Sequence[str] | None = None,
+                         min_demos: int = 2) -> list[np.ndarray]:
     """Validate ``demos``; return them as float arrays. ValueError says what to change."""
     if demos is None or len(demos) == 0:
         raise ValueError('no demonstrations given')
@@ -190,9 +194,10 @@ class SkillModel:
         What travelled with the model file (``save(path, metadata)``; ``{}`` after fit).
     """
 
-    def __init__(self, n_states=11, align='dtw', smoothing=1.0, n_iter=100, tol=1e-4,
-                 reg_covar=1e-6, selection='bic', min_states=2, max_states=12,
-                 dtw_window=None):
+    def __init__(self, n_states: int | None = 11, align: str = 'dtw', smoothing: float = 1.0,
+                 n_iter: int = 100, tol: float = 1e-4, reg_covar: float = 1e-6,
+                 selection: str = 'bic', min_states: int = 2, max_states: int = 12,
+                 dtw_window: int | None = None) -> None:
         self.n_states = n_states
         self.align = align
         self.smoothing = smoothing
@@ -220,7 +225,7 @@ class SkillModel:
     def _param_names(cls):
         return [p for p in inspect.signature(cls.__init__).parameters if p != 'self']
 
-    def get_params(self, deep=True):
+    def get_params(self, deep: bool = True) -> dict[str, Any]:
         """Hyper-parameters as a dict, read from the constructor's signature.
 
         ``deep`` is scikit-learn's flag for nested estimators; a SkillModel has none, so
@@ -229,7 +234,7 @@ class SkillModel:
         """
         return {k: getattr(self, k) for k in self._param_names()}
 
-    def set_params(self, **params):
+    def set_params(self, **params: Any) -> 'SkillModel':
         """Set hyper-parameters (validated, all or nothing); return self.
 
         A fitted model keeps what it learned until the next :meth:`fit`, as in
@@ -293,7 +298,10 @@ class SkillModel:
         means, covars = _joint_gaussians(points, gamma, self.reg_covar)
         return _Fitted(res, means, covars, res.final.log_likelihood)
 
-    def fit(self, demos, names=None, types=None, callback=None, progress=None):
+    def fit(self, demos: Sequence[ArrayLike], names: Sequence[str] | None = None,
+            types: Sequence[str] | None = None,
+            callback: Callable[[int, float], None] | None = None,
+            progress: Callable[[str], None] | None = None) -> 'SkillModel':
         """Learn from ``demos`` (list of (T_i, 1 + D) arrays, time in column 0).
 
         ``names``/``types`` name and group the D dimensions (types drive the DTW
@@ -380,7 +388,8 @@ class SkillModel:
             raise ValueError('t must be a 1-D array of finite times')
         return t
 
-    def predict(self, t, smoothing=None, return_cov=False):
+    def predict(self, t: ArrayLike, smoothing: float | None = None,
+                return_cov: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
         """GMR at times ``t``: mean (len(t), D), and covariance (len(t), D, D) if asked.
 
         ``smoothing`` (epsilon, > 0) defaults to the model's.
@@ -391,14 +400,16 @@ class SkillModel:
         with blas_threads(1):
             return gmr.regress(t, self.gmm_means_, self.gmm_covars_, eps, bool(return_cov))
 
-    def derivatives(self, t, smoothing=None):
+    def derivatives(self, t: ArrayLike,
+                    smoothing: float | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Exact ``(x, dx/dt, d2x/dt2)`` of the regression at times ``t``, each (len(t), D)."""
         self._check_fitted()
         t = self._times(t)
         eps = self._smoothing(smoothing)
         return gmr.derivatives(t, self.gmm_means_, self.gmm_covars_, eps)
 
-    def trajectory(self, rate=100.0, smoothing=None):
+    def trajectory(self, rate: float = 100.0,
+                   smoothing: float | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Sample the generalised trajectory over ``[0, duration_]``, ``rate`` per time unit.
 
         Returns ``(t, mean, variances)``, variances the diagonal of the covariance.
@@ -412,7 +423,7 @@ class SkillModel:
         x, cov = self.predict(t, smoothing, return_cov=True)
         return t, x, np.clip(np.diagonal(cov, axis1=1, axis2=2), 0.0, None)
 
-    def score(self, demos):
+    def score(self, demos: Sequence[ArrayLike]) -> float:
         """HMM log-likelihood of ``demos`` (spatial columns; no alignment applied)."""
         self._check_fitted()
         demos = check_demonstrations(demos, min_demos=1)
@@ -424,7 +435,7 @@ class SkillModel:
                          self.covars_)
         return est.log_likelihood
 
-    def bic(self, demos):
+    def bic(self, demos: Sequence[ArrayLike]) -> float:
         """BIC of ``demos`` under this model (lower is better)."""
         self._check_fitted()
         score = self.score(demos)           # validates demos
@@ -432,7 +443,7 @@ class SkillModel:
         return topology.bic(score, self.n_states_, self.n_features_in_, n)
 
     # -- files ------------------------------------------------------------------------
-    def save(self, path, metadata=None):
+    def save(self, path: Path | str, metadata: dict | None = None) -> Path:
         """Write the fitted model to ``path`` (.npz, no pickle); return the path.
 
         ``metadata``: a JSON-serialisable dict that travels with the file; it becomes
@@ -474,7 +485,7 @@ class SkillModel:
         return path
 
     @classmethod
-    def load(cls, path):
+    def load(cls, path: Path | str) -> 'SkillModel':
         """Read a model written by :meth:`save`; ModelFormatError if it is not valid."""
         path = Path(path)
         try:

@@ -13,6 +13,7 @@ from contextlib import contextmanager
 import ctypes
 from functools import lru_cache
 from pathlib import Path
+from typing import Iterator
 
 _PAIRS = (('scipy_openblas_get_num_threads64_', 'scipy_openblas_set_num_threads64_'),
           ('scipy_openblas_get_num_threads', 'scipy_openblas_set_num_threads'),
@@ -43,13 +44,13 @@ def _controls():
     return tuple(found)
 
 
-def get_blas_threads():
+def get_blas_threads() -> list[int]:
     """Thread counts of the OpenBLAS libraries found (empty if none)."""
     return [getter() for getter, _ in _controls()]
 
 
 @contextmanager
-def blas_threads(n=1):
+def blas_threads(n: int = 1) -> Iterator[None]:
     """Run the block with ``n`` BLAS threads, then restore the previous counts."""
     controls = _controls()
     before = [getter() for getter, _ in controls]

@@ -18,26 +18,28 @@ and ``predict(t, smoothing)``; both return ``(best, scores)`` with ``scores`` a 
 ``{K: score}`` (lower is better).
 """
 
+from typing import Callable, Sequence
+
 import numpy as np
 
 
-def n_parameters(n_states, n_dims):
+def n_parameters(n_states: int, n_dims: int) -> int:
     """Free parameters of a left-right HMM, one full Gaussian per state."""
     K, D = int(n_states), int(n_dims)
     return (K - 1) + K * D + K * D * (D + 1) // 2
 
 
-def bic(log_likelihood, n_states, n_dims, n_samples):
+def bic(log_likelihood: float, n_states: int, n_dims: int, n_samples: int) -> float:
     """``-2 log L + p log N``."""
     return -2.0 * log_likelihood + n_parameters(n_states, n_dims) * np.log(n_samples)
 
 
-def max_states(demos):
+def max_states(demos: Sequence[np.ndarray]) -> int:
     """Largest K the data allows: half the samples of the shortest demonstration."""
     return min(len(d) for d in demos) // 2
 
 
-def candidates(demos, low=2, high=12):
+def candidates(demos: Sequence[np.ndarray], low: int = 2, high: int = 12) -> list[int]:
     """Candidate state counts ``low..min(high, max_states)``; ValueError if empty."""
     top = min(high, max_states(demos))
     if top < low:
@@ -47,7 +49,8 @@ def candidates(demos, low=2, high=12):
     return list(range(low, top + 1))
 
 
-def select_bic(demos, states, fit, progress=None):
+def select_bic(demos: Sequence[np.ndarray], states: Sequence[float], fit: Callable,
+               progress: Callable | None = None) -> tuple[int, dict[int, float]]:
     """Return ``(best K, {K: BIC})`` over ``states`` for the aligned ``demos``."""
     n = sum(len(d) for d in demos)
     D = demos[0].shape[1] - 1
@@ -67,7 +70,9 @@ def select_bic(demos, states, fit, progress=None):
     return min(scores, key=scores.get), scores
 
 
-def select_cv(demos, states, fit, smoothing=1.0, progress=None):
+def select_cv(demos: Sequence[np.ndarray], states: Sequence[float], fit: Callable,
+              smoothing: float = 1.0,
+              progress: Callable | None = None) -> tuple[int, dict[int, float]]:
     """Return ``(best K, {K: mean held-out RMS})`` by leave-one-demonstration-out."""
     if len(demos) < 3:
         raise ValueError('cross-validated topology selection needs at least 3 '

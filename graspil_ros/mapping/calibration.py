@@ -10,8 +10,10 @@ pose keeps the nominal values.
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 import yaml
 
 from graspil_ros import share
@@ -22,7 +24,7 @@ POSES = ('flat_hand', 'fist', 'thumb')
 _MIN_SPREAD = 0.02       # normalised units two poses must differ by to fit a gain
 
 
-def default_calibration_path():
+def default_calibration_path() -> Path:
     """Return the installed ``config/calibration_default.yaml`` (or the source tree's)."""
     return share.config_path('calibration_default.yaml')
 
@@ -47,16 +49,16 @@ class Calibration:
             raise ValueError('calibration gains and offsets must be finite')
 
     # -- use ----------------------------------------------------------------------------
-    def apply(self, normalised):
+    def apply(self, normalised: np.ndarray) -> np.ndarray:
         """Joint angles (rad) of normalised sensor readings (same order as ``sensors``)."""
         return self.gain * np.asarray(normalised, float) + self.offset
 
-    def invert(self, angles):
+    def invert(self, angles: np.ndarray) -> np.ndarray:
         """Normalised readings that give ``angles`` (what an emulated glove sends)."""
         gain = np.where(self.gain == 0.0, 1.0, self.gain)
         return (np.asarray(angles, float) - self.offset) / gain
 
-    def subset(self, sensors):
+    def subset(self, sensors: Sequence[str]) -> 'Calibration':
         """Calibration restricted to ``sensors`` (an 18-sensor glove)."""
         idx = [self.sensors.index(s) for s in sensors]
         poses = {name: {s: a for s, a in angles.items() if s in sensors}
@@ -65,7 +67,7 @@ class Calibration:
 
     # -- files --------------------------------------------------------------------------
     @classmethod
-    def from_dict(cls, data, source='calibration'):
+    def from_dict(cls, data: dict[str, Any], source: str = 'calibration') -> 'Calibration':
         """Build from the YAML structure; raise ValueError saying what is wrong."""
         if not isinstance(data, dict) or not isinstance(data.get('sensors'), dict):
             raise ValueError(f'{source}: needs a "sensors:" mapping of name: {{gain, offset}}')
@@ -92,7 +94,7 @@ class Calibration:
                    {k: dict(v) for k, v in poses.items()}, str(data.get('user', 'default')))
 
     @classmethod
-    def load(cls, path=None):
+    def load(cls, path: Path | None = None) -> 'Calibration':
         """Load a calibration file (the installed default when ``path`` is empty)."""
         path = Path(path) if path else default_calibration_path()
         try:
@@ -101,7 +103,7 @@ class Calibration:
             raise ValueError(f'cannot read calibration {path}: {error}') from None
         return cls.from_dict(data, str(path))
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, str | dict[str, dict[str, float]]]:
         """Return the YAML structure."""
         return {
             'format': FORMAT, 'user': self.user,
@@ -110,7 +112,7 @@ class Calibration:
             'poses': self.poses,
         }
 
-    def save(self, path):
+    def save(self, path: Path) -> Path:
         """Write the calibration to ``path`` atomically."""
         path = Path(path).expanduser()
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -124,11 +126,11 @@ class Calibration:
 class CalibrationProcedure:
     """Collect readings in the reference poses and fit a new :class:`Calibration`."""
 
-    def __init__(self, nominal):
+    def __init__(self, nominal: 'Calibration') -> None:
         self.nominal = nominal
         self.samples = {}
 
-    def record(self, pose, readings):
+    def record(self, pose: str, readings: ArrayLike) -> np.ndarray:
         """Store the mean of ``readings`` (N x sensors, normalised) for ``pose``."""
         if pose not in self.nominal.poses:
             raise ValueError(f'unknown calibration pose {pose!r}; the calibration file '
@@ -140,11 +142,11 @@ class CalibrationProcedure:
         self.samples[pose] = arr.mean(axis=0)
         return self.samples[pose]
 
-    def missing(self):
+    def missing(self) -> list[Any]:
         """Poses of the calibration file not recorded yet."""
         return [p for p in self.nominal.poses if p not in self.samples]
 
-    def fit(self):
+    def fit(self) -> 'tuple[Calibration, dict[str, str]]':
         """Return ``(calibration, report)``; report: sensor -> gain+offset, offset or nominal."""
         if not self.samples:
             raise ValueError('no pose recorded yet; record flat_hand, fist and thumb first')

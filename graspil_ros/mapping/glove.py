@@ -17,7 +17,7 @@ SENSORS_22 = (
 SENSORS_18 = tuple(s for s in SENSORS_22 if not s.endswith('_dip'))
 
 
-def sensor_names(n_sensors):
+def sensor_names(n_sensors: int) -> tuple[str, ...]:
     """Names of the sensors of an ``n_sensors`` glove (18 or 22), in wire order."""
     if n_sensors == 22:
         return SENSORS_22

@@ -8,8 +8,10 @@ simulator; :func:`coupled_targets` expands the 9 targets to all 20 joints with g
 """
 
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from graspil_ros.hand.layout import ACTUATORS, JOINTS, MASTER_JOINT
 
@@ -41,7 +43,8 @@ DEFAULT_MAPPING = {
 class HandMapping:
     """The linear map ``glove angles -> actuator targets`` as a matrix, with limits."""
 
-    def __init__(self, sensors, mapping=None):
+    def __init__(self, sensors: Sequence[str],
+                 mapping: 'dict[str, ActuatorMap] | None' = None) -> None:
         mapping = dict(DEFAULT_MAPPING if mapping is None else mapping)
         missing = [a for a in ACTUATORS if a not in mapping]
         if missing:
@@ -65,7 +68,7 @@ class HandMapping:
                 self.W[i, self.sensors.index(s)] += float(w)
             self.b[i], self.low[i], self.high[i] = row.offset, row.low, row.high
 
-    def targets(self, angles, names=None):
+    def targets(self, angles: ArrayLike, names: Sequence[str] | None = None) -> np.ndarray:
         """Actuator targets (rad, :data:`ACTUATORS` order) from glove joint angles.
 
         ``names`` gives the order of ``angles`` when it is not the mapping's sensor order
@@ -96,7 +99,7 @@ DEFAULT_COUPLING = {
 }
 
 
-def coupled_targets(targets, coupling=None):
+def coupled_targets(targets: np.ndarray, coupling: np.ndarray | None = None) -> np.ndarray:
     """Expand 9 actuator targets to all 20 :data:`JOINTS` with coupling ratios."""
     coupling = DEFAULT_COUPLING if coupling is None else coupling
     by_actuator = dict(zip(ACTUATORS, np.asarray(targets, float)))

@@ -12,17 +12,19 @@ elevation (about Y), roll (about X), applied in that order (intrinsic Z-Y-X).
 """
 
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.spatial.transform import Rotation
 
 
-def quaternion_from_fob_angles(azimuth, elevation, roll):
+def quaternion_from_fob_angles(azimuth: float, elevation: float, roll: float) -> np.ndarray:
     """Quaternion (x, y, z, w) of Flock azimuth/elevation/roll (rad)."""
     return Rotation.from_euler('ZYX', [azimuth, elevation, roll]).as_quat()
 
 
-def fob_angles_from_quaternion(q):
+def fob_angles_from_quaternion(q: np.ndarray) -> np.ndarray:
     """Flock azimuth, elevation, roll (rad) of a quaternion (x, y, z, w)."""
     return Rotation.from_quat(q).as_euler('ZYX')
 
@@ -45,21 +47,22 @@ class Transform:
         self.translation, self.rotation = t, q / norm
 
     @property
-    def R(self):  # noqa: N802 - the math name
+    def R(self) -> Rotation:  # noqa: N802 - the math name
         """Rotation as scipy Rotation."""
         return Rotation.from_quat(self.rotation)
 
-    def compose(self, other):
+    def compose(self, other: 'Transform') -> 'Transform':
         """Return ``self * other``."""
         return Transform(self.translation + self.R.apply(other.translation),
                          (self.R * other.R).as_quat())
 
-    def inverse(self):
+    def inverse(self) -> 'Transform':
         """Return the inverse transform."""
         inv = self.R.inv()
         return Transform(-inv.apply(self.translation), inv.as_quat())
 
-    def apply_pose(self, position, quaternion):
+    def apply_pose(self, position: ArrayLike,
+                   quaternion: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Transform a pose (position, quaternion); return the new pair."""
         pose = self.compose(Transform(position, quaternion))
         return pose.translation, pose.rotation
@@ -69,8 +72,9 @@ class Transform:
 FOB_TO_WORLD = Transform((0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0))
 
 
-def palm_pose(position_t, quaternion_t, tracker_to_world=FOB_TO_WORLD,
-              sensor_to_palm=None):
+def palm_pose(position_t: Sequence[float], quaternion_t: Sequence[float],
+              tracker_to_world: 'Transform' = FOB_TO_WORLD,
+              sensor_to_palm: 'Transform | None' = None) -> tuple[np.ndarray, np.ndarray]:
     """World palm pose from the receiver's pose in the transmitter frame."""
     sensor_pose = tracker_to_world.compose(Transform(position_t, quaternion_t))
     palm = sensor_pose.compose(sensor_to_palm or Transform())
@@ -93,7 +97,8 @@ class WorkspaceMap:
         self._centre = np.asarray(self.centre, float)
         self._offset = np.asarray(self.offset, float)
 
-    def map(self, position, quaternion):
+    def map(self, position: Sequence[float],
+            quaternion: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
         """Return the robot palm target ``(position, quaternion)``."""
         p = self._centre + self.scale * (np.asarray(position, float) - self._centre)
         q = (Rotation.from_quat(quaternion) * self._rot).as_quat()
