@@ -59,7 +59,7 @@ setup(
     name=PACKAGE,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'test.*']),
-    package_data={PACKAGE: ['data/*', 'data/**/*']},
+    package_data={PACKAGE: ['py.typed', 'data/*', 'data/**/*']},   # py.typed: PEP 561
     data_files=data_files,
     install_requires=['setuptools'],
     zip_safe=True,

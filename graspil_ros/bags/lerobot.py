@@ -44,6 +44,7 @@ zero: it is dropped from its feature and listed with its value in README.md and 
 
 import json
 from pathlib import Path
+from typing import Sequence
 
 import numpy as np
 import pyarrow as pa
@@ -100,7 +101,7 @@ def _pose(msg):
     return [p.x, p.y, p.z, q.x, q.y, q.z, q.w]
 
 
-def read_series(bag):
+def read_series(bag: Path | str) -> tuple:
     """Read the exported topics of ``bag``: ``{topic: (receive_ns (N,), values (N, d))}``.
 
     Also return ``{topic: dimension names}``. Raise :class:`LeRobotExportError` naming a
@@ -155,7 +156,7 @@ def _hemisphere(q):
     return q * sign[:, None]
 
 
-def sample_episode(series, fps):
+def sample_episode(series: dict, fps: float) -> tuple[np.ndarray, np.ndarray] | None:
     """Zero-order-hold ``series`` onto frames every ``1/fps`` s; return (state, action).
 
     Frames run from the first moment every topic has been heard to the last moment
@@ -183,7 +184,7 @@ def sample_episode(series, fps):
 
 
 # -- statistics -----------------------------------------------------------------------------
-def feature_stats(values):
+def feature_stats(values: np.ndarray) -> dict:
     """LeRobot's per-feature statistics of ``values`` (N,) or (N, d): lists per stat key."""
     v = np.asarray(values, dtype=np.float64)
     if v.ndim == 1:
@@ -257,7 +258,8 @@ def _constant_dims(arrays, names):
                   if constant[i]}
 
 
-def export(bags, out, task, fps=50, robot_type='elumotion_hand_sim'):
+def export(bags: Sequence[Path | str], out: Path | str, task: str, fps: int = 50,
+           robot_type: str = 'elumotion_hand_sim') -> Path:
     """Write ``bags`` (bag directories) as a LeRobot v3.0 dataset in directory ``out``.
 
     ``task`` is the task text of every episode; ``fps`` a whole number of frames per s.

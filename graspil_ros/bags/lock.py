@@ -37,18 +37,18 @@ class BagLock:
     raises :class:`BagLockedError` naming the holder when someone else has it.
     """
 
-    def __init__(self, bag, purpose='recording'):
+    def __init__(self, bag: Path | str, purpose: str = 'recording') -> None:
         self.bag = Path(bag)
         self.path = self.bag / LOCK_FILE
         self.purpose = purpose
         self._fd = None
 
     @property
-    def held(self):
+    def held(self) -> bool:
         """True while this object holds the lock."""
         return self._fd is not None
 
-    def acquire(self):
+    def acquire(self) -> 'BagLock':
         """Take the lock now or raise :class:`BagLockedError`; return self."""
         if self._fd is not None:
             return self
@@ -65,7 +65,7 @@ class BagLock:
         self._fd = fd
         return self
 
-    def release(self):
+    def release(self) -> None:
         """Drop the lock (the file stays; an unlocked lock file means nothing)."""
         fd, self._fd = self._fd, None
         if fd is not None:
@@ -84,7 +84,7 @@ class BagLock:
         self.release()
 
 
-def holder(bag):
+def holder(bag: Path | str) -> str:
     """Return the text the lock's last holder wrote (``host pid purpose``), or ''."""
     try:
         return (Path(bag) / LOCK_FILE).read_text().strip()
@@ -92,7 +92,7 @@ def holder(bag):
         return ''
 
 
-def is_locked(bag):
+def is_locked(bag: Path | str) -> bool:
     """Tell whether some writer (another process, or another object here) holds the lock."""
     path = Path(bag) / LOCK_FILE
     try:
@@ -110,7 +110,7 @@ def is_locked(bag):
     return False
 
 
-def locked_text(bag):
+def locked_text(bag: Path | str) -> str:
     """Return the sentence that says a bag is in use and by whom."""
     who = holder(bag).split()
     by = (f' (host {who[0]}, pid {who[1]}, {" ".join(who[2:]) or "recording"})'

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 import threading
 import time
+from typing import Callable, Iterable, Iterator
 
 from rosbags.rosbag2 import Reader
 from rosbags.rosbag2.errors import ReaderError
@@ -25,7 +26,7 @@ class PlayerError(Exception):
     """The bag or an option cannot be played; the text says what to change."""
 
 
-def parse_remaps(items):
+def parse_remaps(items: Iterable[str]) -> dict:
     """Turn ``['from:=to', ...]`` into a dict; raise :class:`PlayerError` on a bad item."""
     out = {}
     for item in items or ():
@@ -67,7 +68,9 @@ class BagPlayer:
     seconds from the bag's start.
     """
 
-    def __init__(self, bag, rate=1.0, loop=False, remap=None, topics=None, start_offset=0.0):
+    def __init__(self, bag: Path | str, rate: float = 1.0, loop: bool = False,
+                 remap: dict[str, str] | None = None, topics: Iterable[str] | None = None,
+                 start_offset: float = 0.0) -> None:
         self.bag = Path(bag)
         if not (rate > 0):
             raise PlayerError(f'rate must be > 0 (got {rate})')
@@ -106,11 +109,11 @@ class BagPlayer:
         self._ids = {c.id for c in conns if c.topic in wanted}
 
     @property
-    def duration(self):
+    def duration(self) -> float:
         """Bag duration in seconds."""
         return max(0, self.end_ns - self.start_ns) * 1e-9
 
-    def messages(self):
+    def messages(self) -> Iterator[tuple[int, str, bytes]]:
         """Yield (bag time ns, published topic name, raw bytes) in time order, once."""
         begin = self.start_ns + int(self.start_offset * 1e9)
         with Reader(self.bag) as reader:
@@ -118,8 +121,11 @@ class BagPlayer:
             for conn, stamp, raw in reader.messages(connections=conns, start=begin):
                 yield stamp, self.topics[conn.topic].out, bytes(raw)
 
-    def play(self, publish, clock=None, clock_period=0.01, stop=None, paused=None,
-             now=time.monotonic, sleep=None):
+    def play(self, publish: Callable[[str, bytes], None],
+             clock: Callable[[int], None] | None = None, clock_period: float = 0.01,
+             stop: Callable[[], bool] | None = None, paused: Callable[[], bool] | None = None,
+             now: Callable[[], float] = time.monotonic,
+             sleep: Callable[[float], None] | None = None) -> 'PlayStats':
         """Publish every message when due; return :class:`PlayStats`.
 
         ``publish(topic, raw)`` sends one message; ``clock(bag_ns)`` (optional) is called

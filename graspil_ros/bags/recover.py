@@ -80,7 +80,7 @@ class Recovery:
     kept: Path = None         # the original file kept beside the repaired one, if any
 
     @property
-    def text(self):
+    def text(self) -> str:
         """What recovery did, in one sentence."""
         if not self.recovered:
             return f'{self.bag}: complete, nothing to do ({self.message_count} messages)'
@@ -92,7 +92,7 @@ class Recovery:
         return text
 
 
-def storage_file(bag):
+def storage_file(bag: Path | str) -> tuple:
     """Return (storage name, path) of the single storage file of ``bag``."""
     bag = Path(bag)
     files = storage_files(bag)
@@ -104,7 +104,7 @@ def storage_file(bag):
     return ('mcap' if kinds == {'.mcap'} else 'sqlite3'), files[0]
 
 
-def recover(bag):
+def recover(bag: Path | str) -> 'Recovery':
     """Make ``bag`` readable if its recording was interrupted; return a :class:`Recovery`.
 
     Raises :class:`BagInUseError` (and changes nothing) when a writer holds the bag's
@@ -161,7 +161,7 @@ def _recover(bag):
     return Recovery(bag, storage, True, count, cut, kept)
 
 
-def ensure_readable(bag):
+def ensure_readable(bag: Path | str) -> Path:
     """Recover ``bag`` if needed (a no-op for complete bags); return its path."""
     recover(bag)
     return Path(bag)

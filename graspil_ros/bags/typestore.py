@@ -10,17 +10,18 @@ with.
 from functools import lru_cache
 
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
+from rosbags.typesys.store import Typestore
 
 from graspil_ros.share import INTERFACES, share_dirs
 
 
-def msg_dirs():
+def msg_dirs() -> list:
     """Directories searched for graspil_interfaces ``.msg`` files, in order (ament index)."""
     return [d / 'msg' for d in share_dirs(INTERFACES)]
 
 
 @lru_cache(maxsize=1)
-def typestore():
+def typestore() -> Typestore:
     """Return the shared typestore (Jazzy + graspil_interfaces messages)."""
     store = get_typestore(Stores.ROS2_JAZZY)
     for directory in msg_dirs():

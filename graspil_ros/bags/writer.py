@@ -34,6 +34,7 @@ from pathlib import Path
 import platform
 import re
 import socket
+from typing import Any, Sequence
 
 from rosbags.interfaces import (
     Qos,
@@ -78,7 +79,7 @@ class BagError(Exception):
     """A bag cannot be opened, written or closed; the text says what to change."""
 
 
-def check_bag_name(name):
+def check_bag_name(name: str) -> None:
     """Raise :class:`BagError`, saying what to change, if ``name`` is not a safe bag name.
 
     A bag name is one path component: letters, digits, ``_``, ``-`` and ``.``, not
@@ -101,7 +102,7 @@ def check_bag_name(name):
                        '"." and must not start with "." or "-"')
 
 
-def check_demo_fields(object_radius, object_mass, role=''):
+def check_demo_fields(object_radius: float, object_mass: float, role: str = '') -> None:
     """Raise :class:`BagError` for a bad object radius / mass (m, kg; 0 = unknown) or role."""
     for name, value in (('object_radius', object_radius), ('object_mass', object_mass)):
         if not math.isfinite(value) or value < 0:
@@ -112,7 +113,7 @@ def check_demo_fields(object_radius, object_mass, role=''):
                        f'{DEMONSTRATION})')
 
 
-def bag_role(bag):
+def bag_role(bag: Path | str) -> str:
     """Return the ``role`` of a bag (:data:`ROLES`) from its metadata (default demonstration).
 
     Reproduction bags written before roles existed carry ``kind: reproduction``.
@@ -136,7 +137,7 @@ def _metadata_yaml(bag):
     return info if isinstance(info, dict) else {}
 
 
-def check_storage(storage, compression='none'):
+def check_storage(storage: str, compression: str = 'none') -> None:
     """Raise :class:`BagError` for an unknown storage plugin or compression."""
     if storage not in STORAGES:
         raise BagError(f'unknown storage plugin {storage!r}; use one of {sorted(STORAGES)}')
@@ -145,7 +146,7 @@ def check_storage(storage, compression='none'):
                        f'{list(COMPRESSIONS)}')
 
 
-def software_versions():
+def software_versions() -> dict:
     """Versions that travel with every bag (graspil_ros, rosbags, Python)."""
     try:
         rosbags_version = _dist_version('rosbags')
@@ -155,7 +156,7 @@ def software_versions():
             'python': platform.python_version()}
 
 
-def qos_from_dict(d):
+def qos_from_dict(d: dict) -> Qos:
     """Build a rosbags :class:`Qos` from a plain dict (rosbag2 v9 spelling or enum names).
 
     Keys: history, depth, reliability, durability, deadline, lifespan, liveliness,
@@ -200,7 +201,7 @@ def _utc_now():
     return datetime.now(timezone.utc).isoformat(timespec='milliseconds')
 
 
-def write_yaml_atomic(path, data):
+def write_yaml_atomic(path: Path | str, data: Any) -> None:
     """Write ``data`` as YAML to ``path`` through a temporary file and a rename."""
     path = Path(path)
     tmp = path.with_name(path.name + '.tmp')
@@ -208,7 +209,7 @@ def write_yaml_atomic(path, data):
     os.replace(tmp, path)
 
 
-def read_sidecar(bag):
+def read_sidecar(bag: Path | str) -> dict:
     """Return the sidecar metadata dict of ``bag`` (empty dict if there is none)."""
     path = Path(bag) / SIDECAR
     if not path.exists():
@@ -217,7 +218,7 @@ def read_sidecar(bag):
     return data if isinstance(data, dict) else {}
 
 
-def custom_data(demo):
+def custom_data(demo: dict) -> dict:
     """Flatten a demonstration metadata dict into ``custom_data`` string pairs."""
     out = {}
     for key, value in demo.items():
@@ -265,7 +266,7 @@ class BagWriter:
         self._inode = None
 
     # -- life cycle -------------------------------------------------------------------
-    def open(self):
+    def open(self) -> 'BagWriter':
         """Create the bag directory and storage file; raise :class:`BagError` on failure."""
         check_bag_name(self.path.name)
         check_storage(self.storage, self.compression)
@@ -306,7 +307,8 @@ class BagWriter:
         files = storage_files(self.path)
         return (files[0], files[0].stat().st_ino) if files else None
 
-    def add_topic(self, topic, msgtype, offered_qos=()):
+    def add_topic(self, topic: str, msgtype: str,
+                  offered_qos: Sequence[dict] = ()) -> 'TopicStats':
         """Register ``topic`` of type ``msgtype`` ('pkg/msg/Name') with offered QoS dicts.
 
         The message definition comes from the shared typestore; a type it does not know
@@ -328,7 +330,7 @@ class BagWriter:
         self.topics[topic] = stats
         return stats
 
-    def write(self, topic, timestamp_ns, data):
+    def write(self, topic: str, timestamp_ns: int, data: bytes) -> None:
         """Append one serialized message (``bytes``) received at ``timestamp_ns``."""
         stats = self.topics[topic]
         try:
@@ -342,7 +344,7 @@ class BagWriter:
         if self.last_ns is None or timestamp_ns > self.last_ns:
             self.last_ns = timestamp_ns
 
-    def flush(self):
+    def flush(self) -> None:
         """Make everything written so far survive a SIGKILL (and, with fsync, power loss)."""
         storage = getattr(self._writer, 'storage', None)
         if storage is None:
@@ -360,13 +362,13 @@ class BagWriter:
             raise BagError(f'writing {self.path} failed: {_reason(err)}') from err
 
     @property
-    def duration(self):
+    def duration(self) -> float:
         """Seconds between the first and the last message."""
         if self.first_ns is None:
             return 0.0
         return (self.last_ns - self.first_ns) * 1e-9
 
-    def close(self):
+    def close(self) -> None:
         """Write the index, metadata.yaml and the completed sidecar; idempotent."""
         if self._writer is None or self.closed:
             return
@@ -401,7 +403,7 @@ class BagWriter:
                 'directory no other process recovers or rewrites')
 
     # -- metadata ---------------------------------------------------------------------
-    def demo_metadata(self, status):
+    def demo_metadata(self, status: str) -> dict:
         """Return the sidecar contents for ``status`` (recording | complete)."""
         meta = dict(self.metadata)
         demo = {

@@ -21,6 +21,7 @@ import os
 from pathlib import Path
 import shutil
 import sys
+from typing import Any, Iterable, Sequence
 
 import numpy as np
 from rosbags.highlevel import AnyReader
@@ -40,7 +41,7 @@ class ExportError(Exception):
     """The export cannot be done; the text says what to change."""
 
 
-def find_bag_dirs(paths):
+def find_bag_dirs(paths: Iterable[Path | str]) -> list[Path]:
     """Bag directories among ``paths`` (bags, or directories holding bags), recovered.
 
     :func:`graspil_ros.bags.discovery.find_bags` with incomplete bags included: each is
@@ -103,7 +104,7 @@ def _into(out, overwrite, write):
 
 
 # -- CSV -------------------------------------------------------------------------------------
-def flatten(msg, prefix=''):
+def flatten(msg: Any, prefix: str = '') -> dict:
     """Flatten a deserialised rosbags message into an ordered {column: value} dict."""
     out = {}
     msgtype = getattr(msg, '__msgtype__', '')
@@ -137,7 +138,8 @@ def _slug(topic):
     return topic.strip('/').replace('/', '__') or 'root'
 
 
-def export_csv(bags, out, mode='tension', fps=100.0, overwrite=False):
+def export_csv(bags: Sequence[Path | str], out: Path | str, mode: str = 'tension',
+               fps: float = 100.0, overwrite: bool = False) -> list[Path]:
     """Write per-topic CSVs, the aligned vector and metadata of every bag; return paths.
 
     ``out`` must be new or empty, unless ``overwrite``.
@@ -191,8 +193,9 @@ def export_csv(bags, out, mode='tension', fps=100.0, overwrite=False):
 
 
 # -- LeRobot ---------------------------------------------------------------------------------
-def export_lerobot(bags, out, fps=50, task=DEFAULT_TASK, robot_type='elumotion_hand_sim',
-                   overwrite=False):
+def export_lerobot(bags: Sequence[Path | str], out: Path | str, fps: int = 50,
+                   task: str = DEFAULT_TASK, robot_type: str = 'elumotion_hand_sim',
+                   overwrite: bool = False) -> Path:
     """Write a LeRobot v3.0 dataset, one episode per bag (:mod:`graspil_ros.bags.lerobot`).
 
     Return the dataset path. ``out`` must be new or empty, unless ``overwrite``.

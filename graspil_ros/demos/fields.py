@@ -115,7 +115,7 @@ def _cached_strings(w, key):
 
 
 @_guard
-def joint_state(data):
+def joint_state(data: bytes) -> SimpleNamespace:
     """``name`` (list) and ``position`` (tuple) of a sensor_msgs/JointState."""
     w = _Walk(data)
     w.header()
@@ -124,7 +124,7 @@ def joint_state(data):
 
 
 @_guard
-def grasp_tension(data):
+def grasp_tension(data: bytes) -> SimpleNamespace:
     """``link_a``, ``link_b`` (lists) and ``sigma`` (tuple) of a GraspTension."""
     w = _Walk(data)
     w.header()
@@ -134,7 +134,7 @@ def grasp_tension(data):
 
 
 @_guard
-def contact_state(data):
+def contact_state(data: bytes) -> SimpleNamespace:
     """``contacts``, each with ``finger``, ``in_contact``, ``normal_force``, of a ContactState."""
     w = _Walk(data)
     w.header()
@@ -158,7 +158,7 @@ def contact_state(data):
 
 
 @_guard
-def pose_stamped(data):
+def pose_stamped(data: bytes) -> SimpleNamespace:
     """``pose.position`` (x, y, z) and ``pose.orientation`` (x, y, z, w) of a PoseStamped."""
     w = _Walk(data)
     w.header()

@@ -14,6 +14,7 @@ answered with. No ROS, no rosbags here: plain numbers in, plain text out.
 """
 
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 
@@ -32,8 +33,9 @@ class Finding:
     text: str = ''
 
 
-def check_topic(topic, clock_ns, listed, origin_ns, max_gap_periods=MAX_GAP_PERIODS,
-                yielded=None):
+def check_topic(topic: str, clock_ns: Sequence[int], listed: int, origin_ns: int,
+                max_gap_periods: float = MAX_GAP_PERIODS,
+                yielded: int | None = None) -> 'list[Finding]':
     """Return the :class:`Finding` list of one topic.
 
     ``clock_ns`` (n,): the stamps the loader read, sorted, in ns; ``listed``: the
@@ -62,7 +64,7 @@ def check_topic(topic, clock_ns, listed, origin_ns, max_gap_periods=MAX_GAP_PERI
     return found
 
 
-def describe(findings, limit=4):
+def describe(findings: 'Sequence[Finding]', limit: int = 4) -> str:
     """Join findings into one clause (at most ``limit`` listed, then how many more)."""
     texts = [f.text for f in findings]
     more = len(texts) - limit

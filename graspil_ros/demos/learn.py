@@ -13,6 +13,7 @@ import os
 from pathlib import Path
 import re
 import time
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -70,7 +71,7 @@ class Learned:
     bridged: list = None       # "<bag>: <what>" of every span bridged (allow_gaps)
 
 
-def model_name(mode, requested=''):
+def model_name(mode: str, requested: str = '') -> str:
     """Return ``requested`` if it is a safe file name, else ``<mode>_<UTC time>``."""
     if requested:
         if not _NAME_RE.match(requested) or '..' in requested:
@@ -80,8 +81,10 @@ def model_name(mode, requested=''):
     return f'{mode}_{datetime.now(timezone.utc).strftime("%Y%m%dT%H%M%S_%fZ")}'
 
 
-def learn(bags, mode, n_states=0, smoothing=0.0, name='', settings=None, log=None,
-          allow_gaps=False, allow_reproductions=False):
+def learn(bags: Sequence[Path | str], mode: str, n_states: int = 0, smoothing: float = 0.0,
+          name: str = '', settings: 'Settings | None' = None,
+          log: Callable[[str], None] | None = None, allow_gaps: bool = False,
+          allow_reproductions: bool = False) -> 'Learned':
     """Serve one learn request; return :class:`Learned` or raise :class:`LearnError`.
 
     ``allow_gaps`` / ``allow_reproductions`` opt in for this request (as do the

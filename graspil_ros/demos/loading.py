@@ -49,6 +49,7 @@ ValueError) whose message names the bag and says what to change.
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Iterable
 
 import numpy as np
 from rosbags.highlevel import AnyReader
@@ -115,7 +116,7 @@ class Demonstrations:
     skipped: list = field(default_factory=list)   # incomplete bags left out
 
     @property
-    def bridged(self):
+    def bridged(self) -> list:
         """``(path, Finding)`` of everything bridged by interpolation (allow_gaps)."""
         return [(d.path, f) for d in self.items for f in d.bridged]
 
@@ -124,7 +125,7 @@ class Demonstrations:
 
 
 # -- finding bags -------------------------------------------------------------------------
-def bag_root(path):
+def bag_root(path: Path | str) -> Path:
     """Return the rosbag2 directory of ``path`` (a bag directory or its storage file)."""
     try:
         return discovery.bag_root(path)
@@ -132,7 +133,8 @@ def bag_root(path):
         raise DemonstrationError(str(err)) from None
 
 
-def find_bags(paths_or_dirs, skipped=None):
+def find_bags(paths_or_dirs: Iterable[Path | str] | Path | str,
+              skipped: list | None = None) -> list[Path]:
     """Expand bag paths and directories of bags into a list of complete bags.
 
     :func:`graspil_ros.bags.discovery.find_bags`: in a directory of bags, incomplete bags
@@ -326,8 +328,9 @@ class _UndecodableError(Exception):
         self.finding, self.stamp = finding, stamp
 
 
-def load_demonstration(path, mode, rate_hz=100.0, allow_gaps=False,
-                       max_gap_periods=integrity.MAX_GAP_PERIODS):
+def load_demonstration(path: Path | str, mode: str, rate_hz: float = 100.0,
+                       allow_gaps: bool = False,
+                       max_gap_periods: float = integrity.MAX_GAP_PERIODS) -> 'Demonstration':
     """Load one bag as a :class:`Demonstration` of ``mode`` sampled at ``rate_hz``.
 
     ``allow_gaps``: bridge missing messages, gaps longer than ``max_gap_periods`` of a
@@ -461,7 +464,7 @@ def _continuous_quaternions(q, path):
     return q
 
 
-def warm_up():
+def warm_up() -> None:
     """Build the typestore and rosbags' deserialisers of the needed types now.
 
     Both happen on first use otherwise (about 0.6 s together): a long-running node calls
@@ -476,16 +479,17 @@ def warm_up():
             pass
 
 
-def incomplete_reason(path):
+def incomplete_reason(path: Path | str) -> str:
     """Say why an incomplete bag (no metadata.yaml) was left out."""
     if is_locked(path):
         return f'{path} (being recorded: its lock is held)'
     return f'{path} (interrupted recording: graspil reindex recovers it)'
 
 
-def load_demonstrations(paths_or_dirs, mode, rate_hz=100.0, allow_gaps=False,
-                        allow_reproductions=False,
-                        max_gap_periods=integrity.MAX_GAP_PERIODS):
+def load_demonstrations(paths_or_dirs: Iterable[Path | str] | Path | str, mode: str,
+                        rate_hz: float = 100.0, allow_gaps: bool = False,
+                        allow_reproductions: bool = False,
+                        max_gap_periods: float = integrity.MAX_GAP_PERIODS) -> 'Demonstrations':
     """Load every bag named (or found in the directories named) as :class:`Demonstrations`.
 
     Bags with the role ``reproduction`` are refused unless ``allow_reproductions``;

@@ -23,7 +23,7 @@ _FORCE = {
 }
 
 
-def dimensions(mode):
+def dimensions(mode: str) -> tuple[list, list]:
     """``(names, types)`` of the learned vector for ``mode``; ValueError if unknown."""
     if mode not in MODES:
         raise ValueError(f'unknown mode {mode!r}; use one of {list(MODES)}')

@@ -20,11 +20,11 @@ class DecoderStats:
     errors: int = 0
     dropped_frames: int = 0
 
-    def as_dict(self):
+    def as_dict(self) -> dict:
         """Return the counters as a plain dict."""
         return asdict(self)
 
-    def add(self, other):
+    def add(self, other: 'DecoderStats') -> None:
         """Add ``other``'s counters to these (used across reconnects)."""
         for key, value in asdict(other).items():
             setattr(self, key, getattr(self, key) + value)
@@ -33,11 +33,11 @@ class DecoderStats:
 class ResyncTracker:
     """Count one resync per run of dropped bytes, however many bytes it spans."""
 
-    def __init__(self, stats):
+    def __init__(self, stats: 'DecoderStats') -> None:
         self.stats = stats
         self._in_garbage = False
 
-    def drop(self, n):
+    def drop(self, n: int) -> None:
         """Record ``n`` dropped bytes."""
         if n <= 0:
             return
@@ -46,7 +46,7 @@ class ResyncTracker:
             self._in_garbage = True
             self.stats.resyncs += 1
 
-    def good(self):
+    def good(self) -> None:
         """Record a valid frame: the next dropped byte starts a new resync."""
         self._in_garbage = False
 
@@ -54,12 +54,12 @@ class ResyncTracker:
 class SequenceTracker:
     """Count frames lost from gaps in a modulo-``modulo`` sequence counter."""
 
-    def __init__(self, stats, modulo=256):
+    def __init__(self, stats: 'DecoderStats', modulo: int = 256) -> None:
         self.stats = stats
         self.modulo = modulo
         self._last = None
 
-    def see(self, seq):
+    def see(self, seq: int) -> int:
         """Record sequence number ``seq``; return how many frames were skipped before it."""
         lost = 0
         if self._last is not None:
@@ -68,6 +68,6 @@ class SequenceTracker:
         self._last = seq
         return lost
 
-    def reset(self):
+    def reset(self) -> None:
         """Forget the last sequence number (after a reconnect)."""
         self._last = None

@@ -31,6 +31,7 @@ record (counted in ``dropped_frames``).
 
 from dataclasses import dataclass
 import struct
+from typing import Any, Sequence
 
 import can
 
@@ -62,7 +63,7 @@ def _msg(arb_id, data):
     return can.Message(arbitration_id=arb_id, data=bytes(data), is_extended_id=False)
 
 
-def device_ids(device, cmap=DEFAULT):
+def device_ids(device: str, cmap: 'CanMap' = DEFAULT) -> list[int]:
     """Every identifier ``device`` uses ('cyberglove', 'fob', 'cybergrasp')."""
     if device == 'cyberglove':
         base = cmap.glove_base
@@ -76,21 +77,21 @@ def device_ids(device, cmap=DEFAULT):
     raise ValueError(f'unknown device {device!r}; use cyberglove, fob or cybergrasp')
 
 
-def filters(device, cmap=DEFAULT):
+def filters(device: str, cmap: 'CanMap' = DEFAULT) -> list:
     """python-can ``can_filters`` accepting only ``device``'s identifiers."""
     return [{'can_id': i, 'can_mask': 0x7FF, 'extended': False}
             for i in device_ids(device, cmap)]
 
 
 # -- command tunnel -------------------------------------------------------------------------
-def tunnel_frames(base, offset, data):
+def tunnel_frames(base: int, offset: int, data: bytes) -> list:
     """Split serial bytes into tunnel frames (``len`` + up to 7 bytes each)."""
     data = bytes(data)
     return [_msg(base + offset, bytes([len(data[k:k + 7])]) + data[k:k + 7])
             for k in range(0, len(data), 7)]
 
 
-def tunnel_bytes(msg):
+def tunnel_bytes(msg: can.Message) -> bytes:
     """Return the serial bytes one tunnel frame carries (b'' if malformed)."""
     d = bytes(msg.data)
     if not d or not 1 <= d[0] <= 7 or len(d) < 1 + d[0]:
@@ -99,7 +100,8 @@ def tunnel_bytes(msg):
 
 
 # -- glove ----------------------------------------------------------------------------------
-def encode_glove(seq, normalised, status=0, cmap=DEFAULT):
+def encode_glove(seq: int, normalised: Sequence[float], status: int = 0,
+                 cmap: 'CanMap' = DEFAULT) -> list:
     """Encode one glove record (0..1 values) as its data frames."""
     values = [min(65535, max(0, int(round(v * cmap.glove_scale)))) for v in normalised]
     values += [0] * (3 * cmap.glove_frames - len(values))
@@ -108,7 +110,9 @@ def encode_glove(seq, normalised, status=0, cmap=DEFAULT):
             for k in range(cmap.glove_frames)]
 
 
-def encode_fob(seq, position_m, angles_rad, button=0, cmap=DEFAULT):
+def encode_fob(seq: int, position_m: tuple[float, float, float],
+               angles_rad: tuple[float, float, float], button: int = 0,
+               cmap: 'CanMap' = DEFAULT) -> list:
     """Encode one Flock position/angles record as its two frames."""
     def clip(v, scale):
         return max(-32768, min(32767, int(round(v / scale))))
@@ -123,7 +127,8 @@ def _grasp_counts(forces_n, cmap):
             for f in forces_n]
 
 
-def encode_grasp(ftype, seq, payload=b'', cmap=DEFAULT, proto=cybergrasp.DEFAULT):
+def encode_grasp(ftype: int, seq: int, payload: bytes = b'', cmap: 'CanMap' = DEFAULT,
+                 proto: cybergrasp.GraspProtocol = cybergrasp.DEFAULT) -> list:
     """Encode a CyberGrasp frame (serial type and payload, see cybergrasp.py) as CAN."""
     base = cmap.grasp_base
     if ftype == proto.t_force:
@@ -141,7 +146,7 @@ def encode_grasp(ftype, seq, payload=b'', cmap=DEFAULT, proto=cybergrasp.DEFAULT
 class GloveCanDecoder:
     """Assemble glove records from CAN frames; tunnel replies go to :attr:`replies`."""
 
-    def __init__(self, n_sensors=22, cmap=DEFAULT):
+    def __init__(self, n_sensors: int = 22, cmap: 'CanMap' = DEFAULT) -> None:
         self.n_sensors = n_sensors
         self.cmap = cmap
         self.stats = DecoderStats()
@@ -150,12 +155,12 @@ class GloveCanDecoder:
         self._current = None
         self._parts = {}
 
-    def reset(self):
+    def reset(self) -> None:
         """Forget partial records."""
         self._current, self._parts = None, {}
         self._seq.reset()
 
-    def feed(self, messages):
+    def feed(self, messages: list[Any]) -> list:
         """Decode CAN ``messages``; return completed :class:`GloveFrame` records."""
         out = []
         base, nf = self.cmap.glove_base, self.cmap.glove_frames
@@ -194,19 +199,19 @@ class GloveCanDecoder:
 class FobCanDecoder:
     """Assemble Flock position/angles records from CAN frames."""
 
-    def __init__(self, cmap=DEFAULT):
+    def __init__(self, cmap: 'CanMap' = DEFAULT) -> None:
         self.cmap = cmap
         self.stats = DecoderStats()
         self._seq = SequenceTracker(self.stats)
         self.replies = bytearray()
         self._current, self._parts = None, {}
 
-    def reset(self):
+    def reset(self) -> None:
         """Forget partial records."""
         self._current, self._parts = None, {}
         self._seq.reset()
 
-    def feed(self, messages):
+    def feed(self, messages: list[Any]) -> list:
         """Decode CAN ``messages``; return completed :class:`~.fob.FobRecord` records."""
         out = []
         base = self.cmap.fob_base
@@ -244,7 +249,9 @@ class FobCanDecoder:
 class GraspCanDecoder:
     """Decode CyberGrasp CAN frames (either direction) into :class:`~.cybergrasp.GraspFrame`."""
 
-    def __init__(self, cmap=DEFAULT, proto=cybergrasp.DEFAULT, direction='device'):
+    def __init__(self, cmap: 'CanMap' = DEFAULT,
+                 proto: cybergrasp.GraspProtocol = cybergrasp.DEFAULT,
+                 direction: str = 'device') -> None:
         self.cmap = cmap
         self.proto = proto
         self.stats = DecoderStats()
@@ -253,11 +260,11 @@ class GraspCanDecoder:
         # frames the host receives (STATUS) or the device receives (the others)
         self._accept = {1} if direction == 'device' else {0, 2, 3, 4}
 
-    def reset(self):
+    def reset(self) -> None:
         """Forget sequence state."""
         self._seq.reset()
 
-    def feed(self, messages):
+    def feed(self, messages: list[Any]) -> list:
         """Decode CAN ``messages``; return the GraspFrame list."""
         out = []
         p, scale = self.proto, self.cmap.grasp_force_n

@@ -26,7 +26,8 @@ _CHUNK = struct.Struct('<dI')
 class CaptureWriter:
     """Append timestamped chunks to a capture file."""
 
-    def __init__(self, path, device='', source='', baudrate=0):
+    def __init__(self, path: Path | str, device: str = '', source: str = '',
+                 baudrate: int = 0) -> None:
         self.path = Path(path)
         self._file = open(self.path, 'wb')
         self._t0 = time.monotonic()
@@ -36,7 +37,7 @@ class CaptureWriter:
         self.chunks = 0
         self.bytes = 0
 
-    def write(self, data, t=None):
+    def write(self, data: bytes, t: float | None = None) -> None:
         """Record ``data`` read at ``t`` (seconds since start; now if None)."""
         if not data:
             return
@@ -46,11 +47,11 @@ class CaptureWriter:
         self.chunks += 1
         self.bytes += len(data)
 
-    def flush(self):
+    def flush(self) -> None:
         """Flush to disk."""
         self._file.flush()
 
-    def close(self):
+    def close(self) -> None:
         """Close the file."""
         self._file.close()
 
@@ -61,7 +62,7 @@ class CaptureWriter:
         self.close()
 
 
-def read_capture(path):
+def read_capture(path: Path | str) -> tuple:
     """Return ``(header, [(t, bytes), ...])`` of a capture file (or of a plain byte dump).
 
     A truncated last chunk is returned as far as it goes (a capture cut by a crash is still
@@ -87,7 +88,8 @@ def read_capture(path):
     return header, chunks
 
 
-def write_capture(path, chunks, device='', source=''):
+def write_capture(path: Path | str, chunks: list[tuple[float, bytes]], device: str = '',
+                  source: str = '') -> None:
     """Write ``[(t, bytes), ...]`` as a capture file (tests, emulators)."""
     with CaptureWriter(path, device=device, source=source) as w:
         for t, data in chunks:

@@ -20,7 +20,7 @@ Commands (host -> glove)
 
 from dataclasses import dataclass, field, replace
 import struct
-from typing import Optional
+from typing import Any, Optional, Sequence
 
 from graspil_ros.devices.base import DecoderStats, ResyncTracker
 
@@ -73,17 +73,17 @@ class GloveProtocol:
         'B': 1, 'C': 1, 'D': 1, 'F': 1, 'K': 3, 'M': 3, 'N': 1, 'T': 4, 'U': 1})
 
     @property
-    def frame_len(self):
+    def frame_len(self) -> int:
         """Bytes in one 8-bit stream or poll frame."""
         return (2 + self.n_sensors + (self.timestamp_len if self.timestamp else 0)
                 + (1 if self.status_byte else 0))
 
     @property
-    def frame16_len(self):
+    def frame16_len(self) -> int:
         """Bytes in one 16-bit frame."""
         return len(self.header16) + self.time16_len + 1 + 2 * self.n_sensors
 
-    def configured(self, **changes):
+    def configured(self, **changes: Any) -> 'GloveProtocol':
         """Return a copy with ``changes`` applied (e.g. ``status_byte=True``)."""
         return replace(self, **changes)
 
@@ -104,15 +104,15 @@ class GloveFrame:
     timestamp: Optional[int] = None    # device ticks (8-bit mode with timestamps)
     time_s: Optional[float] = None     # 16-bit mode time of day, s
 
-    def wrist_button(self, proto=DEFAULT):
+    def wrist_button(self, proto: 'GloveProtocol' = DEFAULT) -> bool:
         """Return True if the status byte says the wrist button is pressed."""
         return bool(self.status is not None and self.status & proto.status_wrist_button)
 
-    def light(self, proto=DEFAULT):
+    def light(self, proto: 'GloveProtocol' = DEFAULT) -> bool:
         """Return True if the status byte says the light is on."""
         return bool(self.status is not None and self.status & proto.status_light)
 
-    def to_json(self):
+    def to_json(self) -> dict:
         """JSON-ready dict (what ``graspil decode cyberglove`` prints)."""
         out = {'raw': list(self.raw)}
         if self.bits != 8:
@@ -135,24 +135,24 @@ class GloveError:
     code: str
 
     @property
-    def meaning(self):
+    def meaning(self) -> str:
         """Human-readable meaning of the code."""
         return {'s': 'sensor error', 'g': 'glove not plugged in'}.get(self.code, 'unknown')
 
-    def to_json(self):
+    def to_json(self) -> dict:
         """JSON-ready dict."""
         return {'error': self.code, 'meaning': self.meaning}
 
 
 # -- encoding (emulator side and host commands) -------------------------------------------
-def normalise(raw, proto=DEFAULT, bits=8):
+def normalise(raw: Sequence[int], proto: 'GloveProtocol' = DEFAULT, bits: int = 8) -> tuple:
     """Map device values to 0..1."""
     if bits == 16:
         return tuple((v - proto.min_value16) / proto.norm_scale16 for v in raw)
     return tuple((v - proto.norm_offset) / proto.norm_scale for v in raw)
 
 
-def denormalise(values, proto=DEFAULT, bits=8):
+def denormalise(values: Sequence[float], proto: 'GloveProtocol' = DEFAULT, bits: int = 8) -> tuple:
     """Map 0..1 values to device values, clipped to the valid range."""
     if bits == 16:
         lo, hi, scale, off = (proto.min_value16, proto.max_value16, proto.norm_scale16,
@@ -178,7 +178,8 @@ def _timestamp_value(data):
     return ticks
 
 
-def encode_frame(raw, proto=DEFAULT, status=None, timestamp=None, polled=False):
+def encode_frame(raw: Sequence[float], proto: 'GloveProtocol' = DEFAULT, status: int | None = None,
+                 timestamp: int | None = None, polled: bool = False) -> bytes:
     """Encode one 8-bit frame (``S``/``G`` + values [+ timestamp] [+ status] + 0x00)."""
     if len(raw) != proto.n_sensors:
         raise ValueError(f'{len(raw)} values for a {proto.n_sensors}-sensor glove')
@@ -211,7 +212,8 @@ def _time16_value(data):
         return None
 
 
-def encode_frame16(raw, proto=DEFAULT, time_s=0.0):
+def encode_frame16(raw: Sequence[float], proto: 'GloveProtocol' = DEFAULT,
+                   time_s: float = 0.0) -> bytes:
     """Encode one CyberGlove III 16-bit frame."""
     if len(raw) != proto.n_sensors:
         raise ValueError(f'{len(raw)} values for a {proto.n_sensors}-sensor glove')
@@ -225,12 +227,12 @@ def encode_frame16(raw, proto=DEFAULT, time_s=0.0):
     return bytes(out)
 
 
-def encode_error(code, proto=DEFAULT):
+def encode_error(code: str, proto: 'GloveProtocol' = DEFAULT) -> bytes:
     """Encode an error reply (``e`` + code + 0x00)."""
     return bytes([proto.error_lead, ord(code), proto.terminator])
 
 
-def encode_set(command, value, proto=DEFAULT):
+def encode_set(command: str, value: bytes, proto: 'GloveProtocol' = DEFAULT) -> bytes:
     """Encode a set command: the command character and its value bytes."""
     value = bytes(value)
     want = proto.set_lengths.get(command)
@@ -241,23 +243,23 @@ def encode_set(command, value, proto=DEFAULT):
     return command.encode('ascii') + value
 
 
-def encode_get(command, proto=DEFAULT):
+def encode_get(command: str, proto: 'GloveProtocol' = DEFAULT) -> bytes:
     """Encode a get command (``?`` + command)."""
     return bytes([proto.get_prefix]) + command.encode('ascii')
 
 
-def encode_set_reply(command_bytes, proto=DEFAULT):
+def encode_set_reply(command_bytes: bytes, proto: 'GloveProtocol' = DEFAULT) -> bytes:
     """Encode the glove's answer to a set command: its echo + 0x00."""
     return bytes(command_bytes) + bytes([proto.terminator])
 
 
-def encode_get_reply(command, value, proto=DEFAULT):
+def encode_get_reply(command: str, value: bytes, proto: 'GloveProtocol' = DEFAULT) -> bytes:
     """Encode the glove's answer to a get command: ``?`` + command + value + 0x00."""
     return (bytes([proto.get_prefix]) + command.encode('ascii') + bytes(value)
             + bytes([proto.terminator]))
 
 
-def sample_period_command(rate_hz, proto=DEFAULT):
+def sample_period_command(rate_hz: int, proto: 'GloveProtocol' = DEFAULT) -> bytes:
     """Encode the sample-period command for ``rate_hz`` (``t 1152 1`` + CR is 100 Hz)."""
     if not 0 < rate_hz <= 1000:
         raise ValueError(f'glove sample rate {rate_hz} Hz outside (0, 1000]')
@@ -268,7 +270,7 @@ def sample_period_command(rate_hz, proto=DEFAULT):
     return f't {int(round(ticks / b))} {b}\r'.encode('ascii')
 
 
-def parse_sample_period(command, proto=DEFAULT):
+def parse_sample_period(command: bytes, proto: 'GloveProtocol' = DEFAULT) -> float | None:
     """Return the rate in Hz of a ``t A B`` + CR command, or None if it is not one."""
     try:
         _, a, b = command.decode('ascii').strip().split()
@@ -277,7 +279,7 @@ def parse_sample_period(command, proto=DEFAULT):
         return None
 
 
-def parse_reply(reply, proto=DEFAULT):
+def parse_reply(reply: bytes, proto: 'GloveProtocol' = DEFAULT) -> tuple:
     """Split a reply (terminator included or not) into ``(command, value)``.
 
     ``?Xvalue`` gives ``('X', value)``; a set echo ``Xvalue`` gives ``('X', value)``;
@@ -306,7 +308,7 @@ class StreamDecoder:
     as one resync. Never raises on any input.
     """
 
-    def __init__(self, proto=DEFAULT, bits=8):
+    def __init__(self, proto: 'GloveProtocol' = DEFAULT, bits: int = 8) -> None:
         if bits not in (8, 16):
             raise ValueError(f'bits must be 8 or 16, not {bits}')
         self.proto = proto
@@ -318,12 +320,12 @@ class StreamDecoder:
         self._max_keep = 4 * max(proto.frame_len, proto.frame16_len)
         self._unpack16 = struct.Struct(f'>{proto.n_sensors}H').unpack_from
 
-    def reset(self):
+    def reset(self) -> None:
         """Forget partial input (after a reconnect); counters are kept."""
         self._buf = b''
         self._sync.good()
 
-    def feed(self, data):
+    def feed(self, data: bytes) -> list:
         """Decode ``data``; return the list of completed records."""
         buf = self._buf + bytes(data) if self._buf else bytes(data)
         out = []
@@ -454,11 +456,11 @@ class GloveCommand:
 class CommandParser:
     """Incremental parser of host-to-glove commands (what an emulated glove listens to)."""
 
-    def __init__(self, proto=DEFAULT):
+    def __init__(self, proto: 'GloveProtocol' = DEFAULT) -> None:
         self.proto = proto
         self._buf = b''
 
-    def feed(self, data):
+    def feed(self, data: bytes) -> list:
         """Parse ``data``; return the completed commands."""
         buf = self._buf + bytes(data)
         p = self.proto

@@ -18,6 +18,7 @@ STATUS request (empty), ``0x04`` CLEAR FAULTS (empty); device -> host ``0x81`` S
 import binascii
 from dataclasses import dataclass, replace
 import struct
+from typing import Any, Sequence
 
 from graspil_ros.devices.base import DecoderStats, ResyncTracker, SequenceTracker
 
@@ -48,7 +49,7 @@ class GraspProtocol:
     max_force_n: float = 12.0              # ~12 N per finger (VirtualHand SDK)
     device_watchdog_s: float = 0.5         # the emulated device zeroes forces after this
 
-    def configured(self, **changes):
+    def configured(self, **changes: Any) -> 'GraspProtocol':
         """Return a copy with ``changes`` applied."""
         return replace(self, **changes)
 
@@ -56,7 +57,7 @@ class GraspProtocol:
 DEFAULT = GraspProtocol()
 
 
-def crc16(data, crc=0xFFFF):
+def crc16(data: bytes, crc: int = 0xFFFF) -> int:
     """CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, no reflection)."""
     for b in data:
         crc ^= b << 8
@@ -66,7 +67,7 @@ def crc16(data, crc=0xFFFF):
     return crc
 
 
-def crc16_fast(data, crc=0xFFFF):
+def crc16_fast(data: bytes, crc: int = 0xFFFF) -> int:
     """:func:`crc16` in C (``binascii.crc_hqx`` is the same polynomial, no reflection)."""
     return binascii.crc_hqx(bytes(data), crc)
 
@@ -80,30 +81,30 @@ class GraspFrame:
     payload: bytes
 
     @property
-    def kind(self):
+    def kind(self) -> str:
         """Name of the frame type."""
         return {0x01: 'force', 0x02: 'enable', 0x03: 'status_request', 0x04: 'clear_faults',
                 0x81: 'status'}.get(self.type, 'unknown')
 
-    def forces_n(self, proto=DEFAULT):
+    def forces_n(self, proto: 'GraspProtocol' = DEFAULT) -> tuple:
         """Return the forces of a FORCE or STATUS frame, newtons."""
         return tuple(v * proto.force_unit_n for v in struct.unpack_from('<5H', self.payload))
 
     @property
-    def enabled(self):
+    def enabled(self) -> bool:
         """Enable flag of an ENABLE or STATUS frame."""
         return bool(self.payload[10] if self.type == DEFAULT.t_status else self.payload[0])
 
     @property
-    def faults(self):
+    def faults(self) -> int:
         """Fault bits of a STATUS frame."""
         return self.payload[11] if self.type == DEFAULT.t_status else 0
 
-    def fault_names(self):
+    def fault_names(self) -> list:
         """Names of the set fault bits."""
         return [name for bit, name in FAULTS.items() if self.faults & bit]
 
-    def to_json(self, proto=DEFAULT):
+    def to_json(self, proto: 'GraspProtocol' = DEFAULT) -> dict:
         """JSON-ready dict (what ``graspil decode cybergrasp`` prints)."""
         out = {'type': self.kind, 'seq': self.seq}
         if self.type in (proto.t_force, proto.t_status):
@@ -115,7 +116,7 @@ class GraspFrame:
         return out
 
 
-def encode(ftype, seq, payload=b'', proto=DEFAULT):
+def encode(ftype: int, seq: int, payload: bytes = b'', proto: 'GraspProtocol' = DEFAULT) -> bytes:
     """Encode one frame."""
     payload = bytes(payload)
     if len(payload) > proto.max_payload:
@@ -134,27 +135,28 @@ def _force_words(forces_n, proto):
     return struct.pack('<5H', *words)
 
 
-def encode_force(seq, forces_n, proto=DEFAULT):
+def encode_force(seq: int, forces_n: Sequence[float], proto: 'GraspProtocol' = DEFAULT) -> bytes:
     """FORCE frame (host -> device): 5 pulling forces in N, thumb..little."""
     return encode(proto.t_force, seq, _force_words(forces_n, proto), proto)
 
 
-def encode_enable(seq, on, proto=DEFAULT):
+def encode_enable(seq: int, on: bool, proto: 'GraspProtocol' = DEFAULT) -> bytes:
     """ENABLE frame (host -> device)."""
     return encode(proto.t_enable, seq, bytes([1 if on else 0]), proto)
 
 
-def encode_status_request(seq, proto=DEFAULT):
+def encode_status_request(seq: int, proto: 'GraspProtocol' = DEFAULT) -> bytes:
     """STATUS request (host -> device)."""
     return encode(proto.t_status_request, seq, b'', proto)
 
 
-def encode_clear_faults(seq, proto=DEFAULT):
+def encode_clear_faults(seq: int, proto: 'GraspProtocol' = DEFAULT) -> bytes:
     """CLEAR FAULTS (host -> device)."""
     return encode(proto.t_clear_faults, seq, b'', proto)
 
 
-def encode_status(seq, forces_n, enabled, faults=0, proto=DEFAULT):
+def encode_status(seq: int, forces_n: Sequence[float], enabled: bool, faults: int = 0,
+                  proto: 'GraspProtocol' = DEFAULT) -> bytes:
     """STATUS frame (device -> host)."""
     payload = _force_words(forces_n, proto) + bytes([1 if enabled else 0, faults & 0xFF])
     return encode(proto.t_status, seq, payload, proto)
@@ -170,20 +172,20 @@ class StreamDecoder:
     type counts as an error; sequence gaps count as dropped frames. Never raises.
     """
 
-    def __init__(self, proto=DEFAULT):
+    def __init__(self, proto: 'GraspProtocol' = DEFAULT) -> None:
         self.proto = proto
         self.stats = DecoderStats()
         self._sync = ResyncTracker(self.stats)
         self._seq = SequenceTracker(self.stats)
         self._buf = b''
 
-    def reset(self):
+    def reset(self) -> None:
         """Forget partial input; counters are kept."""
         self._buf = b''
         self._sync.good()
         self._seq.reset()
 
-    def feed(self, data):
+    def feed(self, data: bytes) -> list:
         """Decode ``data``; return the completed :class:`GraspFrame` list."""
         buf = self._buf + bytes(data) if self._buf else bytes(data)
         p = self.proto
@@ -232,7 +234,8 @@ class StreamDecoder:
         return out
 
 
-def forces_from_command(finger_names, forces, limit_n=DEFAULT.max_force_n):
+def forces_from_command(finger_names: Sequence[str], forces: Sequence[float],
+                        limit_n: float = DEFAULT.max_force_n) -> tuple:
     """Order a named force command as 5 finger forces, clamped to ``[0, limit_n]``.
 
     Returns ``(forces, problems)``: unknown finger names, non-finite and out-of-range values are

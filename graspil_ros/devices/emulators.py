@@ -30,6 +30,7 @@ import sys
 import threading
 import time
 import tty
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -46,7 +47,7 @@ class PtyEndpoint:
 
     medium = 'bytes'
 
-    def __init__(self, link=None):
+    def __init__(self, link: Path | None = None) -> None:
         self.master, self._slave = os.openpty()
         tty.setraw(self._slave)
         os.set_blocking(self.master, False)
@@ -61,11 +62,11 @@ class PtyEndpoint:
             os.replace(tmp, self.link)
 
     @property
-    def name(self):
+    def name(self) -> str:
         """Path a host should open."""
         return str(self.link or self.path)
 
-    def read(self, timeout):
+    def read(self, timeout: float) -> bytes:
         """Return what the host wrote within ``timeout`` s."""
         ready, _, _ = select.select([self.master], [], [], max(0.0, timeout))
         if not ready:
@@ -77,7 +78,7 @@ class PtyEndpoint:
                 return b''
             raise
 
-    def write(self, data):
+    def write(self, data: bytes) -> None:
         """Write bytes to the host; drop what does not fit (nobody reading)."""
         try:
             n = os.write(self.master, data)
@@ -85,7 +86,7 @@ class PtyEndpoint:
         except BlockingIOError:
             self.dropped += len(data)
 
-    def close(self, unlink=True):
+    def close(self, unlink: bool = True) -> None:
         """Close both ends (the host sees the device vanish)."""
         for fd in (self.master, self._slave):
             try:
@@ -102,7 +103,8 @@ class CanEndpoint:
 
     medium = 'can'
 
-    def __init__(self, channel='graspil', interface='virtual', bitrate=1000000):
+    def __init__(self, channel: str = 'graspil', interface: str = 'virtual',
+                 bitrate: int = 1000000) -> None:
         import can
         kwargs = {'interface': interface, 'channel': channel}
         if interface != 'virtual':
@@ -110,7 +112,7 @@ class CanEndpoint:
         self.bus = can.Bus(**kwargs)
         self.name = f'{interface}:{channel}'
 
-    def read(self, timeout):
+    def read(self, timeout: float) -> list:
         """Return the messages received within ``timeout`` s."""
         out = []
         msg = self.bus.recv(max(0.0, timeout))
@@ -119,12 +121,12 @@ class CanEndpoint:
             msg = self.bus.recv(0.0)
         return out
 
-    def write(self, msgs):
+    def write(self, msgs: list) -> None:
         """Send messages."""
         for m in msgs:
             self.bus.send(m)
 
-    def close(self, unlink=True):
+    def close(self, unlink: bool = True) -> None:
         """Shut the bus down."""
         self.bus.shutdown()
 
@@ -133,8 +135,9 @@ class CanEndpoint:
 class Emulator:
     """Event loop shared by the three devices: read commands, emit at the stream rate."""
 
-    def __init__(self, endpoint, rate_hz=100.0, garbage_rate=0.0, corrupt_rate=0.0, seed=0,
-                 capture=None):
+    def __init__(self, endpoint: 'CanEndpoint | PtyEndpoint', rate_hz: float = 100.0,
+                 garbage_rate: float = 0.0, corrupt_rate: float = 0.0, seed: int = 0,
+                 capture: CaptureWriter | None = None) -> None:
         self.endpoint = endpoint
         self.medium = endpoint.medium
         self.rate_hz = float(rate_hz)
@@ -153,23 +156,23 @@ class Emulator:
         self.commands = []          # every command received (tests look at them)
 
     @property
-    def t(self):
+    def t(self) -> float:
         """Seconds since the emulator started (the motion script's clock)."""
         return time.monotonic() - self._t0
 
     # overridden by devices
-    def on_input(self, data):
+    def on_input(self, data: bytes | list) -> None:
         """Handle host input (bytes, or CAN messages)."""
 
-    def frame(self, t):
+    def frame(self, t: float) -> bytes:
         """Return what to send at time ``t`` while streaming (bytes or CAN messages)."""
         return b''
 
-    def tick(self, now):
+    def tick(self, now: float) -> None:
         """Per-loop housekeeping (watchdogs)."""
 
     # sending with optional fault injection
-    def send(self, data):
+    def send(self, data: bytes | list) -> None:
         """Send device output (bytes or CAN messages), injecting faults if asked."""
         if self.medium == 'bytes' and data:
             data = bytearray(data)
@@ -187,7 +190,7 @@ class Emulator:
         if data:
             self.endpoint.write(data)
 
-    def run(self, duration=None):
+    def run(self, duration: float | None = None) -> None:
         """Serve until :meth:`stop` (or ``duration`` s)."""
         end = None if duration is None else time.monotonic() + duration
         next_frame = time.monotonic()
@@ -211,13 +214,13 @@ class Emulator:
             elif not self.streaming:
                 next_frame = now
 
-    def start_thread(self):
+    def start_thread(self) -> 'Emulator':
         """Run in a daemon thread (in-process tests, virtual CAN)."""
         self._thread = threading.Thread(target=self.run, name=type(self).__name__, daemon=True)
         self._thread.start()
         return self
 
-    def stop(self, close=True):
+    def stop(self, close: bool = True) -> None:
         """Stop the loop (and close the endpoint)."""
         self._stop.set()
         if self._thread is not None:
@@ -243,8 +246,10 @@ class Emulator:
 class GloveEmulator(Emulator):
     """A CyberGlove: 8-bit or 16-bit frames, poll, set/get commands, sample period."""
 
-    def __init__(self, endpoint, motion=None, calibration=None, proto=cyberglove.DEFAULT,
-                 rate_hz=100.0, stream=False, unplugged=False, **kw):
+    def __init__(self, endpoint: 'CanEndpoint | PtyEndpoint', motion: Any = None,
+                 calibration: Calibration | None = None,
+                 proto: cyberglove.GloveProtocol = cyberglove.DEFAULT, rate_hz: float = 100.0,
+                 stream: bool = False, unplugged: bool = False, **kw: Any) -> None:
         super().__init__(endpoint, rate_hz, **kw)
         self.proto = proto
         self.motion = motion or Operator.stand_alone(cyberglove.SENSORS_22)
@@ -263,16 +268,16 @@ class GloveEmulator(Emulator):
                        'K': b'\xff\xff\xff', 'M': b'\xff\xff\xff', 'T': b'\x04\x80\x00\x01',
                        'V': b'graspil-emulator 1.0'}
 
-    def normalised(self, t):
+    def normalised(self, t: float) -> np.ndarray:
         """Normalised sensor readings the motion script gives at ``t``."""
         angles = self.motion.glove_angles(t)[self._index]
         return np.clip(self.calibration.invert(angles), 0.0, 1.0)
 
-    def raw(self, t):
+    def raw(self, t: float) -> tuple:
         """Device values at ``t`` (8-bit or 16-bit)."""
         return cyberglove.denormalise(self.normalised(t), self.proto, self.bits)
 
-    def frame(self, t, polled=False):
+    def frame(self, t: float, polled: bool = False) -> bytes | list:
         """One frame at ``t``."""
         if self.unplugged:
             return cyberglove.encode_error('g', self.proto)
@@ -284,7 +289,7 @@ class GloveEmulator(Emulator):
         return cyberglove.encode_frame(self.raw(t), self.proto, status=self.status,
                                        timestamp=int(t * 1000), polled=polled)
 
-    def on_input(self, data):
+    def on_input(self, data: bytes | list) -> None:
         """Answer the host's commands."""
         base = canmap.DEFAULT.glove_base
         for cmd in self._commands_from(data, self.parser, base):
@@ -326,9 +331,11 @@ class GloveEmulator(Emulator):
 class FobEmulator(Emulator):
     """A Flock of Birds bird: output formats, POINT/STREAM, button and group mode."""
 
-    def __init__(self, endpoint, motion=None, proto=fob.DEFAULT, rate_hz=100.0,
-                 tracker_to_world=FOB_TO_WORLD, sensor_to_palm=None, address=1,
-                 stream=False, **kw):
+    def __init__(self, endpoint: 'CanEndpoint', motion: Any = None,
+                 proto: fob.FobProtocol = fob.DEFAULT, rate_hz: float = 100.0,
+                 tracker_to_world: Transform = FOB_TO_WORLD,
+                 sensor_to_palm: Transform | None = None, address: int = 1, stream: bool = False,
+                 **kw: Any) -> None:
         super().__init__(endpoint, rate_hz, **kw)
         self.proto = proto
         self.motion = motion or Operator.stand_alone(cyberglove.SENSORS_22)
@@ -342,14 +349,14 @@ class FobEmulator(Emulator):
         self.button = 0
         self.measurement_rate = float(rate_hz)
 
-    def sensor_pose(self, t):
+    def sensor_pose(self, t: float) -> tuple:
         """Receiver pose in the transmitter frame at ``t``: (position m, quaternion xyzw)."""
         p, q = self.motion.palm_pose(t)
         palm = self.world_to_tracker.compose(Transform(p, q))
         sensor = palm.compose(self.palm_to_sensor)
         return sensor.translation, sensor.rotation
 
-    def frame(self, t):
+    def frame(self, t: float) -> bytes | list:
         """One record at ``t``."""
         if self.paused:
             return b'' if self.medium == 'bytes' else []
@@ -367,7 +374,7 @@ class FobEmulator(Emulator):
         words = fob.record_words(fmt, pos, angles, matrix, quaternion, self.proto)
         return fob.encode_record(self.layout, words, self.button, self.address, self.proto)
 
-    def on_input(self, data):
+    def on_input(self, data: bytes | list) -> None:
         """Answer the host's commands."""
         base = canmap.DEFAULT.fob_base
         for cmd in self._commands_from(data, self.parser, base):
@@ -406,7 +413,9 @@ class FobEmulator(Emulator):
 class GraspEmulator(Emulator):
     """A CyberGrasp: applies clamped forces when enabled, reports STATUS, own watchdog."""
 
-    def __init__(self, endpoint, proto=cybergrasp.DEFAULT, rate_hz=100.0, **kw):
+    def __init__(self, endpoint: 'CanEndpoint',
+                 proto: cybergrasp.GraspProtocol = cybergrasp.DEFAULT, rate_hz: float = 100.0,
+                 **kw: Any) -> None:
         super().__init__(endpoint, rate_hz, **kw)
         self.proto = proto
         self.decoder = (cybergrasp.StreamDecoder(proto) if self.medium == 'bytes'
@@ -418,7 +427,7 @@ class GraspEmulator(Emulator):
         self.streaming = True          # status frames flow from power-on
         self.forces_seen = []          # (t, forces) of every FORCE frame received
 
-    def status_frame(self):
+    def status_frame(self) -> bytes | list:
         """Build the STATUS frame of the current state."""
         payload_frame = cybergrasp.encode_status(self.seq, self.applied, self.enabled,
                                                  self.faults, self.proto)
@@ -427,11 +436,11 @@ class GraspEmulator(Emulator):
         body = payload_frame[len(self.proto.sync) + 3:-2]
         return canmap.encode_grasp(self.proto.t_status, self.seq, body)
 
-    def frame(self, t):
+    def frame(self, t: float) -> bytes | list:
         """Periodic STATUS."""
         return self.status_frame()
 
-    def on_input(self, data):
+    def on_input(self, data: bytes | list) -> None:
         """Apply the host's frames."""
         p = self.proto
         for f in self.decoder.feed(data):
@@ -453,7 +462,7 @@ class GraspEmulator(Emulator):
             elif f.type == p.t_clear_faults:
                 self.faults = 0
 
-    def tick(self, now):
+    def tick(self, now: float) -> None:
         """Device watchdog: zero forces when the host stops sending."""
         if any(self.applied) and now - self.last_force > self.proto.device_watchdog_s:
             self.applied = [0.0] * 5
@@ -469,13 +478,13 @@ class EmulatorProcess:
     starting it again re-points the same symlink at a new pseudo-terminal.
     """
 
-    def __init__(self, device, link, *args, start=True):
+    def __init__(self, device: str, link: Path | str, *args: Any, start: bool = True) -> None:
         self.device, self.link, self.args = device, str(link), [str(a) for a in args]
         self.proc = None
         if start:
             self.start()
 
-    def start(self, timeout=20.0):
+    def start(self, timeout: float = 20.0) -> 'EmulatorProcess':
         """Start the emulator and wait for its READY line."""
         import subprocess
         self.proc = subprocess.Popen(
@@ -488,17 +497,17 @@ class EmulatorProcess:
             raise RuntimeError(f'{self.device} emulator did not start (said {line!r})')
         return self
 
-    def alive(self):
+    def alive(self) -> bool:
         """Return True while the process runs."""
         return self.proc is not None and self.proc.poll() is None
 
-    def kill(self):
+    def kill(self) -> None:
         """SIGKILL: the device vanishes mid-stream."""
         if self.alive():
             self.proc.kill()
             self.proc.wait(10)
 
-    def stop(self):
+    def stop(self) -> None:
         """SIGTERM, then SIGKILL."""
         if self.alive():
             self.proc.terminate()
@@ -509,7 +518,8 @@ class EmulatorProcess:
 
 
 # -- process entry point --------------------------------------------------------------------
-def build(device, endpoint, args):
+def build(device: str, endpoint: 'CanEndpoint | PtyEndpoint',
+          args: Any) -> 'GraspEmulator | FobEmulator | GloveEmulator':
     """Build the emulator ``device`` on ``endpoint`` from parsed arguments."""
     motion = Operator.stand_alone(cyberglove.SENSORS_22, loop=not args.no_loop,
                                   tremor_rad=args.jitter, seed=args.seed)
@@ -525,7 +535,7 @@ def build(device, endpoint, args):
     return GraspEmulator(endpoint, rate_hz=args.rate or 100.0, **kw)
 
 
-def add_arguments(parser):
+def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Emulator command-line options (also used by ``graspil emulate``)."""
     parser.add_argument('device', choices=('cyberglove', 'fob', 'cybergrasp'))
     where = parser.add_mutually_exclusive_group()
@@ -551,7 +561,7 @@ def add_arguments(parser):
     parser.add_argument('--capture', default='', help='also write what is sent to a .grcap')
 
 
-def run(args):
+def run(args: Any) -> int:
     """Run one emulator until SIGINT/SIGTERM or ``--duration``."""
     if args.can:
         endpoint = CanEndpoint(args.can, args.can_interface)
@@ -576,7 +586,7 @@ def run(args):
     return 0
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     """``python -m graspil_ros.devices.emulators DEVICE ...``."""
     parser = argparse.ArgumentParser(prog='python -m graspil_ros.devices.emulators',
                                      description='Emulate a CyberGlove, Flock of Birds or '

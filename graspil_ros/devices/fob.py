@@ -17,7 +17,9 @@ for long and never raises.
 
 from dataclasses import dataclass, replace
 import math
-from typing import Optional
+from typing import Any, Optional, Sequence
+
+from numpy.typing import ArrayLike
 
 from graspil_ros.devices.base import DecoderStats, ResyncTracker
 
@@ -63,17 +65,17 @@ class FobProtocol:
     measurement_rate_hz: float = 144.0   # quoted Flock measurement rate
     auto_config_pause_s: float = 0.3     # > 300 ms pauses around auto-configuration
 
-    def configured(self, **changes):
+    def configured(self, **changes: Any) -> 'FobProtocol':
         """Return a copy with ``changes`` applied (e.g. ``range_inches=72.0``)."""
         return replace(self, **changes)
 
     @property
-    def position_scale(self):
+    def position_scale(self) -> float:
         """Metres per position count."""
         return self.range_inches * INCH / self.word_scale
 
     @property
-    def angle_scale(self):
+    def angle_scale(self) -> float:
         """Radians per angle count."""
         return math.pi / self.word_scale
 
@@ -107,12 +109,12 @@ class RecordLayout:
                              f'{sorted(FORMATS)}')
 
     @property
-    def words(self):
+    def words(self) -> int:
         """Data words per record."""
         return FORMATS[self.fmt][1]
 
     @property
-    def length(self):
+    def length(self) -> int:
         """Bytes per record."""
         return 2 * self.words + int(self.button) + int(self.group)
 
@@ -130,7 +132,7 @@ class FobRecord:
     button: Optional[int] = None
     address: Optional[int] = None
 
-    def to_json(self):
+    def to_json(self) -> dict:
         """JSON-ready dict (what ``graspil decode fob`` prints)."""
         out = {}
         for key in ('position_m', 'angles_rad', 'matrix', 'quaternion'):
@@ -145,7 +147,7 @@ class FobRecord:
 
 
 # -- words and bytes ----------------------------------------------------------------------
-def pack_words(words, proto=DEFAULT):
+def pack_words(words: Sequence[float], proto: 'FobProtocol' = DEFAULT) -> bytes:
     """Pack signed 16-bit words into 7-bit byte pairs; the first byte gets the phasing bit."""
     out = bytearray()
     for w in words:
@@ -157,7 +159,7 @@ def pack_words(words, proto=DEFAULT):
     return bytes(out)
 
 
-def unpack_words(data, proto=DEFAULT):
+def unpack_words(data: bytes, proto: 'FobProtocol' = DEFAULT) -> tuple:
     """Unpack byte pairs into signed 16-bit words (the phasing bit is ignored)."""
     mask = ~proto.phase_bit & 0xFF
     out = []
@@ -173,8 +175,10 @@ def _to_word(value, scale):
     return max(-32768, min(32764, count))
 
 
-def record_words(fmt, position_m=None, angles_rad=None, matrix=None, quaternion=None,
-                 proto=DEFAULT):
+def record_words(fmt: str, position_m: ArrayLike | None = None,
+                 angles_rad: ArrayLike | None = None, matrix: Sequence[float] | None = None,
+                 quaternion: tuple[float, float, float, float] | None = None,
+                 proto: 'FobProtocol' = DEFAULT) -> list:
     """Convert SI values to the data words of a ``fmt`` record."""
     words = []
     if fmt.startswith('position'):
@@ -190,7 +194,8 @@ def record_words(fmt, position_m=None, angles_rad=None, matrix=None, quaternion=
     return words
 
 
-def encode_record(layout, words, button=0, address=1, proto=DEFAULT):
+def encode_record(layout: 'RecordLayout', words: Sequence[float], button: int = 0,
+                  address: int = 1, proto: 'FobProtocol' = DEFAULT) -> bytes:
     """Encode one record: packed words [+ button byte] [+ address byte]."""
     if len(words) != layout.words:
         raise ValueError(f'{layout.fmt} records have {layout.words} words, got {len(words)}')
@@ -202,7 +207,8 @@ def encode_record(layout, words, button=0, address=1, proto=DEFAULT):
     return bytes(out)
 
 
-def decode_words(layout, words, proto=DEFAULT):
+def decode_words(layout: 'RecordLayout', words: Any,
+                 proto: 'FobProtocol' = DEFAULT) -> 'FobRecord':
     """Scale a record's words to SI units."""
     rec = FobRecord(fmt=layout.fmt, words=tuple(words))
     w = list(words)
@@ -220,12 +226,12 @@ def decode_words(layout, words, proto=DEFAULT):
 
 
 # -- commands -----------------------------------------------------------------------------
-def cmd_format(fmt):
+def cmd_format(fmt: str) -> bytes:
     """Return the one-byte command selecting output format ``fmt``."""
     return bytes([FORMATS[fmt][0]])
 
 
-def cmd_report_rate(divisor, proto=DEFAULT):
+def cmd_report_rate(divisor: int, proto: 'FobProtocol' = DEFAULT) -> bytes:
     """Return the report-rate command for every ``divisor``-th measurement (1, 2, 8 or 32)."""
     for cmd, d in proto.report_rates:
         if d == divisor:
@@ -234,23 +240,23 @@ def cmd_report_rate(divisor, proto=DEFAULT):
                      f'{[d for _, d in proto.report_rates]}')
 
 
-def report_divisor_for(rate_hz, proto=DEFAULT):
+def report_divisor_for(rate_hz: float, proto: 'FobProtocol' = DEFAULT) -> int:
     """Return the report-rate divisor whose rate is closest to ``rate_hz``."""
     return min((d for _, d in proto.report_rates),
                key=lambda d: abs(proto.measurement_rate_hz / d - rate_hz))
 
 
-def cmd_button_mode(on, proto=DEFAULT):
+def cmd_button_mode(on: bool, proto: 'FobProtocol' = DEFAULT) -> bytes:
     """Button mode on or off (appends the button byte to every record)."""
     return bytes([proto.button_mode, 1 if on else 0])
 
 
-def cmd_change(param, value, proto=DEFAULT):
+def cmd_change(param: int, value: bytes, proto: 'FobProtocol' = DEFAULT) -> bytes:
     """CHANGE VALUE of parameter ``param`` (e.g. group mode 0x23) to ``value`` bytes."""
     return bytes([proto.change, param]) + bytes(value)
 
 
-def cmd_examine(param, proto=DEFAULT):
+def cmd_examine(param: int, proto: 'FobProtocol' = DEFAULT) -> bytes:
     """EXAMINE VALUE of parameter ``param``."""
     return bytes([proto.examine, param])
 
@@ -264,14 +270,14 @@ HEMISPHERES = {
 }
 
 
-def cmd_hemisphere(hemisphere, proto=DEFAULT):
+def cmd_hemisphere(hemisphere: str, proto: 'FobProtocol' = DEFAULT) -> bytes:
     """HEMISPHERE command for a hemisphere name (see :data:`HEMISPHERES`)."""
     if hemisphere not in HEMISPHERES:
         raise ValueError(f'unknown hemisphere {hemisphere!r}; use one of {sorted(HEMISPHERES)}')
     return bytes([proto.hemisphere, *HEMISPHERES[hemisphere]])
 
 
-def cmd_address(address, proto=DEFAULT):
+def cmd_address(address: int, proto: 'FobProtocol' = DEFAULT) -> bytes:
     """Prefix byte addressing bird ``address`` on the Fast Bird Bus."""
     if not 0 <= address <= 14:
         raise ValueError(f'bird address {address} outside 0..14')
@@ -285,19 +291,20 @@ class StreamDecoder:
     Resynchronises on the phasing bit; every run of dropped bytes is one resync. Never raises.
     """
 
-    def __init__(self, layout=RecordLayout(), proto=DEFAULT):
+    def __init__(self, layout: 'RecordLayout' = RecordLayout(),
+                 proto: 'FobProtocol' = DEFAULT) -> None:
         self.layout = layout
         self.proto = proto
         self.stats = DecoderStats()
         self._sync = ResyncTracker(self.stats)
         self._buf = b''
 
-    def reset(self):
+    def reset(self) -> None:
         """Forget partial input; counters are kept."""
         self._buf = b''
         self._sync.good()
 
-    def feed(self, data):
+    def feed(self, data: bytes) -> list:
         """Decode ``data``; return the completed :class:`FobRecord` list."""
         buf = self._buf + bytes(data) if self._buf else bytes(data)
         layout, proto = self.layout, self.proto
@@ -347,7 +354,7 @@ class FobCommand:
 class CommandParser:
     """Incremental parser of host-to-bird commands (what an emulated bird listens to)."""
 
-    def __init__(self, proto=DEFAULT):
+    def __init__(self, proto: 'FobProtocol' = DEFAULT) -> None:
         self.proto = proto
         self._buf = b''
         p = proto
@@ -361,7 +368,7 @@ class CommandParser:
                       p.sync: ('sync', 1), p.examine: ('examine', 1),
                       p.angle_align2: ('angle_align2', 6), p.ref_frame2: ('ref_frame2', 6)}
 
-    def feed(self, data):
+    def feed(self, data: bytes) -> list:
         """Parse ``data``; return the completed :class:`FobCommand` list."""
         buf = self._buf + bytes(data)
         p = self.proto

@@ -7,10 +7,11 @@ and waits for its reply, ``send_grasp()`` sends a CyberGrasp frame. Which transp
 """
 
 import time
+from typing import Any
 
 from graspil_ros.devices import canmap, cyberglove, cybergrasp, fob
 from graspil_ros.devices.base import DecoderStats
-from graspil_ros.devices.transports import make_transport
+from graspil_ros.devices.transports import make_transport, TransportConfig
 
 DEVICES = ('cyberglove', 'fob', 'cybergrasp')
 
@@ -18,9 +19,12 @@ DEVICES = ('cyberglove', 'fob', 'cybergrasp')
 class DeviceLink:
     """One device behind one transport."""
 
-    def __init__(self, device, config, *, glove=cyberglove.DEFAULT, glove_bits=8,
-                 fob_layout=None, fob_proto=fob.DEFAULT,
-                 grasp=cybergrasp.DEFAULT, cmap=canmap.DEFAULT, direction='host'):
+    def __init__(self, device: str, config: TransportConfig, *,
+                 glove: cyberglove.GloveProtocol = cyberglove.DEFAULT, glove_bits: int = 8,
+                 fob_layout: fob.RecordLayout | None = None,
+                 fob_proto: fob.FobProtocol = fob.DEFAULT,
+                 grasp: cybergrasp.GraspProtocol = cybergrasp.DEFAULT,
+                 cmap: canmap.CanMap = canmap.DEFAULT, direction: str = 'host') -> None:
         if device not in DEVICES:
             raise ValueError(f'unknown device {device!r}; use one of {list(DEVICES)}')
         self.device = device
@@ -51,29 +55,29 @@ class DeviceLink:
 
     # -- state --------------------------------------------------------------------------
     @property
-    def is_open(self):
+    def is_open(self) -> bool:
         """Return True while the transport is open."""
         return self.transport.is_open
 
-    def stats(self):
+    def stats(self) -> DecoderStats:
         """Return the decoder counters summed over every connection so far."""
         total = DecoderStats()
         total.add(self.totals)
         total.add(self.decoder.stats)
         return total
 
-    def open(self):
+    def open(self) -> None:
         """Open the transport with a fresh decoder (counters carry over)."""
         self.transport.open()
         self.totals.add(self.decoder.stats)
         self.decoder = self._make_decoder()
 
-    def close(self):
+    def close(self) -> None:
         """Close the transport."""
         self.transport.close()
 
     # -- data ---------------------------------------------------------------------------
-    def read(self, timeout=0.05):
+    def read(self, timeout: float = 0.05) -> list[Any]:
         """Return the records decoded from what arrives within ``timeout`` s."""
         chunk = self.transport.read(timeout)
         restarts = getattr(self.transport, 'restarts', 0)
@@ -87,26 +91,27 @@ class DeviceLink:
             return []
         return self.decoder.feed(chunk)
 
-    def read_raw(self, timeout=0.05):
+    def read_raw(self, timeout: float = 0.05) -> bytes | list:
         """Return undecoded input (bytes or CAN messages) for captures."""
         return self.transport.read(timeout)
 
     # -- commands -----------------------------------------------------------------------
-    def command(self, data):
+    def command(self, data: bytes) -> None:
         """Send serial command bytes to the device (CAN: through the command tunnel)."""
         if self.medium == 'bytes':
             self.transport.write(bytes(data))
         else:
             self.transport.write(canmap.tunnel_frames(self._base, self.cmap.tunnel_tx, data))
 
-    def reply(self, data):
+    def reply(self, data: bytes) -> None:
         """Send reply bytes from the device side (emulators on CAN use the reply tunnel)."""
         if self.medium == 'bytes':
             self.transport.write(bytes(data))
         else:
             self.transport.write(canmap.tunnel_frames(self._base, self.cmap.tunnel_rx, data))
 
-    def request(self, data, until=b'\x00', size=None, timeout=0.3):
+    def request(self, data: bytes, until: bytes = b'\x00', size: int | None = None,
+                timeout: float = 0.3) -> tuple[bytes | None, list]:
         """Send ``data`` and return the reply up to ``until`` (or ``size`` bytes), or None.
 
         Records decoded meanwhile are returned too: ``(reply, records)``.
@@ -132,14 +137,14 @@ class DeviceLink:
         finally:
             self._listening = False
 
-    def flush_input(self, settle=0.05):
+    def flush_input(self, settle: float = 0.05) -> None:
         """Read and drop input for ``settle`` s (after stopping a stream)."""
         deadline = time.monotonic() + settle
         while time.monotonic() < deadline:
             self.transport.read(0.01)
         self.transport.reset_input()
 
-    def send_grasp(self, ftype, seq, payload=b''):
+    def send_grasp(self, ftype: int, seq: int, payload: bytes = b'') -> None:
         """Send one CyberGrasp frame (type, sequence number, serial payload)."""
         if self.medium == 'bytes':
             self.transport.write(cybergrasp.encode(ftype, seq, payload, self.grasp))

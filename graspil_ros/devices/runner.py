@@ -14,7 +14,9 @@ from dataclasses import dataclass
 import os
 import threading
 import time
+from typing import Callable
 
+from graspil_ros.devices.link import DeviceLink
 from graspil_ros.devices.transports import EndOfReplay, TransportError
 
 
@@ -34,9 +36,13 @@ class RunnerState:
 class DeviceRunner:
     """A reader thread around a :class:`~.link.DeviceLink`."""
 
-    def __init__(self, link, configure=None, notify=None, periodic=None,
-                 reconnect_period=1.0, data_timeout=1.0, read_timeout=0.02,
-                 expect_data=True, log=None, on_records=None, priority=0):
+    def __init__(self, link: DeviceLink, configure: Callable[[DeviceLink], None] | None = None,
+                 notify: Callable[[], None] | None = None,
+                 periodic: Callable[[DeviceLink, float], None] | None = None,
+                 reconnect_period: float = 1.0, data_timeout: float = 1.0,
+                 read_timeout: float = 0.02, expect_data: bool = True,
+                 log: Callable[[str, str], None] | None = None,
+                 on_records: Callable[[list], None] | None = None, priority: int = 0) -> None:
         self.link = link
         self.configure = configure or (lambda link: None)
         self.notify = notify or (lambda: None)
@@ -54,21 +60,21 @@ class DeviceRunner:
         self._reconnect = threading.Event()
         self._thread = None
 
-    def log(self, level, text):
+    def log(self, level: str, text: str) -> None:
         """Log through the owner's logger; a failing logger never stops the thread."""
         try:
             self._log(level, text)
         except Exception:  # noqa: BLE001
             pass
 
-    def start(self):
+    def start(self) -> 'DeviceRunner':
         """Start the reader thread."""
         self._thread = threading.Thread(target=self._run, name=f'{self.link.device}-reader',
                                         daemon=True)
         self._thread.start()
         return self
 
-    def stop(self, before_close=None):
+    def stop(self, before_close: Callable[[], None] | None = None) -> None:
         """Stop the thread, run ``before_close(link)`` if connected, close the link."""
         self._stop.set()
         if self._thread is not None:
@@ -80,12 +86,12 @@ class DeviceRunner:
                 pass
         self.link.close()
 
-    def request_reconnect(self):
+    def request_reconnect(self) -> None:
         """Close the link and connect (and configure) again, from the reader thread."""
         self.state.finished = False
         self._reconnect.set()
 
-    def drain(self):
+    def drain(self) -> list:
         """Return and remove the queued ``(arrival_time, record)`` pairs."""
         out = []
         while self.records:

@@ -19,6 +19,7 @@ arrived within ``timeout`` seconds, possibly nothing) and ``write(item)``. A los
 
 from dataclasses import dataclass
 import time
+from typing import Any, Callable
 
 from graspil_ros.devices.capture import read_capture
 
@@ -56,11 +57,11 @@ class TransportConfig:
             raise ValueError(f'transport {self.kind!r} unknown; use one of {list(KINDS)}')
 
     @property
-    def medium(self):
+    def medium(self) -> str:
         """``'bytes'`` or ``'can'``."""
         return 'can' if self.kind in ('can', 'canlog') else 'bytes'
 
-    def describe(self):
+    def describe(self) -> str:
         """One-line description for logs and diagnostics."""
         if self.kind == 'serial':
             return f'serial {self.port} @ {self.baudrate}'
@@ -74,16 +75,16 @@ class SerialTransport:
 
     medium = 'bytes'
 
-    def __init__(self, config):
+    def __init__(self, config: 'TransportConfig') -> None:
         self.config = config
         self._port = None
 
     @property
-    def is_open(self):
+    def is_open(self) -> bool:
         """Return True while the port is open."""
         return self._port is not None
 
-    def open(self):
+    def open(self) -> None:
         """Open the port; raise TransportError if it cannot be opened."""
         import serial
         c = self.config
@@ -95,7 +96,7 @@ class SerialTransport:
             self._port = None
             raise TransportError(f'cannot open {c.port}: {error}') from None
 
-    def close(self):
+    def close(self) -> None:
         """Close the port (idempotent)."""
         if self._port is not None:
             try:
@@ -104,7 +105,7 @@ class SerialTransport:
                 pass
             self._port = None
 
-    def read(self, timeout=0.05):
+    def read(self, timeout: float = 0.05) -> bytes:
         """Return the bytes available within ``timeout`` s (b'' if none)."""
         import serial
         port = self._require()
@@ -120,7 +121,7 @@ class SerialTransport:
             self.close()
             raise TransportError(f'{self.config.port}: {error}') from None
 
-    def write(self, data):
+    def write(self, data: bytes) -> None:
         """Write bytes."""
         import serial
         port = self._require()
@@ -131,7 +132,7 @@ class SerialTransport:
             self.close()
             raise TransportError(f'{self.config.port}: {error}') from None
 
-    def reset_input(self):
+    def reset_input(self) -> None:
         """Drop bytes waiting in the input buffer."""
         if self._port is not None:
             try:
@@ -150,17 +151,18 @@ class CanTransport:
 
     medium = 'can'
 
-    def __init__(self, config, can_filters=None):
+    def __init__(self, config: 'TransportConfig',
+                 can_filters: list[dict[str, int]] | None = None) -> None:
         self.config = config
         self.can_filters = can_filters
         self._bus = None
 
     @property
-    def is_open(self):
+    def is_open(self) -> bool:
         """Return True while the bus is open."""
         return self._bus is not None
 
-    def open(self):
+    def open(self) -> None:
         """Open the bus; raise TransportError if it cannot be opened."""
         import can
         c = self.config
@@ -175,7 +177,7 @@ class CanTransport:
             raise TransportError(f'cannot open CAN {c.can_interface}:{c.can_channel}: '
                                  f'{error}') from None
 
-    def close(self):
+    def close(self) -> None:
         """Shut the bus down (idempotent)."""
         if self._bus is not None:
             try:
@@ -184,7 +186,7 @@ class CanTransport:
                 pass
             self._bus = None
 
-    def read(self, timeout=0.05):
+    def read(self, timeout: float = 0.05) -> list:
         """Return the messages received within ``timeout`` s."""
         import can
         bus = self._require()
@@ -199,7 +201,7 @@ class CanTransport:
             raise TransportError(f'CAN {self.config.can_channel}: {error}') from None
         return out
 
-    def write(self, msg):
+    def write(self, msg: Any) -> None:
         """Send one message or a list of messages."""
         import can
         bus = self._require()
@@ -209,7 +211,7 @@ class CanTransport:
         except (can.CanError, OSError) as error:
             raise TransportError(f'CAN {self.config.can_channel}: {error}') from None
 
-    def reset_input(self):
+    def reset_input(self) -> None:
         """Drain received messages."""
         if self._bus is not None:
             while self._bus.recv(0.0) is not None:
@@ -226,7 +228,8 @@ class ReplayTransport:
 
     medium = 'bytes'
 
-    def __init__(self, config, clock=time.monotonic, sleep=time.sleep):
+    def __init__(self, config: 'TransportConfig', clock: Callable = time.monotonic,
+                 sleep: Callable = time.sleep) -> None:
         self.config = config
         self._clock, self._sleep = clock, sleep
         self._chunks = None
@@ -236,11 +239,11 @@ class ReplayTransport:
         self.restarts = 0           # loops so far (the link resets its decoder on each)
 
     @property
-    def is_open(self):
+    def is_open(self) -> bool:
         """Return True while the replay runs."""
         return self._chunks is not None
 
-    def open(self):
+    def open(self) -> None:
         """Load the capture and start the clock."""
         if self.config.replay_speed <= 0:
             raise ValueError(f'replay_speed must be > 0, not {self.config.replay_speed}')
@@ -253,11 +256,11 @@ class ReplayTransport:
             self._sleep(self.config.replay_delay)
         self._t0 = self._clock()
 
-    def close(self):
+    def close(self) -> None:
         """Stop the replay."""
         self._chunks = None
 
-    def read(self, timeout=0.05):
+    def read(self, timeout: float = 0.05) -> bytes:
         """Return the bytes whose time has come within ``timeout`` s."""
         if self._chunks is None:
             raise TransportError('replay is not open')
@@ -281,11 +284,11 @@ class ReplayTransport:
             self._index += 1
         return bytes(out)
 
-    def write(self, data):
+    def write(self, data: bytes) -> None:
         """Drop ``data``: writes go nowhere during a replay (counted in :attr:`written`)."""
         self.written += len(data)
 
-    def reset_input(self):
+    def reset_input(self) -> None:
         """Nothing buffered to drop."""
 
 
@@ -294,7 +297,8 @@ class CanLogTransport:
 
     medium = 'can'
 
-    def __init__(self, config, can_filters=None):
+    def __init__(self, config: 'TransportConfig',
+                 can_filters: list[dict[str, int]] | None = None) -> None:
         self.config = config
         self.can_filters = can_filters
         self._ids = None if not can_filters else {f['can_id'] for f in can_filters}
@@ -304,11 +308,11 @@ class CanLogTransport:
         self.restarts = 0
 
     @property
-    def is_open(self):
+    def is_open(self) -> bool:
         """Return True while the replay runs."""
         return self._iter is not None
 
-    def open(self):
+    def open(self) -> None:
         """Open the log."""
         import can
         try:
@@ -319,7 +323,7 @@ class CanLogTransport:
             time.sleep(self.config.replay_delay)
         self._iter = iter(can.MessageSync(self._reader, timestamps=True, skip=1.0))
 
-    def close(self):
+    def close(self) -> None:
         """Stop the replay."""
         if self._reader is not None:
             try:
@@ -328,7 +332,7 @@ class CanLogTransport:
                 pass
         self._iter, self._reader = None, None
 
-    def read(self, timeout=0.05):
+    def read(self, timeout: float = 0.05) -> list:
         """Return the next message at its time (MessageSync sleeps until then)."""
         if self._iter is None:
             raise TransportError('replay is not open')
@@ -345,15 +349,18 @@ class CanLogTransport:
             return []
         return [msg]
 
-    def write(self, msg):
+    def write(self, msg: Any) -> None:
         """Drop ``msg``: writes go nowhere during a replay."""
         self.written += 1
 
-    def reset_input(self):
+    def reset_input(self) -> None:
         """Nothing buffered to drop."""
 
 
-def make_transport(config, can_filters=None):
+def make_transport(
+        config: 'TransportConfig',
+        can_filters: list[dict[str, int]] | None = None,
+) -> 'CanLogTransport | ReplayTransport | CanTransport | SerialTransport':
     """Build the transport ``config.kind`` names."""
     if config.kind == 'serial':
         return SerialTransport(config)

@@ -24,11 +24,16 @@ joint origins (``FK_ORIGINS``). The palm is a row of ``PALM_WIDTH`` floats
 """
 
 import math
+from typing import Sequence, TYPE_CHECKING
 
 from numba import njit
 import numpy as np
+from numpy.typing import ArrayLike
 
 from graspil_ros.hand.kinematics import rpy_matrix
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.kinematics import HandKinematics
 
 FK_WIDTH = 30
 FK_TIP, FK_VEL, FK_COLS, FK_ORIGINS = 0, 3, 6, 18
@@ -38,7 +43,7 @@ PALM_POS, PALM_X, PALM_Y, PALM_Z, PALM_VEL, PALM_W = 0, 3, 6, 9, 12, 15
 PALM_WIDTH = 18
 
 
-def palm_columns(quaternion):
+def palm_columns(quaternion: Sequence[float]) -> tuple[tuple, tuple, tuple]:
     """Columns (X, Y, Z) of the rotation of a unit quaternion (x, y, z, w)."""
     x, y, z, w = quaternion
     return ((1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + z * w), 2.0 * (x * z - y * w)),
@@ -57,7 +62,7 @@ class FingerChain:
 
     __slots__ = ('rows', 'joints', 'n_head', 'tail_axis', 'tail_sign', 'spec')
 
-    def __init__(self, kin, finger):
+    def __init__(self, kin: 'HandKinematics', finger: str) -> None:
         self.rows = kin.finger_joints(finger)
         first = kin.joints[self.rows[0]]
         if any(any(kin.joints[i].rpy) for i in self.rows[1:]):
@@ -87,14 +92,15 @@ class FingerChain:
         spec[5:8, :3] = np.asarray(rpy_matrix(first.rpy), float).T    # its columns
         self.spec = spec
 
-    def base(self, palm_position, palm_cols):
+    def base(self, palm_position: ArrayLike, palm_cols: tuple) -> tuple:
         """World position and columns of the finger's base frame (joint 0, before q)."""
         X, Y, Z = (tuple(float(v) for v in col) for col in palm_cols)
         px, py, pz = (float(v) for v in palm_position)
         origin, X, Y, Z = base_frame(self.spec, px, py, pz, X, Y, Z)
         return origin, (X, Y, Z)
 
-    def evaluate(self, q, qd, base):
+    def evaluate(self, q: ArrayLike, qd: ArrayLike,
+                 base: tuple) -> tuple[tuple, tuple, list, list]:
         """Return (tip, tip velocity, Jacobian columns, joint origins) in the world.
 
         ``q``/``qd``: the 4 joint angles and rates (0 for a held joint); ``base``:
@@ -108,7 +114,7 @@ class FingerChain:
         return fk_tuples(out)
 
 
-def fk_tuples(row):
+def fk_tuples(row: np.ndarray) -> tuple[tuple, tuple, list, list]:
     """Return a ``FK_WIDTH`` row as ``(tip, velocity, [4 columns], [4 joint origins])``."""
     v = row.tolist()
     return (tuple(v[FK_TIP:FK_TIP + 3]), tuple(v[FK_VEL:FK_VEL + 3]),
@@ -124,7 +130,8 @@ def _rot(X, Y, Z, a, b, c):
 
 
 @njit(cache=True)
-def base_frame(spec, px, py, pz, X0, Y0, Z0):
+def base_frame(spec: np.ndarray, px: float, py: float, pz: float, X0: tuple[float, float, float],
+               Y0: tuple[float, float, float], Z0: tuple[float, float, float]) -> tuple:
     """Return the finger's base frame (joint 0, before q) as ``((ox, oy, oz), X, Y, Z)``.
 
     The palm at ``(px, py, pz)`` with columns X0, Y0, Z0; the result in the world (3-tuples).
@@ -149,7 +156,8 @@ def _rodrigues(k, angle, v):
 
 
 @njit(cache=True)
-def chain_fk(spec, palm, q, qd, out):
+def chain_fk(spec: np.ndarray, palm: np.ndarray, q: ArrayLike, qd: ArrayLike,
+             out: np.ndarray) -> None:
     """Finger kinematics in the world for the palm state row ``palm`` (``PALM_*``).
 
     ``q``/``qd``: the finger's 4 joint angles and rates; writes the ``FK_WIDTH`` row
@@ -169,7 +177,9 @@ def chain_fk(spec, palm, q, qd, out):
     out[5] += palm[PALM_VEL + 2] + wx * sy - wy * sx
 
 
-def palm_row(position, orientation, velocity=(0.0, 0.0, 0.0), angular_velocity=(0.0, 0.0, 0.0)):
+def palm_row(position: ArrayLike, orientation: ArrayLike,
+             velocity: Sequence[float] = (0.0, 0.0, 0.0),
+             angular_velocity: Sequence[float] = (0.0, 0.0, 0.0)) -> np.ndarray:
     """Return the palm state row :func:`chain_fk` takes (``PALM_WIDTH`` floats).
 
     ``orientation``: a quaternion (x, y, z, w), normalised here (a zero one is refused).
@@ -184,7 +194,9 @@ def palm_row(position, orientation, velocity=(0.0, 0.0, 0.0), angular_velocity=(
 
 
 @njit(cache=True)
-def chain_fk_base(spec, ox, oy, oz, X, Y, Z, q, qd, out):
+def chain_fk_base(spec: np.ndarray, ox: float, oy: float, oz: float, X: tuple[float, float, float],
+                  Y: tuple[float, float, float], Z: tuple[float, float, float], q: ArrayLike,
+                  qd: ArrayLike, out: np.ndarray) -> None:
     """:func:`chain_fk` from the base frame (origin, columns X, Y, Z 3-tuples)."""
     n_head = int(spec[4, 3])
     for k in range(n_head):

@@ -14,8 +14,10 @@ related torques"); Jacobians w.r.t. the actuators are ``J @ C``.
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 import yaml
 
 from graspil_ros import share
@@ -24,7 +26,7 @@ from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 CONFIG_NAME = 'hand_kinematics.yaml'
 
 
-def config_path(name=CONFIG_NAME):
+def config_path(name: str = CONFIG_NAME) -> Path:
     """Return the path of a config file.
 
     The source tree's next to this package, else the installed one (through the ament
@@ -67,20 +69,21 @@ class HandKinematics:
     armature: float               # kg m^2 added about every joint axis
     coupling: np.ndarray          # (20, 9): q = coupling @ q_act
 
-    def finger_joints(self, finger):
+    def finger_joints(self, finger: str) -> list:
         """Return the indices (into JOINTS) of a finger's four joints, proximal to distal."""
         return [i for i, j in enumerate(self.joints) if j.finger == finger]
 
-    def link_mass(self, joint):
+    def link_mass(self, joint: 'Joint') -> float:
         """Mass of the link moved by ``joint`` (a cylinder of the segment's length)."""
         volume = np.pi * self.link_radius ** 2 * joint.segment
         return max(self.min_link_mass, self.link_density * volume)
 
-    def coupled(self, q_act):
+    def coupled(self, q_act: ArrayLike) -> np.ndarray:
         """All 20 joint positions for actuator positions ``q_act`` (9,)."""
         return self.coupling @ np.asarray(q_act, float)
 
-    def fingertips(self, q, palm_position=(0, 0, 0), palm_rotation=None):
+    def fingertips(self, q: ArrayLike, palm_position: ArrayLike = (0, 0, 0),
+                   palm_rotation: np.ndarray | None = None) -> np.ndarray:
         """Fingertip points (5, 3) in the world for joint positions ``q`` (20,), by numpy FK.
 
         ``palm_rotation`` is a 3 x 3 matrix (identity if omitted). Rows follow
@@ -102,7 +105,7 @@ class HandKinematics:
         return out
 
 
-def rpy_matrix(rpy):
+def rpy_matrix(rpy: Sequence[float]) -> np.ndarray:
     """Rotation matrix of URDF roll-pitch-yaw angles (fixed axes x, y, z)."""
     r, p, y = rpy
     cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
@@ -111,7 +114,7 @@ def rpy_matrix(rpy):
                      [-sp, cp * sr, cp * cr]])
 
 
-def axis_angle(axis, angle):
+def axis_angle(axis: ArrayLike, angle: float) -> np.ndarray:
     """Rotation matrix of ``angle`` about the unit ``axis`` (Rodrigues)."""
     k = np.asarray(axis, float)
     k = k / np.linalg.norm(k)
@@ -119,14 +122,14 @@ def axis_angle(axis, angle):
     return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
 
 
-def load(path=None):
+def load(path: Path | str | None = None) -> 'HandKinematics':
     """Read and validate the hand's kinematics; raise ValueError saying what is wrong."""
     path = Path(path) if path else config_path()
     data = yaml.safe_load(path.read_text())
     return from_dict(data, source=str(path))
 
 
-def from_dict(data, source='<dict>'):
+def from_dict(data: dict, source: str = '<dict>') -> 'HandKinematics':
     """Build :class:`HandKinematics` from the parsed YAML tree."""
     def fail(msg):
         raise ValueError(f'{source}: {msg}')

@@ -13,9 +13,13 @@ no path), e.g. for RViz's robot_state_publisher.
 import math
 from pathlib import Path
 import sys
+from typing import Sequence, TYPE_CHECKING
 
 from graspil_ros.hand.kinematics import load
 from graspil_ros.hand.layout import FINGERS
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.kinematics import HandKinematics
 
 _COLOURS = {'palm': '0.55 0.57 0.62 1', 'link': '0.80 0.80 0.84 1', 'tip': '0.85 0.35 0.25 1'}
 
@@ -50,7 +54,7 @@ def _link(name, mass, com_xyz, inertia, visual=None, colour='link'):
     return lines
 
 
-def urdf(kin=None, name='graspil_hand'):
+def urdf(kin: 'HandKinematics | None' = None, name: str = 'graspil_hand') -> str:
     """Return the URDF text of the hand (``kin`` defaults to the configured kinematics)."""
     kin = kin or load()
     sx, sy, sz = kin.palm_size
@@ -122,7 +126,7 @@ def _finger_chain(kin, finger, parent, limits=True, tip_link=True, fixed=()):
     return out
 
 
-def fingers_urdf(kin, fingers):
+def fingers_urdf(kin: 'HandKinematics', fingers: Sequence[str]) -> str:
     """URDF of one fixed-base simulation body: the given fingers on a massless mount.
 
     The mount is the palm frame; the simulator keeps the body's base on the palm every
@@ -146,19 +150,19 @@ def fingers_urdf(kin, fingers):
     return '\n'.join(out) + '\n'
 
 
-def finger_urdf(kin, finger):
+def finger_urdf(kin: 'HandKinematics', finger: str) -> str:
     """URDF of one finger as a simulation body (:func:`fingers_urdf` of that finger)."""
     return fingers_urdf(kin, (finger,))
 
 
-def write(path, kin=None):
+def write(path: Path | str, kin: 'HandKinematics | None' = None) -> Path:
     """Write the URDF to ``path`` and return the path."""
     path = Path(path)
     path.write_text(urdf(kin))
     return path
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     """Write the URDF to the path in ``argv`` or print it."""
     argv = sys.argv[1:] if argv is None else argv
     if argv:

@@ -53,12 +53,17 @@ from dataclasses import dataclass
 import math
 import threading
 import time
-from typing import Callable, Dict, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Mapping, Optional, Sequence, Tuple, TYPE_CHECKING, Union
 
 import numpy as np
 from scipy.optimize import least_squares
 
+from graspil_ros.hand.kinematics import HandKinematics
 from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS
+from graspil_ros.mapping.calibration import Calibration
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.kinematics import HandKinematics
 
 ArrayLike = Union[float, np.ndarray]
 
@@ -184,8 +189,9 @@ def _posture_at(kin, rho: float, centre: np.ndarray, e: np.ndarray,
     return qa
 
 
-def plan_grasp(kin, radius: float, object_position=(0.0, 0.0, None), clearance: float = 0.025,
-               depth: float = 0.006, height: float = 0.0) -> GraspPlan:
+def plan_grasp(kin: 'HandKinematics', radius: float,
+               object_position: Sequence[float | None] = (0.0, 0.0, None),
+               clearance: float = 0.025, depth: float = 0.006, height: float = 0.0) -> 'GraspPlan':
     """Plan a thumb-index pinch of a sphere of ``radius`` (m) resting at ``object_position``.
 
     ``kin`` is :func:`graspil_ros.hand.kinematics.load`'s model. The fingertips lie on
@@ -220,7 +226,8 @@ def plan_grasp(kin, radius: float, object_position=(0.0, 0.0, None), clearance: 
                      centre_palm=centre_palm)
 
 
-def pinch_posture(kin, radius: float, height: float = 0.0) -> Tuple[np.ndarray, np.ndarray]:
+def pinch_posture(kin: 'HandKinematics', radius: float,
+                  height: float = 0.0) -> Tuple[np.ndarray, np.ndarray]:
     """Palm position (3,) m and GRASP_ACTUATORS angles (5,) rad of the touching pinch.
 
     The touching posture of :func:`plan_grasp` (fingertips on the sphere), the pinch line
@@ -337,7 +344,8 @@ PRECISION_GRASP = dict(OPEN_HAND, **{
 STAND_ALONE_GRASP = (0.0, 0.0, 0.12)
 
 
-def glove_geometry(radius: float, mapping: Mapping, calibration=None, kin=None) -> dict:
+def glove_geometry(radius: float, mapping: Mapping, calibration: Calibration | None = None,
+                   kin: 'HandKinematics | None' = None) -> dict:
     """Where and how the operator grasps a sphere of ``radius`` (m) resting on the ground.
 
     :func:`plan_grasp` gives the palm position and the thumb-index postures with the
@@ -394,7 +402,7 @@ class FollowedClock:
     in real time. Before the first reading :meth:`now` is wall time.
     """
 
-    def __init__(self, wall: Callable[[], float] = time.time):
+    def __init__(self, wall: Callable[[], float] = time.time) -> None:
         self._wall = wall
         self._reading: Optional[Tuple[float, float, float]] = None   # (sim, wall, rate)
         self._now = -math.inf
@@ -452,14 +460,14 @@ class Operator:
     """
 
     def __init__(self, names: Sequence[str], open_posture: Sequence[float],
-                 closed_posture: Sequence[float],
-                 grasp: Sequence[float], *, plan: Optional[OperatorPlan] = None,
-                 t0: float = 0.0, felt: Optional[Callable[[], Sequence[float]]] = None,
+                 closed_posture: Sequence[float], grasp: Sequence[float], *,
+                 plan: Optional[OperatorPlan] = None, t0: float = 0.0,
+                 felt: Optional[Callable[[], Sequence[float]]] = None,
                  clock: Optional[Callable[[], float]] = None,
                  orientation: Sequence[float] = PALM_DOWN, approach_height: float = 0.06,
                  loop: bool = False, release_s: float = 1.5, gain: float = 0.8,
                  contact_n: float = 0.2, max_closure: float = 1.6,
-                 max_wait_s: float = MAX_WAIT_S):
+                 max_wait_s: float = MAX_WAIT_S) -> None:
         self.names = list(names)
         self._open = np.asarray(open_posture, dtype=float)
         self._closed = np.asarray(closed_posture, dtype=float)
@@ -491,7 +499,7 @@ class Operator:
             self.set_plan(plan, t0)
 
     @classmethod
-    def from_geometry(cls, geometry: Mapping, names: Sequence[str], **kw) -> 'Operator':
+    def from_geometry(cls, geometry: Mapping, names: Sequence[str], **kw: Any) -> 'Operator':
         """Return an operator grasping as :func:`glove_geometry` says (glove ``names``)."""
         open_ = [geometry['open'].get(n, 0.0) for n in names]
         closed = [geometry['closed'].get(n, geometry['open'].get(n, 0.0)) for n in names]
@@ -499,7 +507,7 @@ class Operator:
 
     @classmethod
     def stand_alone(cls, names: Sequence[str], loop: bool = True, tremor_rad: float = 0.0,
-                    seed: int = 0, **kw) -> 'Operator':
+                    seed: int = 0, **kw: Any) -> 'Operator':
         """Return the device emulators' stand-alone motion (looping by default).
 
         :func:`nominal_plan` from t = 0 with the :data:`OPEN_HAND` / :data:`PRECISION_GRASP`

@@ -27,6 +27,7 @@ learned columns of the sampled row ``x``): the same product, one call.
 
 from dataclasses import dataclass, field
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -36,6 +37,10 @@ from graspil_ros.control.tension import TensionPI
 from graspil_ros.hand.chain import palm_row
 from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS, GRASP_FINGERS
 from graspil_ros.reproduction.fingers import FingerKinematics
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.kinematics import HandKinematics
+    from graspil_ros.reproduction.skill import SkillTrajectory
 
 CONTROL_MODES = ('position', 'tension', 'fingertip_forces')
 
@@ -60,7 +65,7 @@ class ControllerParams:
     max_dt: float = 0.02             # s, a longer measured period is clamped
     predict: float = 0.0             # s, joint positions are extrapolated by qd * predict
 
-    def check(self):
+    def check(self) -> None | str:
         """Return an error text saying what to change, or None."""
         for name in ('kp', 'kd', 'kp_rest', 'kd_rest', 'force_gain', 'ki'):
             if not getattr(self, name) >= 0:
@@ -79,7 +84,7 @@ class ControllerParams:
         return None
 
     @property
-    def servo(self):
+    def servo(self) -> ServoGains:
         """The :class:`~graspil_ros.control.servo.ServoGains` of these parameters."""
         return ServoGains(self.kp, self.kd, self.kp_rest, self.kd_rest)
 
@@ -120,7 +125,8 @@ class Command:
 class GraspController:
     """Reproduce a learned trajectory: see the module docstring."""
 
-    def __init__(self, trajectory, kin, mode='tension', params=None):
+    def __init__(self, trajectory: 'SkillTrajectory', kin: 'HandKinematics', mode: str = 'tension',
+                 params: 'ControllerParams | None' = None) -> None:
         if mode not in CONTROL_MODES:
             raise ValueError(f'unknown control mode {mode!r}; use one of {list(CONTROL_MODES)}')
         if mode == 'tension' and trajectory.sigma_column is None:
@@ -170,7 +176,7 @@ class GraspController:
         self._pos_cols = list(trajectory.palm_position_columns)
         self._orn_cols = list(trajectory.palm_orientation_columns)
 
-    def set_params(self, params):
+    def set_params(self, params: 'ControllerParams') -> None:
         """Take new gains and limits while running (live parameters; the integral is kept).
 
         Raises ValueError (``params.check()``'s text) and changes nothing when they are bad.
@@ -191,34 +197,35 @@ class GraspController:
         self._a_base[self.grasp_idx] = 0.0
         self._q_base = self.C @ self._a_base
 
-    def reset(self):
+    def reset(self) -> None:
         """Start a new reproduction: integral off, counters zero."""
         self.pi.reset()
         self.saturated_steps = 0
         self.saturated_counts[:] = 0
 
-    def start_posture(self):
+    def start_posture(self) -> tuple:
         """Actuator angles (9,) and palm pose at the trajectory's start (for a reset)."""
         a5, pos, quat = self.trajectory.start()
         a = self.a_rest.copy()
         a[self.grasp_idx] = a5
         return a, pos, quat
 
-    def tips_and_jacobians(self, state):
+    def tips_and_jacobians(self, state: 'HandState') -> tuple:
         """Fingertip points (2, 3) and Jacobians (2, 3, 20) of thumb and index."""
         out = [self.fingers.tip_and_jacobian(f, state.q, state.palm_position,
                                              state.palm_orientation) for f in GRASP_FINGERS]
         self.last_tips = (state, np.array([o[0] for o in out]), np.array([o[1] for o in out]))
         return self.last_tips[1], self.last_tips[2]
 
-    def tips(self, state):
+    def tips(self, state: 'HandState') -> np.ndarray:
         """Fingertip points (2, 3) of thumb and index (from the last step if same state)."""
         cached, tips, _ = self.last_tips
         if cached is state and tips is not None:
             return tips
         return self.tips_and_jacobians(state)[0]
 
-    def step(self, t, dt, state, predict=None):
+    def step(self, t: float, dt: float, state: 'HandState',
+             predict: float | None = None) -> 'Command':
         """Return the :class:`Command` at trajectory time ``t`` after a period ``dt`` (s).
 
         ``predict`` (s, default ``params.predict``): the state's age when the command will

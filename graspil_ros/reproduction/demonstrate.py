@@ -22,7 +22,7 @@ the operator's commanded ones (``learned_vector``).
 """
 
 from dataclasses import dataclass
-from typing import Callable, List, Optional
+from typing import Callable, List, Optional, TYPE_CHECKING
 
 import numpy as np
 
@@ -34,6 +34,9 @@ from graspil_ros.operator.model import Operator, OperatorPlan, plan_grasp, sampl
 from graspil_ros.reproduction.runner import hand_state
 from graspil_ros.sim.session import SessionParams, SimSession
 from graspil_ros.sim.world import ObjectParams, PALM_DOWN, World
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.kinematics import HandKinematics
 
 #: The demonstrated sphere: the paper's 4.0 cm, 0.40 kg; fingertip friction 1.0, the one
 #: value of every sphere (FRICTION in experiments/_common.py says why).
@@ -68,7 +71,7 @@ class SimulatedOperator:
         """Nominal demonstration length (without the wait for a firm grip), s."""
         return self.plan.duration
 
-    def operator(self, kin, radius: float, felt: Callable[[], List[float]],
+    def operator(self, kin: 'HandKinematics', radius: float, felt: Callable[[], List[float]],
                  clock: Callable[[], float]) -> Operator:
         """Return the person performing the plan on a sphere of ``radius`` m from t = 0.
 
@@ -145,7 +148,7 @@ def demonstrate(operator: SimulatedOperator, obj: Optional[ObjectParams] = None,
             world.close()
 
 
-def learned_vector(record, mode, angles='commanded'):
+def learned_vector(record: dict, mode: str, angles: str = 'commanded') -> np.ndarray:
     """Return the ``(T, 1 + D)`` learning array of ``mode`` of a :func:`demonstrate` record.
 
     ``angles='commanded'`` learns the operator's finger angles (what hand_mapper sends on
@@ -171,14 +174,16 @@ def learned_vector(record, mode, angles='commanded'):
     return out
 
 
-def succeeded(record, lift=0.02):
+def succeeded(record: dict, lift: float = 0.02) -> bool:
     """Return True if a demonstration lifted the sphere and held it squeezed at the end."""
     z = record['object_position'][:, 2]
     return (not record['diverged'] and z[-1] - z[0] >= lift
             and float(np.mean(record['sigma'][-10:])) > 0.5)
 
 
-def demonstrations(n=4, seed=0, obj=None, progress=None, max_tries=3, scale=1.0):
+def demonstrations(n: int = 4, seed: int = 0, obj: ObjectParams | None = None,
+                   progress: Callable[[str], None] | None = None, max_tries: int = 3,
+                   scale: float = 1.0) -> list[dict]:
     """Record ``n`` successful varied demonstrations on ``obj``; return their records.
 
     A demonstration that dropped the sphere is discarded and tried again with another

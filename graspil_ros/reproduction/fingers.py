@@ -8,15 +8,21 @@ through the same compiled finger chains (:mod:`graspil_ros.hand.chain`). A revol
 ``z_k x (p_tip - p_k)``; columns of the other fingers' joints are zero.
 """
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from graspil_ros.hand.chain import chain_fk, FingerChain, fk_tuples, FK_WIDTH, palm_row
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.kinematics import HandKinematics
 
 
 class FingerKinematics:
     """Forward kinematics and Jacobians of the fingertips for one :class:`HandKinematics`."""
 
-    def __init__(self, kin):
+    def __init__(self, kin: 'HandKinematics') -> None:
         self.kin = kin
         self.n_joints = len(kin.joints)
         self._chains = {}
@@ -26,7 +32,7 @@ class FingerKinematics:
         self._out = np.empty(FK_WIDTH)
         self._still = np.zeros(4)
 
-    def tip_and_columns(self, finger, q, palm):
+    def tip_and_columns(self, finger: str, q: ArrayLike, palm: tuple) -> tuple:
         """Return ``(tip, columns, rows)`` of ``finger``: the cheap form for 1 kHz loops.
 
         ``q``: the 20 joint positions (an array); ``palm``:
@@ -40,7 +46,8 @@ class FingerKinematics:
         tip, _, cols, _ = fk_tuples(out)
         return tip, cols, rows
 
-    def tip_and_jacobian(self, finger, q, palm_position, palm_orientation):
+    def tip_and_jacobian(self, finger: str, q: ArrayLike, palm_position: ArrayLike,
+                         palm_orientation: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Return ``(tip (3,), J (3, 20))`` of ``finger`` in the world.
 
         ``q``: the 20 joint positions; ``palm_orientation``: quaternion (x, y, z, w).

@@ -16,6 +16,7 @@ Sign conventions, as the simulator publishes them:
 """
 
 import math
+from typing import Any, Callable
 
 import numpy as np
 
@@ -25,13 +26,13 @@ from graspil_ros.reproduction.controller import HandState
 GRASP_PAIR = ('thumb', 'index')
 
 
-def stamp_of(msg):
+def stamp_of(msg: Any) -> tuple[int, int]:
     """``header.stamp`` of a stamped message as (sec, nanosec)."""
     s = msg.header.stamp
     return (int(s.sec), int(s.nanosec))
 
 
-def seconds(stamp):
+def seconds(stamp: tuple[int, int]) -> float:
     """Return a (sec, nanosec) stamp in seconds."""
     return stamp[0] + stamp[1] * 1e-9
 
@@ -39,7 +40,7 @@ def seconds(stamp):
 class StateFromMessages:
     """Keep the newest decoded state messages; build :class:`HandState` from them."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self._names = None
         self._index = None
         self.q = self.qd = None
@@ -57,7 +58,7 @@ class StateFromMessages:
         self.rejected_reason = reason
         return reason
 
-    def joint_states(self, msg):
+    def joint_states(self, msg: Any) -> str:
         """Take a JointState (any joint order, the 20 JOINTS among them); return an error or ''.
 
         Positions with NaN or inf, or a position / velocity list of the wrong length, are
@@ -82,17 +83,17 @@ class StateFromMessages:
         self.joint_stamp = stamp_of(msg)
         return ''
 
-    def palm_pose(self, msg):
+    def palm_pose(self, msg: Any) -> None:
         """Take the palm PoseStamped."""
         p, o = msg.pose.position, msg.pose.orientation
         self.palm = (np.array((p.x, p.y, p.z)), np.array((o.x, o.y, o.z, o.w)))
 
-    def object_pose(self, msg):
+    def object_pose(self, msg: Any) -> None:
         """Take the sphere PoseStamped."""
         p = msg.pose.position
         self.object_position = np.array((p.x, p.y, p.z))
 
-    def contacts(self, msg):
+    def contacts(self, msg: Any) -> None:
         """Take a ContactState: thumb and index touching, and their forces on the object."""
         touching = [False, False]
         forces = np.zeros((2, 3))
@@ -105,12 +106,12 @@ class StateFromMessages:
         self.touching = tuple(touching)
         self.contact_forces = forces
 
-    def grasp_tension(self, msg):
+    def grasp_tension(self, msg: Any) -> tuple[int, int]:
         """Take a GraspTension; return its stamp (sec, nanosec)."""
         self.tension = msg
         return stamp_of(msg)
 
-    def hand_state(self):
+    def hand_state(self) -> HandState | None:
         """Return the :class:`HandState` of the newest messages (None before joints and palm)."""
         if self.q is None or self.palm is None:
             return None
@@ -141,18 +142,19 @@ class Inbox:
     without decoding a message it has already seen.
     """
 
-    def __init__(self, decoders, every=None):
+    def __init__(self, decoders: dict[str, Callable[[bytes], Any]],
+                 every: dict[str, int] | None = None) -> None:
         self.decode = decoders
         self.every = every or {}
         self.raw = dict.fromkeys(decoders)
         self._parsed = {}
         self._tick = {}
 
-    def put(self, key, data):
+    def put(self, key: str, data: bytes) -> None:
         """Keep ``data`` (bytes) as the newest message of ``key``."""
         self.raw[key] = data
 
-    def fresh(self, key, tick, every_tick=False):
+    def fresh(self, key: str, tick: int, every_tick: bool = False) -> Any:
         """Return the decoded newest message of ``key`` if it changed and is due, else None."""
         data = self.raw[key]
         if data is None or data is self._parsed.get(key):
@@ -165,7 +167,7 @@ class Inbox:
         return self.decode[key](data)
 
 
-def divergences_of(status):
+def divergences_of(status: Any) -> tuple | None:
     """Return (count, last reason) of the simulator's divergences, or None.
 
     ``status``: a DiagnosticStatus; hand_sim's ``hand_sim: physics`` one carries them as

@@ -25,8 +25,12 @@ every 5th in-process by default, and always the last one).
 
 from dataclasses import asdict, dataclass
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.reproduction.runner import RunLog
 
 
 @dataclass
@@ -54,7 +58,7 @@ class Metrics:
     diverged: str = ''         # reason, if the simulation blew up
     reason: str = ''           # why success is false
 
-    def as_dict(self):
+    def as_dict(self) -> dict:
         """Plain JSON-ready dict (NaN kept as float NaN)."""
         d = asdict(self)
         d['first_contact'] = list(self.first_contact)
@@ -66,7 +70,7 @@ def _first(t, mask):
     return float(t[idx[0]]) if idx.size else math.nan
 
 
-def between(centre, tip_a, tip_b, radius):
+def between(centre: np.ndarray, tip_a: np.ndarray, tip_b: np.ndarray, radius: float) -> bool:
     """Return True if ``centre`` lies between two fingertips (see the module docstring)."""
     d = tip_b - tip_a
     L2 = float(d @ d)
@@ -77,7 +81,8 @@ def between(centre, tip_a, tip_b, radius):
     return 0.0 < s < 1.0 and float(np.linalg.norm(centre - closest)) < radius
 
 
-def evaluate(log, radius, params=None, diverged=''):
+def evaluate(log: 'RunLog', radius: float, params: 'MetricParams | None' = None,
+             diverged: str = '') -> 'Metrics':
     """Compute :class:`Metrics` from a :class:`~graspil_ros.reproduction.runner.RunLog`."""
     p = params or MetricParams()
     t = np.asarray(log.t)

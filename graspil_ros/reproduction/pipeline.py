@@ -13,6 +13,7 @@ Sources of demonstrations (:func:`demonstration_vectors`):
 """
 
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
@@ -29,25 +30,27 @@ SOURCES = ('auto', 'bags', 'simulated', 'synthetic')
 class Demonstrations:
     """The same demonstrations as learning arrays for every mode, and where they came from."""
 
-    def __init__(self, source, detail, vectors, records=None, count=0):
+    def __init__(self, source: str, detail: str, vectors: dict | Callable[[str], list],
+                 records: list | None = None, count: int = 0) -> None:
         self.source = source          # bags | simulated | synthetic
         self.count = int(count)       # number of demonstrations
         self.detail = detail          # e.g. the bag paths, or the seed
         self._vectors = vectors       # mode -> list of (T, 1 + D) arrays (or a callable)
         self.records = records or []
 
-    def vectors(self, mode):
+    def vectors(self, mode: str) -> list:
         """List of ``(T, 1 + D)`` arrays of ``mode``."""
         v = self._vectors(mode) if callable(self._vectors) else self._vectors[mode]
         return [np.asarray(x, float) for x in v]
 
-    def describe(self):
+    def describe(self) -> str:
         """One line for reports."""
         return f'{self.source} demonstrations ({self.detail})'
 
 
-def demonstration_vectors(source='auto', bags_dir='bags/paper', n=4, seed=0, progress=None,
-                          scale=1.0, allow_gaps=False):
+def demonstration_vectors(source: str = 'auto', bags_dir: str = 'bags/paper', n: int = 4,
+                          seed: int = 0, progress: Callable[[str], None] | None = None,
+                          scale: float = 1.0, allow_gaps: bool = False) -> 'Demonstrations':
     """Return :class:`Demonstrations` from ``source`` (see the module docstring).
 
     ``scale`` < 1 shortens the simulated demonstrations' phases (quick runs, tests).
@@ -103,14 +106,16 @@ def _load_bags(loading, bags, mode, allow_gaps=False, say=None):
     return list(out.arrays)
 
 
-def learn(demos, mode, n_states=4, smoothing=1.0, align='dtw'):
+def learn(demos: 'Demonstrations', mode: str, n_states: int = 4, smoothing: float = 1.0,
+          align: str = 'dtw') -> SkillModel:
     """Fit a :class:`SkillModel` on ``demos`` (a :class:`Demonstrations`) for ``mode``."""
     names, types = dimensions(mode)
     model = SkillModel(n_states=n_states, align=align, smoothing=smoothing)
     return model.fit(demos.vectors(mode), names=names, types=types)
 
 
-def trajectory(model, smoothing=None, rate=200.0, model_id=''):
+def trajectory(model: SkillModel, smoothing: float | None = None, rate: float = 200.0,
+               model_id: str = '') -> SkillTrajectory:
     """Return the generalised :class:`SkillTrajectory` of a fitted model."""
     return SkillTrajectory.from_model(model, smoothing=smoothing, rate=rate,
                                       model_id=model_id)

@@ -23,6 +23,7 @@ and so do the figures).
 
 from dataclasses import dataclass, field
 import time
+from typing import Callable, TYPE_CHECKING
 
 import numpy as np
 
@@ -31,6 +32,10 @@ from graspil_ros.reproduction.controller import GraspController, HandState
 from graspil_ros.reproduction.metrics import evaluate, MetricParams
 from graspil_ros.sim.grasp_state import thumb_index
 from graspil_ros.sim.world import ObjectParams, SimulationDivergedError, World
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.reproduction.controller import ControllerParams
+    from graspil_ros.reproduction.skill import SkillTrajectory
 
 _FI = [FINGERS.index(f) for f in GRASP_FINGERS]
 
@@ -59,7 +64,7 @@ class RunLog:
     u: list = field(default_factory=list)                # (9,) N m
     object_rest: np.ndarray = None
 
-    def arrays(self):
+    def arrays(self) -> dict:
         """Return every series as a numpy array (dict); ``ts`` defaults to ``t``."""
         out = {k: np.asarray(v) for k, v in self.__dict__.items() if isinstance(v, list)}
         if not self.ts:
@@ -81,11 +86,11 @@ class Reproduction:
     saturated_counts: list       # per actuator, periods clipped
 
     @property
-    def real_time_factor(self):
+    def real_time_factor(self) -> float:
         """Simulated seconds per wall second."""
         return self.steps * self.period / self.wall_time if self.wall_time > 0 else 0.0
 
-    def summary(self):
+    def summary(self) -> dict:
         """JSON-ready summary: metrics plus run facts."""
         d = self.metrics.as_dict()
         d.update(mode=self.mode, radius_m=self.obj.radius, mass_kg=self.obj.mass,
@@ -94,7 +99,7 @@ class Reproduction:
         return d
 
 
-def hand_state(world, controller=None):
+def hand_state(world: World, controller: GraspController | None = None) -> HandState:
     """Build the controller's :class:`HandState` from a World.
 
     Thumb and index contacts and their linkage are :func:`graspil_ros.sim.grasp_state.
@@ -111,8 +116,11 @@ def hand_state(world, controller=None):
                      sigma=ti.sigma if both else 0.0, e12=np.array(ti.e12) if both else None)
 
 
-def reproduce(trajectory, obj, mode='tension', params=None, hold=1.5, world=None,
-              metric_params=None, record_every=5, progress=None, delay=0):
+def reproduce(trajectory: 'SkillTrajectory', obj: ObjectParams, mode: str = 'tension',
+              params: 'ControllerParams | None' = None, hold: float = 1.5,
+              world: World | None = None, metric_params: MetricParams | None = None,
+              record_every: int = 5, progress: Callable[[float], None] | None = None,
+              delay: int = 0) -> 'Reproduction':
     """Reproduce ``trajectory`` on sphere ``obj``; return a :class:`Reproduction`.
 
     ``mode``: ``position`` (force control off), ``tension`` or ``fingertip_forces``.

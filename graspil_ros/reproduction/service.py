@@ -13,11 +13,14 @@ from dataclasses import dataclass
 import math
 from pathlib import Path
 import threading
-from typing import Callable, Optional
+from typing import Any, Callable, Optional, TYPE_CHECKING
 
 from graspil_ros.reproduction.controller import GraspController
 from graspil_ros.reproduction.metrics import MetricParams
 from graspil_ros.reproduction.session import plan, ReproductionSession
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.kinematics import HandKinematics
 
 #: s without simulator progress before a reproduction is given up
 NO_PROGRESS_S = 10.0
@@ -70,16 +73,16 @@ class Reproducer:
     current :class:`~.controller.ControllerParams`; ``kin`` is the hand model.
     """
 
-    def __init__(self, params, gains: Callable, kin, link: SimLink, namespace: str,
-                 bag_topics: dict, log: Callable[[str], None] = print,
-                 warn: Callable[[str], None] = print):
+    def __init__(self, params: Any, gains: Callable, kin: 'HandKinematics', link: SimLink,
+                 namespace: str, bag_topics: dict, log: Callable[[str], None] = print,
+                 warn: Callable[[str], None] = print) -> None:
         self.p, self.gains, self.kin, self.link = params, gains, kin, link
         self.namespace, self.bag_topics = namespace, bag_topics
         self.log, self.warn = log, warn
         self._lock = threading.Lock()
         self._busy = False
 
-    def __call__(self, request) -> ReproduceResult:
+    def __call__(self, request: Any) -> 'ReproduceResult':
         """Run the reproduction ``request`` asks for (a Reproduce request); never raises."""
         with self._lock:
             if self._busy:

@@ -16,8 +16,10 @@ import math
 from pathlib import Path
 import re
 import time
+from typing import Any, Callable, Sequence, TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from graspil_ros.demos.vector import dimensions
 from graspil_ros.hand.layout import ACTUATORS
@@ -26,8 +28,13 @@ from graspil_ros.reproduction.metrics import evaluate
 from graspil_ros.reproduction.runner import RunLog
 from graspil_ros.reproduction.skill import SkillTrajectory
 
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.kinematics import HandKinematics
+    from graspil_ros.reproduction.controller import Command, ControllerParams, HandState
+    from graspil_ros.reproduction.metrics import MetricParams
 
-def resolve_model(name, directory):
+
+def resolve_model(name: str, directory: Path | str) -> tuple:
     """Load the model ``name`` (a path, or ``<directory>/<name>[.npz]``); return (model, path).
 
     Raises FileNotFoundError / ValueError with a message saying what to change.
@@ -49,7 +56,7 @@ def resolve_model(name, directory):
     raise FileNotFoundError(f'unknown model {name!r}; {hint}')
 
 
-def check_request(radius, mass, smoothing):
+def check_request(radius: float, mass: float, smoothing: float | None) -> str:
     """Return an error text for a bad reproduction request, or ''."""
     for name, v in (('object_radius', radius), ('object_mass', mass)):
         if not (math.isfinite(v) and v > 0):
@@ -59,7 +66,8 @@ def check_request(radius, mass, smoothing):
     return ''
 
 
-def control_mode(model, force_control, model_name=''):
+def control_mode(model: SkillModel, force_control: bool,
+                 model_name: str = '') -> tuple[str | None, str]:
     """Return the control mode a model allows: ``(mode, error)``; mode None when refused.
 
     Force control uses the learned tension (``sigma``) or, for a per-finger model, the
@@ -76,7 +84,7 @@ def control_mode(model, force_control, model_name=''):
                   'force_control=false')
 
 
-def plan(request, directory):
+def plan(request: Any, directory: Path | str) -> tuple:
     """Check a Reproduce request and load its model: return ``(model, path, mode)``.
 
     Raises ValueError / FileNotFoundError with a message saying what to change.
@@ -103,14 +111,15 @@ class Watchdog:
 
     ACTIONS = ('hold', 'zero')
 
-    def __init__(self, timeout, action, abort_after, lockstep=False):
+    def __init__(self, timeout: float, action: str, abort_after: float,
+                 lockstep: bool = False) -> None:
         if action not in self.ACTIONS:
             raise ValueError(f'watchdog_action is {action!r}; use one of {list(self.ACTIONS)}')
         self.timeout, self.action, self.abort_after = timeout, action, abort_after
         self.lockstep = lockstep
         self.trips = 0
 
-    def decide(self, session, age, period):
+    def decide(self, session: 'ReproductionSession', age: float, period: float) -> tuple[str, str]:
         """Return ``(what, message)`` for this period and update ``session``'s stale time.
 
         ``what``: ``'control'`` (state fresh), ``'hold'`` / ``'zero'`` (publish the last
@@ -152,33 +161,34 @@ class Pacer:
     #: timeout are 10x longer)
     TICK = 0.005
 
-    def __init__(self, resend_after, tension_wait=0.05):
+    def __init__(self, resend_after: float, tension_wait: float = 0.05) -> None:
         self.resend_after = resend_after
         self.tension_wait = tension_wait
         self.answered = None
         self.sent_at = None
         self.periods = []
 
-    def reset(self):
+    def reset(self) -> None:
         """Start a reproduction."""
         self.answered = None
         self.sent_at = None
         self.periods = []
 
-    def due(self, joint_stamp, tension_stamp, joint_age):
+    def due(self, joint_stamp: tuple[int, int], tension_stamp: tuple[int, int] | None,
+            joint_age: float) -> bool:
         """Return True if the state of ``joint_stamp`` is complete and not yet answered."""
         if joint_stamp is None or joint_stamp == self.answered:
             return False
         return tension_stamp == joint_stamp or joint_age > self.tension_wait
 
-    def answer(self, joint_stamp, now):
+    def answer(self, joint_stamp: tuple[int, int], now: float) -> None:
         """Note that the state of ``joint_stamp`` is answered at ``now`` (monotonic s)."""
         if self.answered is not None and self.sent_at is not None:
             self.periods.append(now - self.sent_at)
         self.answered = joint_stamp
         self.sent_at = now
 
-    def resend_due(self, now):
+    def resend_due(self, now: float) -> bool:
         """Return True if the last command is ``resend_after`` unanswered (then: sent)."""
         if self.sent_at is None or now - self.sent_at <= self.resend_after:
             return False
@@ -186,7 +196,8 @@ class Pacer:
         return True
 
 
-def approach_trajectory(a_from, palm_from, trajectory, duration, rate=100.0):
+def approach_trajectory(a_from: ArrayLike, palm_from: tuple, trajectory: SkillTrajectory,
+                        duration: float, rate: float = 100.0) -> SkillTrajectory:
     """Kinematic-mode trajectory from a measured posture to ``trajectory``'s start."""
     a5, p_to, q_to = trajectory.start()
     p_from, q_from = palm_from
@@ -207,9 +218,11 @@ def approach_trajectory(a_from, palm_from, trajectory, duration, rate=100.0):
 class ReproductionSession:
     """State of one reproduction between ticks; see the module docstring."""
 
-    def __init__(self, model, model_path, request, mode, controller_cls, kin, gains,
-                 metric_params, approach_time, hold_time, start_state, start_stamp,
-                 object_friction=-1.0):
+    def __init__(self, model: SkillModel, model_path: Path | str, request: Any, mode: str,
+                 controller_cls: type, kin: 'HandKinematics', gains: 'ControllerParams',
+                 metric_params: 'MetricParams', approach_time: float, hold_time: float,
+                 start_state: 'HandState', start_stamp: tuple[int, int],
+                 object_friction: float = -1.0) -> None:
         smoothing = request.smoothing if request.smoothing > 0 else None
         self.model_path = Path(model_path)
         self.trajectory = SkillTrajectory.from_model(model, smoothing=smoothing,
@@ -257,7 +270,7 @@ class ReproductionSession:
         self.started_wall = time.monotonic()
 
     # -- bag ----------------------------------------------------------------------------
-    def open_bag(self, directory, namespace, topics):
+    def open_bag(self, directory: Path | str, namespace: str, topics: dict) -> str:
         """Open the bag of this reproduction; return an error text or ''."""
         from graspil_ros.bags.writer import BagError, BagWriter, REPRODUCTION
 
@@ -281,7 +294,7 @@ class ReproductionSession:
         self.bag = bag
         return ''
 
-    def write_bag(self, key, data, stamp=None):
+    def write_bag(self, key: str, data: bytes, stamp: int | None = None) -> None:
         """Append one serialized message of topic ``key`` (received now)."""
         if self.bag is None:
             return
@@ -292,7 +305,7 @@ class ReproductionSession:
             self.bag = None
 
     # -- control --------------------------------------------------------------------------
-    def set_gains(self, gains):
+    def set_gains(self, gains: 'ControllerParams') -> None:
         """Take new :class:`~.controller.ControllerParams` while running (live parameters).
 
         Raises ValueError and changes nothing when they are bad.
@@ -304,7 +317,8 @@ class ReproductionSession:
             if ctl is not None:
                 ctl.set_params(gains)
 
-    def tick(self, state, stamp, object_position=None):
+    def tick(self, state: 'HandState', stamp: tuple[int, int],
+             object_position: ArrayLike | None = None) -> 'Command | None':
         """One control period: return the Command to publish (or None)."""
         if object_position is not None:
             self._object = np.asarray(object_position, float)
@@ -351,7 +365,8 @@ class ReproductionSession:
         log.u.append(cmd.u)
         log.saturated.append(cmd.saturated)
 
-    def wait(self, progress, finish, stall=10.0, poll=0.5):
+    def wait(self, progress: Callable[[], Any], finish: Callable[[], None], stall: float = 10.0,
+             poll: float = 0.5) -> dict:
         """Block until the reproduction is done (``self.event``); return ``self.result``.
 
         The simulator may run slower than the wall clock (lock-step, a loaded machine): the
@@ -368,12 +383,12 @@ class ReproductionSession:
                 finish()
         return self.result
 
-    def abort(self, reason):
+    def abort(self, reason: str) -> None:
         """End the reproduction as failed with ``reason``."""
         self.aborted = reason
         self.done = True
 
-    def close(self, periods=()):
+    def close(self, periods: Sequence[float] = ()) -> dict:
         """Close the bag and compute the result dict (``self.result``)."""
         bag_path = ''
         if self.bag is not None:
@@ -413,7 +428,7 @@ class ReproductionSession:
         return self.result
 
 
-    def report_divergences(self, count, last=''):
+    def report_divergences(self, count: int, last: str = '') -> dict:
         """Fail ``self.result`` if the simulator diverged ``count`` times during the run.
 
         Each divergence reset the simulator, so what followed was not this reproduction;

@@ -8,6 +8,7 @@ pose are. The mode follows from the dimension names (:mod:`graspil_ros.demos.vec
 """
 
 from dataclasses import dataclass
+from typing import Sequence, TYPE_CHECKING
 
 import numpy as np
 
@@ -15,11 +16,14 @@ from graspil_ros.control.trajectory import TrajectorySampler
 from graspil_ros.demos.vector import dimensions, MODES
 from graspil_ros.hand.layout import GRASP_ACTUATORS
 
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.learning.model import SkillModel
+
 PALM_POSITION = ('palm_x', 'palm_y', 'palm_z')
 PALM_ORIENTATION = ('palm_qx', 'palm_qy', 'palm_qz', 'palm_qw')
 
 
-def mode_of(names):
+def mode_of(names: Sequence[str]) -> str:
     """Return the learning mode whose dimension names are exactly ``names``."""
     for mode in MODES:
         if list(dimensions(mode)[0]) == list(names):
@@ -51,30 +55,31 @@ class SkillTrajectory:
                               if self.mode == 'fingertip_forces' else None)
 
     @property
-    def duration(self):
+    def duration(self) -> float:
         """Length of the trajectory, s."""
         return self.sampler.duration
 
     @classmethod
-    def from_model(cls, model, smoothing=None, rate=200.0, model_id=''):
+    def from_model(cls, model: 'SkillModel', smoothing: float | None = None, rate: float = 200.0,
+                   model_id: str = '') -> 'SkillTrajectory':
         """Sample ``model`` (a fitted SkillModel) over its duration at ``rate`` Hz."""
         eps = model.smoothing if not smoothing else float(smoothing)
         t, x, _ = model.trajectory(rate=rate, smoothing=eps)
         return cls(t, x, list(model.dimension_names_), eps, model_id)
 
-    def palm_pose(self, value):
+    def palm_pose(self, value: np.ndarray) -> tuple:
         """Palm position (3,) and unit quaternion (4,) of a sampled row."""
         q = value[self.palm_orientation_columns]
         n = float(np.linalg.norm(q))
         q = q / n if n > 1e-9 else np.array([0.0, 0.0, 0.0, 1.0])
         return value[self.palm_position_columns], q
 
-    def start(self):
+    def start(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Return the first row: GRASP_ACTUATORS angles (5,), palm position, quaternion."""
         row = self.means[0]
         return (row[self.joint_columns],) + self.palm_pose(row)
 
-    def final_sigma(self):
+    def final_sigma(self) -> float:
         """Return the learned tension (or mean per-finger force) at the end, N."""
         row = self.means[-1]
         if self.sigma_column is not None:

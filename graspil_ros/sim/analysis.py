@@ -8,12 +8,16 @@ the fast thumb-index tension of the compiled :func:`~graspil_ros.sim.kernels.pai
 """
 
 from dataclasses import dataclass
+from typing import Sequence, TYPE_CHECKING
 
 import numpy as np
 
 from graspil_ros.grasp import decompose, virtual_linkage
 from graspil_ros.hand.layout import FINGERS
 from graspil_ros.sim.kernels import pair_link
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.grasp.linkage import Decomposition
 
 
 @dataclass
@@ -35,14 +39,14 @@ class ContactInfo:
 class GraspAnalysis:
     """The rendered grasp (a part of :class:`~graspil_ros.sim.world.World`)."""
 
-    def sigma(self):
+    def sigma(self) -> float:
         """Thumb-index internal tension (N) by the two-contact virtual linkage, fast.
 
         Same value as ``tension().sigma[0]``; 0 unless both fingertips touch.
         """
         return pair_link(self._px, 0, 1)[0]
 
-    def virtual_link(self):
+    def virtual_link(self) -> tuple:
         """Thumb-index ``(sigma, e12)``: the tension (N) and the unit vector thumb -> index.
 
         The virtual linkage of the two contacts (``sigma`` as :meth:`sigma`); ``(0.0, (0.0,
@@ -52,11 +56,11 @@ class GraspAnalysis:
         return sigma, (ex, ey, ez)
 
     @property
-    def ground_force(self):
+    def ground_force(self) -> tuple:
         """The ground's force (3-tuple, N) on the sphere in the last step."""
         return tuple(self._ground.tolist())
 
-    def contacts(self):
+    def contacts(self) -> list:
         """Return the rendered contact of every fingertip (:class:`ContactInfo` list)."""
         out = []
         # fingertips rendered in the last step are current (they ran before the step, so
@@ -78,12 +82,12 @@ class GraspAnalysis:
                 penetration=proxy.penetration if on else 0.0))
         return out
 
-    def object_forces(self, fingers=FINGERS):
+    def object_forces(self, fingers: Sequence[str] = FINGERS) -> tuple:
         """Contact points (n, 3) and the forces (n, 3) the fingers apply to the object."""
         cs = [c for c in self.contacts() if c.finger in fingers]
         return (np.array([c.point for c in cs]), -np.array([c.force for c in cs]))
 
-    def tension(self, fingers=('thumb', 'index')):
+    def tension(self, fingers: Sequence[str] = ('thumb', 'index')) -> 'Decomposition':
         """Virtual-linkage decomposition of the given fingers' contact forces.
 
         Two fingers: section IV's min-rule (sigma = 0 unless both touch); more: E^+.
@@ -96,6 +100,6 @@ class GraspAnalysis:
             return virtual_linkage(points[0], points[1], forces[0], forces[1])
         return decompose(points, forces)
 
-    def in_contact(self, finger):
+    def in_contact(self, finger: str) -> bool:
         """Return True if ``finger``'s proxy is on the sphere."""
         return self.proxies[FINGERS.index(finger)].in_contact

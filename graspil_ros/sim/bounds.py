@@ -24,8 +24,14 @@ send instead. No rclpy here.
 from dataclasses import dataclass
 import math
 from numbers import Real
+from typing import Iterable, Sequence, TYPE_CHECKING
+
+from numpy.typing import ArrayLike
 
 from graspil_ros.hand.layout import ACTUATORS, JOINTS, MASTER_JOINT
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.kinematics import HandKinematics
 
 #: rad/s: joint-target velocities beyond this are clamped (the world calls a joint faster
 #: than 80 rad/s a blow-up).
@@ -48,7 +54,7 @@ OBJECT_RANGES = {
 }
 
 
-def check_object_field(name, value):
+def check_object_field(name: str, value: float) -> None:
     """Raise ValueError, saying what to change, if ``value`` is outside its range.
 
     The range is :data:`OBJECT_RANGES` ``[name]``.
@@ -63,7 +69,7 @@ def check_object_field(name, value):
                          f'{value:g}; the simulator is built for that range')
 
 
-def all_finite(values):
+def all_finite(values: Iterable[float]) -> bool:
     """Tell whether every value is a finite real number (a bool is not a number here)."""
     isfinite = math.isfinite
     for v in values:
@@ -86,14 +92,14 @@ class CommandBounds:
     workspace: tuple = WORKSPACE
 
     @classmethod
-    def from_kinematics(cls, kin):
+    def from_kinematics(cls, kin: 'HandKinematics') -> 'CommandBounds':
         """Bounds of the hand described by a :class:`~graspil_ros.hand.kinematics` model."""
         rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
         return cls(tuple(float(v) for v in kin.max_torque),
                    tuple(float(kin.joints[r].lower) for r in rows),
                    tuple(float(kin.joints[r].upper) for r in rows))
 
-    def efforts(self, values):
+    def efforts(self, values: Sequence[float]) -> tuple[list[float] | None, int, str | None]:
         """Bound 9 effort commands (N m); return ``(list, clamped, error)``."""
         values = list(values)
         if len(values) != len(ACTUATORS):
@@ -108,13 +114,14 @@ class CommandBounds:
             out.append(b)
         return out, clamped, None
 
-    def target(self, index, position, velocity=0.0):
+    def target(self, index: int, position: float, velocity: float = 0.0) -> tuple:
         """Bound one actuator's target; return ``(position, velocity, clamped)``."""
         p = min(max(float(position), self.lower[index]), self.upper[index])
         v = min(max(float(velocity), -self.max_speed), self.max_speed)
         return p, v, (p != position) + (v != velocity)
 
-    def palm(self, position, orientation):
+    def palm(self, position: ArrayLike,
+             orientation: ArrayLike) -> tuple[tuple | None, int, str | None]:
         """Bound a palm target; return ``((position, unit quaternion), clamped, error)``."""
         position, orientation = list(position), list(orientation)
         if (len(position) != 3 or len(orientation) != 4

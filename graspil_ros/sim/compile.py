@@ -11,7 +11,7 @@ import sys
 import time
 
 
-def compile_all():
+def compile_all() -> None:
     """Call every compiled function once with the types the simulator uses."""
     from graspil_ros.hand.chain import FingerChain, palm_columns
     from graspil_ros.sim.haptics import ContactParams, ground_contact, Proxy
@@ -34,7 +34,7 @@ def compile_all():
     SphereBody(0.4, 0.04).step((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 1e-3)
 
 
-def main():
+def main() -> int:
     """Compile, and say where to and how long it took."""
     import graspil_ros
     t0 = time.perf_counter()

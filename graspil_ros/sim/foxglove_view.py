@@ -26,6 +26,7 @@ No rclpy here: the ``viewer`` node feeds it from the simulator's topics.
 """
 
 import math
+from typing import Sequence
 
 import foxglove
 from foxglove import Channel
@@ -53,6 +54,7 @@ from foxglove.messages import (
     Vector3,
 )
 import numpy as np
+from numpy.typing import ArrayLike
 
 REPEAT = 1.0          # s between repeats of the URDF and the status
 SPHERE_RGBA = (0.2, 0.45, 0.85, 0.9)
@@ -84,7 +86,7 @@ def _colour(rgba):
     return Color(r=rgba[0], g=rgba[1], b=rgba[2], a=rgba[3])
 
 
-def x_to(direction):
+def x_to(direction: ArrayLike) -> tuple[float, float, float, float]:
     """Return the unit quaternion (x, y, z, w) turning +x onto ``direction`` (3,)."""
     d = np.asarray(direction, float)
     n = np.linalg.norm(d)
@@ -106,8 +108,9 @@ class FoxgloveView:
     ``port`` 0 picks a free port (:attr:`port` says which).
     """
 
-    def __init__(self, urdf, host='127.0.0.1', port=8765, frame_id='world',
-                 force_scale=0.02, name='graspil_ros'):
+    def __init__(self, urdf: str, host: str = '127.0.0.1', port: int = 8765,
+                 frame_id: str = 'world', force_scale: float = 0.02,
+                 name: str = 'graspil_ros') -> None:
         self.urdf = urdf
         self.frame_id = frame_id
         self.force_scale = float(force_scale)
@@ -124,27 +127,27 @@ class FoxgloveView:
         self.status_channel = LogChannel('/viewer/status')
 
     @property
-    def port(self):
+    def port(self) -> int:
         """The TCP port the server listens on."""
         return self.server.port
 
-    def description(self, t_ns):
+    def description(self, t_ns: int) -> None:
         """Log the URDF (again)."""
         self.robot.log({'data': self.urdf}, log_time=int(t_ns))
 
-    def status(self, text, t_ns, warn=False):
+    def status(self, text: str, t_ns: int, warn: bool = False) -> None:
         """Log a status line for the operator."""
         self.status_channel.log(Log(timestamp=_stamp(t_ns), message=text, name='viewer',
                                     level=LogLevel.Warning if warn else LogLevel.Info),
                                 log_time=int(t_ns))
 
-    def joint_states(self, names, positions, t_ns):
+    def joint_states(self, names: Sequence[str], positions: Sequence[float], t_ns: int) -> None:
         """Log the measured joint angles (rad) by name."""
         self.joints.log(JointStates(timestamp=_stamp(t_ns), joints=[
             JointState(name=str(n), position=float(p)) for n, p in zip(names, positions)]),
             log_time=int(t_ns))
 
-    def poses(self, palm, sphere, t_ns):
+    def poses(self, palm: tuple, sphere: tuple, t_ns: int) -> None:
         """Log ``world`` -> ``palm`` and -> ``sphere``; each is (position, quaternion)."""
         stamp = _stamp(t_ns)
         self.tf.log(FrameTransforms(transforms=[
@@ -153,7 +156,8 @@ class FoxgloveView:
             for child, (p, q) in (('palm', palm), ('sphere', sphere)) if p is not None]),
             log_time=int(t_ns))
 
-    def objects(self, sphere_position, radius, contacts, t_ns):
+    def objects(self, sphere_position: ArrayLike, radius: float, contacts: Sequence,
+                t_ns: int) -> None:
         """Log the sphere and the contact force arrows.
 
         ``contacts``: (point (3,), force on the sphere (3,), N) of the fingers in contact.
@@ -181,21 +185,22 @@ class FoxgloveView:
                                     id='contact_forces', arrows=arrows))
         self.scene.log(SceneUpdate(entities=entities), log_time=int(t_ns))
 
-    def tension(self, sigma, target, skill_time, t_ns):
+    def tension(self, sigma: float, target: float | None, skill_time: float | None,
+                t_ns: int) -> None:
         """Log the measured tension and the learned target (None when not reproducing)."""
         self.tension_channel.log({'sigma': float(sigma),
                                   'sigma_target': None if target is None else float(target),
                                   'skill_time': None if skill_time is None
                                   else float(skill_time)}, log_time=int(t_ns))
 
-    def close(self):
+    def close(self) -> None:
         """Stop the server (idempotent)."""
         if self.server is not None:
             self.server.stop()
             self.server = None
 
 
-def learned_tension(times, names, means):
+def learned_tension(times: ArrayLike, names: Sequence[str], means: ArrayLike) -> tuple | None:
     """Return the learned tension ``(times (T,), sigma (T,))`` of a skill trajectory, or None.
 
     ``means`` is row-major (T, D) as in graspil_interfaces/SkillTrajectory.

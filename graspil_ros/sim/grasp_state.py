@@ -9,11 +9,15 @@ the controller's state from it and ``hand_sim`` its GraspTension message
 """
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from graspil_ros.grasp import decompose, two_contact_tension
 from graspil_ros.hand.layout import FINGERS, GRASP_FINGERS
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.sim.world import World
 
 _FI = [FINGERS.index(f) for f in GRASP_FINGERS]
 _ZERO = (0.0, 0.0, 0.0)
@@ -31,7 +35,7 @@ class ThumbIndex:
     internal_forces: np.ndarray   # (2, 3) N, +sigma e12 and -sigma e12
 
 
-def thumb_index(world):
+def thumb_index(world: 'World') -> 'ThumbIndex':
     """Return the :class:`ThumbIndex` of ``world`` from its proxies."""
     a, b = world.proxies[_FI[0]], world.proxies[_FI[1]]
     touching = (bool(a.in_contact), bool(b.in_contact))
@@ -60,7 +64,7 @@ class TensionReport:
     external_force: tuple      # N, resultant of the fingers' forces on the object
 
 
-def tension_report(world):
+def tension_report(world: 'World') -> 'TensionReport':
     """Return the :class:`TensionReport` of ``world``.
 
     Thumb and index alone (the precision grasp): the two-contact linkage of

@@ -24,9 +24,11 @@ sphere's a row of ``BALL_WIDTH`` (:mod:`graspil_ros.sim.sphere`), the constants
 
 from dataclasses import astuple, dataclass
 import math
+from typing import Sequence
 
 from numba import njit
 import numpy as np
+from numpy.typing import ArrayLike
 
 from graspil_ros.sim.sphere import B_ORN, B_POS, B_VEL, B_W, BALL_WIDTH
 
@@ -49,12 +51,12 @@ class ContactParams:
     mu_ground: float = 0.6           # Coulomb limit of the ground friction
     max_penetration: float = 0.02    # m, deeper fingertip penetration = blow-up
 
-    def array(self):
+    def array(self) -> np.ndarray:
         """Return the constants as the array the compiled rendering takes (``C_F``...)."""
         return np.array(astuple(self), float)
 
 
-def quat_rotate(q, v):
+def quat_rotate(q: ArrayLike, v: Sequence[float]) -> tuple:
     """Rotate vector ``v`` by unit quaternion ``q = (x, y, z, w)``."""
     x, y, z, w = q
     vx, vy, vz = v
@@ -99,33 +101,35 @@ class Proxy:
     penetration = _field(P_PENETRATION, 1)
     centre = _field(P_CENTRE)
 
-    def __init__(self, name, state=None):
+    def __init__(self, name: str, state: np.ndarray | None = None) -> None:
         self.name = name
         self.state = np.zeros(PROXY_WIDTH) if state is None else state
         self.reset()
 
     @property
-    def in_contact(self):
+    def in_contact(self) -> bool:
         """True while the fingertip is inside the proxy surface (a force acts)."""
         return self.state[P_IN_CONTACT] != 0.0
 
     @property
-    def sliding(self):
+    def sliding(self) -> bool:
         """True while the proxy slides (the spring is on the sliding cone)."""
         return self.state[P_SLIDING] != 0.0
 
-    def reset(self):
+    def reset(self) -> None:
         """Forget the contact: the proxy sits on the fingertip again."""
         s = self.state
         s[:] = 0.0
         s[P_U_LOCAL + 2] = s[P_NORMAL + 2] = 1.0
 
-    def release(self, tip):
+    def release(self, tip: Sequence[float]) -> bool:
         """End the contact (the fingertip is outside): proxy on the fingertip, no force."""
         release(self.state, tip[0], tip[1], tip[2])
         return False
 
-    def update(self, tip, tip_vel, centre, orn, lin_vel, ang_vel, radius, r_tip, mu_s, p):
+    def update(self, tip: Sequence[float], tip_vel: Sequence[float], centre: Sequence[float],
+               orn: Sequence[float], lin_vel: Sequence[float], ang_vel: Sequence[float],
+               radius: float, r_tip: float, mu_s: float, p: 'ContactParams') -> bool:
         """Render one step; return True while in contact (then ``force`` is non-zero).
 
         ``tip``/``tip_vel``: fingertip point and velocity; ``centre``, ``orn`` (quaternion
@@ -150,7 +154,7 @@ def _ball_row(centre, orn, lin_vel, ang_vel):
 
 
 @njit(cache=True)
-def release(s, tx, ty, tz):
+def release(s: np.ndarray, tx: float, ty: float, tz: float) -> bool:
     """End the contact of proxy row ``s``: the proxy on the fingertip, no force."""
     s[P_IN_CONTACT] = 0.0
     s[P_SLIDING] = 0.0
@@ -172,7 +176,9 @@ def _spring(cx, cy, cz, rho, u, tipx, tipy, tipz):
 
 
 @njit(cache=True)
-def render_proxy(s, tipx, tipy, tipz, tvx, tvy, tvz, ball, radius, r_tip, mu_s, cp):
+def render_proxy(s: np.ndarray, tipx: float, tipy: float, tipz: float, tvx: float, tvy: float,
+                 tvz: float, ball: np.ndarray, radius: float, r_tip: float, mu_s: float,
+                 cp: np.ndarray) -> bool:
     """Render one step of proxy row ``s``; return True while in contact.
 
     ``tip*``/``tv*``: fingertip point and velocity; ``ball``: the sphere's state row;
@@ -248,7 +254,9 @@ def render_proxy(s, tipx, tipy, tipz, tvx, tvy, tvz, ball, radius, r_tip, mu_s, 
     return True
 
 
-def ground_contact(centre, lin_vel, ang_vel, radius, c_s, d_s, p):
+def ground_contact(centre: Sequence[float], lin_vel: Sequence[float], ang_vel: Sequence[float],
+                   radius: float, c_s: float, d_s: float,
+                   p: 'ContactParams') -> tuple[float, float, float] | None:
     """Sphere-ground force (fx, fy, fz) at the lowest point, or None when not touching.
 
     Normal: ``c_s * depth - d_s * v_z`` (never pulling). Tangential: ``-ground_damping *``
@@ -260,7 +268,8 @@ def ground_contact(centre, lin_vel, ang_vel, radius, c_s, d_s, p):
 
 
 @njit(cache=True)
-def ground_force(ball, radius, c_s, d_s, cp):
+def ground_force(ball: np.ndarray, radius: float, c_s: float, d_s: float,
+                 cp: np.ndarray) -> tuple[float, float, float, bool]:
     """:func:`ground_contact` on a sphere state row: ``(fx, fy, fz, touching)``."""
     depth = radius - ball[B_POS + 2]
     if depth <= 0.0:

@@ -52,7 +52,8 @@ OK, TOO_FAST, FELL_THROUGH = -1, -2, -3
 
 
 @njit(cache=True)
-def finger_kinematics(specs, f, Q, QD, palm, fk, fk_at, steps):
+def finger_kinematics(specs: np.ndarray, f: int, Q: np.ndarray, QD: np.ndarray, palm: np.ndarray,
+                      fk: np.ndarray, fk_at: np.ndarray, steps: int) -> None:
     """Finger ``f``'s kinematics row ``fk[f]`` at step ``steps`` (computed once per step)."""
     if fk_at[f] != steps:
         chain_fk(specs[f], palm, Q[f], QD[f], fk[f])
@@ -60,8 +61,12 @@ def finger_kinematics(specs, f, Q, QD, palm, fk, fk_at, steps):
 
 
 @njit(cache=True)
-def render_contacts(specs, Q, QD, palm, fk, fk_at, tips, tips_at, next_check, proxies, ball,
-                    obj, cp, steps, dt, finger_body, finger_cols, ext, touched, ground):
+def render_contacts(specs: np.ndarray, Q: np.ndarray, QD: np.ndarray, palm: np.ndarray,
+                    fk: np.ndarray, fk_at: np.ndarray, tips: np.ndarray, tips_at: np.ndarray,
+                    next_check: np.ndarray, proxies: np.ndarray, ball: np.ndarray, obj: np.ndarray,
+                    cp: np.ndarray, steps: int, dt: float, finger_body: np.ndarray,
+                    finger_cols: np.ndarray, ext: np.ndarray, touched: np.ndarray,
+                    ground: np.ndarray) -> int:
     """Render every contact of one step and integrate the sphere; return a code.
 
     ``Q``/``QD`` (5, 4): current joint states per finger; ``ext`` (bodies, links): written
@@ -136,7 +141,9 @@ def render_contacts(specs, Q, QD, palm, fk, fk_at, tips, tips_at, next_check, pr
 
 
 @njit(cache=True)
-def finger_jacobian_transpose(specs, f, Q, QD, palm, fk, fk_at, steps, coupling, fx, fy, fz):
+def finger_jacobian_transpose(specs: np.ndarray, f: int, Q: np.ndarray, QD: np.ndarray,
+                              palm: np.ndarray, fk: np.ndarray, fk_at: np.ndarray, steps: int,
+                              coupling: np.ndarray, fx: float, fy: float, fz: float) -> np.ndarray:
     """Actuator torques (9,) ``J_act^T f`` of a force at finger ``f``'s tip, at ``steps``.
 
     The finger's kinematics as :func:`finger_kinematics`; ``coupling`` (5, 4, 9): the rows
@@ -156,7 +163,7 @@ def finger_jacobian_transpose(specs, f, Q, QD, palm, fk, fk_at, steps, coupling,
 
 
 @njit(cache=True)
-def pair_link(proxies, a, b):
+def pair_link(proxies: np.ndarray, a: int, b: int) -> tuple[float, float, float, float]:
     """Return the virtual link of fingers ``a`` and ``b``: ``(sigma, ex, ey, ez)``.
 
     sigma (N) and the unit vector e12 from a's contact to b's by the virtual linkage (the
@@ -173,7 +180,9 @@ def pair_link(proxies, a, b):
 
 
 @njit(cache=True)
-def read_masters(Q, QD, where, lower, upper, max_speed, qa, qda):
+def read_masters(Q: np.ndarray, QD: np.ndarray, where: np.ndarray, lower: np.ndarray,
+                 upper: np.ndarray, max_speed: float, qa: np.ndarray,
+                 qda: np.ndarray) -> tuple[float, bool, bool]:
     """Gather the actuated (master) joints into ``qa``/``qda`` and check them.
 
     ``where`` (9, 2): (finger, joint) of each master in ``Q``/``QD``. Return ``(top, bad,

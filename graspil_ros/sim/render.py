@@ -8,9 +8,13 @@ OpenGL is needed. ``python -m graspil_ros.sim.render OUT_DIR`` renders the scrip
 """
 
 from pathlib import Path
+from typing import Any, Sequence, TYPE_CHECKING
 
 import numpy as np
 import pybullet as pb
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.sim.world import World
 
 #: Camera defaults; the target defaults to the sphere's centre.
 DEFAULT_CAMERA = {'distance': 0.42, 'yaw': 35.0, 'pitch': -25.0, 'target': None}
@@ -33,7 +37,8 @@ class _ProxyMarkers:
             pb.resetBasePositionAndOrientation(body, pos, [0, 0, 0, 1], physicsClientId=c)
 
 
-def snapshot(world, width=640, height=480, camera=None, show_proxies=True):
+def snapshot(world: 'World', width: int = 640, height: int = 480, camera: dict | None = None,
+             show_proxies: bool = True) -> np.ndarray:
     """Render the world; return an (height, width, 3) uint8 RGB array."""
     cam = dict(DEFAULT_CAMERA, **(camera or {}))
     if cam['target'] is None:
@@ -57,7 +62,7 @@ def snapshot(world, width=640, height=480, camera=None, show_proxies=True):
     return img[:, :, :3].copy()
 
 
-def save_png(image, path):
+def save_png(image: np.ndarray, path: Path | str) -> Path:
     """Write an RGB array as a PNG file; return the path."""
     import matplotlib
     matplotlib.use('Agg')
@@ -68,7 +73,7 @@ def save_png(image, path):
     return path
 
 
-def save_snapshot(world, path, **kwargs):
+def save_snapshot(world: 'World', path: Path | str, **kwargs: Any) -> Path:
     """Render the world and write it to ``path`` (PNG)."""
     return save_png(snapshot(world, **kwargs), path)
 
@@ -76,7 +81,8 @@ def save_snapshot(world, path, **kwargs):
 class FrameRecorder:
     """Write ``frame_NNNNN.png`` into ``directory`` every ``every`` calls (one per step)."""
 
-    def __init__(self, directory, every=40, width=320, height=240, camera=None):
+    def __init__(self, directory: Path | str, every: int = 40, width: int = 320, height: int = 240,
+                 camera: dict | None = None) -> None:
         self.directory = Path(directory)
         self.directory.mkdir(parents=True, exist_ok=True)
         self.every = int(every)
@@ -85,7 +91,7 @@ class FrameRecorder:
         self.paths = []
         self._n = 0
 
-    def __call__(self, world):
+    def __call__(self, world: 'World') -> None:
         """Record a frame if it is due (call once per step)."""
         if self._n % self.every == 0:
             path = self.directory / f'frame_{len(self.paths):05d}.png'
@@ -94,7 +100,7 @@ class FrameRecorder:
         self._n += 1
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     """Run the scripted grasp and write a frame sequence plus a final snapshot."""
     import argparse
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from operator import itemgetter
 import os
 import tempfile
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pybullet as pb
@@ -24,6 +25,9 @@ from graspil_ros.sim.bounds import check_object_field, OBJECT_RANGES
 from graspil_ros.sim.haptics import ContactParams
 from graspil_ros.sim.kernels import OBJ_WIDTH
 from graspil_ros.sim.sphere import SphereBody
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.kinematics import HandKinematics
 
 #: Palm facing the ground, fingers along world +x (180 degrees about x).
 PALM_DOWN = (1.0, 0.0, 0.0, 0.0)
@@ -39,7 +43,7 @@ class ObjectParams:
     damping: float = 40.0
     friction: float = 1.0        # static fingertip-sphere coefficient mu_s
 
-    def check(self):
+    def check(self) -> None:
         """Raise ValueError, saying what to change, unless every field is valid.
 
         Every field must lie in its physical range,
@@ -82,7 +86,7 @@ class WorldParams:
     contact: ContactParams = field(default_factory=ContactParams)
 
 
-def default_palm_position(obj, kin=None):
+def default_palm_position(obj: 'ObjectParams', kin: 'HandKinematics | None' = None) -> tuple:
     """Return a palm position hovering over the sphere resting at the origin."""
     return (-0.105, 0.028, 2 * obj.radius + 0.045)
 
@@ -264,7 +268,7 @@ class SceneBuilding:
                   self.params.max_object_speed)
         self._obj = obj
 
-    def sync_bodies(self):
+    def sync_bodies(self) -> None:
         """Put every finger body's PyBullet base on the palm (for rendering and reads).
 
         The dynamics of a fixed-base finger depend on its base's orientation only (gravity);

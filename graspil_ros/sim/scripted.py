@@ -15,6 +15,7 @@ Used by the tests, the benchmark and as a reference controller for the simulator
 """
 
 from dataclasses import dataclass, field
+from typing import Any, TYPE_CHECKING
 
 import numpy as np
 
@@ -22,6 +23,9 @@ import numpy as np
 # for the callers of the scripted grasp.
 from graspil_ros.operator.model import GraspPlan, min_jerk, plan_grasp  # noqa: F401
 from graspil_ros.sim.world import PALM_DOWN
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.sim.world import World
 
 #: Default PD gains per actuator (N m/rad, N m s/rad), ACTUATORS order.
 KP = (1.5, 2.0, 1.5, 1.5, 0.6, 1.5, 0.6, 1.5, 1.0)
@@ -58,7 +62,7 @@ class ScriptedGrasp:
         self._t_phase = t
         self.phase_times[phase] = t
 
-    def __call__(self, world):
+    def __call__(self, world: 'World') -> list:
         """Return the 9 torques for this step (and move the palm target while lifting)."""
         t = world.time
         q, qd = world.actuator_state_lists()
@@ -112,8 +116,9 @@ class GraspResult:
     steps: int
 
 
-def run_scripted_grasp(world, sigma_d=3.2, lift_height=0.10, hold_time=2.0, every=10,
-                       max_time=8.0, **kwargs):
+def run_scripted_grasp(world: 'World', sigma_d: float = 3.2, lift_height: float = 0.10,
+                       hold_time: float = 2.0, every: int = 10, max_time: float = 8.0,
+                       **kwargs: Any) -> 'GraspResult':
     """Reset the world to the planned pre-grasp and run the scripted grasp to its end."""
     plan = plan_grasp(world.kin, world.obj.radius)
     world.reset(palm_position=plan.palm_position, q_act=plan.q_open)

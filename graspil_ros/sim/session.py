@@ -18,14 +18,20 @@ counted in ``blowups``, reported and followed by a reset.
 
 from dataclasses import dataclass, replace
 import math
+from typing import Any, Sequence, TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from graspil_ros.control.actuation import saturate
 from graspil_ros.control.servo import HandServo, SERVO_GAINS, ServoGains
 from graspil_ros.hand.layout import ACTUATORS
 from graspil_ros.sim.bounds import all_finite, CommandBounds
 from graspil_ros.sim.world import SimulationDivergedError
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.sim.scene import ObjectParams
+    from graspil_ros.sim.world import World
 
 #: What a step may raise that is a divergence of the simulation (reset, never an exit).
 DIVERGENCES = (SimulationDivergedError, ArithmeticError)
@@ -49,7 +55,8 @@ class SessionParams:
 class SimSession:
     """Commands, clock and scheduling around one world; see the module docstring."""
 
-    def __init__(self, world, params=None, reset_kwargs=None):
+    def __init__(self, world: 'World', params: 'SessionParams | None' = None,
+                 reset_kwargs: dict | None = None) -> None:
         self.world = world
         self.p = params or SessionParams()
         self.servo = HandServo.for_hand(world.kin, self.p.servo)
@@ -70,7 +77,7 @@ class SimSession:
         self.reset()
 
     # -- episode ----------------------------------------------------------------------
-    def reset(self, **overrides):
+    def reset(self, **overrides: Any) -> None:
         """Reset the world (start pose) and hold the start posture in position mode."""
         self._clock_offset += self.world.time
         kwargs = dict(self.reset_kwargs, **overrides)
@@ -83,7 +90,7 @@ class SimSession:
         self._effort_wall = None
         self.rebase()
 
-    def set_object(self, obj):
+    def set_object(self, obj: 'ObjectParams') -> tuple[bool, str]:
         """Replace the sphere (and reset); return (ok, message). Refuses bad parameters."""
         try:
             obj.check()
@@ -100,7 +107,7 @@ class SimSession:
         return True, (f'sphere radius {obj.radius:.4f} m, mass {obj.mass:.3f} kg, stiffness '
                       f'{obj.stiffness:g} N/m, friction {obj.friction:g}{note}')
 
-    def update_object(self, **fields):
+    def update_object(self, **fields: Any) -> tuple[bool, str]:
         """Change some fields of the sphere (and reset); return (ok, message).
 
         ``fields``: any of ``ObjectParams``' fields; a NaN keeps the current value (the
@@ -117,11 +124,11 @@ class SimSession:
                                                if k not in keep}))
 
     @property
-    def clock(self):
+    def clock(self) -> float:
         """Simulation time in s, monotonic over resets."""
         return self._clock_offset + self.world.time
 
-    def rebase(self, wall=None):
+    def rebase(self, wall: float | None = None) -> None:
         """Restart the wall-clock lock (after a pause, a reset or an overrun)."""
         self._wall0 = wall
         self._steps0 = self.world.steps
@@ -132,7 +139,7 @@ class SimSession:
         self.rejected_reason = reason
         return False, reason
 
-    def command_efforts(self, values, wall):
+    def command_efforts(self, values: Sequence[float], wall: float) -> tuple[bool, str]:
         """Take 9 effort commands (N m, ACTUATORS order); return (ok, reason).
 
         Finite values beyond a motor's limit are saturated there (and counted in
@@ -147,7 +154,8 @@ class SimSession:
         self.mode = 'effort'
         return True, ''
 
-    def command_targets(self, names, positions, velocities=()):
+    def command_targets(self, names: Sequence[str], positions: Sequence[float],
+                        velocities: Sequence[float] = ()) -> tuple[bool, str]:
         """Take joint-position targets by actuator name; return (ok, reason).
 
         Names not given keep their previous target; velocities are optional (0).
@@ -175,7 +183,7 @@ class SimSession:
         self.mode = 'position'
         return True, ''
 
-    def command_palm(self, position, orientation):
+    def command_palm(self, position: ArrayLike, orientation: ArrayLike) -> tuple[bool, str]:
         """Move the palm target (tracker pose); return (ok, reason).
 
         The position is clamped into :data:`graspil_ros.sim.bounds.WORKSPACE`, the
@@ -188,11 +196,11 @@ class SimSession:
         self.world.set_palm_target(*target)
         return True, ''
 
-    def command_age(self, wall):
+    def command_age(self, wall: float) -> float:
         """Seconds since the last effort command (inf if none)."""
         return math.inf if self._effort_wall is None else wall - self._effort_wall
 
-    def torques(self, wall):
+    def torques(self, wall: float) -> list[float]:
         """Actuator torques for the next step: the efforts, or the PD of equation (4)."""
         if self.mode == 'effort':
             if self.command_age(wall) > self.p.command_timeout:
@@ -216,7 +224,7 @@ class SimSession:
         return saturate(u, self._limits)[0].tolist()     # the motors' torque limits
 
     # -- stepping ---------------------------------------------------------------------
-    def steps_due(self, wall):
+    def steps_due(self, wall: float) -> int:
         """How many steps to run now to keep up with the wall clock (or a fast batch)."""
         if self.paused:
             return 0
@@ -232,7 +240,7 @@ class SimSession:
             due = self.p.max_catch_up
         return max(due, 0)
 
-    def step(self, wall):
+    def step(self, wall: float) -> str | None:
         """Run one physics step; on a divergence report it, reset and return the reason.
 
         Never raises for what the physics does: see :data:`DIVERGENCES`.
@@ -246,7 +254,7 @@ class SimSession:
             return self.recover(error)
         return None
 
-    def recover(self, error):
+    def recover(self, error: BaseException) -> str:
         """Count and report a divergence found anywhere (step or state read), then reset."""
         self.blowups += 1
         text = str(error)
@@ -257,7 +265,7 @@ class SimSession:
         self.reset()
         return f'{text} (divergence {self.blowups} since start)'
 
-    def set_paused(self, paused):
+    def set_paused(self, paused: bool) -> None:
         """Pause or resume; resuming re-locks to the wall clock."""
         self.paused = bool(paused)
         self.rebase()

@@ -83,6 +83,6 @@ class FingerSleep:
                 self._calm_since[bi] = self.steps
 
     @property
-    def sleeping(self):
+    def sleeping(self) -> list:
         """Fingers whose bodies sleep now (see ``WorldParams.sleep_fingers``)."""
         return [f for f in FINGERS if self._asleep[self._finger_bi[FINGERS.index(f)]]]

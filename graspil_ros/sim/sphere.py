@@ -16,9 +16,11 @@ x, y, z, w (``B_ORN``), velocity (``B_VEL``), angular velocity (``B_W``);
 """
 
 import math
+from typing import Sequence
 
 from numba import njit
 import numpy as np
+from numpy.typing import ArrayLike
 
 #: Bullet's cap on the rotation per step (``ANGULAR_MOTION_THRESHOLD``, a quarter turn).
 ANGULAR_MOTION_THRESHOLD = 0.5 * math.pi * 0.5
@@ -31,7 +33,7 @@ class SphereBody:
 
     __slots__ = ('mass', 'inertia', 'gravity', 'state')
 
-    def __init__(self, mass, radius, gravity=9.81):
+    def __init__(self, mass: float, radius: float, gravity: float = 9.81) -> None:
         if not mass > 0 or not radius > 0:
             raise ValueError('the sphere needs a mass > 0 and a radius > 0')
         self.mass = float(mass)
@@ -40,8 +42,9 @@ class SphereBody:
         self.state = np.zeros(BALL_WIDTH)
         self.reset((0.0, 0.0, radius))
 
-    def reset(self, position, orientation=(0.0, 0.0, 0.0, 1.0), velocity=(0.0, 0.0, 0.0),
-              angular_velocity=(0.0, 0.0, 0.0)):
+    def reset(self, position: ArrayLike, orientation: ArrayLike = (0.0, 0.0, 0.0, 1.0),
+              velocity: Sequence[float] = (0.0, 0.0, 0.0),
+              angular_velocity: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
         """Place the sphere; every argument is a 3- (or 4-) sequence of floats."""
         x, y, z, w = (float(v) for v in orientation)
         n = math.sqrt(x * x + y * y + z * z + w * w)
@@ -54,26 +57,26 @@ class SphereBody:
         s[B_W:B_W + 3] = [float(v) for v in angular_velocity]
 
     @property
-    def position(self):
+    def position(self) -> tuple:
         """Centre (x, y, z), m."""
         return tuple(self.state[B_POS:B_POS + 3].tolist())
 
     @property
-    def orientation(self):
+    def orientation(self) -> tuple:
         """Quaternion (x, y, z, w)."""
         return tuple(self.state[B_ORN:B_ORN + 4].tolist())
 
     @property
-    def velocity(self):
+    def velocity(self) -> tuple:
         """Linear velocity, m/s."""
         return tuple(self.state[B_VEL:B_VEL + 3].tolist())
 
     @property
-    def angular_velocity(self):
+    def angular_velocity(self) -> tuple:
         """Angular velocity, rad/s."""
         return tuple(self.state[B_W:B_W + 3].tolist())
 
-    def step(self, force, torque, dt):
+    def step(self, force: Sequence[float], torque: Sequence[float], dt: float) -> None:
         """Advance ``dt`` under ``force`` (at the centre) and ``torque``, plus gravity."""
         sphere_step(self.state, float(force[0]), float(force[1]), float(force[2]),
                     float(torque[0]), float(torque[1]), float(torque[2]), float(dt),
@@ -81,7 +84,8 @@ class SphereBody:
 
 
 @njit(cache=True)
-def sphere_step(s, fx, fy, fz, tx, ty, tz, dt, mass, inertia, gravity):
+def sphere_step(s: np.ndarray, fx: float, fy: float, fz: float, tx: float, ty: float, tz: float,
+                dt: float, mass: float, inertia: float, gravity: float) -> None:
     """Advance state row ``s`` by ``dt`` under a force at the centre, a torque and gravity."""
     vx = s[B_VEL] + dt * fx / mass
     vy = s[B_VEL + 1] + dt * fy / mass

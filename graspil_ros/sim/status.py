@@ -1,5 +1,10 @@
 """The health of a running simulation as the ``hand_sim`` node reports it (no ROS in here)."""
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.sim.session import SimSession
+
 
 class SimStatus:
     """Build hand_sim's diagnostics: level, message and key/values, with the real-time factor.
@@ -7,11 +12,11 @@ class SimStatus:
     The real-time factor is simulated seconds per wall second since the previous report.
     """
 
-    def __init__(self, session, wall):
+    def __init__(self, session: 'SimSession', wall: float) -> None:
         self.session = session
         self._last = (wall, session.clock)
 
-    def report(self, wall, realtime):
+    def report(self, wall: float, realtime: bool) -> tuple:
         """Return ``(warn, message, values)`` at wall time ``wall`` (monotonic s)."""
         s, w = self.session, self.session.world
         t0, c0 = self._last

@@ -9,6 +9,7 @@ at most once per step, enforces the joint limits and raises
 
 import math
 from operator import itemgetter
+from typing import Any, Callable, Sequence
 
 import pybullet as pb
 
@@ -28,7 +29,7 @@ _POS, _VEL = itemgetter(0), itemgetter(1)
 class SimulationDivergedError(RuntimeError):
     """The simulation blew up; ``reason`` says how. Reset the world before stepping again."""
 
-    def __init__(self, reason, time):
+    def __init__(self, reason: str, time: float) -> None:
         super().__init__(f'simulation diverged at t = {time:.3f} s: {reason}')
         self.reason = reason
         self.time = time
@@ -37,7 +38,7 @@ class SimulationDivergedError(RuntimeError):
 class StepLoop:
     """Stepping and the per-step reads (a part of :class:`~graspil_ros.sim.world.World`)."""
 
-    def step(self, torques=None):
+    def step(self, torques: Sequence[float] | None = None) -> None:
         """Advance one ``dt``: render the contacts, apply forces and torques, integrate.
 
         ``torques``: 9 values (N m) in ACTUATORS order, saturated at the configured limits;
@@ -242,7 +243,8 @@ class StepLoop:
                                      physicsClientId=self._cid)
         self._limit_on[k] = state
 
-    def run(self, n, controller=None):
+    def run(self, n: int,
+            controller: Callable[[Any], Sequence[float] | None] | None = None) -> None:
         """Step ``n`` times; ``controller(world)`` returns each step's 9 torques (or None)."""
         for _ in range(int(n)):
             self.step(controller(self) if controller else None)

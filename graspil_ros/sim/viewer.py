@@ -35,9 +35,13 @@ import struct
 import subprocess
 import sys
 import time
+from typing import Any, Sequence, TYPE_CHECKING
 
 import numpy as np
 import pybullet as pb
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.sim.world import World
 
 #: Camera at start (the operator can turn it with the mouse): metres, degrees.
 DEFAULT_CAMERA = {'distance': 0.32, 'yaw': 35.0, 'pitch': -22.0}
@@ -69,7 +73,7 @@ def _visual_kwargs(shape):
     return kw
 
 
-def describe(world):
+def describe(world: 'World') -> tuple[list, dict]:
     """Return (scene shapes [(body, link, createVisualShape kwargs)], link reads per body)."""
     src = world.client
     world.sync_bodies()
@@ -86,7 +90,7 @@ def describe(world):
     return shapes, reads
 
 
-def frame(world, shapes, reads):
+def frame(world: 'World', shapes: list, reads: list) -> np.ndarray:
     """Return the current frame of ``world``: float64 (7 * shapes + 10 * proxies,)."""
     src = world.client
     world.sync_bodies()
@@ -115,8 +119,8 @@ class LiveView:
     of arrow per N of contact force.
     """
 
-    def __init__(self, world, rate=30.0, width=1024, height=768, camera=None,
-                 force_scale=0.02):
+    def __init__(self, world: 'World', rate: float = 30.0, width: int = 1024, height: int = 768,
+                 camera: dict | None = None, force_scale: float = 0.02) -> None:
         if not rate > 0:
             raise ValueError(f'the view rate must be > 0 Hz (got {rate})')
         if not os.environ.get('DISPLAY'):
@@ -148,7 +152,7 @@ class LiveView:
         self._send_scene(world)
 
     @property
-    def open(self):
+    def open(self) -> bool:
         """True while the drawing process (and so the window) is alive."""
         return self._proc is not None and self._proc.poll() is None
 
@@ -179,7 +183,7 @@ class LiveView:
                  **self._window}
         self._send(b'S', json.dumps(scene).encode())
 
-    def update(self, world, now=None):
+    def update(self, world: 'World', now: float | None = None) -> bool:
         """Send ``world``'s current frame if one is due at ``now`` (monotonic s); never blocks.
 
         A changed scene (a new sphere) is sent first. Return True if a frame was sent.
@@ -205,7 +209,7 @@ class LiveView:
         self.closed_reason = self.closed_reason or reason
         self.close()
 
-    def close(self):
+    def close(self) -> None:
         """Close the window and end the drawing process (idempotent)."""
         proc, self._proc = getattr(self, '_proc', None), None
         if proc is None:
@@ -236,7 +240,7 @@ def _read_exact(stream, n):
 class Mirror:
     """The drawing side's copy of a world in PyBullet client ``client`` (GUI or DIRECT)."""
 
-    def __init__(self, client, scene):
+    def __init__(self, client: int, scene: dict) -> None:
         c = self.client = client
         self.copies = []
         for kw in scene['shapes']:
@@ -252,7 +256,7 @@ class Mirror:
         self.scale = scene['force_scale']
         self.size = 7 * len(self.copies) + _CONTACT_WIDTH * len(self.proxies)
 
-    def apply(self, values):
+    def apply(self, values: np.ndarray) -> None:
         """Put every copy, proxy and force arrow where frame ``values`` (float64) says."""
         c = self.client
         if len(values) != self.size:
@@ -281,7 +285,7 @@ def _configure(c, rendering):
     pb.configureDebugVisualizer(pb.COV_ENABLE_RENDERING, int(rendering), physicsClientId=c)
 
 
-def serve(ack_fd, stream=None):
+def serve(ack_fd: int, stream: Any = None) -> int:
     """Run the drawing process: read scenes and frames from ``stream`` (stdin) and draw them.
 
     Messages: a kind byte (``S`` scene JSON, ``F`` frame float64), a uint32 length, the
@@ -330,7 +334,7 @@ def serve(ack_fd, stream=None):
 
 
 # -- without ROS -----------------------------------------------------------------------------
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     """Show the scripted grasp in real time in the live view (no ROS)."""
     import argparse
 

@@ -40,8 +40,10 @@ A step that diverges (deep penetration, runaway speed, NaN) raises
 
 from dataclasses import replace
 import math
+from typing import Sequence, TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 import pybullet as pb
 
 from graspil_ros.hand import kinematics
@@ -60,6 +62,9 @@ from graspil_ros.sim.scene import (
 from graspil_ros.sim.sleeping import FingerSleep, SLEEP_STATE, WAKE_STATE
 from graspil_ros.sim.stepping import SimulationDivergedError, StepLoop
 
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.kinematics import HandKinematics
+
 __all__ = ['ContactInfo', 'default_palm_position', 'ObjectParams', 'PALM_DOWN', 'SLEEP_STATE',
            'SimulationDivergedError', 'WAKE_STATE', 'World', 'WorldParams']
 
@@ -67,8 +72,9 @@ __all__ = ['ContactInfo', 'default_palm_position', 'ObjectParams', 'PALM_DOWN', 
 class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
     """Hand, sphere and ground in one PyBullet client; see the module docstring."""
 
-    def __init__(self, obj=None, params=None, kin=None, palm_position=None,
-                 palm_orientation=PALM_DOWN, q_act=None):
+    def __init__(self, obj: ObjectParams | None = None, params: WorldParams | None = None,
+                 kin: 'HandKinematics | None' = None, palm_position: ArrayLike | None = None,
+                 palm_orientation: ArrayLike = PALM_DOWN, q_act: ArrayLike | None = None) -> None:
         self.obj = obj or ObjectParams()
         self.obj.check()
         self.params = params or WorldParams()
@@ -84,8 +90,9 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         self.reset(palm_position, palm_orientation, q_act)
 
     # -- episode ----------------------------------------------------------------------
-    def reset(self, palm_position=None, palm_orientation=PALM_DOWN, q_act=None,
-              object_xy=None):
+    def reset(self, palm_position: ArrayLike | None = None,
+              palm_orientation: ArrayLike = PALM_DOWN, q_act: ArrayLike | None = None,
+              object_xy: Sequence[float] | None = None) -> None:
         """Put the sphere at rest on the ground and the hand at the given pose and posture."""
         c = self._cid
         if palm_position is None:
@@ -137,7 +144,7 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         self.sleep_events.clear()
         self._read_joints()
 
-    def invalidate(self):
+    def invalidate(self) -> None:
         """Forget every state read in this step and look at every fingertip again.
 
         Reads are cached per step (the state only changes in :meth:`step`); call this after
@@ -158,8 +165,9 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         self._palm_state = (position, orientation)
         self._palm_row = palm_row(position, orientation, *velocity)
 
-    def set_object_state(self, position=None, orientation=None, velocity=None,
-                         angular_velocity=None):
+    def set_object_state(self, position: ArrayLike | None = None,
+                         orientation: ArrayLike | None = None, velocity: ArrayLike | None = None,
+                         angular_velocity: ArrayLike | None = None) -> None:
         """Move the sphere or set its velocity (what is not given is kept); see invalidate.
 
         The contacts are looked at afresh (a proxy inside the moved sphere renders from its
@@ -173,21 +181,21 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         self.invalidate()
 
     # -- the sphere and the palm target ------------------------------------------------
-    def set_object(self, obj):
+    def set_object(self, obj: ObjectParams) -> None:
         """Replace the sphere (validated; ValueError says what to change) and reset."""
         obj.check()
         self.obj = replace(obj)
         self._make_sphere()
         self.reset()
 
-    def set_friction(self, mu):
+    def set_friction(self, mu: float) -> None:
         """Change the fingertip-sphere static friction coefficient without a reset."""
         if not math.isfinite(mu) or mu < 0:
             raise ValueError(f'friction must be >= 0, got {mu}')
         self.obj.friction = float(mu)
         self._obj[O_MU] = self.obj.friction
 
-    def set_palm_target(self, position, orientation=PALM_DOWN):
+    def set_palm_target(self, position: ArrayLike, orientation: ArrayLike = PALM_DOWN) -> None:
         """Move the palm's constraint target (the tracker pose); the palm follows."""
         target = (tuple([float(v) for v in position]), tuple([float(v) for v in orientation]))
         if target != getattr(self, 'palm_target', None):
@@ -201,42 +209,42 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         self._read_joints()
         return self._q_np
 
-    def joint_positions(self):
+    def joint_positions(self) -> np.ndarray:
         """Positions (20,) of all JOINTS, rad."""
         return self._arrays()[0].copy()
 
-    def joint_velocities(self):
+    def joint_velocities(self) -> np.ndarray:
         """Velocities (20,) of all JOINTS, rad/s (relative to the palm)."""
         return self._arrays()[1].copy()
 
-    def actuator_positions(self):
+    def actuator_positions(self) -> np.ndarray:
         """Positions (9,) of the actuators' master joints (ACTUATORS order)."""
         self._read_masters()
         return self._qa_arr.copy()
 
-    def actuator_velocities(self):
+    def actuator_velocities(self) -> np.ndarray:
         """Velocities (9,) of the actuators' master joints."""
         self._read_masters()
         return self._qda_arr.copy()
 
-    def actuator_state_lists(self):
+    def actuator_state_lists(self) -> tuple[list, list]:
         """Master positions and velocities as two Python lists (the cheapest read)."""
         self._read_masters()
         return self._qa_arr.tolist(), self._qda_arr.tolist()
 
-    def fingertip_position(self, finger):
+    def fingertip_position(self, finger: int) -> tuple[float, float, float]:
         """Fingertip point of finger index ``finger`` (FINGERS order), current: a 3-tuple, m."""
         return self._fk(finger)[0]
 
-    def fingertip_positions(self):
+    def fingertip_positions(self) -> np.ndarray:
         """Fingertip points (5, 3) in FINGERS order, current."""
         return np.array([self._fk(f)[0] for f in range(len(FINGERS))])
 
-    def fingertip_velocities(self):
+    def fingertip_velocities(self) -> np.ndarray:
         """Fingertip velocities (5, 3) in the world (finger motion plus palm motion)."""
         return np.array([self._fk(f)[1] for f in range(len(FINGERS))])
 
-    def jacobian(self, finger, actuated=True):
+    def jacobian(self, finger: str, actuated: bool = True) -> np.ndarray:
         """Return the translational Jacobian of a fingertip point in the world frame.
 
         (3, 9) w.r.t. the actuators (``actuated=True``, i.e. ``J_all @ coupling``) or (3, 20)
@@ -250,7 +258,7 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         J[:, 4 * f:4 * f + 4] = np.array(self._fk(f)[2]).T
         return J @ self._coupling if actuated else J
 
-    def jacobian_transpose(self, finger, force):
+    def jacobian_transpose(self, finger: str, force: Sequence[float]) -> list:
         """Actuator torques (9-list) ``J_act^T force`` for a force (3) at a fingertip.
 
         The cheap form of ``world.jacobian(finger).T @ force`` for per-step controllers.
@@ -263,20 +271,20 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
                                          self._finger_coupling, float(fx), float(fy),
                                          float(fz)).tolist()
 
-    def object_pose(self):
+    def object_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Sphere position (3,) and quaternion (x, y, z, w)."""
         return np.array(self._ball.position), np.array(self._ball.orientation)
 
-    def object_velocity(self):
+    def object_velocity(self) -> tuple[np.ndarray, np.ndarray]:
         """Sphere linear (3,) and angular (3,) velocity."""
         return np.array(self._ball.velocity), np.array(self._ball.angular_velocity)
 
-    def palm_pose(self):
+    def palm_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Palm position (3,) and quaternion (x, y, z, w)."""
         pos, orn = pb.getBasePositionAndOrientation(self._palm, physicsClientId=self._cid)
         return np.array(pos), np.array(orn)
 
-    def finger_points(self):
+    def finger_points(self) -> list:
         """Per finger the world positions (6, 3) of its base, its 4 joints and its tip."""
         base = self._palm_state[0]
         out = []
@@ -286,24 +294,24 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         return out
 
     # -- the PyBullet client ----------------------------------------------------------
-    def close(self):
+    def close(self) -> None:
         """Disconnect the PyBullet client."""
         if getattr(self, '_cid', None) is not None and pb.isConnected(self._cid):
             pb.disconnect(self._cid)
         self._cid = None
 
     @property
-    def client(self):
+    def client(self) -> int:
         """The PyBullet client id (for rendering)."""
         return self._cid
 
     @property
-    def body_ids(self):
+    def body_ids(self) -> list:
         """PyBullet body id of each finger body (``WorldParams.finger_bodies`` order)."""
         return list(self._bodies)
 
     @property
-    def finger_ids(self):
+    def finger_ids(self) -> list:
         """PyBullet body id of each finger's multibody (FINGERS order; grouped fingers share one).
 
         See ``WorldParams.finger_bodies``; :attr:`finger_links` gives the link indices.
@@ -311,17 +319,17 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         return list(self._finger_body)
 
     @property
-    def finger_links(self):
+    def finger_links(self) -> list:
         """Per finger the PyBullet link indices of its 4 joints (proximal to distal)."""
         return [list(links) for links in self._finger_links]
 
     @property
-    def palm_id(self):
+    def palm_id(self) -> int:
         """PyBullet body id of the palm."""
         return self._palm
 
     @property
-    def sphere_id(self):
+    def sphere_id(self) -> int:
         """PyBullet body id of the sphere's visual (drawn only; see :meth:`set_object_state`)."""
         return self._sphere
 
