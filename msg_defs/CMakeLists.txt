@@ -20,6 +20,7 @@ set(srv_files
   "srv/StartRecording.srv"
   "srv/StopRecording.srv"
   "srv/SetObject.srv"
+  "srv/PerformDemonstration.srv"
 )
 
 # On a ROS 2 install (colcon) this block finds the system Python; with the PyPI wheels it

@@ -175,6 +175,8 @@ class _LaunchFile:
     def value(self, node):
         if isinstance(node, ast.Constant):
             return node.value
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+            return -self.value(node.operand)
         if isinstance(node, (ast.List, ast.Tuple)):
             return [self.value(v) for v in node.elts]
         if isinstance(node, ast.Dict):

@@ -1,41 +1,22 @@
 """``graspil record-demos``: record the demonstration set through the real pipeline.
 
-The node graph of paper Fig. 1 runs as separate processes on an isolated DDS domain
-(:class:`graspil_ros.ros.launch.Graph`): emulated CyberGlove, Flock of Birds and
-CyberGrasp on pseudo-terminals -> ``cyberglove_driver``, ``fob_driver`` ->
-``hand_mapper`` -> ``hand_sim`` in teleoperation mode (position control only) ->
-``~/fingertip_forces`` -> ``cybergrasp_driver`` -> the emulated CyberGrasp; the
-``recorder`` writes one bag per demonstration through its services.
+A thin command over the graph ``config/launch/record_demos.yaml``, started on an isolated
+DDS domain (:class:`graspil_ros.ros.launch.Graph`): ``operator_emulator`` (the operator
+model wearing an emulated CyberGlove, Flock of Birds and CyberGrasp on pseudo-terminals)
+-> ``cyberglove_driver``, ``fob_driver`` -> ``hand_mapper`` -> ``hand_sim`` in
+teleoperation mode (position control only) -> ``~/fingertip_forces`` ->
+``cybergrasp_driver`` -> the emulated CyberGrasp, whose forces the operator feels; the
+``recorder`` writes one bag per demonstration. Per demonstration the command resets the
+simulator, calls ``/operator_emulator/perform`` with the plan, starts the recorder 0.3 s
+before the reach (on the simulator's clock) and stops it when ``/operator_emulator/phase``
+says ``done``.
 
-The operator is a **scripted model of a person, not a person** (every bag says
-``synthetic: true`` and ``operator: scripted-operator-<seed>`` in its metadata). One
-process wears all three emulated devices, as one person wears glove, tracker and
-exoskeleton; per demonstration it draws, from a seeded generator, the variability of a
-person. Every parameter is a stated assumption or comes from the literature named; none
-was chosen for, or adjusted to, an experiment's outcome (docs/recording.md, "The synthetic
-operator"):
-
-* timing (assumption: a slow, deliberate teleoperated pinch and lift, about 8-9 s as the
-  paper's demonstrations are several seconds long): reach, grasp, lift and hold durations
-  normal around 2.0 / 1.5 / 3.0 / 2.0 s, sd 0.2-0.3 s;
-* amplitude (assumption): start position of the arm (+-3 cm), lift height (6-10 cm), how
-  far the fingers close before contact (0.9-1.1 of the planned closure), a few mm of aim
-  error (and 8-14 mm below the sphere's equator, where a person takes a sphere);
-* per-finger variation (assumption): a person does not close two fingers alike; the
-  index closes ``1 + b/2`` and the thumb ``1 - b/2`` times the common closure, with ``b``
-  normal, sd 0.1 (10 %), clipped to +-0.25, drawn per demonstration. Nothing makes the
-  two fingers' forces equal: what they press is what the simulator renders;
-* squeeze force: a target grip force (uniform 2.6-3.6 N; grip forces of a few newton
-  hold objects of a few hundred grams with a safety margin, Johansson & Westling, Exp
-  Brain Res 56, 1984) reached by feel: after contact the operator keeps tightening,
-  ``dc/dt = k max(0, F_target - F_felt)``, where ``F_felt`` is the mean of what the
-  emulated CyberGrasp applies to thumb and index (the haptic forces the simulator
-  rendered) delayed by a human reaction time (uniform 0.12-0.25 s, voluntary responses
-  to a touch cue), and does not lift before the grip feels firm (85 % of the target,
-  waiting at most 2.0 s);
-* tremor: physiological tremor, 8-12 Hz (Elble & Koller, Tremor, 1990), 0.5-1.5 mrad at
-  the finger joints and 0.1-0.3 mm at the palm (assumption: the order of physiological
-  tremor amplitudes), plus sensor noise (0.2 of the tremor amplitude).
+The operator is a **model of a person, not a person** (every bag says ``synthetic: true``
+and ``operator: scripted-operator-<seed>`` in its metadata): the variability of each
+demonstration is drawn by :func:`graspil_ros.operator.model.sample_plan` from one seeded
+generator, every parameter a stated assumption or sourced (docs/recording.md, "The
+synthetic operator"). A demonstration in which the sphere was not lifted and held is
+discarded and repeated with a new draw (at most three attempts).
 
 The sets: ``bags/paper/demo_01..04`` (four demonstrations, as in paper section VI) and
 ``bags/set10/demo_01..10``. ``--max-mb`` (default 8) is checked at the end.
@@ -45,84 +26,42 @@ from dataclasses import asdict
 import json
 import math
 from pathlib import Path
-import select
 import shutil
 import signal
-import subprocess
-import sys
 import tempfile
-import time
+from typing import Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 
 from graspil_ros.operator.model import (
     FollowedClock,
     glove_geometry,
+    load_mapping,
     mapper_ranges,
-    MAX_WAIT_S,
-    Operator,
     OperatorPlan,
     sample_plan,
 )
 
 NAME = 'record-demos'
-HELP = ('record the demonstration set (scripted synthetic operator -> emulated devices -> '
-        'drivers -> mapper -> simulator -> recorder)')
+HELP = ('record the demonstration set (emulated operator -> emulated devices -> drivers -> '
+        'mapper -> simulator -> recorder)')
 
 SETS = (('paper', 4), ('set10', 10))
+GRAPH = 'record_demos'
 OBJECT_RADIUS = 0.04
 OBJECT_MASS = 0.24
-#: hand_sim parameters of the demonstrations: 30 Hz state topics keep the 14 bags under
-#: 8 MB; at most 5 physics steps per timer tick, so that on a loaded machine the
-#: simulator runs slower than real time (the operator follows its clock) instead of
-#: stepping 50 ms at a time against a stale palm target, which shakes the sphere loose.
-#: The position control of the demonstrations is the hand's one servo (hand_sim's
-#: defaults, control/servo.py), the same as in every reproduction.
+#: hand_sim parameters of the demonstrations (also in the graph file, which says why).
 SIM_PARAMS = {'state_rate': 30.0, 'marker_rate': 0.0, 'max_catch_up': 5}
-
-
-# -- the operator model lives in graspil_ros.operator.model ----------------------------------
-def operator_main(argv):
-    """Operator process: the three emulated devices on pty links; plans, clock on stdin."""
-    from graspil_ros.devices.cyberglove import SENSORS_22
-    from graspil_ros.devices.emulators import (
-        FobEmulator,
-        GloveEmulator,
-        GraspEmulator,
-        PtyEndpoint,
-    )
-    from graspil_ros.mapping.calibration import Calibration
-    glove_link, fob_link, grasp_link, geometry_json = argv
-    geometry = json.loads(geometry_json)
-    grasp = GraspEmulator(PtyEndpoint(grasp_link), rate_hz=50.0)
-    clock = FollowedClock()
-    operator = Operator.from_geometry(geometry, SENSORS_22, felt=lambda: grasp.applied[:2],
-                                      clock=clock.now)
-    operator.on_firm = lambda wait: print(f'FIRM {wait:.4f}', flush=True)
-    glove = GloveEmulator(PtyEndpoint(glove_link), operator, Calibration.load(), rate_hz=50.0)
-    fob = FobEmulator(PtyEndpoint(fob_link), operator, rate_hz=100.0)
-    for emulator in (grasp, glove, fob):
-        emulator.start_thread()
-    print('READY', flush=True)
-    try:
-        for line in sys.stdin:
-            msg = json.loads(line)
-            if msg.get('quit'):
-                break
-            if 'clock' in msg:
-                clock.update(msg['clock'], msg['wall'])
-                continue
-            plan = OperatorPlan.from_dict(msg['plan'])
-            operator.set_plan(plan, msg['t0'])
-            print(f'PLAN {plan.seed}', flush=True)
-    finally:
-        for emulator in (glove, fob, grasp):
-            emulator.stop()
-    return 0
+RECORDED = ('/cyberglove/joint_states', '/hand_sim/joint_targets', '/hand_sim/palm_target',
+            '/hand_sim/palm_pose', '/hand_sim/joint_states',
+            '/hand_sim/contacts', '/hand_sim/tension', '/hand_sim/fingertip_forces',
+            '/hand_sim/object_pose')
+LEAD_S = 1.2          # s of rest in the start pose before each reach (the sim settles)
+RECORD_BEFORE_S = 0.3  # s before the reach at which the recording starts
 
 
 # -- the command -----------------------------------------------------------------------------
-def add_arguments(parser):
+def add_arguments(parser) -> None:
     """Register the options of ``graspil record-demos``."""
     parser.add_argument('--out', default='bags', help='output directory (default bags/)')
     parser.add_argument('--seed', type=int, default=2026, help='operator model seed')
@@ -137,7 +76,7 @@ def add_arguments(parser):
     parser.add_argument('--logs', default='', help='keep node logs in this directory')
 
 
-def _parse_sets(text):
+def _parse_sets(text: str) -> List[Tuple[str, int]]:
     sets = []
     for item in text.split(','):
         name, _, count = item.partition(':')
@@ -147,7 +86,7 @@ def _parse_sets(text):
     return sets
 
 
-def _sim_params(items):
+def _sim_params(items: List[str]) -> dict:
     out = {}
     for item in items:
         key, sep, value = item.partition(':=')
@@ -160,7 +99,18 @@ def _sim_params(items):
     return out
 
 
-def run(args):
+def draw_plans(seed: int, sets: List[Tuple[str, int]]) -> Dict[str, List[OperatorPlan]]:
+    """Return ``{set: [plan, ...]}``, every plan drawn in order from one generator.
+
+    The generator is ``numpy.random.default_rng(seed)``; the plan seeds are
+    ``seed * 1000 + 100 k + i`` for set ``k``, demonstration ``i``.
+    """
+    rng = np.random.default_rng(seed)
+    return {name: [sample_plan(rng, seed * 1000 + 100 * k + i) for i in range(count)]
+            for k, (name, count) in enumerate(sets)}
+
+
+def run(args) -> int:
     """Record every set; return 0 when all bags were written and fit the size limit."""
     try:
         sets = _parse_sets(args.sets)
@@ -175,25 +125,22 @@ def run(args):
               '(remove it or choose --out)')
         return 2
     logs = Path(args.logs) if args.logs else Path(tempfile.mkdtemp(prefix='graspil_demos_'))
-    rng = np.random.default_rng(args.seed)
-    plans = {name: [sample_plan(rng, args.seed * 1000 + 100 * k + i)
-                    for i in range(count)] for k, (name, count) in enumerate(sets)}
+    plans = draw_plans(args.seed, sets)
     attempts = []
     try:
         results = record_sets(out, plans, logs, storage=args.storage,
                               compression=args.compression, sim_params=sim_params,
-                              operator_command=[sys.executable, '-m', __name__, '--operator'],
                               object_radius=OBJECT_RADIUS, object_mass=OBJECT_MASS,
                               log=attempts)
-    except RuntimeError as err:
+    except (RuntimeError, TimeoutError) as err:
         print(f'graspil record-demos: {err}\n(node logs in {logs})')
         return 1
     from graspil_ros import __version__
     manifest = {
         'generator': f'graspil record-demos (graspil_ros {__version__})',
         'synthetic': True,
-        'operator': 'scripted model of a person (graspil_ros.commands.record_demos), '
-                    'not a person',
+        'operator': 'model of a person (graspil_ros.operator.model, in the operator_emulator '
+                    'node), not a person',
         'seed': args.seed, 'sets': dict(sets),
         'object': {'radius': OBJECT_RADIUS, 'mass': OBJECT_MASS},
         'hand_sim': {**SIM_PARAMS, **sim_params},
@@ -213,70 +160,8 @@ def run(args):
     return 0
 
 
-# -- the node graph ---------------------------------------------------------------------------
-RECORDED = ('/cyberglove/joint_states', '/hand_sim/joint_targets', '/hand_sim/palm_target',
-            '/hand_sim/palm_pose', '/hand_sim/joint_states',
-            '/hand_sim/contacts', '/hand_sim/tension', '/hand_sim/fingertip_forces',
-            '/hand_sim/object_pose')
-LEAD_S = 1.2          # s of rest in the start pose before each reach (the sim settles)
-
-
-class _Operator:
-    """The operator process (three emulated devices) and its plan pipe."""
-
-    def __init__(self, command, links):
-        self.proc = subprocess.Popen(command + [str(x) for x in links], stdin=subprocess.PIPE,
-                                     stdout=subprocess.PIPE, text=True)
-        self._expect('READY', 30.0)
-
-    def _expect(self, word, timeout):
-        deadline = time.monotonic() + timeout
-        line = ''
-        while time.monotonic() < deadline:
-            ready, _, _ = select.select([self.proc.stdout], [], [],
-                                        max(0.0, deadline - time.monotonic()))
-            line = self.proc.stdout.readline() if ready else ''
-            if line.startswith(word):
-                return
-            if not line.startswith('FIRM'):
-                break
-        self.stop()
-        raise RuntimeError(f'the operator process did not say {word} (said {line!r})')
-
-    def send_clock(self, sim, wall):
-        try:
-            self.proc.stdin.write(json.dumps({'clock': sim, 'wall': wall}) + '\n')
-            self.proc.stdin.flush()
-        except OSError:
-            pass
-
-    def perform(self, plan, t0):
-        self.wait = None
-        self.proc.stdin.write(json.dumps({'plan': asdict(plan), 't0': t0}) + '\n')
-        self.proc.stdin.flush()
-        self._expect('PLAN', 10.0)
-
-    def poll(self):
-        """Read what the operator reported (the wait for a firm grip, s) without blocking."""
-        while select.select([self.proc.stdout], [], [], 0)[0]:
-            line = self.proc.stdout.readline()
-            if not line:
-                return
-            if line.startswith('FIRM'):
-                self.wait = float(line.split()[1])
-
-    def stop(self):
-        if self.proc.poll() is None:
-            try:
-                self.proc.stdin.write(json.dumps({'quit': True}) + '\n')
-                self.proc.stdin.flush()
-                self.proc.wait(5)
-            except (OSError, subprocess.TimeoutExpired):
-                self.proc.kill()
-                self.proc.wait(5)
-
-
-def _set_parameter(graph, node, name, value):
+# -- talking to the graph ---------------------------------------------------------------------
+def _set_parameter(graph, node: str, name: str, value: str) -> None:
     from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
     from rcl_interfaces.srv import SetParameters
     param = Parameter(name=name, value=ParameterValue(type=ParameterType.PARAMETER_STRING,
@@ -287,7 +172,7 @@ def _set_parameter(graph, node, name, value):
         raise RuntimeError(f'{node}: cannot set {name}: {res.results[0].reason}')
 
 
-def _recorder_ready(graph):
+def _recorder_ready(graph) -> bool:
     for topic in RECORDED:
         infos = graph.node.get_subscriptions_info_by_topic(topic)
         if not any(i.node_name == 'recorder' for i in infos):
@@ -295,80 +180,86 @@ def _recorder_ready(graph):
     return True
 
 
-def start_pipeline(graph, links, out, storage, compression, sim_params, sim=True,
-                   mapper_params=None):
-    """Start drivers, mapper, simulator (teleoperation) and recorder on ``graph``.
+class GraphWatch:
+    """What the command follows in the graph: ``/clock`` and the operator's ``~/phase``.
 
-    All processes are started at once and then waited for together (each node's
-    start-up, ~0.5-2 s, overlaps the others').
+    ``clock`` follows the simulator's clock; ``phase`` is the latest phase published.
     """
-    glove, fob, grasp = (str(x) for x in links)
-    cal = str(Path(graph.log_dir) / 'no_user_calibration.yaml')   # nominal calibration
-    procs = [
-        graph.start('cyberglove_driver', params={'port': glove, 'calibration_file': cal}),
-        graph.start('fob_driver', params={'port': fob, 'format': 'position_quaternion'}),
-        graph.start('hand_mapper', params={'calibration.file': cal, **(mapper_params or {})}),
-    ]
-    topics = ['/cyberglove/joint_states', '/fob/pose', '/hand_sim/joint_targets',
-              '/hand_sim/palm_target']
-    services = ['/recorder/start', '/recorder/stop']
-    if sim:
-        procs.append(graph.start('hand_sim', params=dict(sim_params)))
-        topics += ['/hand_sim/joint_states', '/hand_sim/fingertip_forces']
-        services += ['/hand_sim/reset', '/hand_sim/set_object']
-    procs.append(graph.start('cybergrasp_driver', params={'port': grasp}, ros_args=[
-        '-r', '/cybergrasp/command:=/hand_sim/fingertip_forces']))
-    procs.append(graph.start('recorder', params={
-        'output_dir': str(out), 'storage': storage, 'compression': compression,
-        'recover_on_start': False, 'flush_period': 1.0}))
-    graph.wait_for(topics=topics, services=services, timeout=90, watch=procs)
 
-
-class SimClock:
-    """The simulator's ``/clock`` as seen by the orchestrator, forwarded to the operator."""
-
-    def __init__(self, graph, operator):
+    def __init__(self, graph):
         from rosgraph_msgs.msg import Clock
+        from std_msgs.msg import String
 
         from graspil_ros.ros import qos
-        self.sim = None
-        self.operator = operator
+        self.clock = FollowedClock()
+        self.phase = None
         graph.node.create_subscription(Clock, '/clock', self._on_clock, qos.RELIABLE)
-        graph.node.create_timer(0.02, self._forward)
+        graph.node.create_subscription(String, '/operator_emulator/phase', self._on_phase,
+                                       qos.LATCHED)
 
-    def _on_clock(self, msg):
-        self.sim = msg.clock.sec + msg.clock.nanosec * 1e-9
+    def _on_clock(self, msg) -> None:
+        self.clock.update(msg.clock.sec + msg.clock.nanosec * 1e-9)
 
-    def _forward(self):
-        if self.sim is not None:
-            self.operator.send_clock(self.sim, time.time())
-
-    def now(self):
-        """Latest simulator time (s), or wall time without a simulator."""
-        return time.time() if self.sim is None else self.sim
+    def _on_phase(self, msg) -> None:
+        self.phase = msg.data
 
 
-def record_one(graph, operator, clock, plan, name, set_name, radius, mass, sim=True):
-    """Reset the world, let the operator perform ``plan``, record it as bag ``name``."""
+def start_graph(graph, out: Path, storage: str = 'mcap', compression: str = 'zstd',
+                sim_params: Optional[dict] = None, object_radius: float = OBJECT_RADIUS,
+                run_dir: Optional[Path] = None) -> list:
+    """Start the ``record_demos`` graph on ``graph``; return its processes.
+
+    The hand_mapper's limits are widened so that no planned glove posture of the operator
+    for a sphere of ``object_radius`` m is clipped (:func:`mapper_ranges`).
+    """
+    from graspil_ros.ros import graphs
+    mapping = load_mapping('')
+    overrides = {f'hand_mapper.{k}': v
+                 for k, v in mapper_ranges(mapping, glove_geometry(object_radius,
+                                                                   mapping)).items()}
+    overrides.update({f'hand_sim.{k}': v for k, v in (sim_params or {}).items()})
+    overrides.update({'recorder.storage': storage, 'recorder.compression': compression,
+                      'operator_emulator.object_radius': float(object_radius)})
+    entries = graphs.resolve(graphs.load(GRAPH), {'output_dir': str(out)}, overrides,
+                             run_dir or Path(graph.log_dir))
+    return graphs.start_entries(graph, entries, timeout=90)
+
+
+def record_one(graph, watch: GraphWatch, plan: OperatorPlan, name: str, set_name: str,
+               radius: float, mass: float) -> Tuple[str, int, float]:
+    """Reset the world, have the operator perform ``plan``, record it as bag ``name``.
+
+    Returns ``(bag path, message count, duration s)``.
+    """
     from diagnostic_msgs.msg import KeyValue
     from std_srvs.srv import Trigger
 
-    from graspil_interfaces.srv import SetObject, StartRecording, StopRecording
-    if sim:
-        res = graph.call(SetObject, '/hand_sim/set_object', SetObject.Request(
-            radius=radius, mass=mass, stiffness=math.nan, damping=math.nan,
-            friction=math.nan))                          # NaN keeps (SetObject.srv)
-        if not res.success:
-            raise RuntimeError(f'hand_sim refused the sphere: {res.message}')
-        res = graph.call(Trigger, '/hand_sim/reset', Trigger.Request())
-        if not res.success:
-            raise RuntimeError(f'hand_sim did not reset: {res.message}')
-    if not graph.spin_until(lambda: clock.sim is not None or not sim, 30):
+    from graspil_interfaces.srv import (
+        PerformDemonstration,
+        SetObject,
+        StartRecording,
+        StopRecording,
+    )
+    res = graph.call(SetObject, '/hand_sim/set_object', SetObject.Request(
+        radius=radius, mass=mass, stiffness=math.nan, damping=math.nan,
+        friction=math.nan))                          # NaN keeps (SetObject.srv)
+    if not res.success:
+        raise RuntimeError(f'hand_sim refused the sphere: {res.message}')
+    res = graph.call(Trigger, '/hand_sim/reset', Trigger.Request())
+    if not res.success:
+        raise RuntimeError(f'hand_sim did not reset: {res.message}')
+    if not graph.spin_until(lambda: watch.clock.started, 30):
         raise RuntimeError('no /clock from hand_sim')
-    t0 = clock.now() + LEAD_S
-    operator.perform(plan, t0)
-    patience = 60.0 + 20.0 * (LEAD_S + plan.duration + MAX_WAIT_S)   # a slow simulator
-    graph.spin_until(lambda: clock.now() >= t0 - 0.3, patience)
+    watch.phase = None
+    done = graph.call(PerformDemonstration, '/operator_emulator/perform',
+                      PerformDemonstration.Request(seed=plan.seed,
+                                                   plan_json=json.dumps(asdict(plan)),
+                                                   lead_time=LEAD_S))
+    if not done.success:
+        raise RuntimeError(f'operator_emulator: {done.message}')
+    t0 = done.start_time
+    patience = 60.0 + 20.0 * (LEAD_S + plan.duration + done.max_wait_s)   # a slow simulator
+    graph.spin_until(lambda: watch.clock.now() >= t0 - RECORD_BEFORE_S, patience)
     meta = {'synthetic': 'true', 'set': set_name,
             'operator_model': 'graspil_ros.operator.model.Operator'}
     meta.update({f'plan.{k}': json.dumps(v) for k, v in asdict(plan).items()})
@@ -377,22 +268,20 @@ def record_one(graph, operator, clock, plan, name, set_name, radius, mass, sim=T
         object_mass=mass, metadata=[KeyValue(key=k, value=str(v)) for k, v in meta.items()]))
     if not res.success:
         raise RuntimeError(f'recorder: {res.message}')
-    def finished():
-        operator.poll()
-        wait = MAX_WAIT_S if operator.wait is None else operator.wait
-        return clock.now() >= t0 + plan.duration + wait + 0.2
-
-    if not graph.spin_until(finished, patience):
-        raise RuntimeError(f'the simulator clock did not reach the end of {name} within '
-                           f'{patience:.0f} s')
+    if not graph.spin_until(lambda: watch.phase == 'done', patience):
+        raise RuntimeError(f'the operator did not finish {name} within {patience:.0f} s '
+                           f'(phase {watch.phase})')
     stop = graph.call(StopRecording, '/recorder/stop', StopRecording.Request())
     if not stop.success:
         raise RuntimeError(f'recorder: {stop.message}')
     return stop.bag_path, int(stop.message_count), float(stop.duration)
 
 
-def grasp_check(bag, plan):
-    """Did the demonstration lift the sphere and hold it? Read back from the bag."""
+def grasp_check(bag, plan: OperatorPlan) -> dict:
+    """Did the demonstration lift the sphere and hold it? Read back from the bag.
+
+    Returns ``{'ok': bool, 'reason': str}`` and the rise of the sphere (m).
+    """
     from rosbags.highlevel import AnyReader
 
     from graspil_ros.bags.typestore import typestore
@@ -414,38 +303,28 @@ def grasp_check(bag, plan):
     return out
 
 
-def record_sets(out, plans, logs, storage='mcap', compression='zstd', sim_params=None,
-                operator_command=None, object_radius=OBJECT_RADIUS, object_mass=OBJECT_MASS,
-                sim=True, progress=print, attempts=3, log=None):
-    """Run the whole pipeline once and record every plan of every set; return the bags.
+def record_sets(out, plans: Dict[str, List[OperatorPlan]], logs, storage: str = 'mcap',
+                compression: str = 'zstd', sim_params: Optional[dict] = None,
+                object_radius: float = OBJECT_RADIUS, object_mass: float = OBJECT_MASS,
+                progress: Callable[[str], None] = print, attempts: int = 3,
+                log: Optional[list] = None) -> Dict[str, List[Tuple[str, int, float]]]:
+    """Start the graph once and record every plan of every set; return the bags per set.
 
     A demonstration in which the sphere was not lifted and held is discarded and tried
     again with a new draw of the operator's variability (at most ``attempts`` times; the
     last attempt is kept either way). Every attempt is appended to ``log``.
     """
-    log = [] if log is None else log
     from graspil_ros.ros.launch import Graph
+    log = [] if log is None else log
     out = Path(out)
-    links_dir = Path(tempfile.mkdtemp(prefix='graspil_ptys_'))
-    links = [links_dir / 'glove.tty', links_dir / 'fob.tty', links_dir / 'grasp.tty']
-    import yaml
-
-    from graspil_ros.ros.launch import config_file
-    mapping = yaml.safe_load(config_file('hand_mapper').read_text())[
-        'hand_mapper']['ros__parameters']['mapping']
-    geometry = glove_geometry(object_radius, mapping)
-    command = operator_command or [sys.executable, '-m', __name__, '--operator']
-    operator = _Operator(command, links + [json.dumps(
-        {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in geometry.items()})])
+    run_dir = Path(tempfile.mkdtemp(prefix='graspil_ptys_'))
     results = {}
     try:
         with Graph(log_dir=logs) as graph:
             signal.signal(signal.SIGINT, signal.default_int_handler)   # Ctrl-C stops it all
-            clock = SimClock(graph, operator)
-            start_pipeline(graph, links, out, storage, compression,
-                           {**SIM_PARAMS, **(sim_params or {})}, sim,
-                           mapper_ranges(mapping, geometry))
-            if not graph.spin_until(lambda: _recorder_ready(graph) or not sim, 30):
+            watch = GraphWatch(graph)
+            start_graph(graph, out, storage, compression, sim_params, object_radius, run_dir)
+            if not graph.spin_until(lambda: _recorder_ready(graph), 30):
                 raise RuntimeError('the recorder did not subscribe to every demonstration '
                                    f'topic {list(RECORDED)}')
             for set_name, set_plans in plans.items():
@@ -461,10 +340,9 @@ def record_sets(out, plans, logs, storage='mcap', compression='zstd', sim_params
                                  f'{plan.duration:.1f} s, squeeze {plan.squeeze_n:.2f} N, '
                                  f'closure {plan.closure:.2f}, tremor '
                                  f'{plan.tremor_rad * 1000:.1f} mrad')
-                        bag, count, duration = record_one(
-                            graph, operator, clock, plan, name, set_name, object_radius,
-                            object_mass, sim)
-                        check = grasp_check(bag, plan) if sim else {'ok': True}
+                        bag, count, duration = record_one(graph, watch, plan, name, set_name,
+                                                          object_radius, object_mass)
+                        check = grasp_check(bag, plan)
                         log.append({'set': set_name, 'name': name, 'attempt': attempt,
                                     'kept': check['ok'], 'check': check,
                                     'plan': asdict(plan)})
@@ -478,11 +356,5 @@ def record_sets(out, plans, logs, storage='mcap', compression='zstd', sim_params
                         shutil.rmtree(bag)
             graph.interrupt_all()
     finally:
-        operator.stop()
-        shutil.rmtree(links_dir, ignore_errors=True)
+        shutil.rmtree(run_dir, ignore_errors=True)
     return results
-
-
-if __name__ == '__main__':
-    if len(sys.argv) > 1 and sys.argv[1] == '--operator':
-        sys.exit(operator_main(sys.argv[2:]))

@@ -51,6 +51,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import math
+from pathlib import Path
 import threading
 import time
 from typing import Callable, Dict, Mapping, Optional, Sequence, Tuple, Union
@@ -367,6 +368,25 @@ def glove_geometry(radius: float, mapping: Mapping, calibration=None, kin=None) 
             'closed': glove(plan.q_inside)}
 
 
+def load_mapping(path: str = '') -> dict:
+    """Return the ``mapping`` tree of a hand_mapper parameter file.
+
+    ``path`` empty: the installed ``config/hand_mapper.yaml``. Raises ValueError naming
+    the file when it holds no hand_mapper mapping.
+    """
+    import yaml
+
+    from graspil_ros import share
+    source = Path(path).expanduser() if path else share.find_share_file(
+        share.PACKAGE, 'config/hand_mapper.yaml')
+    try:
+        tree = yaml.safe_load(Path(source).read_text())
+        return tree['hand_mapper']['ros__parameters']['mapping']
+    except (OSError, TypeError, KeyError, yaml.YAMLError) as error:
+        raise ValueError(f'{source}: no hand_mapper mapping in it ({error}); give a '
+                         'hand_mapper parameter file') from None
+
+
 def mapper_ranges(mapping: Mapping, geometry: Mapping) -> Dict[str, float]:
     """Return hand_mapper overrides so that no posture of ``geometry`` is clipped.
 
@@ -528,6 +548,16 @@ class Operator:
             self.plan, self.t0 = plan, float(t0)
             self._start = np.asarray(plan.start_position, float)
             self._reset_state()
+
+    def clear(self) -> None:
+        """Drop the plan: the hand rests open at the start position."""
+        with self._lock:
+            self.plan = None
+            self._reset_state()
+
+    def now(self) -> float:
+        """Return the time on the operator's clock, s (needs a clock)."""
+        return self._time(None)
 
     @property
     def closure(self) -> float:

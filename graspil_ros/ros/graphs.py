@@ -239,6 +239,43 @@ def command_of(entry: Entry) -> List[str]:
     return [str(found or exe), *entry.args]
 
 
+def start_entries(graph, entries: List[Entry], timeout: float = 60.0) -> list:
+    """Start every entry on ``graph`` (a :class:`graspil_ros.ros.launch.Graph`) in order.
+
+    An entry's ``wait_paths`` (the emulators' links) are waited for before the next entry
+    starts (a driver opens them); then every entry's topics and services, all processes
+    watched. Returns the :class:`~graspil_ros.ros.launch.NodeProcess` list. Raises
+    RuntimeError when a process exits during start-up, TimeoutError when something does
+    not appear within ``timeout`` s, GraphError for a missing parameter file.
+    """
+    started = []
+    for e in entries:
+        if e.node:
+            files = [params_file_path(e, f) for f in e.params_files]
+            proc = graph.start(e.node, name=e.name, label=e.label, params=e.parameters,
+                               params_file=files or None, remaps=e.remaps, args=e.args)
+        else:
+            proc = graph.start(command_of(e), label=e.label, params_file=None)
+        started.append((e, proc))
+        if e.wait_paths:
+            _wait_paths(e, proc, timeout)
+    for e, _ in started:
+        graph.wait_for(topics=e.wait_topics, services=e.wait_services, timeout=timeout,
+                       watch=[p for _, p in started])
+    return [p for _, p in started]
+
+
+def _wait_paths(entry: Entry, proc, timeout: float) -> None:
+    deadline = time.monotonic() + timeout
+    while not all(Path(p).exists() for p in entry.wait_paths):
+        if not proc.alive():
+            raise RuntimeError(f'{entry.label} exited with code {proc.popen.returncode} '
+                               f'before {entry.wait_paths} appeared')
+        if time.monotonic() > deadline:
+            raise TimeoutError(f'{entry.wait_paths} did not appear within {timeout} s')
+        time.sleep(0.02)
+
+
 class Launcher:
     """Run a resolved graph in the foreground until SIGINT / SIGTERM or every process ends.
 
@@ -309,37 +346,12 @@ class Launcher:
         return code
 
     def _start_all(self):
-        graph = self.graph
-        started = []
-        for e in self.entries:
-            if e.node:
-                files = [params_file_path(e, f) for f in e.params_files]
-                proc = graph.start(e.node, name=e.name, label=e.label, params=e.parameters,
-                                   params_file=files or None, remaps=e.remaps, args=e.args)
-            else:
-                proc = graph.start(command_of(e), label=e.label, params_file=None)
-            started.append((e, proc))
-            if e.wait_paths:            # the emulators' links, before a driver opens them
-                self._wait_paths(e, proc)
         try:
-            for e, _ in started:
-                graph.wait_for(topics=e.wait_topics, services=e.wait_services,
-                               timeout=self.timeout, watch=[p for _, p in started])
+            start_entries(self.graph, self.entries, self.timeout)
         except RuntimeError:            # a process exited: its output is above
             self._report_exits()
             raise RuntimeError(f'graph {self.name} did not come up: a process exited during '
                                'start-up') from None
-
-    def _wait_paths(self, entry, proc):
-        deadline = time.monotonic() + self.timeout
-        while not all(Path(p).exists() for p in entry.wait_paths):
-            if not proc.alive():
-                raise RuntimeError(f'{entry.label} exited with code {proc.popen.returncode} '
-                                   f'before {entry.wait_paths} appeared')
-            if time.monotonic() > deadline:
-                raise TimeoutError(f'{entry.wait_paths} did not appear within '
-                                   f'{self.timeout} s')
-            time.sleep(0.02)
 
     def _report_exits(self):
         for p in self.graph.processes:

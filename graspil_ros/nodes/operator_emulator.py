@@ -1,0 +1,235 @@
+"""``operator_emulator``: the emulated operator, wearing an emulated glove, tracker, exoskeleton.
+
+One process, as one person wears a CyberGlove, a Flock of Birds and a CyberGrasp: the one
+operator model (:class:`graspil_ros.operator.model.Operator`) moves the fingers of an
+emulated CyberGlove and the palm of an emulated Flock of Birds, and feels what an emulated
+CyberGrasp applies (the forces the simulator rendered, sent by ``cybergrasp_driver``). The
+three devices sit on pseudo-terminals (``transport: pty``; the symlinks ``glove_port``,
+``fob_port``, ``grasp_port``) or on one CAN bus (``transport: can``), which the drivers
+open as they open the real devices (:mod:`graspil_ros.devices.emulators`). The operator
+grasps a sphere of ``object_radius`` where the hand's inverse kinematics plans it, in glove
+angles that hand_mapper's mapping (``mapping_file``) maps back onto the planned postures
+(:func:`graspil_ros.operator.model.glove_geometry`).
+
+* ``~/perform`` (graspil_interfaces/PerformDemonstration): perform one demonstration (a
+  plan drawn from a seed, or an exact plan as JSON) after ``lead_time`` s of rest; answers
+  at once with the plan, its start time and nominal duration on the operator's clock.
+* ``~/stop`` (std_srvs/Trigger): drop the plan; the hand rests open at the start pose.
+* ``~/phase`` (std_msgs/String, reliable, latched): ``rest``, ``reach``, ``grasp``,
+  ``lift``, ``hold`` and ``done`` (the hold is over) as they begin.
+* ``/diagnostics``: phase, plan seed, closure, felt forces, the wait for a firm grip.
+* subscribes ``/clock`` (rosgraph_msgs/Clock) when ``follow_clock``: the motion is timed
+  by the simulator's clock, followed between its readings, so a simulator slowed down by
+  a loaded machine sees the motion it would see in real time.
+
+Everything but the wiring is in :mod:`graspil_ros.operator.model` and
+:mod:`graspil_ros.devices.emulators`.
+"""
+
+from dataclasses import asdict
+import json
+import math
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray
+import numpy as np
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from graspil_interfaces.srv import PerformDemonstration
+from graspil_ros.devices.cyberglove import SENSORS_22
+from graspil_ros.devices.emulators import (
+    CanEndpoint,
+    FobEmulator,
+    GloveEmulator,
+    GraspEmulator,
+    PtyEndpoint,
+)
+from graspil_ros.mapping.calibration import Calibration
+from graspil_ros.operator.model import (
+    FollowedClock,
+    glove_geometry,
+    load_mapping,
+    MAX_WAIT_S,
+    Operator,
+    OperatorPlan,
+    sample_plan,
+)
+from graspil_ros.ros import qos
+from graspil_ros.ros.diagnostics import publish_status
+from graspil_ros.ros.params import declare, Param
+from graspil_ros.ros.run import run_node
+
+#: s after the end of the hold at which ``done`` is published.
+DONE_MARGIN_S = 0.2
+
+PARAMS = [
+    Param('transport', 'pty', 'where the emulated devices sit: pty (pseudo-terminals, '
+          'symlinked at glove_port, fob_port, grasp_port) or can (one python-can bus)',
+          choices=('pty', 'can'), read_only=True),
+    Param('glove_port', '/tmp/graspil_glove.tty', 'symlink to the emulated CyberGlove '
+          "pseudo-terminal (transport pty): cyberglove_driver's port", read_only=True),
+    Param('fob_port', '/tmp/graspil_fob.tty', 'symlink to the emulated Flock of Birds '
+          "pseudo-terminal (transport pty): fob_driver's port", read_only=True),
+    Param('grasp_port', '/tmp/graspil_grasp.tty', 'symlink to the emulated CyberGrasp '
+          "pseudo-terminal (transport pty): cybergrasp_driver's port", read_only=True),
+    Param('can_channel', 'graspil', 'CAN channel of the three devices (transport can)',
+          read_only=True),
+    Param('can_interface', 'socketcan', 'python-can interface (transport can)',
+          read_only=True),
+    Param('glove_rate', 50.0, 'Hz, the emulated glove stream (the driver may set another '
+          'sample period)', low=1.0, high=1000.0, read_only=True),
+    Param('fob_rate', 100.0, 'Hz, the emulated tracker stream', low=1.0, high=1000.0,
+          read_only=True),
+    Param('grasp_rate', 50.0, 'Hz, STATUS frames of the emulated exoskeleton', low=1.0,
+          high=1000.0, read_only=True),
+    Param('object_radius', 0.04, 'm, radius of the sphere (resting on the ground at the '
+          'origin) the operator plans to grasp', low=0.005, high=0.25, read_only=True),
+    Param('mapping_file', '', 'parameter file of hand_mapper whose glove-to-hand mapping '
+          'the operator inverts (empty: the installed config/hand_mapper.yaml)',
+          read_only=True),
+    Param('calibration_file', '', 'glove calibration of the emulated glove (empty: the '
+          'nominal one)', read_only=True),
+    Param('follow_clock', True, 'time the motion by /clock (the simulator) instead of '
+          'the wall clock', read_only=True),
+    Param('approach_height', 0.06, 'm above the grasp from which the reach comes down',
+          low=0.0, high=0.5),
+    Param('max_wait_s', MAX_WAIT_S, 's the lift waits at most for a grip that feels firm',
+          low=0.0, high=30.0),
+    Param('status_rate', 20.0, 'Hz at which the phase is checked for ~/phase',
+          low=1.0, high=200.0, read_only=True),
+    Param('diagnostics_period', 1.0, 's between /diagnostics reports', low=0.1,
+          high=60.0, read_only=True),
+]
+
+
+class OperatorEmulator(Node):
+    """The operator_emulator node: a thin shell over the operator model and the emulators."""
+
+    def __init__(self):
+        super().__init__('operator_emulator')
+        self.p = declare(self, PARAMS, apply=self._apply)
+        self.clock = FollowedClock()
+        geometry = glove_geometry(self.p.object_radius, load_mapping(self.p.mapping_file))
+        self.grasp = GraspEmulator(self._endpoint('grasp'), rate_hz=self.p.grasp_rate)
+        self.operator = Operator.from_geometry(
+            geometry, SENSORS_22, felt=lambda: self.grasp.applied[:2],
+            clock=self.clock.now if self.p.follow_clock else time.time,
+            approach_height=self.p.approach_height, max_wait_s=self.p.max_wait_s)
+        calibration = Calibration.load(self.p.calibration_file or None)
+        self.glove = GloveEmulator(self._endpoint('glove'), self.operator, calibration,
+                                   rate_hz=self.p.glove_rate)
+        self.fob = FobEmulator(self._endpoint('fob'), self.operator, rate_hz=self.p.fob_rate)
+        self.emulators = (self.grasp, self.glove, self.fob)
+        for emulator in self.emulators:
+            emulator.start_thread()
+        self.phase, self.done = None, False
+        self.pub_phase = self.create_publisher(String, '~/phase', qos.LATCHED)
+        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', qos.RELIABLE)
+        if self.p.follow_clock:
+            self.create_subscription(Clock, '/clock', self._on_clock, qos.RELIABLE)
+        self.create_service(PerformDemonstration, '~/perform', self._on_perform)
+        self.create_service(Trigger, '~/stop', self._on_stop)
+        self.create_timer(1.0 / self.p.status_rate, self._check_phase)
+        self.create_timer(self.p.diagnostics_period, self._diagnostics)
+        self._publish_phase('rest')
+        where = ', '.join(e.endpoint.name for e in (self.glove, self.fob, self.grasp))
+        self.get_logger().info(f'ready: glove, tracker, exoskeleton on {where}; grasping a '
+                               f'{self.p.object_radius * 100:.1f} cm sphere; call ~/perform')
+
+    def _endpoint(self, device):
+        if self.p.transport == 'can':
+            return CanEndpoint(self.p.can_channel, self.p.can_interface)
+        return PtyEndpoint(getattr(self.p, f'{device}_port'))
+
+    def _apply(self, names):
+        if 'approach_height' in names:
+            self.operator.approach_height = float(self.p.approach_height)
+        if 'max_wait_s' in names:
+            self.operator.max_wait_s = float(self.p.max_wait_s)
+
+    # -- callbacks -------------------------------------------------------------------------
+    def _on_clock(self, msg):
+        self.clock.update(msg.clock.sec + msg.clock.nanosec * 1e-9)
+
+    def _on_perform(self, request, response):
+        response.success = False
+        if self.p.follow_clock and not self.clock.started:
+            response.message = ('no /clock yet: start hand_sim first (or set follow_clock '
+                                'false to time the motion by the wall clock)')
+            return response
+        lead = float(request.lead_time)
+        if not (math.isfinite(lead) and 0.0 <= lead <= 60.0):
+            response.message = f'lead_time {lead} s: give 0 to 60 s'
+            return response
+        try:
+            if request.plan_json:
+                plan = OperatorPlan.from_dict(json.loads(request.plan_json))
+            else:
+                plan = sample_plan(np.random.default_rng(request.seed), request.seed)
+        except (ValueError, TypeError) as error:      # json.JSONDecodeError is a ValueError
+            response.message = f'plan_json refused: {error}'
+            return response
+        start = self.operator.now() + lead
+        self.operator.set_plan(plan, start)
+        self.done = False
+        self._publish_phase('rest')
+        response.success = True
+        response.plan_json = json.dumps(asdict(plan))
+        response.start_time = start
+        response.duration = plan.duration
+        response.max_wait_s = self.operator.max_wait_s
+        response.message = (f'plan {plan.seed}: reach at {start:.3f} s, {plan.duration:.2f} s '
+                            f'(+ at most {self.operator.max_wait_s:.1f} s for a firm grip), '
+                            f'squeeze {plan.squeeze_n:.2f} N')
+        self.get_logger().info(response.message)
+        return response
+
+    def _on_stop(self, request, response):
+        self.operator.clear()
+        self.done = False
+        self._publish_phase('rest')
+        response.success, response.message = True, 'resting, open hand at the start pose'
+        return response
+
+    def _check_phase(self):
+        op = self.operator
+        if op.plan is None:
+            return
+        phase, _ = op.phase()
+        end = op.end_time()
+        if not self.done and end is not None and op.now() >= end + DONE_MARGIN_S:
+            self.done = True
+        self._publish_phase('done' if self.done else phase)
+
+    def _publish_phase(self, phase):
+        if phase != self.phase:
+            self.phase = phase
+            self.pub_phase.publish(String(data=phase))
+
+    def _diagnostics(self):
+        op, plan = self.operator, self.operator.plan
+        felt = self.grasp.applied[:2]
+        publish_status(self, self.pub_diag, 'operator_emulator: operator', 'operator_emulator',
+                       False, f'phase {self.phase}', {
+                           'phase': self.phase, 'plan_seed': '' if plan is None else plan.seed,
+                           'closure': f'{op.closure:.3f}',
+                           'felt_thumb_n': f'{felt[0]:.3f}', 'felt_index_n': f'{felt[1]:.3f}',
+                           'firm_wait_s': '' if op.firm_wait is None else f'{op.firm_wait:.3f}',
+                           'clock': 'simulator' if self.p.follow_clock else 'wall'})
+
+    def close(self):
+        """Stop the emulated devices (their links vanish for the drivers)."""
+        for emulator in self.emulators:
+            emulator.stop()
+
+
+def main(args=None):
+    """Run the operator_emulator node."""
+    return run_node(OperatorEmulator, args)
+
+
+if __name__ == '__main__':
+    main()
