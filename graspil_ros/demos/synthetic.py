@@ -26,6 +26,7 @@ recorder.
 
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import List, Optional
 
 import numpy as np
 
@@ -63,12 +64,12 @@ class Variation:
     seed: int = 0
 
     @property
-    def duration(self):
+    def duration(self) -> float:
         """Length of the demonstration in seconds."""
         return float(sum(self.phases)) / self.speed
 
     @classmethod
-    def random(cls, rng, noise=1e-3):
+    def random(cls, rng: np.random.Generator, noise: float = 1e-3) -> 'Variation':
         """Return a plausible random variation drawn from ``rng`` (numpy Generator)."""
         return cls(speed=float(rng.uniform(0.85, 1.15)),
                    phases=tuple(float(p * rng.uniform(0.9, 1.1)) for p in PHASES),
@@ -91,7 +92,7 @@ def _phase_blends(t, v):
             min_jerk(progress['lift']))
 
 
-def profile(t, variation=None):
+def profile(t: np.ndarray, variation: Optional[Variation] = None) -> dict:
     """Every signal of a demonstration at times ``t`` (s from its start).
 
     Returns a dict: ``joints`` (T, 20) in :data:`JOINTS` order (rad), ``palm_position``
@@ -145,7 +146,8 @@ def profile(t, variation=None):
     return out
 
 
-def learned_vector(t, variation=None, mode='tension'):
+def learned_vector(t: np.ndarray, variation: Optional[Variation] = None,
+                   mode: str = 'tension') -> np.ndarray:
     """Ground-truth ``(T, 1 + D)`` array of ``mode`` at times ``t`` (column 0 is ``t``)."""
     from graspil_ros.hand.layout import GRASP_ACTUATORS, MASTER_JOINT
     names, _ = dimensions(mode)
@@ -174,7 +176,8 @@ class BagOptions:
     extra_hold: float = 0.0              # s of hold appended after the profile
 
 
-def write_bag(path, variation=None, options=None):
+def write_bag(path, variation: Optional[Variation] = None,
+              options: Optional['BagOptions'] = None) -> Path:
     """Write one demonstration bag at ``path`` (a new directory); return the path."""
     from rosbags.rosbag2 import StoragePlugin, Writer
 
@@ -267,7 +270,8 @@ def write_bag(path, variation=None, options=None):
     return path
 
 
-def write_bags(directory, n=4, seed=0, noise=1e-3, options=None):
+def write_bags(directory, n: int = 4, seed: int = 0, noise: float = 1e-3,
+               options: Optional['BagOptions'] = None) -> List[Path]:
     """Write ``n`` varied demonstrations ``demo_00``... into ``directory``; return paths."""
     rng = np.random.default_rng(seed)
     directory = Path(directory)
@@ -278,6 +282,6 @@ def write_bags(directory, n=4, seed=0, noise=1e-3, options=None):
     return paths
 
 
-def nominal(**changes):
+def nominal(**changes) -> Variation:
     """Return the nominal :class:`Variation` with ``changes`` applied."""
     return replace(Variation(), **changes)

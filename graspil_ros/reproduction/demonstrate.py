@@ -145,7 +145,7 @@ def demonstrate(operator: SimulatedOperator, obj: Optional[ObjectParams] = None,
             world.close()
 
 
-def learned_vector(record, mode, angles='commanded'):
+def learned_vector(record: dict, mode: str, angles: str = 'commanded') -> np.ndarray:
     """Return the ``(T, 1 + D)`` learning array of ``mode`` of a :func:`demonstrate` record.
 
     ``angles='commanded'`` learns the operator's finger angles (what hand_mapper sends on
@@ -171,14 +171,20 @@ def learned_vector(record, mode, angles='commanded'):
     return out
 
 
-def succeeded(record, lift=0.02):
-    """Return True if a demonstration lifted the sphere and held it squeezed at the end."""
+def succeeded(record: dict, lift: float = 0.02) -> bool:
+    """Return True if a demonstration lifted the sphere and held it squeezed at the end.
+
+    Lifted: the sphere ended ``lift`` m above its start; squeezed: sigma > 0.5 N over the
+    last 10 samples; and the simulation did not diverge.
+    """
     z = record['object_position'][:, 2]
     return (not record['diverged'] and z[-1] - z[0] >= lift
             and float(np.mean(record['sigma'][-10:])) > 0.5)
 
 
-def demonstrations(n=4, seed=0, obj=None, progress=None, max_tries=3, scale=1.0):
+def demonstrations(n: int = 4, seed: int = 0, obj: Optional[ObjectParams] = None,
+                   progress: Optional[Callable[[str], None]] = None, max_tries: int = 3,
+                   scale: float = 1.0) -> List[dict]:
     """Record ``n`` successful varied demonstrations on ``obj``; return their records.
 
     A demonstration that dropped the sphere is discarded and tried again with another

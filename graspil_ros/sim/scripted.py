@@ -58,7 +58,7 @@ class ScriptedGrasp:
         self._t_phase = t
         self.phase_times[phase] = t
 
-    def __call__(self, world):
+    def __call__(self, world) -> list:
         """Return the 9 torques for this step (and move the palm target while lifting)."""
         t = world.time
         q, qd = world.actuator_state_lists()
@@ -112,9 +112,14 @@ class GraspResult:
     steps: int
 
 
-def run_scripted_grasp(world, sigma_d=3.2, lift_height=0.10, hold_time=2.0, every=10,
-                       max_time=8.0, **kwargs):
-    """Reset the world to the planned pre-grasp and run the scripted grasp to its end."""
+def run_scripted_grasp(world, sigma_d: float = 3.2, lift_height: float = 0.10,
+                       hold_time: float = 2.0, every: int = 10,
+                       max_time: float = 8.0, **kwargs) -> 'GraspResult':
+    """Reset the world to the planned pre-grasp and run the scripted grasp to its end.
+
+    ``sigma_d`` N, ``lift_height`` m, ``hold_time`` and ``max_time`` s; traces every
+    ``every`` steps; ``kwargs`` go to :class:`ScriptedGrasp`.
+    """
     plan = plan_grasp(world.kin, world.obj.radius)
     world.reset(palm_position=plan.palm_position, q_act=plan.q_open)
     ctl = ScriptedGrasp(plan, sigma_d=sigma_d, lift_height=lift_height, hold_time=hold_time,
