@@ -77,11 +77,8 @@ class Progress:
 
 
 def _record(out, n, seed, progress):
-    import numpy as np
-
     from graspil_ros.commands import record_demos as rd
-    rng = np.random.default_rng(seed)
-    plans = {'demos': [rd.sample_plan(rng, seed * 1000 + i) for i in range(n)]}
+    plans = rd.draw_plans(seed, [('demos', n)])        # plan seeds seed * 1000 + i
     rd.record_sets(out, plans, out.parent / 'logs' / 'record', progress=progress.say)
     return out / 'demos'
 
