@@ -136,6 +136,10 @@ class Controller(Node):
                 return
             self.joint_wall = now
             self.joint_count += 1
+            if self.p.lockstep and s is not None and not s.done:   # while the tension comes
+                state = self.state.hand_state()
+                if state is not None:
+                    s.prepare(state, seconds(self.state.joint_stamp))
         elif key == 'tension':
             self._tension_stamp = self.state.grasp_tension(self.inbox.decode[key](data))
         else:
@@ -190,9 +194,11 @@ class Controller(Node):
         state = self.state.hand_state()
         if state is None:
             return
-        cmd = s.tick(state, seconds(self.state.joint_stamp), self.state.object_position)
+        cmd = s.tick(state, seconds(self.state.joint_stamp), self.state.object_position,
+                     defer_log=True)
         if cmd is not None:
             self._publish(cmd.u, cmd)
+        s.flush_log()                     # after the command: off the loop's critical path
         if s.done:
             self._finish()
 

@@ -100,6 +100,28 @@ class HandState:
 
 
 @dataclass
+class Prepared:
+    """:meth:`GraspController.prepare`'s result: what a period needs before the forces."""
+
+    t: float                    # s, trajectory time
+    q: np.ndarray               # the joint positions, velocities and palm position it is for
+    qd: np.ndarray
+    palm: np.ndarray
+    lead: float                 # s, the prediction it used
+    a_desired: np.ndarray       # (9,) a_d
+    x: list                     # the trajectory sample as floats
+    tau_p: np.ndarray           # (9,) C^T tau_p*
+    kin: tuple                  # thumb's and index's (tip, columns, rows), or None
+    palm_position: tuple        # the palm target
+    palm_orientation: tuple
+
+    def matches(self, t, state, lead):
+        """Tell whether this is for trajectory time ``t`` and ``state``'s joints and palm."""
+        return (t == self.t and lead == self.lead and state.q is self.q
+                and state.qd is self.qd and state.palm_position is self.palm)
+
+
+@dataclass
 class Command:
     """One period's output."""
 
@@ -218,50 +240,70 @@ class GraspController:
             return tips
         return self.tips_and_jacobians(state)[0]
 
-    def step(self, t, dt, state, predict=None):
-        """Return the :class:`Command` at trajectory time ``t`` after a period ``dt`` (s).
+    def prepare(self, t, state, predict=None):
+        """Compute the part of :meth:`step` that needs only ``q``, ``qd`` and the palm pose.
 
-        ``predict`` (s, default ``params.predict``): the state's age when the command will
-        act; the PD law uses ``q + qd * predict`` (latency compensation for a controller in
-        another process than the simulator).
+        Returns a :class:`Prepared` for :meth:`step` at the same ``t`` and state: a node that
+        receives the joint state before the tension computes it while the tension is on
+        its way. ``step`` without one computes the same values itself.
         """
         traj = self.trajectory
         lead = self.params.predict if predict is None else float(predict)
         value, rate = traj.sampler.sample(t)
-        a_d = self._a_base + self._S @ value
         q = state.q if lead <= 0 else state.q + state.qd * lead
         # equation (4) over the 20 joints, q_d = C a_d and dq_d = C da_d; then C^T
         q_d = np.clip(self._q_base + self._CS @ value, self.servo.lower, self.servo.upper)
         tau_p = self._CT @ self.servo.joint_torques(q_d, self._CS @ rate, q, state.qd)
         x = value.tolist()
+        kin = None
+        if self.mode != 'position':
+            palm = palm_row(state.palm_position, state.palm_orientation)
+            kin = (self.fingers.tip_and_columns(GRASP_FINGERS[0], state.q, palm),
+                   self.fingers.tip_and_columns(GRASP_FINGERS[1], state.q, palm))
+        px, py, pz = (x[i] for i in self._pos_cols)
+        ox, oy, oz, ow = (x[i] for i in self._orn_cols)
+        n = math.sqrt(ox * ox + oy * oy + oz * oz + ow * ow)
+        quat = (ox / n, oy / n, oz / n, ow / n) if n > 1e-9 else (0.0, 0.0, 0.0, 1.0)
+        return Prepared(t, state.q, state.qd, state.palm_position, lead,
+                        self._a_base + self._S @ value, x, tau_p, kin, (px, py, pz), quat)
+
+    def step(self, t, dt, state, predict=None, prepared=None):
+        """Return the :class:`Command` at trajectory time ``t`` after a period ``dt`` (s).
+
+        ``predict`` (s, default ``params.predict``): the state's age when the command will
+        act; the PD law uses ``q + qd * predict`` (latency compensation for a controller in
+        another process than the simulator). ``prepared``: :meth:`prepare` of this ``t`` and
+        this state's joints and palm (used only if it is; otherwise computed here).
+        """
+        lead = self.params.predict if predict is None else float(predict)
+        p = prepared
+        if p is None or not p.matches(t, state, lead):
+            p = self.prepare(t, state, predict)
         dt = min(max(float(dt), 0.0), self.params.max_dt)
         if self.mode == 'position':
             tau_f = self._zero9
             force_d = force_a = integral = self._zero2
             e12 = self._zero3
         else:
-            tau_f, force_d, force_a, integral, e12 = self._force_torques(x, dt, state)
-        u_raw = tau_p + tau_f
+            tau_f, force_d, force_a, integral, e12 = self._force_torques(p.x, dt, state, p.kin)
+        u_raw = p.tau_p + tau_f
         u, k = saturate(u_raw, self.limits)         # equation (6), saturated
         if k:
             self.saturated_steps += 1
             self.saturated_counts += (np.abs(u_raw) > self.limits).astype(int)
-        px, py, pz = (x[i] for i in self._pos_cols)
-        ox, oy, oz, ow = (x[i] for i in self._orn_cols)
-        n = math.sqrt(ox * ox + oy * oy + oz * oz + ow * ow)
-        quat = (ox / n, oy / n, oz / n, ow / n) if n > 1e-9 else (0.0, 0.0, 0.0, 1.0)
-        return Command(u=u, u_raw=u_raw, saturated=k, tau_p=tau_p, tau_f=tau_f,
-                       palm_position=np.array((px, py, pz)), palm_orientation=np.array(quat),
-                       a_desired=a_d, force_desired=force_d, e12=e12,
+        return Command(u=u, u_raw=u_raw, saturated=k, tau_p=p.tau_p, tau_f=tau_f,
+                       palm_position=np.array(p.palm_position),
+                       palm_orientation=np.array(p.palm_orientation),
+                       a_desired=p.a_desired, force_desired=force_d, e12=e12,
                        force_actual=force_a, integral_force=integral)
 
-    def _force_torques(self, x, dt, state):
-        """Equation (5) for thumb and index and C^T J^T F, on floats; see the module doc."""
+    def _force_torques(self, x, dt, state, kin):
+        """Equation (5) for thumb and index and C^T J^T F, on floats; see the module doc.
+
+        ``kin``: thumb's and index's ``(tip, columns, rows)`` (:meth:`prepare`).
+        """
         traj = self.trajectory
-        palm = palm_row(state.palm_position, state.palm_orientation)
-        fingers = self.fingers
-        tip0, j0, rows0 = fingers.tip_and_columns(GRASP_FINGERS[0], state.q, palm)
-        tip1, j1, rows1 = fingers.tip_and_columns(GRASP_FINGERS[1], state.q, palm)
+        (tip0, j0, rows0), (tip1, j1, rows1) = kin
         self.last_tips = (state, np.array((tip0, tip1)), None)
         # the actual unit vector between the contact points (the virtual link) while both
         # touch, else between the fingertips

@@ -253,6 +253,8 @@ class ReproductionSession:
         self.event = None
         self.result = None
         self._last_logged = None
+        self._pending = None
+        self._prepared = None
         self._object = None
         self.started_wall = time.monotonic()
 
@@ -304,30 +306,64 @@ class ReproductionSession:
             if ctl is not None:
                 ctl.set_params(gains)
 
-    def tick(self, state, stamp, object_position=None):
-        """One control period: return the Command to publish (or None)."""
+    def _phase_controller(self, t_sim):
+        """Return (controller, its time) of the period at simulation time ``t_sim`` (s)."""
+        if t_sim - self.approach_time < 0 and self.approach is not None:
+            return self.approach, t_sim
+        return self.ctl, t_sim - self.approach_time
+
+    def prepare(self, state, stamp):
+        """Compute the joint-state part of the coming :meth:`tick` of ``state`` at ``stamp``.
+
+        For a node that has the joint state while the tension of the same step is still on
+        its way (:meth:`~.controller.GraspController.prepare`); :meth:`tick` uses it when
+        its state has the same joints and palm, and computes it itself otherwise.
+        """
+        if stamp is None or self.done:
+            return
+        ctl, t = self._phase_controller(float(stamp - self.start_stamp))
+        self._prepared = (ctl, ctl.prepare(t, state))
+
+    def tick(self, state, stamp, object_position=None, defer_log=False):
+        """One control period: return the Command to publish (or None).
+
+        ``defer_log``: keep this period's log row for :meth:`flush_log` (the node publishes
+        the command first: the row is not on the loop's critical path).
+        """
         if object_position is not None:
             self._object = np.asarray(object_position, float)
         t_sim = float(stamp - self.start_stamp) if stamp is not None else self.prev_t
         dt = max(t_sim - self.prev_t, 0.0)
         self.prev_t = t_sim
         self.t = t_sim - self.approach_time
-        if self.t < 0 and self.approach is not None:
+        ctl, t = self._phase_controller(t_sim)
+        prepared, self._prepared = self._prepared, None
+        prepared = prepared[1] if prepared is not None and prepared[0] is ctl else None
+        if ctl is not self.ctl:
             self.phase = 'approach'
-            cmd = self.approach.step(t_sim, dt, state)
+            cmd = ctl.step(t, dt, state, prepared=prepared)
         else:
             if self.phase != 'skill':
                 self.phase = 'skill'
-            cmd = self.ctl.step(self.t, dt, state)
+            cmd = ctl.step(t, dt, state, prepared=prepared)
             if cmd.saturated:
                 self.saturated_periods += 1
             if stamp != self._last_logged:
                 self._last_logged = stamp
-                self._log(state, cmd)
+                if defer_log:
+                    self._pending = (state, cmd)
+                else:
+                    self._log(state, cmd)
             if self.t >= self.end_time:
                 self.done = True
         self.last_u = cmd.u
         return cmd
+
+    def flush_log(self):
+        """Log the period :meth:`tick` deferred (if any)."""
+        pending, self._pending = self._pending, None
+        if pending is not None:
+            self._log(*pending)
 
     def _log(self, state, cmd):
         log = self.log
