@@ -206,9 +206,21 @@ def test_huge_commands_and_targets_are_bounded_and_the_node_keeps_stepping(ros_g
         f'hand_sim stopped stepping: sim time {stamp(joints[-1]) - t0:.3f} s on, clamped '
         f'{clamped()}, palm z {palms[-1].pose.position.z if palms else None}')
     assert proc.alive()
-    p = palms[-1].pose.position
-    for v, (lo, hi) in zip((p.x, p.y, p.z), WORKSPACE):
-        assert lo - 0.05 <= v <= hi + 0.05, 'the palm left the workspace'
+
+    def inside(msg):
+        p = msg.pose.position
+        return all(lo - 0.05 <= v <= hi + 0.05 for v, (lo, hi) in zip((p.x, p.y, p.z),
+                                                                        WORKSPACE))
+
+    # the target is clamped into the workspace; the palm body, accelerated toward it by a
+    # force-limited constraint, may overshoot on the way: it must come back and stay
+    def stays_inside():
+        palm.publish(far)
+        commands.publish(Float64MultiArray(data=[1.7e308, 1.7e308] + [0.0] * 7))
+        return len(palms) >= 50 and all(inside(m) for m in list(palms)[-50:])
+
+    assert ros_graph.spin_until(stays_inside, 20), (
+        f'the palm left the workspace: {palms[-1].pose.position}')
     assert all(math.isfinite(v) for v in joints[-1].position)
     # the lock-step start-up line names its pacing right
     assert ros_graph.spin_until(lambda: 'hand_sim:' in proc.log(), 5)

@@ -7,13 +7,13 @@ watchdog and the lock-step pacing are ``Watchdog`` and ``Pacer`` in that session
 the ``~/reproduce`` service is :class:`~graspil_ros.reproduction.service.Reproducer`. This
 file wires them to topics, services and timers (ARCHITECTURE.md has the graph).
 
-Free-running (``lockstep: false``): one command per ``rate`` timer tick from the newest
-state. Lock-step (``lockstep: true``, with hand_sim's ``lockstep``): every new simulator
-state (joint state and tension of one step) is answered in its subscription callback with
-exactly one command; the timer then runs the watchdog and resends a lost command. Every
-field of ``ControllerParams`` is a live parameter (``ros2 param set /controller ki 5.0``).
+Free-running: one command per ``rate`` timer tick from the newest state. Lock-step (with
+hand_sim's ``lockstep``): each simulator state (joint state and tension of one step) is
+answered in its callback with one command; the timer runs the watchdog and resends a lost
+command. Every field of ``ControllerParams`` is live (``ros2 param set /controller ki 5``).
 """
 
+from dataclasses import asdict
 import math
 import threading
 import time
@@ -33,7 +33,7 @@ from graspil_ros.hand import kinematics
 from graspil_ros.hand.layout import ACTUATORS
 from graspil_ros.reproduction.messages import divergences_of, Inbox, seconds, StateFromMessages
 from graspil_ros.reproduction.service import FRESH_STATES, Reproducer, SimLink
-from graspil_ros.reproduction.session import Pacer, Watchdog
+from graspil_ros.reproduction.session import controller_status, Pacer, Watchdog
 from graspil_ros.ros import codec, qos
 from graspil_ros.ros.blocking import BlockingServices, wait
 from graspil_ros.ros.diagnostics import publish_status
@@ -143,6 +143,8 @@ class Controller(Node):
         elif key == 'tension':
             self._tension_stamp = self.state.grasp_tension(self.inbox.decode[key](data))
         else:
+            if self.p.lockstep:         # decoded now, while the rest of the step comes
+                self._refresh((key,))
             return
         if self.p.lockstep and s is not None and not s.watchdog and not s.done:
             self._answer(s, now)
@@ -154,9 +156,9 @@ class Controller(Node):
             self.cycles += 1
             self._control(s)
 
-    def _refresh(self, force=False):
+    def _refresh(self, keys=tuple(_EVERY), force=False):
         """Take the newest changed poses and contacts (free-running: every ``_EVERY`` ticks)."""
-        for key in ('palm_pose', 'object_pose', 'contacts'):
+        for key in keys:
             msg = self.inbox.fresh(key, self.ticks, force or self.p.lockstep)
             if msg is not None:
                 getattr(self.state, key)(msg)
@@ -230,9 +232,8 @@ class Controller(Node):
 
     # -- the service (on the service thread): reproduction/service.py ---------------------
     def _srv_reproduce(self, request, response):
-        result = self.reproducer(request)
-        for key in ('success', 'message', 'max_sigma', 'mean_sigma', 'contact_dt', 'bag_path'):
-            setattr(response, key, getattr(result, key))
+        for key, value in asdict(self.reproducer(request)).items():
+            setattr(response, key, value)
         return response
 
     def _prepare_sim(self, radius, mass, friction):
@@ -265,17 +266,8 @@ class Controller(Node):
 
     # -- diagnostics --------------------------------------------------------------------
     def _publish_diagnostics(self):
-        s = self.session
-        stale = s is not None and s.watchdog
-        values = {'ticks': self.ticks, 'cycles': self.cycles,
-                  'watchdog_trips': self.watchdog.trips, 'rejected_states': self.state.rejected,
-                  'last_rejection': self.state.rejected_reason}
-        if s is not None:
-            values.update(t=f'{s.t:.3f}', end=f'{s.end_time:.3f}', phase=s.phase,
-                          saturated_periods=s.saturated_periods)
-        publish_status(self, self.pub_diag, 'controller', 'graspil_ros', stale,
-                       'watchdog: state stale' if stale else
-                       'reproducing' if s is not None else 'idle', values)
+        publish_status(self, self.pub_diag, 'controller', 'graspil_ros', *controller_status(
+            self.session, self.watchdog, self.state, self.ticks, self.cycles))
 
     def close(self):
         """Stop commanding (zero torques once) and the service thread at shutdown."""

@@ -247,10 +247,10 @@ class HandSim(Node):
         for r, t in zip(self._master_rows, w.torques):
             self._effort[r] = float(t)
         js.effort = doubles(self._effort)
-        self.pub_joints.publish(js)
-        if full:
+        if full:             # before the joints: a lock-step controller starts on those
             self.pub_palm.publish(pose(stamp, frame, *w.palm_pose()))
             self.pub_object.publish(pose(stamp, frame, *w.object_pose()))
+        self.pub_joints.publish(js)
         msg = grasp_tension(tension_report(w), stamp, frame)
         if not full:
             self.pub_tension.publish(msg)

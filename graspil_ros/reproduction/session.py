@@ -186,6 +186,24 @@ class Pacer:
         return True
 
 
+def controller_status(session, watchdog, state, ticks, cycles):
+    """Return ``(warn, message, values)`` of the controller's diagnostics status.
+
+    ``session``: the running :class:`ReproductionSession` or None; ``state``: the
+    :class:`~.messages.StateFromMessages` (its rejection counts); ``ticks``, ``cycles``:
+    the node's timer ticks and control periods so far.
+    """
+    stale = session is not None and session.watchdog
+    values = {'ticks': ticks, 'cycles': cycles, 'watchdog_trips': watchdog.trips,
+              'rejected_states': state.rejected, 'last_rejection': state.rejected_reason}
+    if session is not None:
+        values.update(t=f'{session.t:.3f}', end=f'{session.end_time:.3f}',
+                      phase=session.phase, saturated_periods=session.saturated_periods)
+    message = ('watchdog: state stale' if stale else
+               'reproducing' if session is not None else 'idle')
+    return stale, message, values
+
+
 def approach_trajectory(a_from, palm_from, trajectory, duration, rate=100.0):
     """Kinematic-mode trajectory from a measured posture to ``trajectory``'s start."""
     a5, p_to, q_to = trajectory.start()
