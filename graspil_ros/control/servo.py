@@ -102,9 +102,13 @@ class HandServo:
         """Return the servo of a HandKinematics: its coupling and joint limits."""
         return cls(kin.coupling, gains, joint_limits(kin))
 
+    def within_limits(self, q) -> np.ndarray:
+        """Joint angles ``q`` (20,) clipped to the joint limits, rad."""
+        return np.clip(q, self.lower, self.upper)
+
     def joint_targets(self, a_d) -> np.ndarray:
         """``q_d = C a_d`` (20,) inside the joint limits, rad."""
-        return np.clip(self.C @ np.asarray(a_d, float), self.lower, self.upper)
+        return self.within_limits(self.C @ np.asarray(a_d, float))
 
     def joint_torques(self, q_d, qd_d, q, qd) -> np.ndarray:
         """tau_p* of equation (4) over the joints (20,), N m."""

@@ -252,7 +252,7 @@ class GraspController:
         value, rate = traj.sampler.sample(t)
         q = state.q if lead <= 0 else state.q + state.qd * lead
         # equation (4) over the 20 joints, q_d = C a_d and dq_d = C da_d; then C^T
-        q_d = np.clip(self._q_base + self._CS @ value, self.servo.lower, self.servo.upper)
+        q_d = self.servo.within_limits(self._q_base + self._CS @ value)
         tau_p = self._CT @ self.servo.joint_torques(q_d, self._CS @ rate, q, state.qd)
         x = value.tolist()
         kin = None

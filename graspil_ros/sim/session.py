@@ -53,9 +53,9 @@ class SimSession:
         self.world = world
         self.p = params or SessionParams()
         self.servo = HandServo.for_hand(world.kin, self.p.servo)
-        self._limits = np.asarray(world.kin.max_torque, float)
         self.reset_kwargs = dict(reset_kwargs or {})
         self.bounds = CommandBounds.from_kinematics(world.kin)
+        self._limits = np.asarray(self.bounds.max_torque, float)   # the motors' (9,), N m
         self.rejected = 0
         self.rejected_reason = ''
         self.clamped = 0               # command values saturated at a limit
