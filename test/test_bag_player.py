@@ -122,6 +122,29 @@ def test_core_loop_pause_stop_and_bad_options(tmp_path):
         parse_remaps(['/a=/b'])
 
 
+def test_core_rate_set_while_playing_goes_on_without_a_jump(tmp_path):
+    bag = make_bag(tmp_path / 'b')
+    player = BagPlayer(bag, topics=['/a'])
+    vc = VirtualClock()
+    start = vc.t
+    times, clocks = [], []
+
+    def publish(topic, raw):
+        times.append(vc.t - start)
+        if len(times) == 10:
+            player.set_rate(4.0)        # from the publish callback: as a live parameter
+    player.play(publish, clock=clocks.append, clock_period=0.001, now=vc.now, sleep=vc.sleep)
+    assert len(times) == N
+    # 10 ms apart up to message 9 (at 90 ms), then 2.5 ms apart from there on
+    assert times[9] == pytest.approx(0.09, abs=1e-3)
+    for i in range(10, N):
+        assert times[i] == pytest.approx(0.09 + (i - 9) * 0.0025, abs=1e-3)
+    assert clocks == sorted(clocks)          # bag time never jumps back
+    with pytest.raises(PlayerError, match='rate'):
+        player.set_rate(0.0)
+    assert player.rate == 4.0
+
+
 # -- node and CLI over DDS ----------------------------------------------------------------
 class Listener:
     def __init__(self, graph, topics):

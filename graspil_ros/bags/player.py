@@ -78,6 +78,9 @@ class BagPlayer:
         self.remap = parse_remaps(remap) if isinstance(remap, (list, tuple)) else dict(
             remap or {})
         self.start_offset = float(start_offset)
+        self.clock_period = 0.01
+        self._lock = threading.Lock()
+        self._anchor = None          # play()'s time mapping while it runs (set_rate moves it)
         if not self.bag.exists():
             raise PlayerError(f'bag {self.bag} does not exist')
         try:
@@ -118,40 +121,66 @@ class BagPlayer:
             for conn, stamp, raw in reader.messages(connections=conns, start=begin):
                 yield stamp, self.topics[conn.topic].out, bytes(raw)
 
+    def set_rate(self, rate: float) -> None:
+        """Change the speed factor, also while :meth:`play` runs (from another thread).
+
+        Bag time goes on from where it is at the new speed (no jump); raises
+        :class:`PlayerError` unless ``rate`` > 0.
+        """
+        if not (rate > 0):
+            raise PlayerError(f'rate must be > 0 (got {rate})')
+        with self._lock:
+            anchor = self._anchor
+            if anchor is not None and anchor[0] is not None:
+                wall = anchor[2]()
+                anchor[1] = anchor[1] + int((wall - anchor[0]) * self.rate * 1e9)
+                anchor[0] = wall
+            self.rate = float(rate)
+
     def play(self, publish, clock=None, clock_period=0.01, stop=None, paused=None,
              now=time.monotonic, sleep=None):
         """Publish every message when due; return :class:`PlayStats`.
 
         ``publish(topic, raw)`` sends one message; ``clock(bag_ns)`` (optional) is called
         every ``clock_period`` wall seconds with the current bag time, also while paused
-        or between messages. ``stop`` (threading.Event) ends playback early; ``paused``
-        (threading.Event, set = paused) freezes bag time. ``now`` and ``sleep`` are the
-        time source and the way to wait (defaults: the monotonic clock and ``stop.wait``);
-        tests pass a virtual clock.
+        or between messages (the attribute :attr:`clock_period`, which starts as this
+        argument, may be changed while playing; so may :attr:`loop` and, through
+        :meth:`set_rate`, the rate). ``stop`` (threading.Event) ends playback early;
+        ``paused`` (threading.Event, set = paused) freezes bag time. ``now`` and ``sleep``
+        are the time source and the way to wait (defaults: the monotonic clock and
+        ``stop.wait``); tests pass a virtual clock.
         """
         stop = stop or threading.Event()
         paused = paused or threading.Event()
         sleep = sleep or stop.wait
+        self.clock_period = float(clock_period)
         stats = PlayStats()
         begin = self.start_ns + int(self.start_offset * 1e9)
-        state = {'wall0': None, 'next_clock': now()}   # wall0: set at the first message
+        # [wall time at bag time bag0 (None: set at the first message), bag0 ns, time source]
+        anchor = [None, begin, now]
+        with self._lock:
+            self._anchor = anchor
+        state = {'next_clock': now()}
+        lock = self._lock
 
         def bag_time():
-            if state['wall0'] is None:
-                return begin
-            return begin + int((now() - state['wall0']) * self.rate * 1e9)
+            with lock:
+                if anchor[0] is None:
+                    return anchor[1]
+                return anchor[1] + int((now() - anchor[0]) * self.rate * 1e9)
 
         def tick():
             if clock is not None and now() >= state['next_clock']:
                 clock(bag_time())
-                state['next_clock'] += clock_period
+                state['next_clock'] += self.clock_period
                 if state['next_clock'] < now():
-                    state['next_clock'] = now() + clock_period
+                    state['next_clock'] = now() + self.clock_period
 
         def wait_until(bag_ns):
             """Sleep until ``bag_ns`` is due; return False if stopped."""
-            if state['wall0'] is None:
-                state['wall0'] = now()
+            with lock:
+                if anchor[0] is None:
+                    anchor[0] = now()
             while True:
                 if stop.is_set():
                     return False
@@ -161,11 +190,13 @@ class BagPlayer:
                     while paused.is_set() and not stop.is_set():
                         if clock is not None and now() >= state['next_clock']:
                             clock(frozen)
-                            state['next_clock'] = now() + clock_period
-                        sleep(min(clock_period, 0.05))
-                    state['wall0'] += now() - since
+                            state['next_clock'] = now() + self.clock_period
+                        sleep(min(self.clock_period, 0.05))
+                    with lock:
+                        anchor[0] += now() - since
                     continue
-                due = state['wall0'] + (bag_ns - begin) / (self.rate * 1e9)
+                with lock:
+                    due = anchor[0] + (bag_ns - anchor[1]) / (self.rate * 1e9)
                 remaining = due - now()
                 tick()
                 if remaining <= 0:
@@ -175,19 +206,24 @@ class BagPlayer:
                     step = min(step, max(0.0, state['next_clock'] - now()))
                 sleep(min(step, 0.05) if step > 0 else 0)
 
-        while True:
-            for stamp, topic, raw in self.messages():
-                if not wait_until(stamp):
-                    stats.stopped = True
+        try:
+            while True:
+                for stamp, topic, raw in self.messages():
+                    if not wait_until(stamp):
+                        stats.stopped = True
+                        return stats
+                    publish(topic, raw)
+                    stats.published += 1
+                stats.loops += 1
+                if not self.loop or stop.is_set():
+                    if clock is not None:
+                        clock(self.end_ns)
                     return stats
-                publish(topic, raw)
-                stats.published += 1
-            stats.loops += 1
-            if not self.loop or stop.is_set():
-                if clock is not None:
-                    clock(self.end_ns)
-                return stats
-            if self.end_ns <= begin:
-                sleep(0.01)                   # a bag of one instant: do not spin
-            state['wall0'] = None
-            state['next_clock'] = now()
+                if self.end_ns <= begin:
+                    sleep(0.01)                   # a bag of one instant: do not spin
+                with lock:
+                    anchor[0], anchor[1] = None, begin
+                state['next_clock'] = now()
+        finally:
+            with lock:
+                self._anchor = None

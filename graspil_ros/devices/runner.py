@@ -6,7 +6,9 @@ thread, puts decoded records (with their arrival time) in a queue and calls ``no
 reader thread (lowest latency: the node publishes from there). When the device disappears
 (port closed, pty gone, bus down) it closes the link and retries every ``reconnect_period``
 s, running ``configure(link)`` again once it is back. ``periodic(link, now)`` is called every
-loop turn (the CyberGrasp driver sends its forces from there).
+loop turn (the CyberGrasp driver sends its forces from there). :meth:`DeviceRunner.replace_link`
+moves the runner onto another link (another port, transport or codec setting) the same way:
+the reader thread closes the old link and connects the new one.
 """
 
 from collections import deque
@@ -52,6 +54,8 @@ class DeviceRunner:
         self.records = deque(maxlen=10000)
         self._stop = threading.Event()
         self._reconnect = threading.Event()
+        self._next = None               # (link, before_close) waiting for the reader thread
+        self._next_lock = threading.Lock()
         self._thread = None
 
     def log(self, level, text):
@@ -84,6 +88,17 @@ class DeviceRunner:
         """Close the link and connect (and configure) again, from the reader thread."""
         self.state.finished = False
         self._reconnect.set()
+
+    def replace_link(self, link, before_close=None) -> None:
+        """Use ``link`` from now on (a live transport or codec change).
+
+        The reader thread runs ``before_close(old_link)`` if it is open (e.g. zero the
+        forces), closes it and connects ``link`` (configuring it) as on a reconnect; the
+        decoder counters of the old link carry over into ``link.totals``.
+        """
+        with self._next_lock:
+            self._next = (link, before_close)
+        self.request_reconnect()
 
     def drain(self):
         """Return and remove the queued ``(arrival_time, record)`` pairs."""
@@ -138,10 +153,22 @@ class DeviceRunner:
         while not self._stop.is_set():
             if self._reconnect.is_set():
                 self._reconnect.clear()
+                with self._next_lock:
+                    nxt, self._next = self._next, None
+                if nxt is not None and nxt[1] is not None and self.link.is_open:
+                    try:
+                        nxt[1](self.link)
+                    except (TransportError, OSError):
+                        pass
                 if self.link.is_open:
                     self.link.close()
                     st.connected = False
                     self.log('info', 'reconnecting on request')
+                if nxt is not None:
+                    nxt[0].totals.add(self.link.stats())
+                    self.link = nxt[0]
+                    st.last_error = ''
+                    self.log('info', f'now using {self.link.config.describe()}')
             if not self.link.is_open:
                 if st.finished:
                     self._stop.wait(0.2)

@@ -3,25 +3,42 @@
 Transport parameters, the reader thread's hand-off to the executor (a guard condition),
 the /diagnostics report and the ``~/reconnect`` service (std_srvs/Trigger: close the port,
 open it again and configure the device, e.g. after power-cycling it).
+
+Live parameters (``ros2 param set``): a transport setting (``transport``, ``port``,
+``baudrate``, ``can.*``, ``replay.*``) or a codec setting of the driver (its ``RELINK``
+set) builds a new link that the reader thread moves onto, closing the old one, as
+``~/reconnect`` does; a device setting sent on connect (``configure_device`` and the
+driver's ``RECONFIGURE`` set) reconnects on the same link so the device is configured
+again; ``reconnect_period``, ``data_timeout``, ``diagnostics_period`` and
+``publish_in_reader_thread`` change the running reader thread and timer. Everything else
+is read where it is used. ``reader_priority`` is read-only (the thread's scheduling is set
+once, when it starts).
 """
 
 import time
+from types import SimpleNamespace
+from typing import Callable, Optional
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from std_srvs.srv import Trigger
 
+from graspil_ros.devices.link import DeviceLink
 from graspil_ros.devices.runner import DeviceRunner
 from graspil_ros.devices.transports import KINDS, TransportConfig
 from graspil_ros.ros import qos
 from graspil_ros.ros.params import Param
 
 
-def transport_params(port, baudrate, stopbits=1, can_channel='graspil'):
+def transport_params(port: str, baudrate: int, stopbits: int = 1,
+                     can_channel: str = 'graspil') -> list:
     """Parameter rows selecting and configuring the transport."""
+    relink = ' (set live: the driver moves onto the new link, as ~/reconnect)'
     return [
         Param('transport', 'serial', 'serial (pyserial URL), can (python-can), replay (raw '
-              'capture .grcap with its timing) or canlog (python-can log file)', choices=KINDS),
-        Param('port', port, 'pyserial URL or device: /dev/ttyUSB0, a pty path, loop://'),
+              'capture .grcap with its timing) or canlog (python-can log file)' + relink,
+              choices=KINDS),
+        Param('port', port, 'pyserial URL or device: /dev/ttyUSB0, a pty path, loop://'
+              + relink),
         Param('baudrate', baudrate, 'serial baud rate', low=300, high=4000000),
         Param('stopbits', stopbits, 'serial stop bits (1 or 2)', low=1, high=2),
         Param('can.interface', 'socketcan', 'python-can interface (socketcan, pcan, virtual, '
@@ -38,16 +55,37 @@ def transport_params(port, baudrate, stopbits=1, can_channel='graspil'):
         Param('data_timeout', 1.0, 'seconds without data before the device is configured '
               'again', low=0.05, high=60.0),
         Param('reader_priority', 0, 'SCHED_FIFO priority of the reader thread, 1..99 (0: '
-              'normal scheduling; needs CAP_SYS_NICE or an rtprio limit)', low=0, high=99),
+              'normal scheduling; needs CAP_SYS_NICE or an rtprio limit); set it at start: '
+              'the thread is scheduled once, when it starts', low=0, high=99, read_only=True),
         Param('diagnostics_period', 1.0, 'seconds between /diagnostics reports',
               low=0.05, high=60.0),
-        Param('configure_device', True, 'send the configuration commands on (re)connect'),
+        Param('configure_device', True, 'send the configuration commands on (re)connect '
+              '(set live: reconnects)'),
         Param('publish_in_reader_thread', True, 'publish decoded records from the reader '
               'thread (lowest latency) instead of handing them to the executor'),
     ]
 
 
-def transport_config(p):
+#: attributes of the transport parameters: a change builds a new link
+TRANSPORT = frozenset({'transport', 'port', 'baudrate', 'stopbits', 'can_interface',
+                       'can_channel', 'can_bitrate', 'replay_file', 'replay_speed',
+                       'replay_loop', 'replay_delay'})
+
+#: transports that reach a device (commands are sent, the device is configured)
+LIVE_KINDS = ('serial', 'can')
+
+
+def check_transport(p: SimpleNamespace) -> Optional[str]:
+    """Cross-field check of the transport values ``p``: an error text or None."""
+    if p.transport in ('replay', 'canlog') and not p.replay_file:
+        return (f'transport {p.transport} needs replay.file: set replay.file first, then '
+                'transport')
+    if p.transport == 'serial' and not p.port:
+        return 'transport serial needs a port (a device path or pyserial URL)'
+    return None
+
+
+def transport_config(p: SimpleNamespace) -> TransportConfig:
     """TransportConfig from declared parameter values."""
     return TransportConfig(
         kind=p.transport, port=p.port, baudrate=p.baudrate, stopbits=p.stopbits,
@@ -57,20 +95,45 @@ def transport_config(p):
 
 
 class DeviceNodeMixin:
-    """Reader thread + guard condition + diagnostics timer for an rclpy Node."""
+    """Reader thread + guard condition + diagnostics timer for an rclpy Node.
+
+    A driver sets ``self.p`` (from :func:`~graspil_ros.ros.params.declare` with
+    ``apply=self.apply_params``), implements :meth:`make_link` and calls
+    :meth:`start_device`.
+    """
 
     #: rclpy's EventsExecutor cannot run guard conditions (ros/run.py)
     EXECUTOR = 'single'
+    #: the driver's parameter attributes whose change needs a new link (the codec's settings)
+    RELINK: frozenset = frozenset()
+    #: the driver's parameter attributes sent to the device on connect (a change reconnects)
+    RECONFIGURE: frozenset = frozenset()
 
-    def start_device(self, link, device_label, configure=None, periodic=None,
-                     expect_data=True, read_timeout=0.02):
-        """Start the reader thread and the diagnostics timer."""
+    def make_link(self) -> DeviceLink:
+        """Return a new, unopened link of the current parameter values (per driver)."""
+        raise NotImplementedError
+
+    def start_device(self, link: DeviceLink, device_label: str,
+                     configure: Optional[Callable] = None,
+                     periodic: Optional[Callable] = None, expect_data: bool = True,
+                     read_timeout: float = 0.02,
+                     before_close: Optional[Callable] = None) -> None:
+        """Start the reader thread and the diagnostics timer.
+
+        ``configure(link)`` runs on every (re)connect to a device (a serial or CAN
+        transport, while ``configure_device`` is true); ``periodic(link, now)`` every
+        reader-loop turn on such a transport; ``before_close(link)`` before the link is
+        left for another one (a live transport change) or closed at shutdown.
+        """
         p = self.p
         self.device_label = device_label
-        self.link = link
+        self._device_configure = configure
+        self._device_periodic = periodic
+        self._before_close = before_close
         self._guard = self.create_guard_condition(self._on_records)
         self.runner = DeviceRunner(
-            link, configure=configure, notify=self._guard.trigger, periodic=periodic,
+            link, configure=self._configure_link, notify=self._guard.trigger,
+            periodic=self._periodic_link if periodic else None,
             reconnect_period=p.reconnect_period, data_timeout=p.data_timeout,
             read_timeout=read_timeout, expect_data=expect_data, log=self._log_from_thread,
             on_records=self._publish_guarded if p.publish_in_reader_thread else None,
@@ -78,9 +141,53 @@ class DeviceNodeMixin:
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', qos.RELIABLE)
         self._diag_last = (time.monotonic(), link.stats())
         self.extra_diagnostics = {}
-        self.create_timer(p.diagnostics_period, self._publish_diagnostics)
+        self.diag_timer = self.create_timer(p.diagnostics_period, self._publish_diagnostics)
         self.create_service(Trigger, '~/reconnect', self._on_reconnect)
         self.runner.start()
+
+    @property
+    def link(self) -> DeviceLink:
+        """The link the reader thread uses now."""
+        return self.runner.link
+
+    def _configure_link(self, link):
+        if self._device_configure and self.p.configure_device \
+                and link.config.kind in LIVE_KINDS:
+            self._device_configure(link)
+
+    def _periodic_link(self, link, now):
+        if link.config.kind in LIVE_KINDS:
+            self._device_periodic(link, now)
+
+    def check_device_params(self, p: SimpleNamespace) -> Optional[str]:
+        """Cross-field check of a driver's values (the transport; drivers extend it)."""
+        return check_transport(p)
+
+    def apply_params(self, names: set) -> None:
+        """Make accepted parameter changes take effect (``declare``'s ``apply``).
+
+        A driver that derives state from its parameters updates it first, then calls this.
+        """
+        p, runner = self.p, getattr(self, 'runner', None)
+        if runner is None:
+            return
+        runner.reconnect_period = p.reconnect_period
+        runner.data_timeout = p.data_timeout
+        if 'diagnostics_period' in names:
+            self.diag_timer.timer_period_ns = int(p.diagnostics_period * 1e9)
+        if 'publish_in_reader_thread' in names:
+            runner.on_records = self._publish_guarded if p.publish_in_reader_thread else None
+            self._guard.trigger()           # hand over what is queued
+        if names & (TRANSPORT | self.RELINK):
+            link = self.make_link()
+            self.get_logger().info(f'parameters {sorted(names)} changed: moving from '
+                                   f'{self.link.config.describe()} to '
+                                   f'{link.config.describe()}')
+            runner.replace_link(link, before_close=self._before_close)
+        elif names & ({'configure_device'} | self.RECONFIGURE):
+            self.get_logger().info(f'parameters {sorted(names)} changed: reconnecting to '
+                                   f'configure the device again')
+            runner.request_reconnect()
 
     def _on_reconnect(self, request, response):
         self.runner.request_reconnect()

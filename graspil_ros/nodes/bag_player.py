@@ -8,10 +8,21 @@ Services: ``~/pause`` (std_srvs/SetBool: true pauses, false resumes) and ``~/res
 (std_srvs/Trigger: play the ``bag`` parameter's bag again from its start). With
 ``exit_on_end`` the node exits when a non-looping playback ends (``ros2 bag play``
 behaviour); with an empty ``bag`` it waits for ``~/restart``.
+
+Live parameters (``ros2 param set``): ``rate`` changes the speed of the running playback
+from where it is (bag time does not jump), ``loop`` decides at the bag's end, ``clock`` and
+``clock_frequency`` start, stop or re-time ``/clock``, ``exit_on_end`` is read at the end;
+``bag``, ``remap``, ``topics`` and ``start_offset`` start the playback again from its start
+with them (as ``~/restart``; an empty ``bag`` stops it). A bag that cannot be played with
+the new values (missing, unreadable, a topic it does not have, a malformed remap) is
+refused with the reason and the running playback goes on unchanged. ``start_paused`` is
+read-only (``~/pause`` pauses a running node).
 """
 
 import importlib
 import threading
+from types import SimpleNamespace
+from typing import Optional
 
 from rclpy.duration import Duration
 from rclpy.node import Node
@@ -27,17 +38,26 @@ from graspil_ros.ros.run import run_node
 ACK_TIMEOUT = 2.0
 
 PARAMS = [
-    Param('bag', '', 'bag directory to play ("" = wait for ~/restart after setting it)'),
-    Param('rate', 1.0, 'playback speed factor (2 = twice as fast)', low=1e-3, high=1e3),
+    Param('bag', '', 'bag directory to play ("" = wait for ~/restart after setting it; set '
+          'live: plays it from its start)'),
+    Param('rate', 1.0, 'playback speed factor (2 = twice as fast; set live: the running '
+          'playback changes speed)', low=1e-3, high=1e3),
     Param('loop', False, 'start over at the end of the bag'),
-    Param('remap', [''], 'topic remappings "/from:=/to" ("" entries are ignored)'),
-    Param('topics', [''], 'bag topics to play (empty = all; "" entries are ignored)'),
+    Param('remap', [''], 'topic remappings "/from:=/to" ("" entries are ignored; set live: '
+          'the playback starts again)'),
+    Param('topics', [''], 'bag topics to play (empty = all; "" entries are ignored; set '
+          'live: the playback starts again)'),
     Param('clock', False, 'publish /clock with the bag time'),
     Param('clock_frequency', 100.0, 'Hz of /clock messages', low=1.0, high=10000.0),
-    Param('start_offset', 0.0, 's of the bag to skip at the start', low=0.0),
-    Param('start_paused', False, 'start paused (resume with ~/pause false)'),
+    Param('start_offset', 0.0, 's of the bag to skip at the start (set live: the playback '
+          'starts again there)', low=0.0),
+    Param('start_paused', False, 'start paused (resume with ~/pause false); set it at start: '
+          'a running node pauses through ~/pause', read_only=True),
     Param('exit_on_end', True, 'exit when a non-looping playback ends'),
 ]
+
+#: parameters (attribute names) that start the playback again when set
+RESTART = frozenset({'bag', 'remap', 'topics', 'start_offset'})
 
 
 def message_class(msgtype):
@@ -58,35 +78,74 @@ def playback_qos(offered):
         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 
 
+def make_player(p: SimpleNamespace, bag: Optional[str] = None) -> BagPlayer:
+    """Build the :class:`BagPlayer` of the parameter values ``p``; PlayerError if it cannot."""
+    remap = parse_remaps([r for r in p.remap if r])
+    topics = [t for t in p.topics if t]
+    return BagPlayer(bag or p.bag, rate=p.rate, loop=p.loop, remap=remap,
+                     topics=topics or None, start_offset=p.start_offset)
+
+
 class BagPlayerNode(Node):
     """Play a bag on its own thread; services pause and restart it."""
 
     def __init__(self):
         super().__init__('bag_player')
-        self.p = declare(self, PARAMS)
+        self.p = None
+        self._pending = None            # the player a validated set of RESTART built
+        self.p = declare(self, PARAMS, validate=self._check, apply=self._apply)
         self._stop = threading.Event()
         self._paused = threading.Event()
         if self.p.start_paused:
             self._paused.set()
         self._thread = None
+        self._player = None
         self._pubs = {}
         self._clock_pub = None
         self.create_service(SetBool, '~/pause', self._on_pause)
         self.create_service(Trigger, '~/restart', self._on_restart)
         if self.p.bag:
-            player = self._make_player(self.get_parameter('bag').value)
-            self._start(player)
+            self._start(self._make_player(self.p.bag))
         else:
             self.get_logger().info('no bag given: set the bag parameter and call ~/restart')
 
-    def _make_player(self, bag):
+    # -- parameters ---------------------------------------------------------------------
+    def _check(self, candidate: SimpleNamespace) -> Optional[str]:
+        """Check that a set which starts the playback again gives a playable bag."""
+        self._pending = None
+        if self.p is None or not candidate.bag:
+            return None
+        if not any(getattr(candidate, k) != getattr(self.p, k) for k in RESTART):
+            return None
         try:
-            remap = parse_remaps([r for r in self.get_parameter('remap').value if r])
-            topics = [t for t in self.get_parameter('topics').value if t]
-            return BagPlayer(bag, rate=self.get_parameter('rate').value,
-                             loop=self.get_parameter('loop').value, remap=remap,
-                             topics=topics or None,
-                             start_offset=self.get_parameter('start_offset').value)
+            self._pending = make_player(candidate)
+        except PlayerError as err:
+            return str(err)
+        return None
+
+    def _apply(self, names: set) -> None:
+        """Make accepted parameter changes take effect (see the module docstring)."""
+        p, player = self.p, self._player
+        if names & RESTART:
+            pending, self._pending = self._pending, None
+            self._halt()
+            if p.bag:
+                self._start(pending or self._make_player(p.bag))
+            else:
+                self.get_logger().info('bag set to "": playback stopped')
+            return
+        if player is not None:
+            if 'rate' in names:
+                player.set_rate(p.rate)
+            player.loop = p.loop
+            player.clock_period = 1.0 / p.clock_frequency
+        if 'clock' in names and p.clock and self._clock_pub is None:
+            self._clock_pub = self.create_publisher(Clock, '/clock', QoSProfile(
+                depth=1, reliability=ReliabilityPolicy.RELIABLE))
+
+    def _make_player(self, bag: str) -> BagPlayer:
+        try:
+            return make_player(self.p, bag)
         except PlayerError as err:
             raise ValueError(str(err)) from err
 
@@ -102,10 +161,11 @@ class BagPlayerNode(Node):
                 continue
             self._pubs[entry.out] = self.create_publisher(
                 cls, entry.out, playback_qos(entry.offered_qos))
-        if self.get_parameter('clock').value and self._clock_pub is None:
+        if self.p.clock and self._clock_pub is None:
             self._clock_pub = self.create_publisher(Clock, '/clock', QoSProfile(
                 depth=1, reliability=ReliabilityPolicy.RELIABLE))
         self._stop.clear()
+        self._player = player
         self._thread = threading.Thread(target=self._run, args=(player,), daemon=True)
         self._thread.start()
         self.get_logger().info(
@@ -114,12 +174,13 @@ class BagPlayerNode(Node):
             f'{", looping" if player.loop else ""}')
 
     def _run(self, player):
-        clock = None
-        if self._clock_pub is not None:
-            def clock(ns):
-                msg = Clock()
-                msg.clock.sec, msg.clock.nanosec = divmod(int(ns), 1_000_000_000)
-                self._clock_pub.publish(msg)
+        def clock(ns):
+            pub = self._clock_pub
+            if pub is None or not self.p.clock:      # live: clock may be set either way
+                return
+            msg = Clock()
+            msg.clock.sec, msg.clock.nanosec = divmod(int(ns), 1_000_000_000)
+            pub.publish(msg)
 
         def publish(topic, raw):
             pub = self._pubs.get(topic)
@@ -156,7 +217,7 @@ class BagPlayerNode(Node):
         return response
 
     def _on_restart(self, request, response):
-        bag = self.get_parameter('bag').value
+        bag = self.p.bag
         if not bag:
             response.success = False
             response.message = 'the bag parameter is empty; set it to a bag directory first'

@@ -5,10 +5,19 @@ Publishes ``cyberglove/raw`` (normalised 0..1 sensor values) and ``cyberglove/jo
 stream, sets the status byte and timestamp flags and the sample period, then starts 8-bit
 (``S``) or CyberGlove III 16-bit (``1eu``, ``1S``) streaming. The calibration file is reloaded
 when it changes (hand_mapper's ``~/calibrate`` writes it).
+
+Live parameters (see nodes/_device_node.py for the transport's): ``n_sensors``, ``bits``,
+``status_byte`` and ``timestamp`` change the record format, so the driver moves onto a new
+link with that decoder and configures the glove again; ``rate_hz`` and ``stream`` reconnect
+to configure it again; ``calibration_file`` is loaded at once (a file that cannot be
+loaded or lacks a sensor is refused with the reason); ``joint_prefix``, ``frame_id`` and
+``ack_timeout`` apply to the next message or command.
 """
 
 import os
 from pathlib import Path
+from types import SimpleNamespace
+from typing import Optional
 
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -16,7 +25,12 @@ from sensor_msgs.msg import JointState
 from graspil_ros.devices import cyberglove
 from graspil_ros.devices.link import DeviceLink
 from graspil_ros.mapping.calibration import Calibration, default_calibration_path
-from graspil_ros.nodes._device_node import DeviceNodeMixin, transport_config, transport_params
+from graspil_ros.nodes._device_node import (
+    check_transport,
+    DeviceNodeMixin,
+    transport_config,
+    transport_params,
+)
 from graspil_ros.ros import qos
 from graspil_ros.ros.params import declare, Param
 from graspil_ros.ros.run import run_node
@@ -39,18 +53,43 @@ PARAMS = transport_params('/dev/ttyUSB0', 115200) + [
 ]
 
 
+def check(p: SimpleNamespace) -> Optional[str]:
+    """Cross-field check of the glove driver's values ``p``: an error text or None."""
+    if p.bits not in (8, 16):
+        return f'bits is {p.bits}; use 8 or 16'
+    if p.bits == 16 and not p.stream:
+        return 'the 16-bit mode streams; set stream: true'
+    return check_transport(p)
+
+
+def calibration_path(calibration_file: str) -> Path:
+    """Return the calibration file used: ``calibration_file`` if it exists, else the default."""
+    path = Path(os.path.expanduser(calibration_file)) if calibration_file else None
+    if path is None or not path.exists():
+        path = default_calibration_path()
+    return path
+
+
+def load_calibration(path: Path, sensors) -> Calibration:
+    """Load ``path`` restricted to ``sensors``; ValueError if it lacks one."""
+    cal = Calibration.load(path)
+    missing = [s for s in sensors if s not in cal.sensors]
+    if missing:
+        raise ValueError(f'{path} has no entry for sensors {missing}')
+    return cal.subset(sensors)
+
+
 class CybergloveDriver(DeviceNodeMixin, Node):
     """The CyberGlove node."""
 
+    RELINK = frozenset({'n_sensors', 'bits', 'status_byte', 'timestamp'})
+    RECONFIGURE = frozenset({'rate_hz', 'stream'})
+
     def __init__(self):
         super().__init__('cyberglove_driver')
-        self.p = p = declare(self, PARAMS)
-        if p.bits not in (8, 16):
-            raise ValueError(f'cyberglove_driver: bits is {p.bits}; use 8 or 16')
-        self.proto = cyberglove.DEFAULT.configured(
-            n_sensors=p.n_sensors, status_byte=p.status_byte, timestamp=p.timestamp)
-        self.sensors = cyberglove.sensor_names(p.n_sensors)
-        self.names = [p.joint_prefix + s for s in self.sensors]
+        self.p = None
+        self.p = declare(self, PARAMS, validate=self._check, apply=self._apply)
+        self._derive()
         self._cal_path = None
         self._cal_mtime = None
         self.calibration = None
@@ -58,23 +97,49 @@ class CybergloveDriver(DeviceNodeMixin, Node):
         self.raw_pub = self.create_publisher(JointState, 'cyberglove/raw', qos.SENSOR)
         self.cal_pub = self.create_publisher(JointState, 'cyberglove/joint_states', qos.SENSOR)
         self.errors_reported = 0
-        config = transport_config(p)
-        link = DeviceLink('cyberglove', config, glove=self.proto, glove_bits=p.bits)
         self.create_timer(1.0, self._load_calibration)
-        live = config.kind in ('serial', 'can')
-        if p.bits == 16 and not p.stream:
-            raise ValueError('cyberglove_driver: the 16-bit mode streams; set stream: true')
         self._next_poll = 0.0
-        self.start_device(link, 'CyberGlove',
-                          configure=self._configure if (p.configure_device and live) else None,
-                          periodic=self._poll if (live and not p.stream) else None)
+        self.start_device(self.make_link(), 'CyberGlove', configure=self._configure,
+                          periodic=self._poll)
+
+    # -- parameters ---------------------------------------------------------------------
+    def _derive(self):
+        """Derive the record format, sensor and joint names from the parameters."""
+        p = self.p
+        self.proto = cyberglove.DEFAULT.configured(
+            n_sensors=p.n_sensors, status_byte=p.status_byte, timestamp=p.timestamp)
+        self.sensors = cyberglove.sensor_names(p.n_sensors)
+        self.names = [p.joint_prefix + s for s in self.sensors]
+
+    def make_link(self) -> DeviceLink:
+        """Return a new link of the current transport and record format."""
+        return DeviceLink('cyberglove', transport_config(self.p), glove=self.proto,
+                          glove_bits=self.p.bits)
+
+    def _check(self, candidate: SimpleNamespace) -> Optional[str]:
+        error = check(candidate)
+        if error is None and self.p is not None and (
+                candidate.calibration_file != self.p.calibration_file
+                or candidate.n_sensors != self.p.n_sensors):
+            try:          # the calibration the new values would use must load
+                load_calibration(calibration_path(candidate.calibration_file),
+                                 cyberglove.sensor_names(candidate.n_sensors))
+            except ValueError as err:
+                error = f'calibration: {err}'
+        return error
+
+    def _apply(self, names: set) -> None:
+        """Make accepted parameter changes take effect (see the module docstring)."""
+        if names & {'n_sensors', 'status_byte', 'timestamp', 'joint_prefix'}:
+            self._derive()
+        if names & {'n_sensors', 'calibration_file'}:
+            self._cal_path = None           # load now, even if the file did not change
+            self._load_calibration()
+        self.apply_params(names)
 
     # -- calibration --------------------------------------------------------------------
     def _load_calibration(self):
-        path = Path(os.path.expanduser(self.p.calibration_file)) \
-            if self.p.calibration_file else None
-        if path is None or not path.exists():
-            path = default_calibration_path()
+        path = calibration_path(self.p.calibration_file)
         try:
             mtime = path.stat().st_mtime
         except OSError:
@@ -82,11 +147,7 @@ class CybergloveDriver(DeviceNodeMixin, Node):
         if path == self._cal_path and mtime == self._cal_mtime:
             return
         try:
-            cal = Calibration.load(path)
-            missing = [s for s in self.sensors if s not in cal.sensors]
-            if missing:
-                raise ValueError(f'{path} has no entry for sensors {missing}')
-            self.calibration = cal.subset(self.sensors)
+            self.calibration = cal = load_calibration(path, self.sensors)
         except ValueError as error:
             if self.calibration is None:
                 raise
@@ -114,28 +175,31 @@ class CybergloveDriver(DeviceNodeMixin, Node):
             link.command(proto.stream16 if p.bits == 16 else bytes([proto.stream_lead]))
 
     def _poll(self, link, now):
-        if now >= self._next_poll:
+        if not self.p.stream and now >= self._next_poll:
             link.command(bytes([self.proto.poll_lead]))
             self._next_poll = max(self._next_poll + 1.0 / self.p.rate_hz, now)
 
     def handle_records(self, records):
         """Publish each frame as raw and calibrated JointState."""
         stamp = self.get_clock().now().to_msg()
+        names, calibration = self.names, self.calibration
         for _, rec in records:
             if isinstance(rec, cyberglove.GloveError):
                 self.get_logger().error(f'glove reports: {rec.meaning}',
                                         throttle_duration_sec=5.0)
                 continue
+            if len(rec.normalised) != len(names) or len(calibration.sensors) != len(names):
+                continue          # decoded before a live n_sensors change reached the link
             raw = JointState()
             raw.header.stamp = stamp
             raw.header.frame_id = self.p.frame_id
-            raw.name = self.names
+            raw.name = names
             raw.position = [float(v) for v in rec.normalised]
             self.raw_pub.publish(raw)
             cal = JointState()
             cal.header = raw.header
-            cal.name = self.names
-            cal.position = [float(v) for v in self.calibration.apply(rec.normalised)]
+            cal.name = names
+            cal.position = [float(v) for v in calibration.apply(rec.normalised)]
             self.cal_pub.publish(cal)
             if rec.status is not None:
                 self.extra_diagnostics['wrist_button'] = rec.wrist_button(self.proto)

@@ -5,6 +5,12 @@ clamps every force to ``[0, max_force_n]`` (the device limit is about 12 N) and 
 finger forces at ``send_rate_hz`` from the reader thread. When no command arrived for
 ``watchdog_timeout`` s (100 ms by default) it sends zero forces until commands resume.
 Publishes ``cybergrasp/applied_forces`` (what the device reports applying) and /diagnostics.
+
+Live parameters (see nodes/_device_node.py for the transport's): ``max_force_n``,
+``watchdog_timeout``, ``send_rate_hz`` and ``frame_id`` apply to the next command or frame;
+``enable_on_start`` reconnects, so the exoskeleton is configured (and enabled or not)
+again. Before the driver leaves a link for another (a live ``port`` or ``transport``
+change) it zeroes and disables the actuators on the old one, as at shutdown.
 """
 
 import math
@@ -15,7 +21,12 @@ from rclpy.node import Node
 from graspil_interfaces.msg import FingertipForceCommand
 from graspil_ros.devices import cybergrasp
 from graspil_ros.devices.link import DeviceLink
-from graspil_ros.nodes._device_node import DeviceNodeMixin, transport_config, transport_params
+from graspil_ros.nodes._device_node import (
+    check_transport,
+    DeviceNodeMixin,
+    transport_config,
+    transport_params,
+)
 from graspil_ros.ros import qos
 from graspil_ros.ros.params import declare, Param
 from graspil_ros.ros.run import run_node
@@ -27,7 +38,8 @@ PARAMS = transport_params('/dev/ttyUSB2', 115200) + [
           low=0.01, high=5.0),
     Param('send_rate_hz', 200.0, 'FORCE frames per second to the device', low=1.0,
           high=1000.0),
-    Param('enable_on_start', True, 'enable the actuators when connected'),
+    Param('enable_on_start', True, 'enable the actuators when connected (set live: '
+          'reconnects)'),
     Param('frame_id', 'cybergrasp', 'frame of cybergrasp/applied_forces'),
 ]
 
@@ -35,9 +47,11 @@ PARAMS = transport_params('/dev/ttyUSB2', 115200) + [
 class CybergraspDriver(DeviceNodeMixin, Node):
     """The CyberGrasp node."""
 
+    RECONFIGURE = frozenset({'enable_on_start'})
+
     def __init__(self):
         super().__init__('cybergrasp_driver')
-        self.p = p = declare(self, PARAMS)
+        self.p = declare(self, PARAMS, validate=check_transport, apply=self.apply_params)
         self.proto = cybergrasp.DEFAULT
         self._target = ([0.0] * 5, -math.inf)      # (forces, monotonic time), swapped whole
         self._seq = 0
@@ -51,12 +65,12 @@ class CybergraspDriver(DeviceNodeMixin, Node):
             FingertipForceCommand, 'cybergrasp/applied_forces', qos.SENSOR)
         self.create_subscription(FingertipForceCommand, 'cybergrasp/command', self._on_command,
                                  qos.SENSOR)
-        config = transport_config(p)
-        link = DeviceLink('cybergrasp', config, grasp=self.proto)
-        live = config.kind in ('serial', 'can')
-        self.start_device(link, 'CyberGrasp',
-                          configure=self._configure if (p.configure_device and live) else None,
-                          periodic=self._send if live else None, read_timeout=0.002)
+        self.start_device(self.make_link(), 'CyberGrasp', configure=self._configure,
+                          periodic=self._send, read_timeout=0.002, before_close=self._safe)
+
+    def make_link(self) -> DeviceLink:
+        """Return a new link of the current transport."""
+        return DeviceLink('cybergrasp', transport_config(self.p), grasp=self.proto)
 
     # -- commands -----------------------------------------------------------------------
     def _on_command(self, msg):
@@ -117,13 +131,14 @@ class CybergraspDriver(DeviceNodeMixin, Node):
             'clamped_commands': self.clamped, 'rejected_values': self.rejected,
             'device_faults': ','.join(self.faults) or 'none'})
 
+    def _safe(self, link):
+        """Zero and disable the actuators (before the link is closed)."""
+        link.send_grasp(self.proto.t_force, self._next_seq(), _payload([0.0] * 5, self.proto))
+        link.send_grasp(self.proto.t_enable, self._next_seq(), b'\x00')
+
     def close(self):
         """Zero and disable the actuators, then release the port."""
-        def safe(link):
-            link.send_grasp(self.proto.t_force, self._next_seq(), _payload([0.0] * 5,
-                                                                           self.proto))
-            link.send_grasp(self.proto.t_enable, self._next_seq(), b'\x00')
-        self.runner.stop(before_close=safe)
+        self.runner.stop(before_close=self._safe)
 
 
 def _payload(forces, proto):

@@ -5,9 +5,18 @@ POSITION/MATRIX), the report rate, button and group mode, then starts STREAM (``
 with POINT (``B``) at ``rate_hz``. Publishes ``fob/sensor_pose`` (the receiver in the
 transmitter frame, as measured) and ``fob/pose`` (the palm in the world:
 ``tracker_to_world * sensor pose * sensor_to_palm``), sensor-data QoS.
+
+Live parameters (see nodes/_device_node.py for the transport's): ``format``,
+``button_mode``, ``group_mode``, ``measurement_rate_hz`` and ``range_inches`` change the
+record layout or its scaling, so the driver moves onto a new link with that decoder and
+configures the bird again; ``rate_hz``, ``stream`` and ``hemisphere`` reconnect to configure
+it again; the transforms, ``address`` and the frame ids apply to the next record (a
+transform with a zero quaternion is refused).
 """
 
 import math
+from types import SimpleNamespace
+from typing import Optional
 
 from geometry_msgs.msg import PoseStamped
 import numpy as np
@@ -17,7 +26,12 @@ from scipy.spatial.transform import Rotation
 from graspil_ros.devices import fob
 from graspil_ros.devices.link import DeviceLink
 from graspil_ros.mapping.palm import palm_pose, quaternion_from_fob_angles, Transform
-from graspil_ros.nodes._device_node import DeviceNodeMixin, transport_config, transport_params
+from graspil_ros.nodes._device_node import (
+    check_transport,
+    DeviceNodeMixin,
+    transport_config,
+    transport_params,
+)
 from graspil_ros.ros import qos
 from graspil_ros.ros.params import declare, Param
 from graspil_ros.ros.run import run_node
@@ -40,36 +54,69 @@ PARAMS = transport_params('/dev/ttyUSB1', 38400, stopbits=2) + [
     Param('address', 1, 'bird address to accept in group mode', low=0, high=14),
     Param('frame_id', 'world', 'frame of fob/pose'),
     Param('tracker_frame_id', 'fob_transmitter', 'frame of fob/sensor_pose'),
-    Param('tracker_to_world.translation', [0.0, 0.0, 0.0], 'transmitter origin in the world, m'),
+    Param('tracker_to_world.translation', [0.0, 0.0, 0.0], 'transmitter origin in the world, m',
+          length=(3,)),
     Param('tracker_to_world.rotation', [1.0, 0.0, 0.0, 0.0], 'transmitter orientation in the '
-          'world, quaternion x y z w (default: z down to z up)'),
-    Param('sensor_to_palm.translation', [0.0, 0.0, 0.0], 'palm origin in the receiver frame, m'),
+          'world, quaternion x y z w (default: z down to z up)', length=(4,)),
+    Param('sensor_to_palm.translation', [0.0, 0.0, 0.0], 'palm origin in the receiver frame, m',
+          length=(3,)),
     Param('sensor_to_palm.rotation', [0.0, 0.0, 0.0, 1.0], 'palm orientation in the receiver '
-          'frame, quaternion x y z w'),
+          'frame, quaternion x y z w', length=(4,)),
 ]
+
+
+def transforms(p: SimpleNamespace) -> tuple:
+    """``(tracker_to_world, sensor_to_palm)`` of the values ``p``; ValueError if invalid."""
+    return (Transform(p.tracker_to_world_translation, p.tracker_to_world_rotation),
+            Transform(p.sensor_to_palm_translation, p.sensor_to_palm_rotation))
+
+
+def check(p: SimpleNamespace) -> Optional[str]:
+    """Cross-field check of the Flock driver's values ``p``: an error text or None."""
+    try:
+        transforms(p)
+        fob.DEFAULT.configured(range_inches=p.range_inches,
+                               measurement_rate_hz=p.measurement_rate_hz)
+        fob.RecordLayout(p.format, p.button_mode, p.group_mode)
+    except ValueError as error:
+        return str(error)
+    return check_transport(p)
 
 
 class FobDriver(DeviceNodeMixin, Node):
     """The Flock of Birds node."""
 
+    RELINK = frozenset({'format', 'button_mode', 'group_mode', 'measurement_rate_hz',
+                        'range_inches'})
+    RECONFIGURE = frozenset({'rate_hz', 'stream', 'hemisphere'})
+
     def __init__(self):
         super().__init__('fob_driver')
-        self.p = p = declare(self, PARAMS)
-        self.tracker_to_world = Transform(p.tracker_to_world_translation,
-                                          p.tracker_to_world_rotation)
-        self.sensor_to_palm = Transform(p.sensor_to_palm_translation, p.sensor_to_palm_rotation)
+        self.p = declare(self, PARAMS, validate=check, apply=self._apply)
+        self._derive()
+        self.pose_pub = self.create_publisher(PoseStamped, 'fob/pose', qos.SENSOR)
+        self.sensor_pub = self.create_publisher(PoseStamped, 'fob/sensor_pose', qos.SENSOR)
+        self._next_poll = 0.0
+        self.start_device(self.make_link(), 'Flock of Birds', configure=self._configure,
+                          periodic=self._poll)
+
+    def _derive(self):
+        """Derive transforms, protocol constants and record layout from the parameters."""
+        p = self.p
+        self.tracker_to_world, self.sensor_to_palm = transforms(p)
         self.proto = fob.DEFAULT.configured(range_inches=p.range_inches,
                                             measurement_rate_hz=p.measurement_rate_hz)
         self.layout = fob.RecordLayout(p.format, p.button_mode, p.group_mode)
-        self.pose_pub = self.create_publisher(PoseStamped, 'fob/pose', qos.SENSOR)
-        self.sensor_pub = self.create_publisher(PoseStamped, 'fob/sensor_pose', qos.SENSOR)
-        config = transport_config(p)
-        link = DeviceLink('fob', config, fob_layout=self.layout, fob_proto=self.proto)
-        self._next_poll = 0.0
-        live = config.kind in ('serial', 'can')
-        configure = self._configure if (p.configure_device and live) else None
-        periodic = self._poll if (live and not p.stream) else None
-        self.start_device(link, 'Flock of Birds', configure=configure, periodic=periodic)
+
+    def make_link(self) -> DeviceLink:
+        """Return a new link of the current transport and record layout."""
+        return DeviceLink('fob', transport_config(self.p), fob_layout=self.layout,
+                          fob_proto=self.proto)
+
+    def _apply(self, names: set) -> None:
+        """Make accepted parameter changes take effect (see the module docstring)."""
+        self._derive()
+        self.apply_params(names)
 
     def _configure(self, link):
         """Format, report rate, button and group mode, then STREAM (reader thread)."""
@@ -88,7 +135,7 @@ class FobDriver(DeviceNodeMixin, Node):
             link.command(bytes([proto.stream]))
 
     def _poll(self, link, now):
-        if now >= self._next_poll:
+        if not self.p.stream and now >= self._next_poll:
             link.command(bytes([self.proto.point]))
             self._next_poll = max(self._next_poll + 1.0 / self.p.rate_hz, now)
 

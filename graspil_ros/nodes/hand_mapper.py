@@ -8,11 +8,20 @@ calibration) and ``/fob/pose`` (the human palm in the world); publishes
 reading over the last ``calibration.window`` s while the user holds that pose;
 ``~/calibrate`` fits gain and offset per sensor and writes ``calibration.file`` (the glove
 driver reloads it). ``~/calibrate/reset`` forgets the recorded poses.
+
+Every parameter is live (``ros2 param set``): ``palm.*`` rebuilds the workspace map and
+``mapping.*`` the glove-to-actuator matrix for the next message; ``calibration.nominal``
+loads that calibration and starts the procedure afresh (the poses recorded so far are
+forgotten); the rest is read where it is used. A set that the map, the matrix or the
+calibration loader refuses (an unknown sensor, low above high, a zero quaternion, a
+file that is not a calibration) is rejected with that reason and changes nothing.
 """
 
 from collections import deque
 import os
 import time
+from types import SimpleNamespace
+from typing import Optional
 
 from geometry_msgs.msg import PoseStamped
 import numpy as np
@@ -44,10 +53,12 @@ def _params():
         Param('palm.frame_id', 'world', 'frame of hand_sim/palm_target'),
         Param('palm.scale', 1.0, 'human-to-robot motion scale about palm.centre', low=0.01,
               high=100.0),
-        Param('palm.centre', [0.0, 0.0, 0.0], 'centre of the scaling, m (world)'),
-        Param('palm.offset', [0.0, 0.0, 0.0], 'offset added to the robot palm position, m'),
+        Param('palm.centre', [0.0, 0.0, 0.0], 'centre of the scaling, m (world)',
+              length=(3,)),
+        Param('palm.offset', [0.0, 0.0, 0.0], 'offset added to the robot palm position, m',
+              length=(3,)),
         Param('palm.rotation', [0.0, 0.0, 0.0, 1.0], 'rotation applied to the palm '
-              'orientation, quaternion x y z w'),
+              'orientation, quaternion x y z w (normalised; not all zero)', length=(4,)),
     ]
     for name in ACTUATORS:
         row = DEFAULT_MAPPING[name]
@@ -65,22 +76,45 @@ def _params():
 PARAMS = _params()
 
 
+def hand_mapping(p) -> HandMapping:
+    """Return the glove-to-actuator map of the ``mapping.*`` values ``p`` (ValueError if bad)."""
+    g = getattr
+    rows = {name: ActuatorMap(tuple(g(p, f'mapping_{name}_sensors')),
+                              tuple(g(p, f'mapping_{name}_weights')),
+                              g(p, f'mapping_{name}_offset'), g(p, f'mapping_{name}_low'),
+                              g(p, f'mapping_{name}_high'))
+            for name in ACTUATORS}
+    return HandMapping(SENSORS_22, rows)
+
+
+def workspace_map(p) -> WorkspaceMap:
+    """Return the palm workspace map of the ``palm.*`` values ``p``; ValueError if invalid."""
+    return WorkspaceMap(p.palm_scale, tuple(p.palm_centre), tuple(p.palm_offset),
+                        tuple(p.palm_rotation))
+
+
+def check(p: SimpleNamespace) -> Optional[str]:
+    """Check hand_mapper's values ``p``: an error text or None.
+
+    The glove-to-actuator matrix and the workspace map must be buildable.
+    """
+    try:
+        hand_mapping(p)
+        workspace_map(p)
+    except ValueError as error:
+        return str(error)
+    return None
+
+
 class HandMapper(Node):
     """Glove and tracker to simulated-hand targets."""
 
     def __init__(self):
         super().__init__('hand_mapper')
-        self.p = p = declare(self, PARAMS)
-        mapping = {}
-        for name in ACTUATORS:
-            g = getattr
-            mapping[name] = ActuatorMap(
-                tuple(g(p, f'mapping_{name}_sensors')), tuple(g(p, f'mapping_{name}_weights')),
-                g(p, f'mapping_{name}_offset'), g(p, f'mapping_{name}_low'),
-                g(p, f'mapping_{name}_high'))
-        self.mapping = HandMapping(SENSORS_22, mapping)
-        self.workspace = WorkspaceMap(p.palm_scale, tuple(p.palm_centre), tuple(p.palm_offset),
-                                      tuple(p.palm_rotation))
+        self.p = None
+        self.p = p = declare(self, PARAMS, validate=self._check, apply=self._apply)
+        self.mapping = hand_mapping(p)
+        self.workspace = workspace_map(p)
         self.nominal = Calibration.load(p.calibration_nominal or None)
         self.procedure = CalibrationProcedure(self.nominal)
         self._raw = deque(maxlen=20000)
@@ -98,6 +132,30 @@ class HandMapper(Node):
         self.create_service(Trigger, '~/calibrate', self._calibrate)
         self.create_service(Trigger, '~/calibrate/reset', self._reset)
         self._warned = False
+
+    def _check(self, candidate: SimpleNamespace) -> Optional[str]:
+        """:func:`check`, and a changed ``calibration.nominal`` must load."""
+        error = check(candidate)
+        if error is None and self.p is not None \
+                and candidate.calibration_nominal != self.p.calibration_nominal:
+            try:
+                Calibration.load(candidate.calibration_nominal or None)
+            except ValueError as err:
+                error = f'calibration.nominal: {err}'
+        return error
+
+    def _apply(self, names: set) -> None:
+        """Live parameters (checked by :func:`check`, stored by declare) take effect."""
+        if any(n.startswith('mapping_') for n in names):
+            self.mapping = hand_mapping(self.p)
+            self._warned = False
+        if any(n.startswith('palm_') and n != 'palm_frame_id' for n in names):
+            self.workspace = workspace_map(self.p)
+        if 'calibration_nominal' in names:
+            self.nominal = Calibration.load(self.p.calibration_nominal or None)
+            self.procedure = CalibrationProcedure(self.nominal)
+            self.get_logger().info(f'calibration procedure restarted from '
+                                   f'{self.p.calibration_nominal or "the installed default"}')
 
     # -- streams ------------------------------------------------------------------------
     def _strip(self, names):

@@ -10,9 +10,14 @@ local, so a controller started later still gets it) and answers with the model p
 log-likelihood, states and demonstrations used. EM progress goes to the log. A request
 that cannot be served answers success=false with a message saying what to change; the
 node keeps serving.
+
+Parameters are live: every ``~/learn`` request reads them as they are then (``ros2 param
+set`` between two requests changes the next one); a set that breaks a rule (a value out
+of its range, ``auto_min_states`` above ``auto_max_states``) is refused with the reason.
 """
 
 import traceback
+from typing import Optional
 
 from rclpy.node import Node
 
@@ -60,22 +65,29 @@ PARAMS = [
 ]
 
 
+def check(p) -> Optional[str]:
+    """Cross-field check of the learner's parameter values ``p``: an error text or None."""
+    if p.auto_min_states > p.auto_max_states:
+        return (f'auto_min_states {p.auto_min_states} > auto_max_states '
+                f'{p.auto_max_states}')
+    return None
+
+
 class Learner(Node):
     """The learner node: a thin shell over :func:`graspil_ros.demos.learn.learn`."""
 
     def __init__(self):
         super().__init__('learner')
-        self.p = declare(self, PARAMS)
-        if self.p.auto_min_states > self.p.auto_max_states:
-            raise ValueError(f'auto_min_states {self.p.auto_min_states} > auto_max_states '
-                             f'{self.p.auto_max_states}')
+        # live: _settings() and frame_id are read at every request
+        self.p = declare(self, PARAMS, validate=check)
         warm_up()  # typestore and deserialisers now, not in the first request
         compile_all()  # and the learning kernels' numba code (from its cache)
         self.publisher = self.create_publisher(SkillTrajectory, '~/trajectory', LATCHED)
         self.create_service(Learn, '~/learn', self._on_learn)
         self.get_logger().info(f'ready: models go to {self.p.model_directory}; call ~/learn')
 
-    def _settings(self):
+    def _settings(self) -> Settings:
+        """Return the learning settings of the parameters as they are now."""
         keys = Settings.__dataclass_fields__
         return Settings(**{k: getattr(self.p, k) for k in keys})
 

@@ -29,8 +29,11 @@ import os
 from pathlib import Path
 import shutil
 import time
+from types import SimpleNamespace
+from typing import Optional
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.exceptions import InvalidTopicNameException
 from rclpy.node import Node
 from rclpy.qos import (
     DurabilityPolicy,
@@ -38,6 +41,7 @@ from rclpy.qos import (
     QoSProfile,
     ReliabilityPolicy,
 )
+from rclpy.validate_full_topic_name import validate_full_topic_name
 from std_srvs.srv import Trigger
 
 from graspil_interfaces.srv import StartRecording, StopRecording
@@ -74,23 +78,26 @@ DEFAULT_TOPICS = (
 
 PARAMS = [
     Param('output_dir', 'bags', 'directory that receives one bag directory per '
-          'demonstration (created if missing; ~ is expanded)'),
+          'demonstration (created if missing; ~ is expanded; set live: from the next bag)'),
     Param('topics', list(DEFAULT_TOPICS), 'absolute names of the topics to record (set '
-          'live: new topics are subscribed at once, the next bag records the list)'),
-    Param('storage', 'mcap', 'rosbag2 storage plugin', choices=tuple(STORAGES)),
-    Param('compression', 'none', 'zstd: MCAP chunk compression (sqlite3: per message)',
-          choices=COMPRESSIONS),
+          'live: a new topic is subscribed as soon as it is published and joins the running '
+          'bag; a removed one is unsubscribed at once, the bag keeps what it recorded)'),
+    Param('storage', 'mcap', 'rosbag2 storage plugin (set live: from the next bag)',
+          choices=tuple(STORAGES)),
+    Param('compression', 'none', 'zstd: MCAP chunk compression (sqlite3: per message; set '
+          'live: from the next bag)', choices=COMPRESSIONS),
     Param('flush_period', 0.5, 's between flushes to disk; a SIGKILL loses at most this',
           low=0.05, high=1.0),
-    Param('fsync', False, 'also fsync at every flush (survives power loss, slower)'),
-    Param('qos_depth', 1000, 'history depth of the recording subscriptions', low=1,
-          high=1000000, read_only=True),
+    Param('fsync', False, 'also fsync at every flush (survives power loss, slower; set live: '
+          'from the next flush)'),
+    Param('qos_depth', 1000, 'history depth of the recording subscriptions; set it at start '
+          '(subscriptions are not remade)', low=1, high=1000000, read_only=True),
     Param('discovery_period', 0.5, 's between looks for configured topics that have not '
           'appeared yet', low=0.05, high=10.0),
     Param('min_free_space', 50.0, 'MB that must be free in output_dir for ~/start',
           low=0.0),
-    Param('recover_on_start', True, 'recover incomplete bags in output_dir at start-up',
-          read_only=True),
+    Param('recover_on_start', True, 'recover incomplete bags in output_dir at start-up (set '
+          'it at start: it is done once)', read_only=True),
     Param('diagnostics_period', 1.0, 's between /diagnostics reports', low=0.1,
           high=60.0),
 ]
@@ -131,12 +138,30 @@ def adapted_qos(offered, depth):
         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 
 
-def _check(p):
-    """Cross-field check of the recorder's parameters: an error text or None."""
+def _check(p: SimpleNamespace) -> Optional[str]:
+    """Cross-field check of the recorder's parameter values ``p``: an error text or None.
+
+    The storage and compression go together; every topic is a valid absolute ROS name;
+    ``output_dir``, where it exists, is a directory.
+    """
     try:
         check_storage(p.storage, p.compression)
     except BagError as error:
         return str(error)        # the parameter protocol of ros/params.declare: a text
+    for topic in p.topics:
+        if not topic.startswith('/'):
+            return f'topics: {topic!r} is not an absolute topic name (write /{topic})'
+        try:
+            validate_full_topic_name(topic)
+        except InvalidTopicNameException as error:
+            return (f'topics: {topic!r} is not a valid topic name: '
+                    f'{str(error).splitlines()[0]}')
+    if len(set(p.topics)) != len(p.topics):
+        return f'topics: {sorted(t for t in set(p.topics) if p.topics.count(t) > 1)} ' \
+               'listed twice'
+    out = Path(os.path.expanduser(p.output_dir))
+    if out.exists() and not out.is_dir():
+        return f'output_dir {out} exists and is not a directory'
     return None
 
 
@@ -184,12 +209,22 @@ class Recorder(Node):
             f'({self.p.storage}, compression {self.p.compression}); call ~/start')
 
     # -- parameters -------------------------------------------------------------------
-    def _apply(self, names):
-        """Live parameters: re-time the timers; the rest is read where it is used."""
+    def _apply(self, names: set) -> None:
+        """Make live parameters take effect.
+
+        Re-time the timers, follow the topic list, fsync the running bag or not; the rest
+        is read where it is used (the next ~/start, flush, check).
+        """
         for name in names & set(self._period_timers):
             self._period_timers[name].timer_period_ns = int(getattr(self.p, name) * 1e9)
         if 'topics' in names:
+            for topic in [t for t in self._topics if t not in self.p.topics]:
+                entry = self._topics.pop(topic)
+                self.destroy_subscription(entry.sub)
+                self.get_logger().info(f'unsubscribed from {topic} (no longer in topics)')
             self._discover()
+        if 'fsync' in names and self._writer is not None:
+            self._writer.fsync = self.p.fsync
 
     def _output_dir(self):
         return Path(os.path.expanduser(self.p.output_dir))
@@ -239,7 +274,9 @@ class Recorder(Node):
         # hand a callback the MessageInfo with the middleware's received_timestamp (a
         # two-argument callback raises SystemError in these wheels); the difference is
         # the executor's dispatch delay
-        self._store(self._topics[topic], raw, time.time_ns())
+        entry = self._topics.get(topic)
+        if entry is not None:            # None: just removed from topics
+            self._store(entry, raw, time.time_ns())
 
     def _store(self, entry, raw, stamp):
         entry.received += 1

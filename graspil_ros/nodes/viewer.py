@@ -8,6 +8,9 @@ the contact forces, and the tension with the learned skill's target for a Plot p
 Publishing is decimated to ``rate``. The sphere's radius is read from the simulator's
 ``object.radius`` parameter. With no simulator running the viewer says so (log and the
 ``/viewer/status`` channel) and waits for one.
+
+Parameters ``rate``, ``force_scale`` and ``frame_id`` are live (``ros2 param set``); ``host``,
+``port`` and ``simulator`` are read-only (set them at start).
 """
 
 import time
@@ -29,14 +32,17 @@ from graspil_ros.sim.foxglove_view import FoxgloveView, learned_tension, REPEAT
 
 PARAMS = [
     Param('host', '127.0.0.1', 'address the WebSocket server binds to (0.0.0.0: every '
-          'interface, for a remote Foxglove app)', read_only=True),
-    Param('port', 8765, 'TCP port of the WebSocket server (0: any free port)', low=0,
-          high=65535, read_only=True),
-    Param('simulator', 'hand_sim', 'node name (namespace of the topics) of the simulator',
+          'interface, for a remote Foxglove app); set it at start: the server is bound once',
           read_only=True),
-    Param('rate', 30.0, 'Hz of wall time the scene is sent at', low=1.0, high=250.0),
-    Param('force_scale', 0.02, 'm of arrow per N of contact force', low=1e-5, high=1.0),
-    Param('frame_id', 'world', 'fixed frame of the scene'),
+    Param('port', 8765, 'TCP port of the WebSocket server (0: any free port); set it at '
+          'start: the server is bound once', low=0, high=65535, read_only=True),
+    Param('simulator', 'hand_sim', 'node name (namespace of the topics) of the simulator; '
+          'set it at start: the subscriptions are made once', read_only=True),
+    Param('rate', 30.0, 'Hz of wall time the scene is sent at (live: the send timer is '
+          're-timed)', low=1.0, high=250.0),
+    Param('force_scale', 0.02, 'm of arrow per N of contact force (live: the next scene)',
+          low=1e-5, high=1.0),
+    Param('frame_id', 'world', 'fixed frame of the scene (live: the next scene)'),
 ]
 
 
@@ -54,7 +60,7 @@ class Viewer(Node):
 
     def __init__(self):
         super().__init__('viewer')
-        self.p = p = declare(self, PARAMS)
+        self.p = p = declare(self, PARAMS, apply=self._apply)
         sim = '/' + p.simulator.strip('/')
         self.view = FoxgloveView(urdf(), host=p.host, port=p.port, frame_id=p.frame_id,
                                  force_scale=p.force_scale)
@@ -76,10 +82,19 @@ class Viewer(Node):
                                  qos.RELIABLE)
         self._params = self.create_client(GetParameters, f'{sim}/get_parameters')
         self._waiting = None
-        self.create_timer(1.0 / p.rate, self._send)
+        self.send_timer = self.create_timer(1.0 / p.rate, self._send)
         self.create_timer(REPEAT, self._every_second)
         self.get_logger().info(f'viewer: Foxglove WebSocket on ws://{p.host}:{self.view.port}')
         self._every_second()
+
+    def _apply(self, names: set) -> None:
+        """Live parameters (accepted and stored by ros/params.declare) take effect."""
+        if 'rate' in names:
+            self.send_timer.timer_period_ns = int(1e9 / self.p.rate)
+        if 'force_scale' in names:
+            self.view.force_scale = float(self.p.force_scale)
+        if 'frame_id' in names:
+            self.view.frame_id = self.p.frame_id
 
     # -- inputs -----------------------------------------------------------------------
     def _on_skill(self, msg):
