@@ -415,3 +415,27 @@ def test_viewer_frame_id_set_live(ros_graph):
     assert _refused(_set(ros_graph, 'viewer', rate=0.5), 'rate')[0]
     assert _refused(_set(ros_graph, 'viewer', port=9999), 'read-only')[0]
     assert b'lab_bench' in transforms()
+
+
+def test_operator_emulator_diagnostics_period_set_live(ros_graph, tmp_path):
+    diags = []
+    ros_graph.node.create_subscription(
+        DiagnosticArray, '/diagnostics',
+        lambda m: diags.extend(s for s in m.status if s.name.startswith('operator_emulator')),
+        qos.RELIABLE)
+    ros_graph.start('operator_emulator', params={
+        'follow_clock': False, 'diagnostics_period': 1.0,
+        **{f'{d}_port': str(tmp_path / f'{d}.tty') for d in ('glove', 'fob', 'grasp')}},
+        wait_services=['/operator_emulator/perform'], timeout=60)
+    assert ros_graph.spin_until(lambda: len(diags) >= 1, 10)
+    before = _rate(ros_graph, diags, 2.0)
+    res = _set(ros_graph, 'operator_emulator', diagnostics_period=0.1)
+    assert res[0].successful, res[0].reason
+    after = _rate(ros_graph, diags, 1.0)
+    assert after > 3.0 * max(before, 0.5), (before, after)     # 1 Hz, then 10 Hz
+    assert _refused(_set(ros_graph, 'operator_emulator', approach_height=-0.1),
+                    'approach_height')[0]
+    assert _refused(_set(ros_graph, 'operator_emulator', object_radius=0.05), 'read-only')[0]
+    assert _refused(_set(ros_graph, 'operator_emulator', diagnostics_period=0.0),
+                    'diagnostics_period')[0]
+    assert _rate(ros_graph, diags, 1.0) > 3.0 * max(before, 0.5)

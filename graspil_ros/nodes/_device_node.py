@@ -26,7 +26,7 @@ from graspil_ros.devices.link import DeviceLink
 from graspil_ros.devices.runner import DeviceRunner
 from graspil_ros.devices.transports import KINDS, TransportConfig
 from graspil_ros.ros import qos
-from graspil_ros.ros.params import Param
+from graspil_ros.ros.params import Param, retime
 
 
 def transport_params(port: str, baudrate: int, stopbits: int = 1,
@@ -174,7 +174,7 @@ class DeviceNodeMixin:
         runner.reconnect_period = p.reconnect_period
         runner.data_timeout = p.data_timeout
         if 'diagnostics_period' in names:
-            self.diag_timer.timer_period_ns = int(p.diagnostics_period * 1e9)
+            retime(self.diag_timer, p.diagnostics_period)
         if 'publish_in_reader_thread' in names:
             runner.on_records = self._publish_guarded if p.publish_in_reader_thread else None
             self._guard.trigger()           # hand over what is queued

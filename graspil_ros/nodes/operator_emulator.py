@@ -59,49 +59,56 @@ from graspil_ros.operator.model import (
 )
 from graspil_ros.ros import qos
 from graspil_ros.ros.diagnostics import publish_status
-from graspil_ros.ros.params import declare, Param
+from graspil_ros.ros.params import declare, Param, retime
 from graspil_ros.ros.run import run_node
 
 #: s after the end of the hold at which ``done`` is published.
 DONE_MARGIN_S = 0.2
 
+_AT_START = '; set it at start: '
+_DEVICES = _AT_START + 'the emulated devices are made once'
+
 PARAMS = [
     Param('transport', 'pty', 'where the emulated devices sit: pty (pseudo-terminals, '
-          'symlinked at glove_port, fob_port, grasp_port) or can (one python-can bus)',
-          choices=('pty', 'can'), read_only=True),
+          'symlinked at glove_port, fob_port, grasp_port) or can (one python-can bus)'
+          + _DEVICES, choices=('pty', 'can'), read_only=True),
     Param('glove_port', '/tmp/graspil_glove.tty', 'symlink to the emulated CyberGlove '
-          "pseudo-terminal (transport pty): cyberglove_driver's port", read_only=True),
-    Param('fob_port', '/tmp/graspil_fob.tty', 'symlink to the emulated Flock of Birds '
-          "pseudo-terminal (transport pty): fob_driver's port", read_only=True),
-    Param('grasp_port', '/tmp/graspil_grasp.tty', 'symlink to the emulated CyberGrasp '
-          "pseudo-terminal (transport pty): cybergrasp_driver's port", read_only=True),
-    Param('can_channel', 'graspil', 'CAN channel of the three devices (transport can)',
+          "pseudo-terminal (transport pty): cyberglove_driver's port" + _DEVICES,
           read_only=True),
-    Param('can_interface', 'socketcan', 'python-can interface (transport can)',
+    Param('fob_port', '/tmp/graspil_fob.tty', 'symlink to the emulated Flock of Birds '
+          "pseudo-terminal (transport pty): fob_driver's port" + _DEVICES, read_only=True),
+    Param('grasp_port', '/tmp/graspil_grasp.tty', 'symlink to the emulated CyberGrasp '
+          "pseudo-terminal (transport pty): cybergrasp_driver's port" + _DEVICES,
+          read_only=True),
+    Param('can_channel', 'graspil', 'CAN channel of the three devices (transport can)'
+          + _DEVICES, read_only=True),
+    Param('can_interface', 'socketcan', 'python-can interface (transport can)' + _DEVICES,
           read_only=True),
     Param('glove_rate', 50.0, 'Hz, the emulated glove stream (the driver may set another '
-          'sample period)', low=1.0, high=1000.0, read_only=True),
-    Param('fob_rate', 100.0, 'Hz, the emulated tracker stream', low=1.0, high=1000.0,
-          read_only=True),
+          'sample period; set live: the stream changes at once)', low=1.0, high=1000.0),
+    Param('fob_rate', 100.0, 'Hz, the emulated tracker stream (the driver may set another '
+          'report rate; set live: the stream changes at once)', low=1.0, high=1000.0),
     Param('grasp_rate', 50.0, 'Hz, STATUS frames of the emulated exoskeleton', low=1.0,
-          high=1000.0, read_only=True),
+          high=1000.0),
     Param('object_radius', 0.04, 'm, radius of the sphere (resting on the ground at the '
-          'origin) the operator plans to grasp', low=0.005, high=0.25, read_only=True),
+          'origin) the operator plans to grasp' + _AT_START + 'the grasp geometry is '
+          'planned once', low=0.005, high=0.25, read_only=True),
     Param('mapping_file', '', 'parameter file of hand_mapper whose glove-to-hand mapping '
-          'the operator inverts (empty: the installed config/hand_mapper.yaml)',
-          read_only=True),
+          'the operator inverts (empty: the installed config/hand_mapper.yaml)' + _AT_START
+          + 'the grasp geometry is planned once', read_only=True),
     Param('calibration_file', '', 'glove calibration of the emulated glove (empty: the '
-          'nominal one)', read_only=True),
+          'nominal one)' + _DEVICES, read_only=True),
     Param('follow_clock', True, 'time the motion by /clock (the simulator) instead of '
-          'the wall clock', read_only=True),
+          'the wall clock' + _AT_START + "the operator's clock is chosen once",
+          read_only=True),
     Param('approach_height', 0.06, 'm above the grasp from which the reach comes down',
           low=0.0, high=0.5),
     Param('max_wait_s', MAX_WAIT_S, 's the lift waits at most for a grip that feels firm',
           low=0.0, high=30.0),
     Param('status_rate', 20.0, 'Hz at which the phase is checked for ~/phase',
-          low=1.0, high=200.0, read_only=True),
+          low=1.0, high=200.0),
     Param('diagnostics_period', 1.0, 's between /diagnostics reports', low=0.1,
-          high=60.0, read_only=True),
+          high=60.0),
 ]
 
 
@@ -132,8 +139,8 @@ class OperatorEmulator(Node):
             self.create_subscription(Clock, '/clock', self._on_clock, qos.RELIABLE)
         self.create_service(PerformDemonstration, '~/perform', self._on_perform)
         self.create_service(Trigger, '~/stop', self._on_stop)
-        self.create_timer(1.0 / self.p.status_rate, self._check_phase)
-        self.create_timer(self.p.diagnostics_period, self._diagnostics)
+        self.phase_timer = self.create_timer(1.0 / self.p.status_rate, self._check_phase)
+        self.diag_timer = self.create_timer(self.p.diagnostics_period, self._diagnostics)
         self._publish_phase('rest')
         where = ', '.join(e.endpoint.name for e in (self.glove, self.fob, self.grasp))
         self.get_logger().info(f'ready: glove, tracker, exoskeleton on {where}; grasping a '
@@ -144,11 +151,21 @@ class OperatorEmulator(Node):
             return CanEndpoint(self.p.can_channel, self.p.can_interface)
         return PtyEndpoint(getattr(self.p, f'{device}_port'))
 
-    def _apply(self, names):
+    def _apply(self, names: set) -> None:
+        """Make live parameters take effect (the rest is read-only)."""
+        p = self.p
         if 'approach_height' in names:
-            self.operator.approach_height = float(self.p.approach_height)
+            self.operator.approach_height = float(p.approach_height)
         if 'max_wait_s' in names:
-            self.operator.max_wait_s = float(self.p.max_wait_s)
+            self.operator.max_wait_s = float(p.max_wait_s)
+        for emulator, name in ((self.glove, 'glove_rate'), (self.fob, 'fob_rate'),
+                               (self.grasp, 'grasp_rate')):
+            if name in names:
+                emulator.rate_hz = float(getattr(p, name))
+        if 'status_rate' in names:
+            retime(self.phase_timer, 1.0 / p.status_rate)
+        if 'diagnostics_period' in names:
+            retime(self.diag_timer, p.diagnostics_period)
 
     # -- callbacks -------------------------------------------------------------------------
     def _on_clock(self, msg):

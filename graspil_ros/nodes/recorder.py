@@ -57,7 +57,7 @@ from graspil_ros.bags.writer import (
     DEMONSTRATION,
     STORAGES,
 )
-from graspil_ros.ros.params import declare, Param
+from graspil_ros.ros.params import declare, Param, retime
 from graspil_ros.ros.qos import RELIABLE
 from graspil_ros.ros.run import run_node
 
@@ -216,7 +216,7 @@ class Recorder(Node):
         is read where it is used (the next ~/start, flush, check).
         """
         for name in names & set(self._period_timers):
-            self._period_timers[name].timer_period_ns = int(getattr(self.p, name) * 1e9)
+            retime(self._period_timers[name], getattr(self.p, name))
         if 'topics' in names:
             for topic in [t for t in self._topics if t not in self.p.topics]:
                 entry = self._topics.pop(topic)

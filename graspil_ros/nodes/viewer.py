@@ -26,7 +26,7 @@ from graspil_interfaces.msg import ContactState, GraspTension, SkillTrajectory
 from graspil_ros.hand.layout import GRASP_FINGERS
 from graspil_ros.hand.urdf import urdf
 from graspil_ros.ros import qos
-from graspil_ros.ros.params import declare, Param
+from graspil_ros.ros.params import declare, Param, retime
 from graspil_ros.ros.run import run_node
 from graspil_ros.sim.foxglove_view import FoxgloveView, learned_tension, REPEAT
 
@@ -90,7 +90,7 @@ class Viewer(Node):
     def _apply(self, names: set) -> None:
         """Live parameters (accepted and stored by ros/params.declare) take effect."""
         if 'rate' in names:
-            self.send_timer.timer_period_ns = int(1e9 / self.p.rate)
+            retime(self.send_timer, 1.0 / self.p.rate)
         if 'force_scale' in names:
             self.view.force_scale = float(self.p.force_scale)
         if 'frame_id' in names:

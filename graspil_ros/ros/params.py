@@ -185,6 +185,17 @@ def declare(node, params: Iterable[Param],
     return ns
 
 
+def retime(timer, period: float) -> None:
+    """Give a running rclpy ``timer`` the new ``period`` (s) from now on (a live rate).
+
+    Setting ``timer_period_ns`` alone lets the period already under way run out first
+    (measured here on both executors: a 1 s diagnostics timer set to 0.1 s kept its next
+    call up to 1 s away); the reset starts the new period now.
+    """
+    timer.timer_period_ns = int(round(period * 1e9))
+    timer.reset()
+
+
 # -- the tables of the two 1 kHz nodes ------------------------------------------------------
 from graspil_ros.hand.layout import ACTUATORS  # noqa: E402
 from graspil_ros.reproduction.controller import ControllerParams  # noqa: E402
