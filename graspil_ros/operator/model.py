@@ -607,14 +607,14 @@ class Operator:
             since -= cycle * self.period
         t = since - self._wait
         grasped = p.reach_s + p.grasp_s
-        if t > grasped and not self._firm:
+        if t >= grasped and not self._firm:
             if self.felt is None or self._felt_now >= FIRM_FRACTION * p.squeeze_n \
                     or self._wait >= self.max_wait_s:
                 self._firm = True
                 self.on_firm(self._wait)
-            else:
+            else:                                # waiting: the grasp goes on
                 self._wait = min(self.max_wait_s, since - grasped)
-                t = grasped
+                return 'grasp', 1.0, since
         timeline = p.timeline() + ((('release', self.release_s),) if self.loop else ())
         name, s = phase_at(t, timeline)
         return name, min(1.0, s), since
