@@ -23,6 +23,7 @@ only at stability of the servo, never at which Table II cells succeed.
 """
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -30,6 +31,9 @@ from numpy.typing import ArrayLike
 from graspil_ros.control.pd import PDController
 from graspil_ros.hand.kinematics import HandKinematics
 from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS, GRASP_FINGERS, JOINTS
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.kinematics import HandKinematics
 
 
 @dataclass(frozen=True)
@@ -72,7 +76,7 @@ def joint_gains(coupling: np.ndarray,
     return (np.where(mask, gains.kp, gains.kp_rest), np.where(mask, gains.kd, gains.kd_rest))
 
 
-def joint_limits(kin: HandKinematics) -> tuple:
+def joint_limits(kin: 'HandKinematics') -> tuple:
     """``(lower (20,), upper (20,))`` joint limits of a HandKinematics, rad."""
     return (np.array([j.lower for j in kin.joints], float),
             np.array([j.upper for j in kin.joints], float))
@@ -101,13 +105,17 @@ class HandServo:
                                         np.asarray(limits[1], float)))
 
     @classmethod
-    def for_hand(cls, kin: HandKinematics, gains: ServoGains = SERVO_GAINS) -> 'HandServo':
+    def for_hand(cls, kin: 'HandKinematics', gains: ServoGains = SERVO_GAINS) -> 'HandServo':
         """Return the servo of a HandKinematics: its coupling and joint limits."""
         return cls(kin.coupling, gains, joint_limits(kin))
 
+    def within_limits(self, q: ArrayLike) -> np.ndarray:
+        """Joint angles ``q`` (20,) clipped to the joint limits, rad."""
+        return np.clip(q, self.lower, self.upper)
+
     def joint_targets(self, a_d: ArrayLike) -> np.ndarray:
         """``q_d = C a_d`` (20,) inside the joint limits, rad."""
-        return np.clip(self.C @ np.asarray(a_d, float), self.lower, self.upper)
+        return self.within_limits(self.C @ np.asarray(a_d, float))
 
     def joint_torques(self, q_d: ArrayLike, qd_d: ArrayLike, q: ArrayLike,
                       qd: ArrayLike) -> np.ndarray:

@@ -26,10 +26,9 @@ recorder.
 
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, List, Optional
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from graspil_ros.demos.vector import dimensions
 from graspil_ros.hand.layout import ACTUATORS, JOINTS, MASTER_JOINT
@@ -93,7 +92,7 @@ def _phase_blends(t, v):
             min_jerk(progress['lift']))
 
 
-def profile(t: ArrayLike, variation: 'Variation | None' = None) -> dict:
+def profile(t: np.ndarray, variation: Optional[Variation] = None) -> dict:
     """Every signal of a demonstration at times ``t`` (s from its start).
 
     Returns a dict: ``joints`` (T, 20) in :data:`JOINTS` order (rad), ``palm_position``
@@ -147,7 +146,7 @@ def profile(t: ArrayLike, variation: 'Variation | None' = None) -> dict:
     return out
 
 
-def learned_vector(t: ArrayLike, variation: 'Variation | None' = None,
+def learned_vector(t: np.ndarray, variation: Optional[Variation] = None,
                    mode: str = 'tension') -> np.ndarray:
     """Ground-truth ``(T, 1 + D)`` array of ``mode`` at times ``t`` (column 0 is ``t``)."""
     from graspil_ros.hand.layout import GRASP_ACTUATORS, MASTER_JOINT
@@ -177,7 +176,8 @@ class BagOptions:
     extra_hold: float = 0.0              # s of hold appended after the profile
 
 
-def write_bag(path: Path | str, variation: 'Variation | None' = None, options: Any = None) -> Path:
+def write_bag(path: Path | str, variation: Optional[Variation] = None,
+              options: Optional['BagOptions'] = None) -> Path:
     """Write one demonstration bag at ``path`` (a new directory); return the path."""
     from rosbags.rosbag2 import StoragePlugin, Writer
 
@@ -271,7 +271,7 @@ def write_bag(path: Path | str, variation: 'Variation | None' = None, options: A
 
 
 def write_bags(directory: Path | str, n: int = 4, seed: int = 0, noise: float = 1e-3,
-               options: Any = None) -> list:
+               options: Optional['BagOptions'] = None) -> List[Path]:
     """Write ``n`` varied demonstrations ``demo_00``... into ``directory``; return paths."""
     rng = np.random.default_rng(seed)
     directory = Path(directory)

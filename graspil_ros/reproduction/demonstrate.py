@@ -175,15 +175,19 @@ def learned_vector(record: dict, mode: str, angles: str = 'commanded') -> np.nda
 
 
 def succeeded(record: dict, lift: float = 0.02) -> bool:
-    """Return True if a demonstration lifted the sphere and held it squeezed at the end."""
+    """Return True if a demonstration lifted the sphere and held it squeezed at the end.
+
+    Lifted: the sphere ended ``lift`` m above its start; squeezed: sigma > 0.5 N over the
+    last 10 samples; and the simulation did not diverge.
+    """
     z = record['object_position'][:, 2]
     return (not record['diverged'] and z[-1] - z[0] >= lift
             and float(np.mean(record['sigma'][-10:])) > 0.5)
 
 
-def demonstrations(n: int = 4, seed: int = 0, obj: ObjectParams | None = None,
-                   progress: Callable[[str], None] | None = None, max_tries: int = 3,
-                   scale: float = 1.0) -> list[dict]:
+def demonstrations(n: int = 4, seed: int = 0, obj: Optional[ObjectParams] = None,
+                   progress: Optional[Callable[[str], None]] = None, max_tries: int = 3,
+                   scale: float = 1.0) -> List[dict]:
     """Record ``n`` successful varied demonstrations on ``obj``; return their records.
 
     A demonstration that dropped the sphere is discarded and tried again with another

@@ -119,7 +119,11 @@ class GraspResult:
 def run_scripted_grasp(world: 'World', sigma_d: float = 3.2, lift_height: float = 0.10,
                        hold_time: float = 2.0, every: int = 10, max_time: float = 8.0,
                        **kwargs: Any) -> 'GraspResult':
-    """Reset the world to the planned pre-grasp and run the scripted grasp to its end."""
+    """Reset the world to the planned pre-grasp and run the scripted grasp to its end.
+
+    ``sigma_d`` N, ``lift_height`` m, ``hold_time`` and ``max_time`` s; traces every
+    ``every`` steps; ``kwargs`` go to :class:`ScriptedGrasp`.
+    """
     plan = plan_grasp(world.kin, world.obj.radius)
     world.reset(palm_position=plan.palm_position, q_act=plan.q_open)
     ctl = ScriptedGrasp(plan, sigma_d=sigma_d, lift_height=lift_height, hold_time=hold_time,
