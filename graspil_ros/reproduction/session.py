@@ -344,7 +344,7 @@ class ReproductionSession:
             return self.approach, t_sim
         return self.ctl, t_sim - self.approach_time
 
-    def prepare(self, state: HandState, stamp: tuple[int, int]) -> None:
+    def prepare(self, state: 'HandState', stamp: tuple[int, int]) -> None:
         """Compute the joint-state part of the coming :meth:`tick` of ``state`` at ``stamp``.
 
         For a node that has the joint state while the tension of the same step is still on
