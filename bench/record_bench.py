@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 r"""Recording benchmark: the highest aggregate message rate the recorder keeps without loss.
 
-Publishers of the 7 default demonstration topics run in this process (realistic message
-sizes: 20-joint JointState, PoseStamped, ContactState with two contacts, GraspTension,
-FingertipForceCommand); the ``recorder`` node runs in its own process, started with
+Publishers of the 9 default demonstration topics (the recorder's ``DEFAULT_TOPICS``) run in
+this process (realistic message sizes: 20-joint JointState, 9-actuator JointState targets,
+PoseStamped, ContactState with two contacts, GraspTension, FingertipForceCommand); the
+``recorder`` node runs in its own process, started with
 :class:`graspil_ros.ros.launch.Graph` on an isolated domain. Every message carries a
 sequence number (in ``header.stamp.sec``); after each run the bag is read back and every
 sequence number of every topic is checked (missing, duplicated). A run is lossless when
@@ -17,7 +18,7 @@ raw-subscription recorder does. The ratio of the two lossless rates is reported.
     .venv/bin/python bench/record_bench.py --json bench_out/record.json \\
         --plot bench_out/record.png --rates 250,500,1000,1500 --seconds 60
 
-Output JSON: ``{"lossless_hz": <aggregate msg/s>, "topics": 7, "seconds": ..., "runs":
+Output JSON: ``{"lossless_hz": <aggregate msg/s>, "topics": 9, "seconds": ..., "runs":
 [...], "peer": {...}, "ratio": ...}``.
 """
 
@@ -37,7 +38,7 @@ from sensor_msgs.msg import JointState
 
 from graspil_interfaces.msg import Contact, ContactState, FingertipForceCommand, GraspTension
 from graspil_interfaces.srv import StartRecording, StopRecording
-from graspil_ros.hand.layout import JOINTS
+from graspil_ros.hand.layout import ACTUATORS, JOINTS
 from graspil_ros.nodes.recorder import DEFAULT_TOPICS
 from graspil_ros.ros.launch import Graph
 
@@ -47,6 +48,7 @@ def sample_messages():
     js = JointState(name=list(JOINTS), position=[0.1] * len(JOINTS),
                     velocity=[0.0] * len(JOINTS), effort=[0.0] * len(JOINTS))
     glove = JointState(name=[f'sensor_{i}' for i in range(22)], position=[0.2] * 22)
+    targets = JointState(name=list(ACTUATORS), position=[0.3] * len(ACTUATORS))
     pose = PoseStamped()
     pose.header.frame_id = 'world'
     pose.pose.orientation.w = 1.0
@@ -62,6 +64,8 @@ def sample_messages():
                                                  'little'], forces=[1.0, 1.6, 0.0, 0.0, 0.0])
     by_topic = {
         '/cyberglove/joint_states': glove,
+        '/hand_sim/joint_targets': targets,
+        '/hand_sim/palm_target': pose,
         '/hand_sim/palm_pose': pose,
         '/hand_sim/joint_states': js,
         '/hand_sim/contacts': contacts,
@@ -177,7 +181,7 @@ def plot(path, ours, peer):
         if runs:
             ax.plot([r['aggregate_hz'] for r in runs],
                     [100.0 * r['missing'] / r['messages'] for r in runs], 'o-', label=label)
-    ax.set_xlabel('aggregate rate [msg/s] (7 topics)')
+    ax.set_xlabel(f'aggregate rate [msg/s] ({len(DEFAULT_TOPICS)} topics)')
     ax.set_ylabel('messages lost [%]')
     ax.set_title('graspil recorder: loss vs. rate')
     ax.grid(True, alpha=0.3)

@@ -159,10 +159,6 @@ class DeviceNodeMixin:
         if link.config.kind in LIVE_KINDS:
             self._device_periodic(link, now)
 
-    def check_device_params(self, p: SimpleNamespace) -> Optional[str]:
-        """Cross-field check of a driver's values (the transport; drivers extend it)."""
-        return check_transport(p)
-
     def apply_params(self, names: set) -> None:
         """Make accepted parameter changes take effect (``declare``'s ``apply``).
 
