@@ -334,6 +334,7 @@ def test_bag_player_rate_set_live(ros_graph, tmp_path):
     assert _refused(_set(ros_graph, 'bag_player', bag=str(tmp_path / 'missing')),
                     'does not exist')[0]
     assert _refused(_set(ros_graph, 'bag_player', topics=['/nope']), '/nope')[0]
+    assert _refused(_set(ros_graph, 'bag_player', remap=['/a=/b']), 'FROM:=TO')[0]
     assert _refused(_set(ros_graph, 'bag_player', start_paused=True), 'read-only')[0]
     assert _rate(ros_graph, got) > 2.0 * before
 

@@ -113,6 +113,10 @@ class BagPlayerNode(Node):
     def _check(self, candidate: SimpleNamespace) -> Optional[str]:
         """Check that a set which starts the playback again gives a playable bag."""
         self._pending = None
+        try:
+            parse_remaps([r for r in candidate.remap if r])
+        except PlayerError as err:
+            return str(err)
         if self.p is None or not candidate.bag:
             return None
         if not any(getattr(candidate, k) != getattr(self.p, k) for k in RESTART):
