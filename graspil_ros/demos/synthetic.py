@@ -26,7 +26,7 @@ recorder.
 
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import List, Optional
+from typing import Any, List, Optional
 
 import numpy as np
 
@@ -176,7 +176,7 @@ class BagOptions:
     extra_hold: float = 0.0              # s of hold appended after the profile
 
 
-def write_bag(path, variation: Optional[Variation] = None,
+def write_bag(path: Path | str, variation: Optional[Variation] = None,
               options: Optional['BagOptions'] = None) -> Path:
     """Write one demonstration bag at ``path`` (a new directory); return the path."""
     from rosbags.rosbag2 import StoragePlugin, Writer
@@ -270,7 +270,7 @@ def write_bag(path, variation: Optional[Variation] = None,
     return path
 
 
-def write_bags(directory, n: int = 4, seed: int = 0, noise: float = 1e-3,
+def write_bags(directory: Path | str, n: int = 4, seed: int = 0, noise: float = 1e-3,
                options: Optional['BagOptions'] = None) -> List[Path]:
     """Write ``n`` varied demonstrations ``demo_00``... into ``directory``; return paths."""
     rng = np.random.default_rng(seed)
@@ -282,6 +282,6 @@ def write_bags(directory, n: int = 4, seed: int = 0, noise: float = 1e-3,
     return paths
 
 
-def nominal(**changes) -> Variation:
+def nominal(**changes: Any) -> 'Variation':
     """Return the nominal :class:`Variation` with ``changes`` applied."""
     return replace(Variation(), **changes)

@@ -22,7 +22,7 @@ the operator's commanded ones (``learned_vector``).
 """
 
 from dataclasses import dataclass
-from typing import Callable, List, Optional
+from typing import Callable, List, Optional, TYPE_CHECKING
 
 import numpy as np
 
@@ -34,6 +34,9 @@ from graspil_ros.operator.model import Operator, OperatorPlan, plan_grasp, sampl
 from graspil_ros.reproduction.runner import hand_state
 from graspil_ros.sim.session import SessionParams, SimSession
 from graspil_ros.sim.world import ObjectParams, PALM_DOWN, World
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.kinematics import HandKinematics
 
 #: The demonstrated sphere: the paper's 4.0 cm, 0.40 kg; fingertip friction 1.0, the one
 #: value of every sphere (FRICTION in experiments/_common.py says why).
@@ -68,7 +71,7 @@ class SimulatedOperator:
         """Nominal demonstration length (without the wait for a firm grip), s."""
         return self.plan.duration
 
-    def operator(self, kin, radius: float, felt: Callable[[], List[float]],
+    def operator(self, kin: 'HandKinematics', radius: float, felt: Callable[[], List[float]],
                  clock: Callable[[], float]) -> Operator:
         """Return the person performing the plan on a sphere of ``radius`` m from t = 0.
 
