@@ -146,6 +146,8 @@ def test_cyberglove_driver_moves_to_a_new_port_set_live(ros_graph, tmp_path):
 
         def glove():
             return diag_values(diags, 'CyberGlove') or (None, None, {})
+        assert ros_graph.spin_until(lambda: int(glove()[2].get('records', 0)) > 0, 5)
+        records = int(glove()[2]['records'])
         res = _set(ros_graph, 'cyberglove_driver', port=str(second))
         assert res[0].successful, res[0].reason
         assert ros_graph.spin_until(lambda: 'glove_b' in glove()[2].get('transport', '')
@@ -155,6 +157,7 @@ def test_cyberglove_driver_moves_to_a_new_port_set_live(ros_graph, tmp_path):
         assert ros_graph.spin_until(lambda: len(joints) > n + 30, 10), 'no data after the move'
         connects = glove()[2]['connects']
         assert int(connects) >= 2
+        assert int(glove()[2]['records']) > records + 30     # counters carried over the move
         # refused with the reason; the driver stays where it is
         assert _refused(_set(ros_graph, 'cyberglove_driver', transport='usb'), 'serial')[0]
         assert _refused(_set(ros_graph, 'cyberglove_driver', bits=12), '8 or 16')[0]
