@@ -41,7 +41,7 @@ from graspil_ros.ros.markers import pose
 from graspil_ros.ros.messages import doubles
 from graspil_ros.ros.params import CONTROLLER as PARAMS
 from graspil_ros.ros.params import controller_gains as gains
-from graspil_ros.ros.params import declare, GAINS
+from graspil_ros.ros.params import declare, GAINS, retime
 from graspil_ros.ros.run import run_node
 
 _TYPES = {'joint_states': JointState, 'palm_pose': PoseStamped, 'object_pose': PoseStamped,
@@ -117,7 +117,7 @@ class Controller(Node):
         self.watchdog.abort_after = p.abort_after
         self.pacer.resend_after = p.resend_after
         if 'diagnostics_period' in names:
-            self.diag_timer.timer_period_ns = int(p.diagnostics_period * 1e9)
+            retime(self.diag_timer, p.diagnostics_period)
         self.get_logger().info(f'parameters set: {", ".join(sorted(names))}')
 
     # -- inputs -------------------------------------------------------------------------

@@ -41,6 +41,7 @@ from graspil_ros.ros.params import (
     hand_sim_reset,
     hand_sim_servo,
     hand_sim_world,
+    retime,
 )
 from graspil_ros.ros.params import HAND_SIM as PARAMS
 from graspil_ros.ros.params import HAND_SIM_LOCKSTEP as LOCKSTEP_PARAMS  # noqa: F401
@@ -128,10 +129,10 @@ class HandSim(Node):
         s.reset_kwargs.update(hand_sim_reset(p))
         self._rates()
         if names & {'realtime', 'tick_period'}:
-            self.timer.timer_period_ns = int(self._tick_period() * 1e9)
+            retime(self.timer, self._tick_period())
             s.rebase()
         if 'diagnostics_period' in names:
-            self.diag_timer.timer_period_ns = int(p.diagnostics_period * 1e9)
+            retime(self.diag_timer, p.diagnostics_period)
         if any(n.startswith('object_') for n in names):
             ok, text = s.set_object(hand_sim_object(p))     # validated before: ok
             self._publish_state(markers=True)

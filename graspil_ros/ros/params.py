@@ -15,7 +15,7 @@ the node's ``apply(names)`` called, which makes them take effect (rebuild a gain
 re-time a timer). A parameter a node reads only while it is built must be ``read_only``.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 import math
 from types import SimpleNamespace
 from typing import Any, Callable, Iterable, Optional, Sequence
@@ -252,11 +252,8 @@ CONTROLLER = [
     Param('service_timeout', 5.0, 's to wait for a simulator service', low=0.1, high=120.0),
     Param('diagnostics_period', 1.0, 's between /diagnostics reports', low=0.05, high=60.0),
 ]
-_GAINS = {'kp', 'kd', 'kp_rest', 'kd_rest', 'force_gain', 'ki', 'integral_limit',
-          'torque_limits', 'rest_posture', 'max_dt', 'predict'}
 #: the parameters that are fields of ControllerParams
-GAINS = {'kp', 'kd', 'kp_rest', 'kd_rest', 'force_gain', 'ki', 'integral_limit',
-         'torque_limits', 'rest_posture', 'max_dt', 'predict'}
+GAINS = {f.name for f in fields(ControllerParams)}
 
 
 def controller_gains(p):
