@@ -35,6 +35,10 @@ $(VENV)/.stamp-interfaces: $(VENV)/.stamp-requirements $(IFACE_SOURCES) tools/bu
 
 $(VENV)/.stamp-package: $(VENV)/.stamp-interfaces $(PKG_SOURCES)
 	@echo "setup: installing graspil_ros into $(VENV)"
+	@# numba's cache index checks only the file of each compiled function, not the files of
+	@# the compiled functions it calls: a cache kept across a source change can run the old
+	@# callee (measured: stale kernels made torque reproductions diverge). Start empty.
+	find graspil_ros $(VENV)/lib/python*/site-packages/graspil_ros \( -name '*.nbi' -o -name '*.nbc' \) -delete 2>/dev/null || true
 	$(PIP) install --no-deps --no-build-isolation --force-reinstall .
 	@rm -rf build/lib build/bdist* graspil_ros.egg-info
 	@# compile the simulator's and the learning core's numba code into their caches, for

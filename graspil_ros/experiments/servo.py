@@ -38,6 +38,9 @@ SETTLED_RMS = 0.05       # rad/s
 #: m, the pinch line of the study above the sphere's centre.
 PINCH_HEIGHT = 0.005
 
+#: s simulated after the step; stability is judged on the last 0.3 s (docs/control.md)
+HOLD = 1.0
+
 
 def add_arguments(parser):
     """Register the study's options."""
@@ -47,10 +50,10 @@ def add_arguments(parser):
                         help=f'K_d values of the grid, N m s/rad (default {list(KD)})')
     parser.add_argument('--delays', type=int, nargs='+', default=list(DELAYS),
                         help=f'state delays in control periods (default {list(DELAYS)})')
-    parser.add_argument('--hold', type=float, default=0.6, help='s after the step (0.6)')
+    parser.add_argument('--hold', type=float, default=HOLD, help=f's after the step ({HOLD})')
 
 
-def step_response(world, gains, delay, situation, hold=0.6):
+def step_response(world, gains, delay, situation, hold=HOLD):
     """Run one step of the servo with the state ``delay`` periods late; return a dict.
 
     Keys: ``stable``, ``diverged`` (reason or ''), ``saturated_end`` (periods with a

@@ -6,8 +6,9 @@ import numpy as np
 
 from graspil_interfaces.msg import ContactState, GraspTension
 from graspil_ros.ros import codec
+from graspil_ros.ros.markers import vector as _vector
 
-_encode_contacts = _encode_tension = None
+_encode_contacts = None
 
 
 def doubles(values):
@@ -20,22 +21,18 @@ def doubles(values):
 
 
 def grasp_tension(report, stamp, frame):
-    """Return the serialized GraspTension of a :class:`~graspil_ros.sim.grasp_state.TensionReport`.
+    """Return the GraspTension of a :class:`~graspil_ros.sim.grasp_state.TensionReport`.
 
-    Built with the generated codec: ``bench/controller_bench.py`` measured rclpy's build and
-    serialization >= 1.5x slower (the codec table's ``GraspTension encode`` row).
+    rclpy's message: the generated codec's build and encode measured 1.16-2.0x faster
+    (``bench/controller_bench.py``, codec table, ``GraspTension encode``), not reliably the
+    1.5x that would justify it; it decodes the message (2.1x).
     """
-    global _encode_tension
-    if _encode_tension is None:
-        _encode_tension = codec.encoder(GraspTension)
-    g = codec.generated_types()
-    V = g['geometry_msgs/msg/Vector3']
-    return _encode_tension(g['graspil_interfaces/msg/GraspTension'](
-        header=_header(g, stamp, frame), link_a=report.link_a, link_b=report.link_b,
-        sigma=np.asarray(report.sigma, float), e12=[V(*e) for e in report.e12],
-        finger_names=report.finger_names,
-        internal_forces=[V(*f) for f in report.internal_forces],
-        external_force=V(*report.external_force)))
+    msg = GraspTension(link_a=report.link_a, link_b=report.link_b, sigma=report.sigma,
+                       e12=[_vector(e) for e in report.e12], finger_names=report.finger_names,
+                       internal_forces=[_vector(f) for f in report.internal_forces],
+                       external_force=_vector(report.external_force))
+    msg.header.stamp, msg.header.frame_id = stamp, frame
+    return msg
 
 
 def _header(g, stamp, frame):
