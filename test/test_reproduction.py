@@ -270,7 +270,7 @@ def test_session_runs_a_reproduction_tick_by_tick_with_delay(quick_skills, tmp_p
                                       world.kin, ControllerParams(), MetricParams(),
                                       approach_time=0.3, hold_time=1.0,
                                       start_state=hand_state(world), start_stamp=world.time)
-        assert session.open_bag(tmp_path / 'bags', '/hand_sim', {}) == ''
+        session.open_bag(tmp_path / 'bags', '/hand_sim', {})          # raises if it cannot
         previous = None
         while not session.done:
             state = (hand_state(world), world.time, world.object_pose()[0])

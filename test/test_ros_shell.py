@@ -110,21 +110,23 @@ def test_pacer_answers_each_complete_state_once_and_resends_a_lost_command():
 def test_request_and_mode_checks_say_what_to_change():
     from graspil_ros.reproduction.session import check_request, control_mode
 
-    assert check_request(0.04, 0.4, 0.0) == ''
-    assert 'object_radius must be' in check_request(0.0, 0.4, 0.0)
-    assert 'object_mass must be' in check_request(0.04, math.nan, 0.0)
-    assert 'smoothing must be' in check_request(0.04, 0.4, -1.0)
+    check_request(0.04, 0.4, 0.0)                       # fine: no error
+    for args, text in (((0.0, 0.4, 0.0), 'object_radius must be'),
+                       ((0.04, math.nan, 0.0), 'object_mass must be'),
+                       ((0.04, 0.4, -1.0), 'smoothing must be')):
+        with pytest.raises(ValueError, match=text):
+            check_request(*args)
 
     class M:
         dimension_names_ = ['a', 'sigma']
 
-    assert control_mode(M, True) == ('tension', '')
-    assert control_mode(M, False) == ('position', '')
+    assert control_mode(M, True) == 'tension'
+    assert control_mode(M, False) == 'position'
     M.dimension_names_ = ['a', 'force_thumb', 'force_index']
-    assert control_mode(M, True) == ('fingertip_forces', '')
+    assert control_mode(M, True) == 'fingertip_forces'
     M.dimension_names_ = ['a']
-    mode, error = control_mode(M, True, 'kin')
-    assert mode is None and 'force_control=false' in error
+    with pytest.raises(ValueError, match='force_control=false'):
+        control_mode(M, True, 'kin')
 
 
 def test_generated_codec_gives_rclpy_bytes_and_reads_them_back():
@@ -193,6 +195,7 @@ def test_param_checks_cover_arrays_lengths_and_non_finite_values():
     g = controller_gains(values)
     assert g.kp == ControllerParams().kp and g.rest_posture == ControllerParams().rest_posture
     values.torque_limits = [-1.0] * 9
-    assert 'torque_limits' in controller_gains(values).check()
+    with pytest.raises(ValueError, match='torque_limits'):
+        controller_gains(values).check()
     ro = {q.name for q in HAND_SIM if q.read_only}
     assert {'physics_rate', 'lockstep'} <= ro and 'state_rate' not in ro

@@ -65,23 +65,22 @@ class ControllerParams:
     max_dt: float = 0.02             # s, a longer measured period is clamped
     predict: float = 0.0             # s, joint positions are extrapolated by qd * predict
 
-    def check(self) -> None | str:
-        """Return an error text saying what to change, or None."""
+    def check(self) -> None:
+        """Raise ValueError saying what to change in bad parameters."""
         for name in ('kp', 'kd', 'kp_rest', 'kd_rest', 'force_gain', 'ki'):
             if not getattr(self, name) >= 0:
-                return f'{name} must be >= 0, got {getattr(self, name)}'
+                raise ValueError(f'{name} must be >= 0, got {getattr(self, name)}')
         if self.integral_limit is not None and not self.integral_limit > 0:
-            return 'integral_limit must be > 0, or None for no clamp (equation (5))'
+            raise ValueError('integral_limit must be > 0, or None for no clamp (equation (5))')
         if not self.max_dt > 0:
-            return 'max_dt must be > 0'
+            raise ValueError('max_dt must be > 0')
         unknown = set(self.rest_posture) - set(ACTUATORS)
         if unknown:
-            return f'rest_posture names unknown actuators {sorted(unknown)}'
+            raise ValueError(f'rest_posture names unknown actuators {sorted(unknown)}')
         if self.torque_limits is not None:
             lim = np.asarray(self.torque_limits, float)
             if lim.shape != (len(ACTUATORS),) or not np.all(lim > 0):
-                return f'torque_limits must be {len(ACTUATORS)} values > 0'
-        return None
+                raise ValueError(f'torque_limits must be {len(ACTUATORS)} values > 0')
 
     @property
     def servo(self) -> ServoGains:
@@ -158,9 +157,7 @@ class GraspController:
             raise ValueError(f'per-finger force control needs force_thumb/force_index; this '
                              f'trajectory is {trajectory.mode!r}')
         self.params = params or ControllerParams()
-        err = self.params.check()
-        if err:
-            raise ValueError(err)
+        self.params.check()
         self.trajectory = trajectory
         self.kin = kin
         self.mode = mode
@@ -203,9 +200,7 @@ class GraspController:
 
         Raises ValueError (``params.check()``'s text) and changes nothing when they are bad.
         """
-        err = params.check()
-        if err:
-            raise ValueError(err)
+        params.check()
         self.params = p = params
         self.servo = HandServo.for_hand(self.kin, p.servo)
         self.pi.ki, self.pi.kp = float(p.ki), float(p.force_gain)

@@ -15,6 +15,7 @@ from pathlib import Path
 import threading
 from typing import Any, Callable, Optional, TYPE_CHECKING
 
+from graspil_ros.bags.writer import BagError
 from graspil_ros.reproduction.controller import GraspController
 from graspil_ros.reproduction.metrics import MetricParams
 from graspil_ros.reproduction.session import plan, ReproductionSession
@@ -119,8 +120,9 @@ class Reproducer:
             approach_time=p.approach_time, hold_time=p.hold_time, start_state=start_state,
             start_stamp=start_stamp, object_friction=p.object_friction)
         if p.record:
-            error = session.open_bag(Path(p.bag_directory), self.namespace, self.bag_topics)
-            if error:
+            try:
+                session.open_bag(Path(p.bag_directory), self.namespace, self.bag_topics)
+            except BagError as error:
                 self.warn(f'no bag of this reproduction: {error}')
         session.event = threading.Event()
         self.log(f'reproducing {path.name} ({mode}) on r = {request.object_radius} m, '

@@ -56,32 +56,31 @@ def resolve_model(name: str, directory: Path | str) -> tuple:
     raise FileNotFoundError(f'unknown model {name!r}; {hint}')
 
 
-def check_request(radius: float, mass: float, smoothing: float | None) -> str:
-    """Return an error text for a bad reproduction request, or ''."""
+def check_request(radius: float, mass: float, smoothing: float | None) -> None:
+    """Raise ValueError saying what to change in a bad reproduction request."""
     for name, v in (('object_radius', radius), ('object_mass', mass)):
         if not (math.isfinite(v) and v > 0):
-            return f'{name} must be a finite number > 0, got {v}'
+            raise ValueError(f'{name} must be a finite number > 0, got {v}')
     if not (math.isfinite(smoothing) and smoothing >= 0):
-        return f'smoothing must be >= 0 (0 = the model default), got {smoothing}'
-    return ''
+        raise ValueError(f'smoothing must be >= 0 (0 = the model default), got {smoothing}')
 
 
 def control_mode(model: SkillModel, force_control: bool,
-                 model_name: str = '') -> tuple[str | None, str]:
-    """Return the control mode a model allows: ``(mode, error)``; mode None when refused.
+                 model_name: str = '') -> str:
+    """Return the control mode a model allows; raise ValueError when it allows none.
 
     Force control uses the learned tension (``sigma``) or, for a per-finger model, the
     learned fingertip forces; a motion-only model takes position control only.
     """
     if not force_control:
-        return 'position', ''
+        return 'position'
     names = list(model.dimension_names_)
     if 'sigma' in names:
-        return 'tension', ''
+        return 'tension'
     if 'force_thumb' in names:
-        return 'fingertip_forces', ''
-    return None, (f'model {model_name!r} learned motion only (kinematic); call with '
-                  'force_control=false')
+        return 'fingertip_forces'
+    raise ValueError(f'model {model_name!r} learned motion only (kinematic); call with '
+                     'force_control=false')
 
 
 def plan(request: Any, directory: Path | str) -> tuple:
@@ -89,14 +88,9 @@ def plan(request: Any, directory: Path | str) -> tuple:
 
     Raises ValueError / FileNotFoundError with a message saying what to change.
     """
-    error = check_request(request.object_radius, request.object_mass, request.smoothing)
-    if error:
-        raise ValueError(error)
+    check_request(request.object_radius, request.object_mass, request.smoothing)
     model, path = resolve_model(request.model, directory)
-    mode, error = control_mode(model, request.force_control, request.model)
-    if error:
-        raise ValueError(error)
-    return model, path, mode
+    return model, path, control_mode(model, request.force_control, request.model)
 
 
 class Watchdog:
@@ -291,8 +285,8 @@ class ReproductionSession:
         self.started_wall = time.monotonic()
 
     # -- bag ----------------------------------------------------------------------------
-    def open_bag(self, directory: Path | str, namespace: str, topics: dict) -> str:
-        """Open the bag of this reproduction; return an error text or ''."""
+    def open_bag(self, directory: Path | str, namespace: str, topics: dict) -> None:
+        """Open the bag of this reproduction; raise BagError saying why it cannot be."""
         from graspil_ros.bags.writer import BagError, BagWriter, REPRODUCTION
 
         stamp = datetime.now(timezone.utc).strftime('%Y%m%dT%H%M%S_%f')
@@ -311,9 +305,8 @@ class ReproductionSession:
                 self._topics[key] = topic
         except BagError as error:
             self.bag_error = str(error)
-            return self.bag_error
+            raise
         self.bag = bag
-        return ''
 
     def write_bag(self, key: str, data: bytes, stamp: int | None = None) -> None:
         """Append one serialized message of topic ``key`` (received now)."""
@@ -331,9 +324,7 @@ class ReproductionSession:
 
         Raises ValueError and changes nothing when they are bad.
         """
-        err = gains.check()
-        if err:
-            raise ValueError(err)
+        gains.check()
         for ctl in (self.ctl, self.approach):
             if ctl is not None:
                 ctl.set_params(gains)

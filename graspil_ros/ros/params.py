@@ -124,6 +124,14 @@ def _value(param, value):
     return value
 
 
+def _reason(validate: Callable, values: SimpleNamespace) -> Optional[str]:
+    """Run a cross-field ``validate``; return its error text (raised or returned), or None."""
+    try:
+        return validate(values)
+    except ValueError as error:
+        return str(error)
+
+
 def declare(node, params: Iterable[Param],
             validate: Optional[Callable[[SimpleNamespace], Optional[str]]] = None,
             apply: Optional[Callable[[set], None]] = None) -> SimpleNamespace:
@@ -131,10 +139,11 @@ def declare(node, params: Iterable[Param],
 
     Raises ValueError naming the parameter when a configured value breaks its constraints
     (a choice outside the list, a number outside its range). ``validate(candidate)``:
-    a cross-field check of the values (a namespace like the returned one) returning an
-    error text or None; it runs on the configured values here (its text raised as
-    ValueError) and on every set at run time. ``apply(names)``: called with the attribute
-    names that changed after a set at run time was accepted and stored.
+    a cross-field check of the values (a namespace like the returned one) that raises
+    ValueError or returns an error text (None when fine); it runs on the configured values
+    here (its text raised as ValueError) and on every set at run time. ``apply(names)``:
+    called with the attribute names that changed after a set at run time was accepted and
+    stored.
     """
     params = list(params)
     values = {}
@@ -147,7 +156,7 @@ def declare(node, params: Iterable[Param],
         values[p.attr] = value
     ns = SimpleNamespace(**values)
     if validate is not None:
-        error = validate(ns)
+        error = _reason(validate, ns)
         if error:
             raise ValueError(f'{node.get_name()}: {error}')
     table = {p.name: p for p in params}
@@ -172,7 +181,7 @@ def declare(node, params: Iterable[Param],
             setattr(candidate, p.attr, value)
             changed.add(p.attr)
         if changed and validate is not None:
-            error = validate(candidate)
+            error = _reason(validate, candidate)
             if error:
                 return SetParametersResult(successful=False, reason=error)
         for name in changed:
