@@ -28,6 +28,6 @@ def test_node_declares_its_config_keys(ros_graph, node):
     ros_graph.start(node, params_file=config,
                     wait_services=[f'/{node}/list_parameters'], timeout=60)
     res = ros_graph.call(ListParameters, f'/{node}/list_parameters',
-                         ListParameters.Request(depth=0))
+                         ListParameters.Request(depth=0), resend=5.0)
     declared = set(res.result.names)
     assert keys <= declared, f'{node} does not declare {sorted(keys - declared)}'

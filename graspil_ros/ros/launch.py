@@ -285,16 +285,28 @@ class Graph:
             self.executor.spin_once(timeout_sec=0.02)
         return True
 
-    def call(self, srv_type, service, request, timeout=30.0):
-        """Call ``service`` and return its response (raise TimeoutError if none comes)."""
+    def call(self, srv_type, service, request, timeout=30.0, resend=None):
+        """Call ``service`` and return its response (raise TimeoutError if none comes).
+
+        ``resend`` (s), for a request that is safe to repeat (a query such as
+        ``list_parameters``): send it again when no answer came within that long. A server
+        that answers before it has discovered this client's reply reader loses the answer
+        (rmw_fastrtps logs "failed to send response (timeout)"); ``service_is_ready`` only
+        says the request path is matched.
+        """
         client = self.node.create_client(srv_type, service)
         try:
             if not self.spin_until(client.service_is_ready, timeout):
                 raise TimeoutError(f'service {service} is not available')
-            future = client.call_async(request)
-            if not self.spin_until(future.done, timeout):
-                raise TimeoutError(f'service {service} did not answer within {timeout} s')
-            return future.result()
+            deadline = time.monotonic() + timeout
+            while True:
+                future = client.call_async(request)
+                left = deadline - time.monotonic()
+                if self.spin_until(future.done, min(left, resend or left)):
+                    return future.result()
+                client.remove_pending_request(future)
+                if resend is None or time.monotonic() >= deadline:
+                    raise TimeoutError(f'service {service} did not answer within {timeout} s')
         finally:
             self.node.destroy_client(client)
 
