@@ -141,7 +141,6 @@ def floor(env, executor, seconds):
 # -- the codec ---------------------------------------------------------------------------
 def codec_table(n=2000, repeats=5):
     """Time per message (us): rclpy against the generated codec, build + encode / decode."""
-    from builtin_interfaces.msg import Time
     from geometry_msgs.msg import Point, Vector3
     from rclpy.serialization import deserialize_message, serialize_message
 
@@ -190,11 +189,16 @@ def codec_table(n=2000, repeats=5):
 
     from geometry_msgs.msg import PoseStamped
 
-    from graspil_ros.ros.messages import grasp_tension
-    from graspil_ros.sim.grasp_state import TensionReport
-    report = TensionReport(['thumb'], ['index'], [1.0], [(1.0, 0.0, 0.0)], ['thumb', 'index'],
-                           [(1.0, 0.0, 0.0), (-1.0, 0.0, 0.0)], (0.0, 0.0, 1.0))
-    stamp = Time(sec=1, nanosec=2)
+    enc_t = codec.encoder(GraspTension, generated=True)
+
+    def generated_tension():
+        return enc_t(g['graspil_interfaces/msg/GraspTension'](
+            header=g['std_msgs/msg/Header'](stamp=g['builtin_interfaces/msg/Time'](
+                sec=0, nanosec=0), frame_id=''),
+            link_a=['thumb'], link_b=['index'], sigma=np.array([1.0]), e12=[V(1.0, 0.0, 0.0)],
+            finger_names=['thumb', 'index'], internal_forces=[V(1.0, 0.0, 0.0),
+                                                               V(-1.0, 0.0, 0.0)],
+            external_force=V(0.0, 0.0, 1.0)))
 
     data_cs, data_t = rclpy_contacts(), rclpy_tension()
     data_p = serialize_message(PoseStamped())
@@ -203,8 +207,7 @@ def codec_table(n=2000, repeats=5):
         'ContactState decode': (
             best(lambda: deserialize_message(data_cs, ContactState)),
             best(lambda: codec.decoder(ContactState, generated=True)(data_cs))),
-        'GraspTension encode': (best(rclpy_tension),
-                                best(lambda: grasp_tension(report, stamp, 'world'))),
+        'GraspTension encode': (best(rclpy_tension), best(generated_tension)),
         'PoseStamped decode': (
             best(lambda: deserialize_message(data_p, PoseStamped)),
             best(lambda: codec.decoder(PoseStamped, generated=True)(data_p))),

@@ -286,21 +286,15 @@ def test_import_table_lists_every_package_and_module():
         f'not in the package {sorted(set(declared) - _units())}')
 
 
-def test_imports_between_packages_are_those_of_the_table():
-    """Every graspil_ros import (module-level and function-local) is one the table allows,
-    and every dependency the table lists is used (the table says what the code does)."""
+@pytest.mark.parametrize('column, kind, key', [(0, 'graspil_ros', 'graspil'),
+                                               (1, 'third-party', 'third')])
+def test_imports_are_those_of_the_table(column, kind, key):
+    """Every import (module-level and function-local) is one the table allows, and every
+    dependency the table lists is used (the table says what the code does)."""
     declared, actual = declared_table(), actual_imports()
     problems = []
-    for unit, (allowed, _) in declared.items():
-        problems += _compare(unit, 'graspil_ros', actual[unit]['graspil'], allowed)
-    assert not problems, '\n'.join(problems)
-
-
-def test_third_party_imports_are_those_of_the_table():
-    declared, actual = declared_table(), actual_imports()
-    problems = []
-    for unit, (_, allowed) in declared.items():
-        problems += _compare(unit, 'third-party', actual[unit]['third'], allowed)
+    for unit, columns in declared.items():
+        problems += _compare(unit, kind, actual[unit][key], columns[column])
     assert not problems, '\n'.join(problems)
 
 

@@ -137,7 +137,7 @@ class Controller(Node):
             self.joint_wall = now
             self.joint_count += 1
             if self.p.lockstep and s is not None and not s.done:   # while the tension comes
-                state = self.state.hand_state()
+                state = self.state.joint_state()
                 if state is not None:
                     s.prepare(state, seconds(self.state.joint_stamp))
         elif key == 'tension':

@@ -111,6 +111,16 @@ class StateFromMessages:
         self.tension = msg
         return stamp_of(msg)
 
+    def joint_state(self) -> HandState | None:
+        """Return the newest joints and palm pose alone as a HandState (None before both).
+
+        What :meth:`GraspController.prepare` reads; the forces and contacts stay unset.
+        """
+        if self.q is None or self.palm is None:
+            return None
+        return HandState(q=self.q, qd=self.qd, palm_position=self.palm[0],
+                         palm_orientation=self.palm[1])
+
     def hand_state(self) -> HandState | None:
         """Return the :class:`HandState` of the newest messages (None before joints and palm)."""
         if self.q is None or self.palm is None:
@@ -173,7 +183,9 @@ def divergences_of(status: Any) -> tuple | None:
     ``status``: a DiagnosticStatus; hand_sim's ``hand_sim: physics`` one carries them as
     ``blowups`` and ``last_blowup``.
     """
+    if status.name != 'hand_sim: physics':
+        return None
     values = {kv.key: kv.value for kv in status.values}
-    if status.name != 'hand_sim: physics' or not values.get('blowups', '').isdigit():
+    if not values.get('blowups', '').isdigit():
         return None
     return int(values['blowups']), values.get('last_blowup', '')

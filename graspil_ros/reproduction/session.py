@@ -364,13 +364,11 @@ class ReproductionSession:
         ctl, t = self._phase_controller(t_sim)
         prepared, self._prepared = self._prepared, None
         prepared = prepared[1] if prepared is not None and prepared[0] is ctl else None
+        cmd = ctl.step(t, dt, state, prepared=prepared)
         if ctl is not self.ctl:
             self.phase = 'approach'
-            cmd = ctl.step(t, dt, state, prepared=prepared)
         else:
-            if self.phase != 'skill':
-                self.phase = 'skill'
-            cmd = ctl.step(t, dt, state, prepared=prepared)
+            self.phase = 'skill'
             if cmd.saturated:
                 self.saturated_periods += 1
             if stamp != self._last_logged:

@@ -23,9 +23,10 @@ def doubles(values):
 def grasp_tension(report, stamp, frame):
     """Return the GraspTension of a :class:`~graspil_ros.sim.grasp_state.TensionReport`.
 
-    rclpy's message: the generated codec's build and encode measured 1.16-2.0x faster
-    (``bench/controller_bench.py``, codec table, ``GraspTension encode``), not reliably the
-    1.5x that would justify it; it decodes the message (2.1x).
+    rclpy's message: the generated codec's build and encode measured 1.16-1.74x faster
+    (``bench/controller_bench.py``, codec table, ``GraspTension encode``; below 1.5x in one
+    of five measurements), not reliably the 1.5x that would justify it; it decodes the message
+    (1.6-2.1x).
     """
     msg = GraspTension(link_a=report.link_a, link_b=report.link_b, sigma=report.sigma,
                        e12=[_vector(e) for e in report.e12], finger_names=report.finger_names,
