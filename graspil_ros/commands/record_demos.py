@@ -29,6 +29,7 @@ from pathlib import Path
 import shutil
 import signal
 import tempfile
+import time
 from typing import Callable, Dict, List, Optional, Tuple
 
 import numpy as np
@@ -251,10 +252,17 @@ def record_one(graph, watch: GraphWatch, plan: OperatorPlan, name: str, set_name
     if not graph.spin_until(lambda: watch.clock.started, 30):
         raise RuntimeError('no /clock from hand_sim')
     watch.phase = None
-    done = graph.call(PerformDemonstration, '/operator_emulator/perform',
-                      PerformDemonstration.Request(seed=plan.seed,
-                                                   plan_json=json.dumps(asdict(plan)),
-                                                   lead_time=LEAD_S))
+    request = PerformDemonstration.Request(seed=plan.seed, plan_json=json.dumps(asdict(plan)),
+                                           lead_time=LEAD_S)
+    deadline = time.monotonic() + 30.0
+    while True:
+        done = graph.call(PerformDemonstration, '/operator_emulator/perform', request)
+        # this command has seen /clock; the operator may not have yet (its subscription
+        # is discovered on its own): a refusal for that changes nothing, so ask again
+        if done.success or not done.message.startswith('no /clock yet') \
+                or time.monotonic() > deadline:
+            break
+        graph.spin_until(lambda: False, 0.2)
     if not done.success:
         raise RuntimeError(f'operator_emulator: {done.message}')
     t0 = done.start_time
