@@ -178,7 +178,8 @@ def test_node_plays_remapped_with_clock_and_exits(ros_graph, tmp_path):
     proc = ros_graph.start('bag_player', params_file=params, wait_topics=['/b', '/p', '/clock'],
                            wait_services=['/bag_player/pause'])
     assert ros_graph.spin_until(listener.matched, 20)
-    res = ros_graph.call(SetBool, '/bag_player/pause', SetBool.Request(data=False))
+    res = ros_graph.call(SetBool, '/bag_player/pause', SetBool.Request(data=False),
+                         resend=5.0)    # idempotent: a lost answer is asked again
     assert res.success
     assert ros_graph.spin_until(lambda: len(listener.got['/b']) == N
                                 and len(listener.got['/p']) == N // 2, 20)
@@ -198,7 +199,7 @@ def test_cli_play_loops(ros_graph, tmp_path):
     ros_graph.start([graspil, 'play', str(bag), '--rate', '4', '--loop', '--remap', '/a:=/x',
                      '--topics', '/a', '--start-paused'],
                     wait_topics=['/x'], wait_services=['/bag_player/pause'])
-    ros_graph.call(SetBool, '/bag_player/pause', SetBool.Request(data=False))
+    ros_graph.call(SetBool, '/bag_player/pause', SetBool.Request(data=False), resend=5.0)
     assert ros_graph.spin_until(lambda: len(listener.got['/x']) >= 2 * N + 1, 30)
     assert listener.got['/x'][:2 * N + 1] == list(range(N)) * 2 + [0]
 

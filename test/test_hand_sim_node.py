@@ -119,23 +119,26 @@ def test_bad_input_services_pause_and_step(ros_graph):
     assert ros_graph.spin_until(rejected, 20), 'bad commands were not counted'
 
     bad = ros_graph.call(SetObject, '/hand_sim/set_object',
-                         _object(radius=0.0, mass=0.4))
+                         _object(radius=0.0, mass=0.4), resend=5.0)
     assert not bad.success and 'radius' in bad.message
-    bad = ros_graph.call(SetObject, '/hand_sim/set_object', _object(radius=0.05, mass=-1.0))
+    bad = ros_graph.call(SetObject, '/hand_sim/set_object', _object(radius=0.05, mass=-1.0),
+                         resend=5.0)
     assert not bad.success and 'mass' in bad.message
     good = ros_graph.call(SetObject, '/hand_sim/set_object',
-                          _object(radius=0.056, mass=0.48, friction=0.8))
+                          _object(radius=0.056, mass=0.48, friction=0.8), resend=5.0)
     assert good.success, good.message
     assert ros_graph.spin_until(
         lambda: objects and abs(objects[-1].pose.position.z - 0.056) < 1e-3, 10)
     # issue 16: physical upper bounds, and NaN keeps every field (friction too)
     for field, value in (('radius', 1e6), ('mass', 1e9), ('stiffness', 1e300)):
-        bad = ros_graph.call(SetObject, '/hand_sim/set_object', _object(**{field: value}))
+        bad = ros_graph.call(SetObject, '/hand_sim/set_object', _object(**{field: value}),
+                             resend=5.0)
         assert not bad.success and field in bad.message and 'must lie in' in bad.message
-    kept = ros_graph.call(SetObject, '/hand_sim/set_object', _object())
+    kept = ros_graph.call(SetObject, '/hand_sim/set_object', _object(), resend=5.0)
     assert kept.success and 'radius 0.0560 m' in kept.message and 'friction 0.8' in kept.message
 
-    assert ros_graph.call(SetBool, '/hand_sim/pause', SetBool.Request(data=True)).success
+    assert ros_graph.call(SetBool, '/hand_sim/pause', SetBool.Request(data=True),
+                          resend=5.0).success
     ros_graph.spin_until(lambda: False, 0.3)
     clock.clear()
     ros_graph.spin_until(lambda: False, 0.3)
@@ -149,10 +152,11 @@ def test_bad_input_services_pause_and_step(ros_graph):
     assert ros_graph.spin_until(lambda: clock, 5)
     t1 = clock[-1].clock.sec + clock[-1].clock.nanosec * 1e-9
     assert t1 - t0 == pytest.approx(0.001, abs=1e-6)
-    assert ros_graph.call(SetBool, '/hand_sim/pause', SetBool.Request(data=False)).success
+    assert ros_graph.call(SetBool, '/hand_sim/pause', SetBool.Request(data=False),
+                          resend=5.0).success
     not_paused = ros_graph.call(Trigger, '/hand_sim/step', Trigger.Request())
     assert not not_paused.success and 'pause' in not_paused.message
-    reset = ros_graph.call(Trigger, '/hand_sim/reset', Trigger.Request())
+    reset = ros_graph.call(Trigger, '/hand_sim/reset', Trigger.Request(), resend=5.0)
     assert reset.success
     clock.clear()
     assert ros_graph.spin_until(lambda: len(clock) > 2, 5)

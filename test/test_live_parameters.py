@@ -50,7 +50,7 @@ def _set(graph, node, **values):
     req = SetParameters.Request(parameters=[Parameter(name=k.replace('__', '.'),
                                                       value=_value(v))
                                             for k, v in values.items()])
-    return graph.call(SetParameters, f'/{node}/set_parameters', req).results
+    return graph.call(SetParameters, f'/{node}/set_parameters', req, resend=5.0).results
 
 
 def _rate(graph, box, seconds=1.0):

@@ -38,9 +38,10 @@ def test_joint_targets_and_calibration_procedure(ros_graph, tmp_path):
     assert list(targets[-1].name) == list(ACTUATORS)
     assert t['index_mcp'] == pytest.approx(0.7) and t['thumb_flexion'] == pytest.approx(0.3)
 
-    res = ros_graph.call(Trigger, '/hand_mapper/calibrate', Trigger.Request())
+    res = ros_graph.call(Trigger, '/hand_mapper/calibrate', Trigger.Request(), resend=5.0)
     assert not res.success and 'record' in res.message
-    res = ros_graph.call(Trigger, '/hand_mapper/calibrate/fist', Trigger.Request())
+    res = ros_graph.call(Trigger, '/hand_mapper/calibrate/fist', Trigger.Request(),
+                         resend=5.0)
     assert not res.success and '/cyberglove/raw' in res.message
 
     nominal = Calibration.load()
@@ -54,7 +55,7 @@ def test_joint_targets_and_calibration_procedure(ros_graph, tmp_path):
         res = ros_graph.call(Trigger, f'/hand_mapper/calibrate/{pose}', Trigger.Request())
         assert res.success, res.message
     assert 'call ~/calibrate' in res.message
-    res = ros_graph.call(Trigger, '/hand_mapper/calibrate', Trigger.Request())
+    res = ros_graph.call(Trigger, '/hand_mapper/calibrate', Trigger.Request(), resend=5.0)
     assert res.success and str(out) in res.message
     fitted = Calibration.load(out)
     i = SENSORS_22.index('index_mcp')

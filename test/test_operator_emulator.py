@@ -127,5 +127,5 @@ def test_operator_node_drives_a_recording_through_devices_drivers_and_mapper(ros
     assert q[:5].mean() == pytest.approx(grasp.q_open[i], abs=0.03)
     assert q[-10:].mean() == pytest.approx(expected, abs=0.03)
 
-    res = ros_graph.call(Trigger, '/operator_emulator/stop', Trigger.Request())
+    res = ros_graph.call(Trigger, '/operator_emulator/stop', Trigger.Request(), resend=5.0)
     assert res.success and ros_graph.spin_until(lambda: phases[-1] == 'rest', 10)

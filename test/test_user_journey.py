@@ -166,7 +166,14 @@ def test_teleop_journey_calibrate_record_inspect_and_sigterm(domain_env, tmp_pat
         assert {'cyberglove_emulator', 'fob_emulator', 'cybergrasp_emulator',
                 'cyberglove_driver', 'fob_driver', 'cybergrasp_driver', 'hand_mapper',
                 'hand_sim', 'recorder'} == set(pids)
-        rc, out, err = graspil('calibrate', 'flat_hand', env=domain_env, cwd=tmp_path)
+        # 'is up' means every node's services and topics exist; the mapper answers 'only N
+        # raw glove readings in the last 1 s' until its window has filled, as a user who
+        # calls at once is told: ask until the readings flow
+        deadline = time.monotonic() + 60
+        while True:
+            rc, out, err = graspil('calibrate', 'flat_hand', env=domain_env, cwd=tmp_path)
+            if rc == 0 or 'raw glove readings' not in err or time.monotonic() > deadline:
+                break
         assert rc == 0, (out, err)
         assert 'recorded flat_hand' in out
         rc, out, err = graspil('calibrate', 'reset', env=domain_env, cwd=tmp_path)

@@ -15,14 +15,18 @@ def fail(text):
     return 1
 
 
-def trigger(service, timeout):
-    """Call a std_srvs/Trigger service; print its message; return the exit code."""
+def trigger(service, timeout, resend=None):
+    """Call a std_srvs/Trigger service; print its message; return the exit code.
+
+    ``resend`` (s) asks again after that long without an answer: only for a request that
+    is safe to repeat.
+    """
     from std_srvs.srv import Trigger
 
     from graspil_ros.ros.client import ClientError, Session
     try:
         with Session() as session:
-            res = session.call(Trigger, service, Trigger.Request(), timeout)
+            res = session.call(Trigger, service, Trigger.Request(), timeout, resend=resend)
     except ClientError as error:
         return fail(str(error))
     if not res.success:

@@ -168,7 +168,7 @@ def _set_parameter(graph, node: str, name: str, value: str) -> None:
     param = Parameter(name=name, value=ParameterValue(type=ParameterType.PARAMETER_STRING,
                                                       string_value=value))
     res = graph.call(SetParameters, f'/{node}/set_parameters',
-                     SetParameters.Request(parameters=[param]))
+                     SetParameters.Request(parameters=[param]), resend=5.0)
     if not res.results[0].successful:
         raise RuntimeError(f'{node}: cannot set {name}: {res.results[0].reason}')
 
@@ -243,10 +243,10 @@ def record_one(graph, watch: GraphWatch, plan: OperatorPlan, name: str, set_name
     )
     res = graph.call(SetObject, '/hand_sim/set_object', SetObject.Request(
         radius=radius, mass=mass, stiffness=math.nan, damping=math.nan,
-        friction=math.nan))                          # NaN keeps (SetObject.srv)
+        friction=math.nan), resend=5.0)              # NaN keeps (SetObject.srv)
     if not res.success:
         raise RuntimeError(f'hand_sim refused the sphere: {res.message}')
-    res = graph.call(Trigger, '/hand_sim/reset', Trigger.Request())
+    res = graph.call(Trigger, '/hand_sim/reset', Trigger.Request(), resend=5.0)
     if not res.success:
         raise RuntimeError(f'hand_sim did not reset: {res.message}')
     if not graph.spin_until(lambda: watch.clock.started, 30):

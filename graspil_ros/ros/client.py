@@ -58,11 +58,14 @@ class Session:
                 tick()
         return True
 
-    def call(self, srv_type, service, request, timeout, tick=None):
+    def call(self, srv_type, service, request, timeout, tick=None, resend=None):
         """Wait up to ``timeout`` s for ``service``, call it and return the response.
 
         Raise ClientError naming the node to start when the service does not appear, or
         when its server goes away before it answers. ``tick`` runs between spins (progress).
+        ``resend`` (s), for a request that is safe to repeat: ask again when no answer came
+        within that long (rmw_fastrtps drops the answer to a client whose reply reader the
+        server has not yet discovered; see graspil_ros.ros.launch.Graph.call).
         """
         client = self.node.create_client(srv_type, service)
         try:
@@ -71,12 +74,16 @@ class Session:
                                   f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); '
                                   f'{start_hint(service)}')
             future = client.call_async(request)
+            sent = time.monotonic()
             gone_since = None
 
             def done():
-                nonlocal gone_since
+                nonlocal gone_since, future, sent
                 if future.done():
                     return True
+                if resend is not None and time.monotonic() - sent > resend:
+                    client.remove_pending_request(future)
+                    future, sent = client.call_async(request), time.monotonic()
                 if client.service_is_ready():
                     gone_since = None
                 elif gone_since is None:

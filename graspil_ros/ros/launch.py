@@ -12,6 +12,7 @@ tests, the benchmarks and ``graspil demo`` all start the node graph through it.
 """
 
 import fcntl
+import importlib
 import os
 from pathlib import Path
 import signal
@@ -214,6 +215,7 @@ class Graph:
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.processes = []
+        self._clients = {}          # service name -> the probe's one client of it
 
     # -- processes --------------------------------------------------------------------
     def start(self, node, *, name=None, params=None, params_file='default', ros_args=(),
@@ -256,12 +258,21 @@ class Graph:
         return proc
 
     def wait_for(self, topics=(), services=(), timeout=30.0, watch=()):
-        """Spin until every topic and service name is in the graph; raise with a reason."""
+        """Spin until every topic and service name is in the graph; raise with a reason.
+
+        The probe's client of each service is created as soon as the service appears, so
+        that the server has discovered its reply reader by the first call (see :meth:`call`).
+        """
         deadline = time.monotonic() + timeout
         missing = None
         while True:
             have_t = {n for n, _ in self.node.get_topic_names_and_types()}
-            have_s = {n for n, _ in self.node.get_service_names_and_types()}
+            have_s = dict(self.node.get_service_names_and_types())
+            for s in services:
+                if s in have_s and s not in self._clients and len(have_s[s]) == 1:
+                    srv_type = _service_type(have_s[s][0])
+                    if srv_type is not None:
+                        self.client(srv_type, s)
             missing = [t for t in topics if t not in have_t]
             missing += [s for s in services if s not in have_s]
             if not missing:
@@ -285,30 +296,42 @@ class Graph:
             self.executor.spin_once(timeout_sec=0.02)
         return True
 
+    def client(self, srv_type, service):
+        """The probe's one client of ``service``, created on first use and kept.
+
+        A new client's reply reader must be discovered by the server again, and it is the
+        first answer to a new client that rmw_fastrtps can drop (see :meth:`call`).
+        """
+        client = self._clients.get(service)
+        if client is None or client.srv_type is not srv_type:
+            if client is not None:
+                self.node.destroy_client(client)
+            client = self._clients[service] = self.node.create_client(srv_type, service)
+        return client
+
     def call(self, srv_type, service, request, timeout=30.0, resend=None):
         """Call ``service`` and return its response (raise TimeoutError if none comes).
 
-        ``resend`` (s), for a request that is safe to repeat (a query such as
-        ``list_parameters``): send it again when no answer came within that long. A server
-        that answers before it has discovered this client's reply reader loses the answer
-        (rmw_fastrtps logs "failed to send response (timeout)"); ``service_is_ready`` only
-        says the request path is matched.
+        ``resend`` (s), for a request that is safe to repeat (a query, a pause, a set of
+        the same value): send it again when no answer came within that long. A server that
+        answers before it has discovered this client's reply reader loses the answer
+        (rmw_fastrtps waits 100 ms for that match, then logs "failed to send response
+        (timeout)"); ``service_is_ready`` only says this side has matched. One client per
+        service (:meth:`client`, made when :meth:`wait_for` saw the service) keeps that
+        race to the first call, long after the client was made.
         """
-        client = self.node.create_client(srv_type, service)
-        try:
-            if not self.spin_until(client.service_is_ready, timeout):
-                raise TimeoutError(f'service {service} is not available')
-            deadline = time.monotonic() + timeout
-            while True:
-                future = client.call_async(request)
-                left = deadline - time.monotonic()
-                if self.spin_until(future.done, min(left, resend or left)):
-                    return future.result()
-                client.remove_pending_request(future)
-                if resend is None or time.monotonic() >= deadline:
-                    raise TimeoutError(f'service {service} did not answer within {timeout} s')
-        finally:
-            self.node.destroy_client(client)
+        client = self.client(srv_type, service)
+        if not self.spin_until(client.service_is_ready, timeout):
+            raise TimeoutError(f'service {service} is not available')
+        deadline = time.monotonic() + timeout
+        while True:
+            future = client.call_async(request)
+            left = deadline - time.monotonic()
+            if self.spin_until(future.done, min(left, resend or left)):
+                return future.result()
+            client.remove_pending_request(future)
+            if resend is None or time.monotonic() >= deadline:
+                raise TimeoutError(f'service {service} did not answer within {timeout} s')
 
     def logs(self):
         """Every process's log, headed by its command line."""
@@ -352,6 +375,15 @@ class Graph:
 
     def __exit__(self, *exc):
         self.shutdown()
+
+
+def _service_type(name):
+    """The service class of a type name such as ``std_srvs/srv/Trigger`` (None if unknown)."""
+    try:
+        package, kind, cls = name.split('/')
+        return getattr(importlib.import_module(f'{package}.{kind}'), cls)
+    except (ValueError, ImportError, AttributeError):
+        return None
 
 
 def _param_text(value):
