@@ -187,7 +187,7 @@ def test_huge_commands_and_targets_are_bounded_and_the_node_keeps_stepping(ros_g
         return js.header.stamp.sec + js.header.stamp.nanosec * 1e-9
 
     def clamped():
-        for d in diags:
+        for d in reversed(diags):       # the newest report (the oldest says 0)
             for s in d.status:
                 if s.name == 'hand_sim: physics':
                     return int({kv.key: kv.value for kv in s.values}['clamped_values'])
