@@ -297,7 +297,7 @@ class Graph:
         return True
 
     def client(self, srv_type, service):
-        """The probe's one client of ``service``, created on first use and kept.
+        """Return the probe's one client of ``service``, created on first use and kept.
 
         A new client's reply reader must be discovered by the server again, and it is the
         first answer to a new client that rmw_fastrtps can drop (see :meth:`call`).
@@ -378,7 +378,7 @@ class Graph:
 
 
 def _service_type(name):
-    """The service class of a type name such as ``std_srvs/srv/Trigger`` (None if unknown)."""
+    """Return the service class of a type name such as ``std_srvs/srv/Trigger`` (or None)."""
     try:
         package, kind, cls = name.split('/')
         return getattr(importlib.import_module(f'{package}.{kind}'), cls)
