@@ -11,15 +11,36 @@ paper's law has no clamp and that is the default (``integral_limit=None``); a cl
 ``fingertip_forces`` mode (the paper's Fig. 7 comparison) each
 finger instead tracks its own learned force magnitude along the line between the fingers.
 
+Its default gains live here, once: :data:`TENSION_GAINS` (``k_f = 1`` as the paper writes
+equation (5), ``k_i = 10 1/s``: the paper gives no value; an integral time of 0.1 s against
+the 1 kHz loop), for the reproduction controller and the simulator's scripted grasp.
+
 Two forms of the same law: :meth:`TensionPI.finger_forces` on (2, 3) arrays, and
 :meth:`TensionPI.finger_forces6` on six Python floats (thumb x, y, z, index x, y, z), which
 the 1 kHz controller uses because numpy's per-call cost dominates on 3-vectors. Both update
 the same integral.
 """
 
+from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
+
+
+@dataclass(frozen=True)
+class TensionGains:
+    """Gains of equation (5): ``kp`` on the force error, ``ki`` (1/s) on its integral.
+
+    ``integral_limit`` (N s): the optional anti-windup clamp; None = none, as equation (5).
+    """
+
+    kp: float = 1.0                      # equation (5): 1
+    ki: float = 10.0                     # 1/s (the paper gives no value)
+    integral_limit: float | None = None  # N s
+
+
+#: The default gains of equation (5): the reproduction controller and the scripted grasp.
+TENSION_GAINS = TensionGains()
 
 
 class TensionPI:
@@ -36,6 +57,11 @@ class TensionPI:
         self.integral_limit = None if integral_limit is None else float(integral_limit)
         self._integral = [0.0] * 6
         self.active = False
+
+    @classmethod
+    def of(cls, gains: TensionGains = TENSION_GAINS) -> 'TensionPI':
+        """Return the PI of a :class:`TensionGains` (raises ValueError as the constructor)."""
+        return cls(ki=gains.ki, kp=gains.kp, integral_limit=gains.integral_limit)
 
     @property
     def integral(self) -> np.ndarray:

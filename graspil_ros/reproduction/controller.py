@@ -33,7 +33,7 @@ import numpy as np
 
 from graspil_ros.control.actuation import saturate
 from graspil_ros.control.servo import HandServo, SERVO_GAINS, ServoGains
-from graspil_ros.control.tension import TensionPI
+from graspil_ros.control.tension import TENSION_GAINS, TensionGains, TensionPI
 from graspil_ros.hand.chain import palm_row
 from graspil_ros.hand.layout import ACTUATORS, GRASP_ACTUATORS, GRASP_FINGERS
 from graspil_ros.reproduction.fingers import FingerKinematics
@@ -57,9 +57,9 @@ class ControllerParams:
     kd: float = SERVO_GAINS.kd            # N m s/rad
     kp_rest: float = SERVO_GAINS.kp_rest  # N m/rad, joints of the other fingers
     kd_rest: float = SERVO_GAINS.kd_rest
-    force_gain: float = 1.0          # proportional gain on the internal-force error (eq. 5: 1)
-    ki: float = 10.0                 # 1/s, the integral gain of equation (5) (paper: no value)
-    integral_limit: float = None     # N s, optional anti-windup clamp; None = eq. (5), none
+    force_gain: float = TENSION_GAINS.kp  # gain on the internal-force error (eq. 5: 1)
+    ki: float = TENSION_GAINS.ki          # 1/s, the integral gain of equation (5)
+    integral_limit: float = TENSION_GAINS.integral_limit  # N s, anti-windup; None = eq. (5)
     torque_limits: tuple = None      # N m per actuator; None = the hand's motor limits
     rest_posture: dict = field(default_factory=lambda: dict(REST_POSTURE))
     max_dt: float = 0.02             # s, a longer measured period is clamped
@@ -86,6 +86,11 @@ class ControllerParams:
     def servo(self) -> ServoGains:
         """The :class:`~graspil_ros.control.servo.ServoGains` of these parameters."""
         return ServoGains(self.kp, self.kd, self.kp_rest, self.kd_rest)
+
+    @property
+    def tension(self) -> TensionGains:
+        """The :class:`~graspil_ros.control.tension.TensionGains` of these parameters."""
+        return TensionGains(self.force_gain, self.ki, self.integral_limit)
 
 
 @dataclass
@@ -166,7 +171,7 @@ class GraspController:
         p = self.params
         grasp = np.array([ACTUATORS.index(a) for a in GRASP_ACTUATORS])
         self.servo = HandServo.for_hand(kin, p.servo)   # equation (4), the hand's one servo
-        self.pi = TensionPI(ki=p.ki, kp=p.force_gain, integral_limit=p.integral_limit)
+        self.pi = TensionPI.of(p.tension)     # equation (5)
         self.limits = (np.asarray(p.torque_limits, float) if p.torque_limits is not None
                        else np.asarray(kin.max_torque, float))
         self.grasp_idx = grasp

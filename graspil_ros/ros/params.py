@@ -210,7 +210,7 @@ from graspil_ros.hand.layout import ACTUATORS  # noqa: E402
 from graspil_ros.reproduction.controller import ControllerParams  # noqa: E402
 from graspil_ros.reproduction.session import Watchdog  # noqa: E402
 
-_G = ControllerParams()     # the gains' defaults live in reproduction/controller.py
+_G = ControllerParams()     # its defaults: control/servo.py, control/tension.py, reproduction/
 _REST = tuple(_G.rest_posture)
 
 #: controller (nodes/controller.py)
