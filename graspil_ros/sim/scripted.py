@@ -1,15 +1,22 @@
 """A scripted thumb-index precision grasp: close, squeeze to sigma_d, lift, hold.
 
-Used by the tests, the benchmark and as a reference controller for the simulator:
+Used by the tests, the benchmark and as a reference controller for the simulator. It has
+no control law of its own: it commands the hand's one servo and the one equation (5).
 
 * :func:`~graspil_ros.operator.model.plan_grasp` (the one operator model's pinch posture)
   gives a palm pose above the sphere and a thumb-index posture with the fingertips on
   opposite sides of it; the closing and the lift blend with its min-jerk profile.
 * :class:`ScriptedGrasp` is a per-step controller ``controller(world) -> 9 torques``:
-  PD position control (paper equation (4)) towards the closing posture; once both
-  fingertips touch, a PI tension term ``J_thumb^T (sigma_c e12) - J_index^T (sigma_c e12)``
-  (in the spirit of equation (5)) squeezes to ``sigma_d``; then the palm target rises by
-  ``lift_height`` and the grasp is held. The other fingers are held open by PD.
+  the position part is the hand's servo, :class:`~graspil_ros.control.servo.HandServo`
+  (equation (4) over the 20 joints, summed onto the 9 motors with ``C^T``, gains
+  :data:`~graspil_ros.control.servo.SERVO_GAINS`), towards the closing posture; once both
+  fingertips touch, the servo holds the actuators where they touched and the tension part,
+  :class:`~graspil_ros.control.tension.TensionPI` (equation (5) on the internal forces of
+  the virtual linkage, :func:`~graspil_ros.sim.grasp_state.thumb_index`, gains
+  :data:`~graspil_ros.control.tension.TENSION_GAINS`, those of the reproduction
+  controller), adds ``J_thumb^T F_thumb + J_index^T F_index`` to squeeze to ``sigma_d``;
+  then the palm target rises by ``lift_height`` and the grasp is held. The other fingers
+  are held open by the servo.
 * :func:`run_scripted_grasp` runs it on a :class:`~graspil_ros.sim.world.World` and returns
   a :class:`GraspResult` with the traces the tests look at.
 """
@@ -19,22 +26,27 @@ from typing import Any, TYPE_CHECKING
 
 import numpy as np
 
+from graspil_ros.control.servo import HandServo, SERVO_GAINS, ServoGains
+from graspil_ros.control.tension import TENSION_GAINS, TensionGains, TensionPI
 # plan_grasp and GraspPlan are the one operator model's pinch posture, re-exported here
 # for the callers of the scripted grasp.
 from graspil_ros.operator.model import GraspPlan, min_jerk, plan_grasp  # noqa: F401
+from graspil_ros.sim.grasp_state import thumb_index
 from graspil_ros.sim.world import PALM_DOWN
 
 if TYPE_CHECKING:     # for the hints only
     from graspil_ros.sim.world import World
 
-#: Default PD gains per actuator (N m/rad, N m s/rad), ACTUATORS order.
-KP = (1.5, 2.0, 1.5, 1.5, 0.6, 1.5, 0.6, 1.5, 1.0)
-KD = (0.015, 0.03, 0.02, 0.025, 0.01, 0.025, 0.01, 0.03, 0.02)
+_ZERO20 = np.zeros(20)     # dq_d: the set-point is at rest
 
 
 @dataclass
 class ScriptedGrasp:
-    """Per-step controller of the scripted grasp; call it with the world each step."""
+    """Per-step controller of the scripted grasp; call it with the world each step.
+
+    ``servo``: the gains of equation (4) (the hand's servo, :data:`SERVO_GAINS`);
+    ``tension``: those of equation (5) (:data:`TENSION_GAINS`).
+    """
 
     plan: GraspPlan
     sigma_d: float = 3.2          # N, desired internal tension
@@ -43,16 +55,18 @@ class ScriptedGrasp:
     lift_height: float = 0.10     # m
     lift_time: float = 1.0        # s
     hold_time: float = 2.0        # s
-    ki: float = 8.0               # 1/s, integral gain of the tension loop
-    kp: tuple = KP
-    kd: tuple = KD
+    servo: ServoGains = SERVO_GAINS
+    tension: TensionGains = TENSION_GAINS
     phase: str = 'close'
     log: dict = field(default_factory=dict)
 
     def __post_init__(self):
         self._t_phase = 0.0
-        self._integral = 0.0
-        self._q_d = list(self.plan.q_open)
+        self._hand = None           # the HandServo of the world's hand, at the first call
+        self.pi = TensionPI.of(self.tension)
+        self._q_open = np.asarray(self.plan.q_open, float)
+        self._q_close = np.asarray(self.plan.q_inside, float) - self._q_open
+        self._q_d = None
         self._palm0 = tuple(float(v) for v in self.plan.palm_position)
         self.done = False
         self.phase_times = {'close': 0.0}
@@ -65,26 +79,21 @@ class ScriptedGrasp:
     def __call__(self, world: 'World') -> list:
         """Return the 9 torques for this step (and move the palm target while lifting)."""
         t = world.time
-        q, qd = world.actuator_state_lists()
-        p = self.plan
+        if self._hand is None or self._hand[0] is not world.kin:
+            self._hand = (world.kin, HandServo.for_hand(world.kin, self.servo))
+        servo = self._hand[1]
         if self.phase == 'close':
             s = min_jerk((t - self._t_phase) / self.close_time)
-            qo, qi = p.q_open, p.q_inside
-            self._q_d = [qo[k] + s * (qi[k] - qo[k]) for k in range(9)]
+            a_d = self._q_open + s * self._q_close
             if world.in_contact('thumb') and world.in_contact('index'):
-                self._q_d = list(q)
+                a_d = world.actuator_positions()     # hold where they touched
                 self._enter('squeeze', t)
-        qd_ = self._q_d
-        kp, kd = self.kp, self.kd
-        tau = [kp[k] * (qd_[k] - q[k]) - kd[k] * qd[k] for k in range(9)]
+            self._q_d = servo.joint_targets(a_d)     # q_d = C a_d, constant after closing
+        # equation (4): the hand's servo over the 20 joints (set-point at rest), C^T
+        tau = servo.CT @ servo.joint_torques(self._q_d, _ZERO20, world.joint_positions(),
+                                             world.joint_velocities())
         if self.phase != 'close':
-            sigma, (ex, ey, ez) = world.virtual_link()
-            if ex or ey or ez:      # both fingertips touch
-                self._integral += self.ki * (self.sigma_d - sigma) * world.dt
-                sc = self.sigma_d + self._integral
-                ta = world.jacobian_transpose('thumb', (sc * ex, sc * ey, sc * ez))
-                tb = world.jacobian_transpose('index', (-sc * ex, -sc * ey, -sc * ez))
-                tau = [tau[k] + ta[k] + tb[k] for k in range(9)]
+            tau = tau + self._tension(world)
             if self.phase == 'squeeze' and t - self._t_phase >= self.squeeze_time:
                 self._enter('lift', t)
             elif self.phase == 'lift':
@@ -95,7 +104,18 @@ class ScriptedGrasp:
                     self._enter('hold', t)
             elif self.phase == 'hold' and t - self._t_phase >= self.hold_time:
                 self.done = True
-        return tau
+        return tau.tolist()
+
+    def _tension(self, world: 'World') -> np.ndarray:
+        """Equation (5) for thumb and index, ``C^T J^T F`` (9,): sigma_d +-e12 vs f_int."""
+        ti = thumb_index(world)
+        sd = self.sigma_d
+        ex, ey, ez = ti.e12
+        f_des = (sd * ex, sd * ey, sd * ez, -sd * ex, -sd * ey, -sd * ez)
+        F = self.pi.finger_forces6(f_des, ti.internal_forces.reshape(6).tolist(),
+                                   ti.touching[0] or ti.touching[1], world.dt)
+        return (np.array(world.jacobian_transpose('thumb', F[:3]))
+                + world.jacobian_transpose('index', F[3:]))
 
 
 @dataclass
