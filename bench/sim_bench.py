@@ -1,17 +1,17 @@
 """Real-time factor of the simulator: a full scripted grasp vs bare stepSimulation.
 
-A full grasp (close, squeeze to sigma = 3.2 N, lift 10 cm, hold 2 s) of the 0.40 kg,
-4 cm sphere at 1 ms steps, with the haptic rendering and the scripted PD + PI tension
-controller in the loop, timed against PyBullet's bare ``stepSimulation`` on the same
-scene (the floor) for the same number of steps, in the same run. The floor replays the
-grasp's sleep and wake events at the same steps (the fingers outside the grasp sleep when
-still, ``WorldParams.sleep_fingers``), so it has the same bodies asleep for as long; a
-second floor keeps every finger awake (what PyBullet costs for this hand without the
-world's management). Each is repeated and the best repetition counts (the machine is
-shared), by wall clock and by process CPU time. Prints progress; ``--json PATH`` writes
-``{"rtf": ..., "floor_rtf": ..., "ratio": ...}`` plus ``floor_awake_rtf`` and
-``ratio_awake``, the CPU-time figures (``*_cpu``), the per-step costs and the load
-average. It imports the package from this checkout.
+A full grasp (close, squeeze to sigma = 3.2 N, lift 10 cm, hold 2 s) of the 0.40 kg, 4 cm
+sphere at 1 ms steps, with the haptic rendering and the scripted grasp's controller (the
+hand's servo, equation (4), and the PI of equation (5)) in the loop, timed against
+PyBullet's bare ``stepSimulation`` on the same scene (the floor) for the same number of
+steps, in the same run. The floor replays the grasp's sleep and wake events at the same
+steps (the fingers outside the grasp sleep when still, ``WorldParams.sleep_fingers``), so
+it has the same bodies asleep for as long; a second floor keeps every finger awake (what
+PyBullet costs for this hand without the world's management). Each is repeated and the
+best repetition counts (the machine is shared), by wall clock and by process CPU time.
+Prints progress; ``--json PATH`` writes ``{"rtf": ..., "floor_rtf": ..., "ratio": ...}``
+plus ``floor_awake_rtf`` and ``ratio_awake``, the CPU-time figures (``*_cpu``), the
+per-step costs and the load average. It imports the package from this checkout.
 
 Usage: ``.venv/bin/python bench/sim_bench.py [--repeats 3] [--json PATH] [--plot PNG]``
 """

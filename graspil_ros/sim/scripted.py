@@ -28,6 +28,7 @@ import numpy as np
 
 from graspil_ros.control.servo import HandServo, SERVO_GAINS, ServoGains
 from graspil_ros.control.tension import TENSION_GAINS, TensionGains, TensionPI
+
 # plan_grasp and GraspPlan are the one operator model's pinch posture, re-exported here
 # for the callers of the scripted grasp.
 from graspil_ros.operator.model import GraspPlan, min_jerk, plan_grasp  # noqa: F401
