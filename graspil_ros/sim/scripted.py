@@ -12,7 +12,7 @@ no control law of its own: it commands the hand's one servo and the one equation
   :data:`~graspil_ros.control.servo.SERVO_GAINS`), towards the closing posture; once both
   fingertips touch, the servo holds the actuators where they touched and the tension part,
   :class:`~graspil_ros.control.tension.TensionPI` (equation (5) on the internal forces of
-  the virtual linkage, :func:`~graspil_ros.sim.grasp_state.thumb_index`, gains
+  the virtual linkage, :meth:`World.virtual_link`, gains
   :data:`~graspil_ros.control.tension.TENSION_GAINS`, those of the reproduction
   controller), adds ``J_thumb^T F_thumb + J_index^T F_index`` to squeeze to ``sigma_d``;
   then the palm target rises by ``lift_height`` and the grasp is held. The other fingers
@@ -32,7 +32,6 @@ from graspil_ros.control.tension import TENSION_GAINS, TensionGains, TensionPI
 # plan_grasp and GraspPlan are the one operator model's pinch posture, re-exported here
 # for the callers of the scripted grasp.
 from graspil_ros.operator.model import GraspPlan, min_jerk, plan_grasp  # noqa: F401
-from graspil_ros.sim.grasp_state import thumb_index
 from graspil_ros.sim.world import PALM_DOWN
 
 if TYPE_CHECKING:     # for the hints only
@@ -109,12 +108,15 @@ class ScriptedGrasp:
 
     def _tension(self, world: 'World') -> np.ndarray:
         """Equation (5) for thumb and index, ``C^T J^T F`` (9,): sigma_d +-e12 vs f_int."""
-        ti = thumb_index(world)
+        # the virtual linkage of the two contacts (World.virtual_link: the compiled
+        # virtual_linkage_floats; zero unless both touch): f_int = (+sigma e12, -sigma e12)
+        sigma, (ex, ey, ez) = world.virtual_link()
         sd = self.sigma_d
-        ex, ey, ez = ti.e12
         f_des = (sd * ex, sd * ey, sd * ez, -sd * ex, -sd * ey, -sd * ez)
-        F = self.pi.finger_forces6(f_des, ti.internal_forces.reshape(6).tolist(),
-                                   ti.touching[0] or ti.touching[1], world.dt)
+        f_int = (sigma * ex, sigma * ey, sigma * ez, -sigma * ex, -sigma * ey, -sigma * ez)
+        F = self.pi.finger_forces6(f_des, f_int,
+                                   world.in_contact('thumb') or world.in_contact('index'),
+                                   world.dt)
         return (np.array(world.jacobian_transpose('thumb', F[:3]))
                 + world.jacobian_transpose('index', F[3:]))
 
