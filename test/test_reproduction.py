@@ -348,3 +348,29 @@ def test_metrics_on_recorded_rows_match_every_period():
     sampled.touching[-3] = (True, False)
     lost = evaluate(sampled, radius=0.04)
     assert not lost.success and 'not held' in lost.reason
+
+
+def test_session_time_starts_at_its_first_state_not_when_it_was_built(quick_skills, tmp_path):
+    """A free-running simulator steps on while the session is built: no approach is skipped."""
+    from graspil_ros.reproduction.metrics import MetricParams
+    from graspil_ros.reproduction.runner import hand_state
+    from graspil_ros.reproduction.session import ReproductionSession
+
+    demos, _ = quick_skills
+    model = pipeline.learn(demos, 'tension', n_states=4)
+    path = model.save(tmp_path / 'grasp.npz')
+    request = SimpleNamespace(object_radius=0.04, object_mass=0.4, smoothing=0.0)
+    with World(ObjectParams(friction=1.5)) as world:
+        world.reset()
+        state = hand_state(world)
+        session = ReproductionSession(model, path, request, 'tension', GraspController,
+                                      world.kin, ControllerParams(), MetricParams(),
+                                      approach_time=0.5, hold_time=1.0, start_state=state,
+                                      start_stamp=10.0)
+        cmd = session.tick(state, 11.0)            # 1 s of simulation went by meanwhile
+        assert session.phase == 'approach' and session.t == pytest.approx(-0.5)
+        assert not cmd.saturated                  # the approach starts where the hand is
+        session.tick(state, 11.3)
+        assert session.phase == 'approach' and session.t == pytest.approx(-0.2)
+        session.tick(state, 11.6)
+        assert session.phase == 'skill' and session.t == pytest.approx(0.1)

@@ -97,3 +97,38 @@ def test_divergences_are_read_from_the_simulators_status_only():
                                  last_blowup='joint speed')) == (3, 'joint speed')
     assert divergences_of(status('controller', blowups='3')) is None
     assert divergences_of(status('hand_sim: physics', blowups='n/a')) is None
+
+
+def test_a_divergence_stops_the_reproduction_at_once():
+    """A simulator that diverged was reset: the wait ends there, not at the trajectory's end."""
+    import threading
+
+    from graspil_ros.reproduction.session import ReproductionSession
+    session = SimpleNamespace(event=threading.Event(), result='the result', aborted='')
+    session.abort = lambda reason: setattr(session, 'aborted', reason)
+    count = [0]
+    stamps = iter(range(10**6))                 # the simulator keeps stepping
+
+    def progress():
+        count[0] += 1
+        return next(stamps)
+    finished = []
+    diverged = lambda: count[0] >= 3           # noqa: E731 - reported at the third poll
+    result = ReproductionSession.wait(session, progress, lambda: finished.append(1) or
+                                      session.event.set(), stall=60.0, poll=0.001,
+                                      diverged=diverged)
+    assert result == 'the result' and finished == [1] and count[0] == 3
+    assert 'divergence' in session.aborted
+    # without one, a stepping simulator is waited for (here: until the loop sets the event)
+    session2 = SimpleNamespace(event=threading.Event(), result='r2', aborted='')
+    session2.abort = lambda reason: setattr(session2, 'aborted', reason)
+    polls = [0]
+
+    def progress2():
+        polls[0] += 1
+        if polls[0] == 20:
+            session2.event.set()
+        return polls[0]
+    assert ReproductionSession.wait(session2, progress2, lambda: None, stall=60.0, poll=0.001,
+                                    diverged=lambda: False) == 'r2'
+    assert session2.aborted == ''

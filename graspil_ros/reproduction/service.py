@@ -129,7 +129,8 @@ class Reproducer:
                  f'm = {request.object_mass} kg')
         before = link.divergences()[0]
         link.start(session)
-        session.wait(link.stamp, link.finish, NO_PROGRESS_S)
+        session.wait(link.stamp, link.finish, NO_PROGRESS_S, poll=0.1,
+                     diverged=lambda: link.divergences()[0] > before)
         count, last = link.divergences()
         result = session.report_divergences(count - before, last)
         self.log(f'reproduction done: {result["message"]}')

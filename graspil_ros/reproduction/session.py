@@ -262,7 +262,15 @@ class ReproductionSession:
             self.approach = controller_cls(traj, kin, 'position', gains)
         self.hold_time = float(hold_time)
         self.end_time = self.trajectory.duration + self.hold_time
-        self.start_stamp = start_stamp
+        # the session's time starts at the first state it controls, not at start_stamp
+        # (the stamp of start_state): a free-running simulator goes on while the session
+        # is built (the first reproduction of a fresh controller started 1.0 s after the
+        # reset, by hand_sim's and the controller's logs), and counting that time skipped
+        # as much of the approach (0.5 s: all of it), sending
+        # the hand from its start posture straight to the trajectory's present (saturated
+        # torques, a divergence within milliseconds). Lock-step: the same stamp.
+        self.built_stamp = start_stamp
+        self.start_stamp = None
         self.prev_t = 0.0
         self.t = -self.approach_time
         self.phase = 'approach' if self.approach else 'skill'
@@ -344,6 +352,8 @@ class ReproductionSession:
         """
         if stamp is None or self.done:
             return
+        if self.start_stamp is None:
+            self.start_stamp = stamp
         ctl, t = self._phase_controller(float(stamp - self.start_stamp))
         self._prepared = (ctl, ctl.prepare(t, state))
 
@@ -357,6 +367,8 @@ class ReproductionSession:
         """
         if object_position is not None:
             self._object = np.asarray(object_position, float)
+        if self.start_stamp is None and stamp is not None:
+            self.start_stamp = stamp
         t_sim = float(stamp - self.start_stamp) if stamp is not None else self.prev_t
         dt = max(t_sim - self.prev_t, 0.0)
         self.prev_t = t_sim
@@ -411,17 +423,25 @@ class ReproductionSession:
         log.saturated.append(cmd.saturated)
 
     def wait(self, progress: Callable[[], Any], finish: Callable[[], None], stall: float = 10.0,
-             poll: float = 0.5) -> dict:
+             poll: float = 0.5, diverged: Callable[[], bool] | None = None) -> dict:
         """Block until the reproduction is done (``self.event``); return ``self.result``.
 
         The simulator may run slower than the wall clock (lock-step, a loaded machine): the
         reproduction is given up (aborted, then ``finish()``) only when ``progress()`` (the
         newest simulator stamp) has not changed for ``stall`` s, never after a fixed time.
+        It is stopped as soon as ``diverged()`` says the simulator diverged since the start:
+        the simulator reset itself, so what follows is not this reproduction (the hand,
+        back at the start posture, driven towards the trajectory's present, diverges again
+        within milliseconds, hundreds of times over the rest of the run).
         """
         last, changed = None, time.monotonic()
         while not self.event.wait(poll):
             now = progress()
-            if now != last:
+            if diverged is not None and diverged():
+                self.abort('stopped when the simulator reported a divergence (it was reset: '
+                           'what would follow is not this reproduction)')
+                finish()
+            elif now != last:
                 last, changed = now, time.monotonic()
             elif time.monotonic() - changed > stall:
                 self.abort(f'the simulator time stopped for {stall:.0f} s')
