@@ -408,8 +408,9 @@ class ReproductionSession:
             log.object_rest = self.object_rest
         elif log.object_position and np.all(np.isfinite(obj)) and (
                 np.linalg.norm(obj - log.object_position[-1]) > 0.02):
-            self.abort('the sphere jumped by more than 2 cm between two states: the simulator '
-                       'was reset (a blow-up?) during the reproduction')
+            self.abort('the sphere jumped by more than 2 cm between two states: flung out of '
+                       'the grasp, or the simulator was reset (the answer then says how many '
+                       'divergences there were)')
         tips = self.ctl.tips(state)
         log.t.append(self.t)
         log.sigma.append(state.sigma)
