@@ -269,7 +269,7 @@ def test_session_runs_a_reproduction_tick_by_tick_with_delay(quick_skills, tmp_p
         session = ReproductionSession(model, path, request, 'tension', GraspController,
                                       world.kin, ControllerParams(), MetricParams(),
                                       approach_time=0.3, hold_time=1.0,
-                                      start_state=hand_state(world), start_stamp=world.time)
+                                      start_state=hand_state(world))
         session.open_bag(tmp_path / 'bags', '/hand_sim', {})          # raises if it cannot
         previous = None
         while not session.done:
@@ -365,9 +365,8 @@ def test_session_time_starts_at_its_first_state_not_when_it_was_built(quick_skil
         state = hand_state(world)
         session = ReproductionSession(model, path, request, 'tension', GraspController,
                                       world.kin, ControllerParams(), MetricParams(),
-                                      approach_time=0.5, hold_time=1.0, start_state=state,
-                                      start_stamp=10.0)
-        cmd = session.tick(state, 11.0)            # 1 s of simulation went by meanwhile
+                                      approach_time=0.5, hold_time=1.0, start_state=state)
+        cmd = session.tick(state, 11.0)     # state is 1 s old: the simulator went on meanwhile
         assert session.phase == 'approach' and session.t == pytest.approx(-0.5)
         assert not cmd.saturated                  # the approach starts where the hand is
         session.tick(state, 11.3)

@@ -132,3 +132,46 @@ def test_a_divergence_stops_the_reproduction_at_once():
     assert ReproductionSession.wait(session2, progress2, lambda: None, stall=60.0, poll=0.001,
                                     diverged=lambda: False) == 'r2'
     assert session2.aborted == ''
+
+
+def test_the_service_stops_a_reproduction_when_the_simulator_diverges(tmp_path, monkeypatch):
+    """Reproducer wires the simulator's divergence count to the wait: finish(), then say it."""
+    import threading
+
+    import graspil_ros.reproduction.service as service
+    from graspil_ros.reproduction.session import ReproductionSession
+
+    class Session:                  # the wait and the report of the real session
+        wait = ReproductionSession.wait
+        report_divergences = ReproductionSession.report_divergences
+
+        def __init__(self, *args, **kwargs):
+            self.aborted, self.result = '', None
+
+        def abort(self, reason):
+            self.aborted = reason
+
+    monkeypatch.setattr(service, 'plan', lambda request, directory: (None, tmp_path / 'm.npz',
+                                                                     'tension'))
+    monkeypatch.setattr(service, 'ReproductionSession', Session)
+    monkeypatch.setattr(service, 'NO_PROGRESS_S', 0.5)    # unwired, the stall would end it
+    calls, started, stamps = [], threading.Event(), iter(range(10**6))
+
+    def finish():
+        s = calls[-1][1]
+        s.result = {'success': True, 'message': f'failed: {s.aborted}', 'max_sigma': 0.0,
+                    'mean_sigma': 0.0, 'contact_dt': 0.0, 'bag_path': ''}
+        calls.append(('finish',))
+        s.event.set()
+    link = SimLink(prepare=lambda r, m, mu: '', wait_fresh=lambda timeout: True,
+                   state=lambda: (None, 0.0), stamp=lambda: min(next(stamps), 5),
+                   divergences=lambda: ((3, 'joint speed 81.6 rad/s') if started.is_set()
+                                        else (2, 'earlier')),
+                   start=lambda s: calls.append(('start', s)) or started.set(),
+                   finish=finish)
+    result = Reproducer(_params(tmp_path), lambda: None, None, link, '/hand_sim', {},
+                        log=lambda m: None, warn=lambda m: None)(_request())
+    assert [c[0] for c in calls] == ['start', 'finish']
+    assert not result.success
+    assert 'diverged 1 time(s)' in result.message and 'joint speed 81.6' in result.message
+    assert 'stopped when the simulator reported a divergence' in result.message

@@ -47,16 +47,20 @@ class TensionPI:
     """PI controller on the internal forces of two fingertips."""
 
     def __init__(self, ki: float, kp: float = 1.0, integral_limit: float | None = None) -> None:
-        if not (ki >= 0 and kp >= 0):
-            raise ValueError(f'tension gains must be >= 0, got ki={ki}, kp={kp}')
-        if integral_limit is not None and not integral_limit > 0:
-            raise ValueError(f'integral_limit must be > 0 or None (no clamp), got '
-                             f'{integral_limit}')
-        self.kp = float(kp)
-        self.ki = float(ki)
-        self.integral_limit = None if integral_limit is None else float(integral_limit)
+        self.set_gains(TensionGains(kp=kp, ki=ki, integral_limit=integral_limit))
         self._integral = [0.0] * 6
         self.active = False
+
+    def set_gains(self, gains: TensionGains) -> None:
+        """Take new gains (the integral is kept); raise ValueError and change nothing if bad."""
+        kp, ki, limit = gains.kp, gains.ki, gains.integral_limit
+        if not (ki >= 0 and kp >= 0):
+            raise ValueError(f'tension gains must be >= 0, got ki={ki}, kp={kp}')
+        if limit is not None and not limit > 0:
+            raise ValueError(f'integral_limit must be > 0 or None (no clamp), got {limit}')
+        self.kp = float(kp)
+        self.ki = float(ki)
+        self.integral_limit = None if limit is None else float(limit)
 
     @classmethod
     def of(cls, gains: TensionGains = TENSION_GAINS) -> 'TensionPI':

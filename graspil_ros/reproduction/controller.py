@@ -59,7 +59,7 @@ class ControllerParams:
     kd_rest: float = SERVO_GAINS.kd_rest
     force_gain: float = TENSION_GAINS.kp  # gain on the internal-force error (eq. 5: 1)
     ki: float = TENSION_GAINS.ki          # 1/s, the integral gain of equation (5)
-    integral_limit: float = TENSION_GAINS.integral_limit  # N s, anti-windup; None = eq. (5)
+    integral_limit: float | None = TENSION_GAINS.integral_limit  # N s anti-windup; None: (5)
     torque_limits: tuple = None      # N m per actuator; None = the hand's motor limits
     rest_posture: dict = field(default_factory=lambda: dict(REST_POSTURE))
     max_dt: float = 0.02             # s, a longer measured period is clamped
@@ -208,8 +208,7 @@ class GraspController:
         params.check()
         self.params = p = params
         self.servo = HandServo.for_hand(self.kin, p.servo)
-        self.pi.ki, self.pi.kp = float(p.ki), float(p.force_gain)
-        self.pi.integral_limit = p.integral_limit
+        self.pi.set_gains(p.tension)
         self.limits = (np.asarray(p.torque_limits, float) if p.torque_limits is not None
                        else np.asarray(self.kin.max_torque, float))
         self.a_rest = np.zeros(len(ACTUATORS))

@@ -4,9 +4,9 @@
 the node's executor runs the 1 kHz loop: check the request and load the model
 (:func:`~.session.plan`), set the sphere and reset the simulator, wait for fresh states,
 start a :class:`~.session.ReproductionSession` for the loop to drive, block until it is
-done (or the simulator stalls) and report. What it needs from the graph comes in as a
-:class:`SimLink` of plain callables, so the node file only wires them to its clients and
-subscriptions, and this module is tested without DDS.
+done (or the simulator stalls, or reports a divergence) and report. What it needs from the
+graph comes in as a :class:`SimLink` of plain callables, so the node file only wires them
+to its clients and subscriptions, and this module is tested without DDS.
 """
 
 from dataclasses import dataclass
@@ -39,8 +39,9 @@ class SimLink:
     :data:`FRESH_STATES` new joint states and a palm pose came after the reset.
     ``state()``: the newest ``(HandState, stamp s)``. ``stamp()``: the newest simulator
     stamp (s, or None), the progress the stall check watches. ``divergences()``: the
-    simulator's divergence count and last reason. ``start(session)`` hands the session to
-    the loop; ``finish()`` ends it from here (a stall).
+    simulator's divergence count and last reason (a count above the one at the start ends
+    the reproduction). ``start(session)`` hands the session to the loop; ``finish()`` ends
+    it from here (a stall, a divergence).
     """
 
     prepare: Callable[[float, float, float], str]
@@ -113,12 +114,12 @@ class Reproducer:
         if not link.wait_fresh(p.service_timeout):
             return ReproduceResult(message=f'no joint state from {self.namespace} after the '
                                    'reset')
-        start_state, start_stamp = link.state()
+        start_state, _ = link.state()
         session = ReproductionSession(
             model, path, request, mode, GraspController, self.kin, self.gains(),
             MetricParams(p.lift_height, p.hold_window, p.steady_window),
             approach_time=p.approach_time, hold_time=p.hold_time, start_state=start_state,
-            start_stamp=start_stamp, object_friction=p.object_friction)
+            object_friction=p.object_friction)
         if p.record:
             try:
                 session.open_bag(Path(p.bag_directory), self.namespace, self.bag_topics)

@@ -15,6 +15,7 @@ from datetime import datetime, timezone
 import math
 from pathlib import Path
 import re
+import threading
 import time
 from typing import Any, Callable, Sequence, TYPE_CHECKING
 
@@ -234,8 +235,7 @@ class ReproductionSession:
     def __init__(self, model: SkillModel, model_path: Path | str, request: Any, mode: str,
                  controller_cls: type, kin: 'HandKinematics', gains: 'ControllerParams',
                  metric_params: 'MetricParams', approach_time: float, hold_time: float,
-                 start_state: 'HandState', start_stamp: tuple[int, int],
-                 object_friction: float = -1.0) -> None:
+                 start_state: 'HandState', object_friction: float = -1.0) -> None:
         smoothing = request.smoothing if request.smoothing > 0 else None
         self.model_path = Path(model_path)
         self.trajectory = SkillTrajectory.from_model(model, smoothing=smoothing,
@@ -262,14 +262,13 @@ class ReproductionSession:
             self.approach = controller_cls(traj, kin, 'position', gains)
         self.hold_time = float(hold_time)
         self.end_time = self.trajectory.duration + self.hold_time
-        # the session's time starts at the first state it controls, not at start_stamp
-        # (the stamp of start_state): a free-running simulator goes on while the session
-        # is built (the first reproduction of a fresh controller started 1.0 s after the
-        # reset, by hand_sim's and the controller's logs), and counting that time skipped
-        # as much of the approach (0.5 s: all of it), sending
-        # the hand from its start posture straight to the trajectory's present (saturated
-        # torques, a divergence within milliseconds). Lock-step: the same stamp.
-        self.built_stamp = start_stamp
+        # The session's time starts at the first state it controls (the stamp, s, of the
+        # first prepare or tick), not at start_state's: a free-running simulator steps on
+        # while the session is built (the first reproduction of a fresh controller started
+        # 1.0 s after the reset, by hand_sim's and the controller's logs), and counting
+        # that time skipped as much of the approach (0.5 s: all of it), sending the hand
+        # from its start posture straight to the trajectory's present (saturated torques, a
+        # divergence within milliseconds). Lock-step: the same stamp.
         self.start_stamp = None
         self.prev_t = 0.0
         self.t = -self.approach_time
@@ -290,6 +289,8 @@ class ReproductionSession:
         self._pending = None
         self._prepared = None
         self._object = None
+        self._closing = threading.Lock()     # close() against the loop's writes
+        self.closed = False
         self.started_wall = time.monotonic()
 
     # -- bag ----------------------------------------------------------------------------
@@ -317,14 +318,18 @@ class ReproductionSession:
         self.bag = bag
 
     def write_bag(self, key: str, data: bytes, stamp: int | None = None) -> None:
-        """Append one serialized message of topic ``key`` (received now)."""
-        if self.bag is None:
-            return
-        try:
-            self.bag.write(self._topics[key], time.time_ns(), data)
-        except Exception as error:  # noqa: BLE001 - keep controlling, report at the end
-            self.bag_error = str(error)
-            self.bag = None
+        """Append one serialized message of topic ``key`` (received now).
+
+        Nothing once :meth:`close` began (it may run in another thread than the loop).
+        """
+        with self._closing:
+            if self.bag is None or self.closed:
+                return
+            try:
+                self.bag.write(self._topics[key], time.time_ns(), data)
+            except Exception as error:  # noqa: BLE001 - keep controlling, report at the end
+                self.bag_error = str(error)
+                self.bag = None
 
     # -- control --------------------------------------------------------------------------
     def set_gains(self, gains: 'ControllerParams') -> None:
@@ -343,8 +348,10 @@ class ReproductionSession:
             return self.approach, t_sim
         return self.ctl, t_sim - self.approach_time
 
-    def prepare(self, state: 'HandState', stamp: tuple[int, int]) -> None:
+    def prepare(self, state: 'HandState', stamp: float | None) -> None:
         """Compute the joint-state part of the coming :meth:`tick` of ``state`` at ``stamp``.
+
+        ``stamp``: the state's simulation time, s (the first one is the session's t = 0).
 
         For a node that has the joint state while the tension of the same step is still on
         its way (:meth:`~.controller.GraspController.prepare`); :meth:`tick` uses it when
@@ -357,10 +364,13 @@ class ReproductionSession:
         ctl, t = self._phase_controller(float(stamp - self.start_stamp))
         self._prepared = (ctl, ctl.prepare(t, state))
 
-    def tick(self, state: 'HandState', stamp: tuple[int, int],
+    def tick(self, state: 'HandState', stamp: float | None,
              object_position: ArrayLike | None = None,
              defer_log: bool = False) -> 'Command | None':
         """One control period: return the Command to publish (or None).
+
+        ``stamp``: the state's simulation time, s; the first stamp the session sees (here or
+        in :meth:`prepare`) is its time origin, the start of the approach.
 
         ``defer_log``: keep this period's log row for :meth:`flush_log` (the node publishes
         the command first: the row is not on the loop's critical path).
@@ -401,6 +411,11 @@ class ReproductionSession:
             self._log(*pending)
 
     def _log(self, state, cmd):
+        with self._closing:
+            if not self.closed:          # close() evaluates the log: never half a row
+                self._log_row(state, cmd)
+
+    def _log_row(self, state, cmd):
         log = self.log
         obj = self._object if self._object is not None else np.full(3, np.nan)
         if self.object_rest is None:
@@ -409,8 +424,7 @@ class ReproductionSession:
         elif log.object_position and np.all(np.isfinite(obj)) and (
                 np.linalg.norm(obj - log.object_position[-1]) > 0.02):
             self.abort('the sphere jumped by more than 2 cm between two states: flung out of '
-                       'the grasp, or the simulator was reset (the answer then says how many '
-                       'divergences there were)')
+                       'the grasp, or the simulator was reset')
         tips = self.ctl.tips(state)
         log.t.append(self.t)
         log.sigma.append(state.sigma)
@@ -455,7 +469,16 @@ class ReproductionSession:
         self.done = True
 
     def close(self, periods: Sequence[float] = ()) -> dict:
-        """Close the bag and compute the result dict (``self.result``)."""
+        """Close the bag and compute the result dict (``self.result``).
+
+        Safe from another thread than the loop's (a stall or a divergence found by the
+        service thread): from here on the loop's bag writes and log rows are dropped.
+        """
+        with self._closing:
+            self.closed = True
+            return self._close(periods)
+
+    def _close(self, periods):
         bag_path = ''
         if self.bag is not None:
             try:

@@ -22,6 +22,10 @@ PROVIDERS = {
 }
 
 
+#: requests sent at most by one ``Session.call`` with ``resend`` (then it only waits)
+RESENDS = 5
+
+
 class ClientError(RuntimeError):
     """The service is missing, went away, or the call was refused."""
 
@@ -64,8 +68,9 @@ class Session:
         Raise ClientError naming the node to start when the service does not appear, or
         when its server goes away before it answers. ``tick`` runs between spins (progress).
         ``resend`` (s), for a request that is safe to repeat: ask again when no answer came
-        within that long (rmw_fastrtps drops the answer to a client whose reply reader the
-        server has not yet discovered; see graspil_ros.ros.launch.Graph.call).
+        within that long, :data:`RESENDS` requests at most, and take the first answer to any
+        (rmw_fastrtps drops the answer to a client whose reply reader the server has not
+        yet discovered; see graspil_ros.ros.launch.Graph.call).
         """
         client = self.node.create_client(srv_type, service)
         try:
@@ -73,17 +78,18 @@ class Session:
                 raise ClientError(f'no service {service} after {timeout:g} s '
                                   f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); '
                                   f'{start_hint(service)}')
-            future = client.call_async(request)
+            futures = [client.call_async(request)]   # an answer to any of them will do
             sent = time.monotonic()
             gone_since = None
 
             def done():
-                nonlocal gone_since, future, sent
-                if future.done():
+                nonlocal gone_since, sent
+                if any(f.done() for f in futures):
                     return True
-                if resend is not None and time.monotonic() - sent > resend:
-                    client.remove_pending_request(future)
-                    future, sent = client.call_async(request), time.monotonic()
+                if (resend is not None and time.monotonic() - sent > resend
+                        and len(futures) < RESENDS):
+                    futures.append(client.call_async(request))
+                    sent = time.monotonic()
                 if client.service_is_ready():
                     gone_since = None
                 elif gone_since is None:
@@ -94,7 +100,7 @@ class Session:
                 return False
 
             self.spin_until(done, None, tick=tick)
-            return future.result()
+            return next(f for f in futures if f.done()).result()
         finally:
             self.node.destroy_client(client)
 

@@ -260,8 +260,9 @@ class Graph:
     def wait_for(self, topics=(), services=(), timeout=30.0, watch=()):
         """Spin until every topic and service name is in the graph; raise with a reason.
 
-        The probe's client of each service is created as soon as the service appears, so
-        that the server has discovered its reply reader by the first call (see :meth:`call`).
+        The probe's client of each service is created as soon as the service appears, to
+        give the server time to discover its reply reader before the first call (no
+        guarantee: see :meth:`call`).
         """
         deadline = time.monotonic() + timeout
         missing = None
@@ -272,7 +273,10 @@ class Graph:
                 if s in have_s and s not in self._clients and len(have_s[s]) == 1:
                     srv_type = _service_type(have_s[s][0])
                     if srv_type is not None:
-                        self.client(srv_type, s)
+                        try:
+                            self.client(srv_type, s)
+                        except Exception:  # noqa: BLE001 - made again, or said, by call()
+                            pass
             missing = [t for t in topics if t not in have_t]
             missing += [s for s in services if s not in have_s]
             if not missing:
@@ -313,25 +317,35 @@ class Graph:
         """Call ``service`` and return its response (raise TimeoutError if none comes).
 
         ``resend`` (s), for a request that is safe to repeat (a query, a pause, a set of
-        the same value): send it again when no answer came within that long. A server that
-        answers before it has discovered this client's reply reader loses the answer
-        (rmw_fastrtps waits 100 ms for that match, then logs "failed to send response
-        (timeout)"); ``service_is_ready`` only says this side has matched. One client per
-        service (:meth:`client`, made when :meth:`wait_for` saw the service) keeps that
-        race to the first call, long after the client was made.
+        the same value): send it again when no answer came within that long; an answer to
+        any of the requests sent ends the call. A server that answers before it has
+        discovered this client's reply reader loses the answer (rmw_fastrtps waits 100 ms
+        for that match, then logs "failed to send response (timeout)"); ``service_is_ready``
+        only says this side has matched. One client per service (:meth:`client`, made when
+        :meth:`wait_for` saw the service) gives the server more time to discover it before
+        the first call, and later calls meet no new client; only ``resend`` recovers a lost
+        answer.
         """
         client = self.client(srv_type, service)
         if not self.spin_until(client.service_is_ready, timeout):
             raise TimeoutError(f'service {service} is not available')
         deadline = time.monotonic() + timeout
-        while True:
-            future = client.call_async(request)
-            left = deadline - time.monotonic()
-            if self.spin_until(future.done, min(left, resend or left)):
-                return future.result()
-            client.remove_pending_request(future)
-            if resend is None or time.monotonic() >= deadline:
-                raise TimeoutError(f'service {service} did not answer within {timeout} s')
+        futures = []            # every request sent: a slow answer to an earlier one counts
+
+        def answered():
+            return any(f.done() for f in futures)
+        try:
+            while True:
+                futures.append(client.call_async(request))
+                left = deadline - time.monotonic()
+                if self.spin_until(answered, min(left, resend or left)):
+                    return next(f for f in futures if f.done()).result()
+                if resend is None or time.monotonic() >= deadline:
+                    raise TimeoutError(f'service {service} did not answer within {timeout} s')
+        finally:
+            for f in futures:
+                if not f.done():
+                    client.remove_pending_request(f)
 
     def logs(self):
         """Every process's log, headed by its command line."""

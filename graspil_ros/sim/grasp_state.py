@@ -1,9 +1,10 @@
 """The thumb-index grasp of a World: contacts, forces on the object, virtual linkage.
 
-:func:`thumb_index` is the one place that reads thumb and index from the World's proxies
-and applies section IV's two-contact linkage
+:func:`thumb_index` reads thumb and index from the World's proxies, with their contact
+points and forces, and applies section IV's two-contact linkage
 (:func:`graspil_ros.grasp.virtual_linkage_floats`, the same function
-:mod:`graspil_ros.sim.kernels` compiles for ``World.sigma``); the in-process runner builds
+:mod:`graspil_ros.sim.kernels` compiles for ``World.sigma`` and ``World.virtual_link``,
+which give the linkage alone, as the scripted grasp reads it); the in-process runner builds
 the controller's state from it and ``hand_sim`` its GraspTension message
 (:func:`tension_report`, with the grasp description matrix E^+ when more fingers touch).
 """
