@@ -254,8 +254,8 @@ def test_reproduce_rejects_impossible_objects(quick_skills):
         reproduce(trajs['tension'], ObjectParams(mass=0.0))
 
 
-def test_session_runs_a_reproduction_tick_by_tick_with_delay(quick_skills, tmp_path):
-    """The node's ReproductionSession in-process, states 1 period late as over DDS."""
+def _tension_session(quick_skills, tmp_path, world, approach_time):
+    """A ReproductionSession of a 4-state tension skill, from the world's reset state."""
     from graspil_ros.reproduction.metrics import MetricParams
     from graspil_ros.reproduction.runner import hand_state
     from graspil_ros.reproduction.session import ReproductionSession
@@ -264,12 +264,18 @@ def test_session_runs_a_reproduction_tick_by_tick_with_delay(quick_skills, tmp_p
     model = pipeline.learn(demos, 'tension', n_states=4)
     path = model.save(tmp_path / 'grasp.npz')
     request = SimpleNamespace(object_radius=0.04, object_mass=0.4, smoothing=0.0)
+    world.reset()
+    return ReproductionSession(model, path, request, 'tension', GraspController, world.kin,
+                               ControllerParams(), MetricParams(), approach_time=approach_time,
+                               hold_time=1.0, start_state=hand_state(world))
+
+
+def test_session_runs_a_reproduction_tick_by_tick_with_delay(quick_skills, tmp_path):
+    """The node's ReproductionSession in-process, states 1 period late as over DDS."""
+    from graspil_ros.reproduction.runner import hand_state
+
     with World(ObjectParams(friction=1.5)) as world:
-        world.reset()
-        session = ReproductionSession(model, path, request, 'tension', GraspController,
-                                      world.kin, ControllerParams(), MetricParams(),
-                                      approach_time=0.3, hold_time=1.0,
-                                      start_state=hand_state(world))
+        session = _tension_session(quick_skills, tmp_path, world, approach_time=0.3)
         session.open_bag(tmp_path / 'bags', '/hand_sim', {})          # raises if it cannot
         previous = None
         while not session.done:
@@ -352,21 +358,12 @@ def test_metrics_on_recorded_rows_match_every_period():
 
 def test_session_time_starts_at_its_first_state_not_when_it_was_built(quick_skills, tmp_path):
     """A free-running simulator steps on while the session is built: no approach is skipped."""
-    from graspil_ros.reproduction.metrics import MetricParams
     from graspil_ros.reproduction.runner import hand_state
-    from graspil_ros.reproduction.session import ReproductionSession
 
-    demos, _ = quick_skills
-    model = pipeline.learn(demos, 'tension', n_states=4)
-    path = model.save(tmp_path / 'grasp.npz')
-    request = SimpleNamespace(object_radius=0.04, object_mass=0.4, smoothing=0.0)
     with World(ObjectParams(friction=1.5)) as world:
-        world.reset()
+        session = _tension_session(quick_skills, tmp_path, world, approach_time=0.5)
         state = hand_state(world)
-        session = ReproductionSession(model, path, request, 'tension', GraspController,
-                                      world.kin, ControllerParams(), MetricParams(),
-                                      approach_time=0.5, hold_time=1.0, start_state=state)
-        cmd = session.tick(state, 11.0)     # state is 1 s old: the simulator went on meanwhile
+        cmd = session.tick(state, 11.0)     # the first state it sees: its t = -approach
         assert session.phase == 'approach' and session.t == pytest.approx(-0.5)
         assert not cmd.saturated                  # the approach starts where the hand is
         session.tick(state, 11.3)

@@ -18,7 +18,7 @@ def _params(tmp_path):
 
 def _link(calls, prepare_error='', fresh=True):
     return SimLink(prepare=lambda r, m, mu: calls.append(('prepare', r, m, mu)) or prepare_error,
-                   wait_fresh=lambda timeout: fresh, state=lambda: (None, 0.0),
+                   wait_fresh=lambda timeout: fresh, state=lambda: None,
                    stamp=lambda: None, divergences=lambda: (0, ''),
                    start=lambda s: calls.append(('start', s)),
                    finish=lambda: calls.append(('finish',)))
@@ -164,7 +164,7 @@ def test_the_service_stops_a_reproduction_when_the_simulator_diverges(tmp_path, 
         calls.append(('finish',))
         s.event.set()
     link = SimLink(prepare=lambda r, m, mu: '', wait_fresh=lambda timeout: True,
-                   state=lambda: (None, 0.0), stamp=lambda: min(next(stamps), 5),
+                   state=lambda: None, stamp=lambda: min(next(stamps), 5),
                    divergences=lambda: ((3, 'joint speed 81.6 rad/s') if started.is_set()
                                         else (2, 'earlier')),
                    start=lambda s: calls.append(('start', s)) or started.set(),

@@ -77,7 +77,7 @@ class Controller(Node):
         self.cli_object = self.blocking.client(SetObject, f'{ns}/set_object')
         self.reproducer = Reproducer(p, lambda: self.gains, self.kin, SimLink(
             prepare=self._prepare_sim, wait_fresh=self._wait_fresh,
-            state=lambda: (self.state.hand_state(), seconds(self.state.joint_stamp)),
+            state=self.state.hand_state,
             stamp=lambda: self.state.joint_stamp, divergences=lambda: self.divergences,
             start=self._start, finish=self._finish), ns, _BAG_TOPICS,
             self.get_logger().info, self.get_logger().error)

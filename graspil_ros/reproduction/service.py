@@ -37,16 +37,16 @@ class SimLink:
     ``prepare(radius m, mass kg, friction or NaN to keep)``: set the sphere and reset the
     simulator; returns an error text or ''. ``wait_fresh(timeout s)``: True once
     :data:`FRESH_STATES` new joint states and a palm pose came after the reset.
-    ``state()``: the newest ``(HandState, stamp s)``. ``stamp()``: the newest simulator
-    stamp (s, or None), the progress the stall check watches. ``divergences()``: the
-    simulator's divergence count and last reason (a count above the one at the start ends
-    the reproduction). ``start(session)`` hands the session to the loop; ``finish()`` ends
-    it from here (a stall, a divergence).
+    ``state()``: the newest HandState (the approach starts from it). ``stamp()``: the
+    newest simulator stamp (s, or None), the progress the stall check watches.
+    ``divergences()``: the simulator's divergence count and last reason (a count above the
+    one at the start ends the reproduction). ``start(session)`` hands the session to the
+    loop; ``finish()`` ends it from here (a stall, a divergence).
     """
 
     prepare: Callable[[float, float, float], str]
     wait_fresh: Callable[[float], bool]
-    state: Callable[[], tuple]
+    state: Callable[[], Any]
     stamp: Callable[[], Optional[float]]
     divergences: Callable[[], tuple]
     start: Callable[[Optional[ReproductionSession]], None]
@@ -114,7 +114,7 @@ class Reproducer:
         if not link.wait_fresh(p.service_timeout):
             return ReproduceResult(message=f'no joint state from {self.namespace} after the '
                                    'reset')
-        start_state, _ = link.state()
+        start_state = link.state()
         session = ReproductionSession(
             model, path, request, mode, GraspController, self.kin, self.gains(),
             MetricParams(p.lift_height, p.hold_window, p.steady_window),

@@ -342,6 +342,12 @@ class ReproductionSession:
             if ctl is not None:
                 ctl.set_params(gains)
 
+    def _sim_time(self, stamp):
+        """Seconds of simulation since the session's first state (the first stamp seen)."""
+        if self.start_stamp is None:
+            self.start_stamp = stamp
+        return float(stamp - self.start_stamp)
+
     def _phase_controller(self, t_sim):
         """Return (controller, its time) of the period at simulation time ``t_sim`` (s)."""
         if t_sim - self.approach_time < 0 and self.approach is not None:
@@ -359,9 +365,7 @@ class ReproductionSession:
         """
         if stamp is None or self.done:
             return
-        if self.start_stamp is None:
-            self.start_stamp = stamp
-        ctl, t = self._phase_controller(float(stamp - self.start_stamp))
+        ctl, t = self._phase_controller(self._sim_time(stamp))
         self._prepared = (ctl, ctl.prepare(t, state))
 
     def tick(self, state: 'HandState', stamp: float | None,
@@ -377,9 +381,7 @@ class ReproductionSession:
         """
         if object_position is not None:
             self._object = np.asarray(object_position, float)
-        if self.start_stamp is None and stamp is not None:
-            self.start_stamp = stamp
-        t_sim = float(stamp - self.start_stamp) if stamp is not None else self.prev_t
+        t_sim = self._sim_time(stamp) if stamp is not None else self.prev_t
         dt = max(t_sim - self.prev_t, 0.0)
         self.prev_t = t_sim
         self.t = t_sim - self.approach_time

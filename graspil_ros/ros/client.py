@@ -26,6 +26,39 @@ PROVIDERS = {
 RESENDS = 5
 
 
+class Requests:
+    """The requests one call sent on ``client``: an answer to any of them ends the call.
+
+    Resending a request that is safe to repeat recovers an answer rmw_fastrtps dropped (the
+    server had not yet discovered the client's reply reader); a slow answer to an earlier
+    request still counts. Used by :meth:`Session.call` and ``launch.Graph.call``.
+    """
+
+    def __init__(self, client, request):
+        self.client, self.request = client, request
+        self.futures = []
+        self.sent = None
+
+    def send(self):
+        """Send the request (again); remember when."""
+        self.futures.append(self.client.call_async(self.request))
+        self.sent = time.monotonic()
+
+    def answered(self):
+        """Return whether one of the requests has its answer."""
+        return any(f.done() for f in self.futures)
+
+    def result(self):
+        """Return the first answer that came."""
+        return next(f for f in self.futures if f.done()).result()
+
+    def forget(self):
+        """Stop waiting for the answers still pending."""
+        for f in self.futures:
+            if not f.done():
+                self.client.remove_pending_request(f)
+
+
 class ClientError(RuntimeError):
     """The service is missing, went away, or the call was refused."""
 
@@ -78,18 +111,17 @@ class Session:
                 raise ClientError(f'no service {service} after {timeout:g} s '
                                   f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")}); '
                                   f'{start_hint(service)}')
-            futures = [client.call_async(request)]   # an answer to any of them will do
-            sent = time.monotonic()
+            calls = Requests(client, request)
+            calls.send()
             gone_since = None
 
             def done():
-                nonlocal gone_since, sent
-                if any(f.done() for f in futures):
+                nonlocal gone_since
+                if calls.answered():
                     return True
-                if (resend is not None and time.monotonic() - sent > resend
-                        and len(futures) < RESENDS):
-                    futures.append(client.call_async(request))
-                    sent = time.monotonic()
+                if (resend is not None and time.monotonic() - calls.sent > resend
+                        and len(calls.futures) < RESENDS):
+                    calls.send()
                 if client.service_is_ready():
                     gone_since = None
                 elif gone_since is None:
@@ -100,7 +132,7 @@ class Session:
                 return False
 
             self.spin_until(done, None, tick=tick)
-            return next(f for f in futures if f.done()).result()
+            return calls.result()
         finally:
             self.node.destroy_client(client)
 

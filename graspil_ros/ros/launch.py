@@ -26,6 +26,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 
 from graspil_ros import share
+from graspil_ros.ros.client import Requests
 
 PACKAGE = 'graspil_ros'
 _LOCK_DIR = Path(tempfile.gettempdir()) / 'graspil_ros_domains'
@@ -330,22 +331,17 @@ class Graph:
         if not self.spin_until(client.service_is_ready, timeout):
             raise TimeoutError(f'service {service} is not available')
         deadline = time.monotonic() + timeout
-        futures = []            # every request sent: a slow answer to an earlier one counts
-
-        def answered():
-            return any(f.done() for f in futures)
+        calls = Requests(client, request)
         try:
             while True:
-                futures.append(client.call_async(request))
+                calls.send()
                 left = deadline - time.monotonic()
-                if self.spin_until(answered, min(left, resend or left)):
-                    return next(f for f in futures if f.done()).result()
+                if self.spin_until(calls.answered, min(left, resend or left)):
+                    return calls.result()
                 if resend is None or time.monotonic() >= deadline:
                     raise TimeoutError(f'service {service} did not answer within {timeout} s')
         finally:
-            for f in futures:
-                if not f.done():
-                    client.remove_pending_request(f)
+            calls.forget()
 
     def logs(self):
         """Every process's log, headed by its command line."""

@@ -28,6 +28,7 @@ import numpy as np
 
 from graspil_ros.control.servo import HandServo, SERVO_GAINS, ServoGains
 from graspil_ros.control.tension import TENSION_GAINS, TensionGains, TensionPI
+from graspil_ros.hand.layout import JOINTS
 
 # plan_grasp and GraspPlan are the one operator model's pinch posture, re-exported here
 # for the callers of the scripted grasp.
@@ -37,7 +38,7 @@ from graspil_ros.sim.world import PALM_DOWN
 if TYPE_CHECKING:     # for the hints only
     from graspil_ros.sim.world import World
 
-_ZERO20 = np.zeros(20)     # dq_d: the set-point is at rest
+_AT_REST = np.zeros(len(JOINTS))     # dq_d: the set-point is at rest
 
 
 @dataclass
@@ -90,7 +91,7 @@ class ScriptedGrasp:
                 self._enter('squeeze', t)
             self._q_d = servo.joint_targets(a_d)     # q_d = C a_d, constant after closing
         # equation (4): the hand's servo over the 20 joints (set-point at rest), C^T
-        tau = servo.CT @ servo.joint_torques(self._q_d, _ZERO20, world.joint_positions(),
+        tau = servo.CT @ servo.joint_torques(self._q_d, _AT_REST, world.joint_positions(),
                                              world.joint_velocities())
         if self.phase != 'close':
             tau = tau + self._tension(world)
