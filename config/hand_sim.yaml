@@ -3,6 +3,7 @@ hand_sim:
     physics_rate: 1000.0        # Hz of sim time (read-only)
     realtime: true              # false: as fast as possible (reproduction experiments)
     lockstep: false             # true: one physics step per effort command (controller-paced)
+    lockstep_delay: 0           # lockstep: 0 strict, 1 pipelined (each command acts one period later)
     tick_period: 0.002          # s, stepping timer (realtime)
     max_catch_up: 50            # steps per tick before the sim falls behind
     fast_batch: 20              # steps per tick when not realtime

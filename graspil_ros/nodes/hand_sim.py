@@ -7,7 +7,11 @@ topics, services and timers to them (ARCHITECTURE.md lists the topics).
 
 Stepping: on a wall-clock timer (``realtime``), as fast as possible, or in lock-step
 (``lockstep``): one physics step per accepted effort command, in the command's callback,
-joints and tension published after each step (the rest at ``state_rate``). Every
+joints and tension published after each step (the rest at ``state_rate``). With
+``lockstep_delay: 1`` the loop is pipelined: a command first releases the state stepped to
+before it came, then drives the next step, whose state it holds back for the next command;
+the step runs while the controller computes, and each command acts one period later (the
+in-process runner's ``delay=1``). Every
 parameter that is not read-only is live (``ros2 param set /hand_sim state_rate 100.0``);
 ``object.*`` set live replace the sphere and reset the world.
 """
@@ -77,6 +81,7 @@ class HandSim(Node):
         self.status = SimStatus(self.session, time.monotonic())
         self._due_state = self._due_markers = False
         self._last_command = self._last_idle = 0.0
+        self._held = None       # lockstep_delay 1: [(publisher, message)] of the newest step
         pub = self.create_publisher
         self.pub_joints = pub(JointState, '~/joint_states', qos.SENSOR)
         self.pub_palm = pub(PoseStamped, '~/palm_pose', qos.SENSOR)
@@ -148,7 +153,23 @@ class HandSim(Node):
                                       throttle_duration_sec=1.0)
         elif self.p.lockstep and not self.session.paused:
             self._last_command = now
-            self._steps(1, now)
+            if self.p.lockstep_delay:
+                self._pipelined(now)
+            else:
+                self._steps(1, now)
+
+    def _pipelined(self, now):
+        """Lock-step, delay 1: release the held state, then step ahead and hold that one."""
+        held, self._held = self._held, None
+        if held is None:        # nothing stepped ahead (start, reset): publish this step now
+            if not self._steps(1, now):
+                return
+        else:
+            for pub, msg in held:
+                pub.publish(msg)
+        out = []
+        if self._steps(1, now, out=out):
+            self._held = out
 
     def _on_targets(self, msg):
         ok, reason = self.session.command_targets(msg.name, msg.position, msg.velocity)
@@ -196,9 +217,14 @@ class HandSim(Node):
         return response
 
     # -- stepping ---------------------------------------------------------------------
-    def _steps(self, n, wall, publish_each=True):
-        """Make ``n`` physics steps; publish the state when due (after each if lock-step)."""
+    def _steps(self, n, wall, publish_each=True, out=None):
+        """Make ``n`` physics steps; publish the state when due (after each if lock-step).
+
+        ``out``: a list that takes the (publisher, message) pairs instead of publishing.
+        Returns False if the world diverged (and was reset, its state published).
+        """
         s, w = self.session, self.world
+        ok = True
         try:
             for _ in range(n):
                 blown = s.step(wall)
@@ -206,20 +232,23 @@ class HandSim(Node):
                     self.get_logger().error(f'{blown}; the world was reset')
                     self._publish_state(markers=True)
                     self._publish_diagnostics()          # the count, at once
+                    ok = False
                     continue
                 self._due_state |= w.steps % self._state_every == 0
                 self._due_markers |= bool(self._marker_every) and (
                     w.steps % self._marker_every == 0)
                 if publish_each and (self.p.lockstep or not self.p.realtime):
                     if self.p.lockstep or self._due_state:
-                        self._publish_state(self._due_markers, full=self._due_state)
+                        self._publish_state(self._due_markers, full=self._due_state, out=out)
             if publish_each and (self._due_state or self._due_markers):
-                self._publish_state(self._due_markers)
+                self._publish_state(self._due_markers, out=out)
         except DIVERGENCES as error:
             # found while reading the state after a step: same handling as in step()
             self.get_logger().error(f'{self.session.recover(error)}; the world was reset')
             self._publish_state(markers=True)
             self._publish_diagnostics()
+            ok = False
+        return ok
 
     def _tick(self):
         wall = time.monotonic()
@@ -235,13 +264,23 @@ class HandSim(Node):
             self._publish_state()
 
     # -- outputs ----------------------------------------------------------------------
-    def _publish_state(self, markers=False, full=True):
-        """Publish the state topics (``full=False``: only /clock, joints and tension)."""
+    def _publish_state(self, markers=False, full=True, out=None):
+        """Publish the state topics (``full=False``: only /clock, joints and tension).
+
+        ``out``: a list that takes the (publisher, message) pairs, in publishing order,
+        instead; without it the world's state is out and nothing is held back any more.
+        """
         self._due_state = self._due_markers = False
+        if out is None:
+            self._held = None
+            publish = _publish
+        else:
+            def publish(pub, msg):
+                out.append((pub, msg))
         w, frame = self.world, self.p.frame_id
         stamp = _stamp(self.session.clock)
-        self.pub_clock.publish(Clock(clock=stamp))
-        js = self._js
+        publish(self.pub_clock, Clock(clock=stamp))
+        js = self._js      # reused: a held one is published before the next is built
         js.header.stamp = stamp
         js.position = doubles(w.joint_positions())
         js.velocity = doubles(w.joint_velocities())
@@ -249,23 +288,23 @@ class HandSim(Node):
             self._effort[r] = float(t)
         js.effort = doubles(self._effort)
         if full:             # before the joints: a lock-step controller starts on those
-            self.pub_palm.publish(pose(stamp, frame, *w.palm_pose()))
-            self.pub_object.publish(pose(stamp, frame, *w.object_pose()))
-        self.pub_joints.publish(js)
+            publish(self.pub_palm, pose(stamp, frame, *w.palm_pose()))
+            publish(self.pub_object, pose(stamp, frame, *w.object_pose()))
+        publish(self.pub_joints, js)
         msg = grasp_tension(tension_report(w), stamp, frame)
         if not full:
-            self.pub_tension.publish(msg)
+            publish(self.pub_tension, msg)
             return
         contacts = w.contacts()
-        self.pub_contacts.publish(contact_state(stamp, frame, contacts,
-                                               float(w.ground_force[2])))
+        publish(self.pub_contacts, contact_state(stamp, frame, contacts,
+                                                 float(w.ground_force[2])))
         ff = FingertipForceCommand(finger_names=list(FINGERS), forces=[
             float(self.p.feedback_gain * np.linalg.norm(c.force)) for c in contacts])
         ff.header.stamp, ff.header.frame_id = stamp, frame
-        self.pub_forces.publish(ff)
-        self.pub_tension.publish(msg)        # last: a subscriber takes it as the state's end
+        publish(self.pub_forces, ff)
+        publish(self.pub_tension, msg)       # last: a subscriber takes it as the state's end
         if markers and self.pub_markers.get_subscription_count():
-            self.pub_markers.publish(world_markers(w, stamp, frame, contacts))
+            publish(self.pub_markers, world_markers(w, stamp, frame, contacts))
 
     def _publish_diagnostics(self):
         publish_status(self, self.pub_diag, 'hand_sim: physics', 'pybullet',
@@ -276,6 +315,10 @@ class HandSim(Node):
         if self.view is not None:
             self.view.close()
         self.world.close()
+
+
+def _publish(pub, msg):
+    pub.publish(msg)
 
 
 def _stamp(t):

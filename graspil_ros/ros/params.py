@@ -304,6 +304,12 @@ HAND_SIM = [
           '~/commands, the state published after each (the controller sets the pace, so '
           'scheduling jitter cannot destabilise the loop; sim time stops without commands)',
           read_only=True),
+    Param('lockstep_delay', 0, 'lockstep: control periods between the state a command '
+          'answers and the step it drives. 0: the next step (strict; the in-process '
+          "runner's delay 0). 1: pipelined: each command first releases the state already "
+          'stepped to, then drives the step after it, so the physics step and the '
+          "controller's law run at once (the runner's delay 1)", low=0, high=1,
+          read_only=True),
     Param('command_timeout', 0.5, 'wall seconds an effort command stays valid; then the hand '
           'holds its posture', low=0.001, high=60.0),
     Param('step_count', 1, 'physics steps per ~/step call (while paused)', low=1,
