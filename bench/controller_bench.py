@@ -5,7 +5,11 @@ Everything runs in one invocation, as separate processes on an isolated domain:
 * **lock-step**: hand_sim ``lockstep`` (one physics step per command) and the controller
   ``lockstep`` (one command per new state, in the subscription callback); the rate is the
   answered states per wall second (simulated time runs at this rate x 1 ms), p99 the
-  99th percentile of the time between two answers;
+  99th percentile of the time between two answers. Twice: strict (``lockstep_delay: 0``,
+  each command drives the step after the state it answers: the in-process runner's
+  ``delay=0``, what the experiments run) and pipelined (``lockstep_delay: 1``: the step
+  runs while the controller computes, each command acts one period later, the runner's
+  ``delay=1``), reported side by side;
 * **free-running**: hand_sim on the wall clock (1 kHz steps, state published every step)
   and the controller on its 1 kHz timer; the rate and p99 period are the controller's own
   measured tick periods;
@@ -220,17 +224,21 @@ def codec_table(n=2000, repeats=5):
 
 
 # -- the reproductions ---------------------------------------------------------------------
-def reproductions(work, runs, lockstep):
-    """Reproduce ``runs`` times; return [(rate, p50_ms, p99_ms, held, message)]."""
+def reproductions(work, runs, lockstep, delay=0):
+    """Reproduce ``runs`` times; return [(rate, p50_ms, p99_ms, held, message)].
+
+    ``delay``: hand_sim's ``lockstep_delay`` (lock-step only).
+    """
     from graspil_interfaces.srv import Reproduce
     from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
     from graspil_ros.ros.launch import Graph
 
-    sim = LOCKSTEP_PARAMS if lockstep else {
+    sim = dict(LOCKSTEP_PARAMS, lockstep_delay=delay) if lockstep else {
         'state_rate': 1000.0, 'tick_period': 0.001, 'command_timeout': 0.01,
         'marker_rate': 0.0}
+    label = (f'lock-step delay {delay}' if lockstep else 'free-running')
     out = []
-    with Graph(log_dir=f'{work}/logs_{"lockstep" if lockstep else "free"}') as g:
+    with Graph(log_dir=f'{work}/logs_{"lockstep" if lockstep else "free"}{delay}') as g:
         g.start('hand_sim', params=sim, wait_services=['/hand_sim/reset'])
         g.start('controller', params={'model_directory': work, 'bag_directory': work,
                                       'record': False, 'lockstep': lockstep},
@@ -244,7 +252,7 @@ def reproductions(work, runs, lockstep):
             row = (float(m.group(1)), float(m.group(2)), float(m.group(3))) if m else (
                 float('nan'),) * 3
             out.append(row + (bool(res.success), res.message))
-            print(f'  {"lock-step" if lockstep else "free-running"} run {k + 1}: '
+            print(f'  {label} run {k + 1}: '
                   f'{time.monotonic() - start:.1f} s wall; {res.message}', flush=True)
     return out
 
@@ -293,9 +301,11 @@ def main():
         lease.release()
     print(f'floor: {floors}', flush=True)
     lock = reproductions(work, args.runs, lockstep=True)
+    piped = reproductions(work, args.runs, lockstep=True, delay=1)
     free = reproductions(work, args.runs, lockstep=False)
     result = {
-        'lockstep': _summary(lock, 'states_per_s'),
+        'lockstep': dict(_summary(lock, 'states_per_s'), lockstep_delay=0),
+        'lockstep_pipelined': dict(_summary(piped, 'states_per_s'), lockstep_delay=1),
         'free_running': _summary(free, 'hz'),
         'floor': {'round_trips_per_s': floors['events'],
                   'single_threaded_round_trips_per_s': floors['single'],
@@ -306,22 +316,31 @@ def main():
         'load': {'before': load_before, 'after': _load()},
         'command': ' '.join([Path(sys.executable).name] + sys.argv),
     }
-    result['lockstep']['ratio_to_floor'] = (result['lockstep']['states_per_s']
-                                            / floors['events'])
-    targets = (result['lockstep']['states_per_s'] >= 1000
-               and result['lockstep']['p99_ms'] <= 2.0 and result['lockstep']['held'],
-               result['free_running']['hz'] >= 950
-               and result['free_running']['p99_ms'] <= 3.0 and result['free_running']['held'])
-    result['targets_met'] = {'lockstep': targets[0], 'free_running': targets[1]}
+    for key in ('lockstep', 'lockstep_pipelined'):
+        result[key]['ratio_to_floor'] = result[key]['states_per_s'] / floors['events']
+
+    def lock_met(r):
+        return r['states_per_s'] >= 1000 and r['p99_ms'] <= 2.0 and r['held']
+
+    result['targets_met'] = {
+        'lockstep': lock_met(result['lockstep']),
+        'lockstep_pipelined': lock_met(result['lockstep_pipelined']),
+        'free_running': (result['free_running']['hz'] >= 950
+                         and result['free_running']['p99_ms'] <= 3.0
+                         and result['free_running']['held'])}
     print()
     print(f'{"":<28}{"rate":>10}{"p99 ms":>9}{"held":>7}')
-    print(f'{"lock-step (states/s)":<28}{result["lockstep"]["states_per_s"]:>10.0f}'
-          f'{result["lockstep"]["p99_ms"]:>9.2f}{result["lockstep"]["held_runs"]:>7}')
+    for key, name in (('lockstep', 'lock-step, delay 0'),
+                      ('lockstep_pipelined', 'lock-step, delay 1')):
+        r = result[key]
+        print(f'{name + " (states/s)":<28}{r["states_per_s"]:>10.0f}'
+              f'{r["p99_ms"]:>9.2f}{r["held_runs"]:>7}')
     print(f'{"free-running (Hz)":<28}{result["free_running"]["hz"]:>10.0f}'
           f'{result["free_running"]["p99_ms"]:>9.2f}{result["free_running"]["held_runs"]:>7}')
     print(f'{"floor ping-pong (events)":<28}{floors["events"]:>10.0f}')
     print(f'{"floor ping-pong (single)":<28}{floors["single"]:>10.0f}')
-    print(f'lock-step / floor: {result["lockstep"]["ratio_to_floor"]:.2f}; load before '
+    print(f'lock-step / floor: {result["lockstep"]["ratio_to_floor"]:.2f} (delay 0), '
+          f'{result["lockstep_pipelined"]["ratio_to_floor"]:.2f} (delay 1); load before '
           f'{" ".join(load_before)}, after {" ".join(result["load"]["after"])}; '
           f'targets met: {result["targets_met"]}')
     if args.json:

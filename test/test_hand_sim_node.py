@@ -229,3 +229,45 @@ def test_huge_commands_and_targets_are_bounded_and_the_node_keeps_stepping(ros_g
     # the lock-step start-up line names its pacing right
     assert ros_graph.spin_until(lambda: 'hand_sim:' in proc.log(), 5)
     assert ('wall-clock locked' in proc.log()) != lockstep
+
+
+@pytest.mark.parametrize('delay', [0, 1])
+def test_lockstep_delay_is_the_period_a_command_acts_after(ros_graph, delay):
+    """Lock-step: a torque shows in the state its command releases (0) or the next one (1)."""
+    from graspil_ros.hand.layout import MASTER_JOINT
+    # a long command_timeout: no idle republish between the probe's commands
+    ros_graph.start('hand_sim', params={'lockstep': True, 'lockstep_delay': delay,
+                                        'command_timeout': 2.0, 'marker_rate': 0.0},
+                    wait_topics=TOPICS, wait_services=SERVICES, timeout=60)
+    joints = _latest(ros_graph, JointState, '/hand_sim/joint_states', qos.SENSOR)
+    commands = ros_graph.node.create_publisher(Float64MultiArray, '/hand_sim/commands',
+                                               qos.COMMANDS)
+    assert ros_graph.spin_until(lambda: joints and commands.get_subscription_count(), 20)
+    row, col = JOINTS.index(MASTER_JOINT['index_mcp']), ACTUATORS.index('index_mcp')
+
+    def stamp(js):
+        return js.header.stamp.sec + js.header.stamp.nanosec * 1e-9
+
+    def answer(u):
+        """Send the efforts ``u``; return the state that comes back (newer than any before)."""
+        newest = stamp(joints[-1])
+        commands.publish(Float64MultiArray(data=u))
+        assert ros_graph.spin_until(lambda: stamp(joints[-1]) > newest, 10), (
+            'no state came back for a lock-step command')
+        return joints[-1]
+
+    zero = [0.0] * len(ACTUATORS)
+    states = [answer(zero) for _ in range(6)]
+    assert all(stamp(b) - stamp(a) == pytest.approx(0.001, abs=1e-6)
+               for a, b in zip(states, states[1:])), 'one step per command'
+    push = list(zero)
+    push[col] = 0.1
+    before, first, second = states[-1], answer(push), answer(zero)
+    jump_first = abs(first.velocity[row] - before.velocity[row])
+    jump_second = abs(second.velocity[row] - first.velocity[row])
+    print(f'delay {delay}: velocity change {jump_first:.4f} then {jump_second:.4f} rad/s')
+    shows, quiet = (jump_first, jump_second) if delay == 0 else (jump_second, jump_first)
+    assert shows > 0.5 and quiet < 0.2 * shows, (
+        f'lockstep_delay {delay}: the torque should show in the '
+        f'{"first" if delay == 0 else "second"} state: changes {jump_first:.4f}, '
+        f'{jump_second:.4f} rad/s')

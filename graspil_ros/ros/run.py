@@ -20,6 +20,7 @@ hand records from their reader thread through a guard condition, so their class 
 ``EXECUTOR = 'single'``; the recorder takes its receive stamps itself.
 """
 
+import gc
 import os
 import sys
 
@@ -92,6 +93,9 @@ def run_node(factory, args=None):
         node = factory()
         executor = make_executor(executor_name(node))
         executor.add_node(node)
+        # what start-up made (modules, compiled kernels, the node) stays alive: out of the
+        # collector's generations, a full collection during a 1 kHz loop does not walk it
+        gc.freeze()
         spin(executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
