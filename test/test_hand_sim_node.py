@@ -271,3 +271,8 @@ def test_lockstep_delay_is_the_period_a_command_acts_after(ros_graph, delay):
         f'lockstep_delay {delay}: the torque should show in the '
         f'{"first" if delay == 0 else "second"} state: changes {jump_first:.4f}, '
         f'{jump_second:.4f} rad/s')
+    # no command for command_timeout: the idle republish repeats the newest state out (a
+    # newer one would put a second command in the loop)
+    count = len(joints)
+    assert ros_graph.spin_until(lambda: len(joints) > count, 10), 'no idle republish'
+    assert stamp(joints[-1]) == stamp(second)

@@ -75,13 +75,15 @@ class HandSim(Node):
             reset_kwargs=hand_sim_reset(p))
         self.session.paused = p.start_paused
         self._rates()
-        self._js = JointState(name=list(JOINTS))        # reused: the names are set once
+        # reused (the names are set once), two: a held state's and the one released before
+        self._js = [JointState(name=list(JOINTS)) for _ in range(2)]
         self._effort = [0.0] * len(JOINTS)
         self._master_rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
         self.status = SimStatus(self.session, time.monotonic())
         self._due_state = self._due_markers = False
         self._last_command = self._last_idle = 0.0
-        self._held = None       # lockstep_delay 1: [(publisher, message)] of the newest step
+        # lockstep_delay 1: [(publisher, message)] of the newest step, and of the one before
+        self._held = self._released = None
         pub = self.create_publisher
         self.pub_joints = pub(JointState, '~/joint_states', qos.SENSOR)
         self.pub_palm = pub(PoseStamped, '~/palm_pose', qos.SENSOR)
@@ -161,15 +163,16 @@ class HandSim(Node):
     def _pipelined(self, now):
         """Lock-step, delay 1: release the held state, then step ahead and hold that one."""
         held, self._held = self._held, None
-        if held is None:        # nothing stepped ahead (start, reset): publish this step now
-            if not self._steps(1, now):
+        if held is None:        # nothing stepped ahead (start, reset): this step's state now
+            held = []
+            if not self._steps(1, now, out=held):
                 return
-        else:
-            for pub, msg in held:
-                pub.publish(msg)
-        out = []
-        if self._steps(1, now, out=out):
-            self._held = out
+        for pub, msg in held:
+            pub.publish(msg)
+        self._released = held
+        ahead = []
+        if self._steps(1, now, out=ahead):
+            self._held = ahead
 
     def _on_targets(self, msg):
         ok, reason = self.session.command_targets(msg.name, msg.position, msg.velocity)
@@ -261,7 +264,11 @@ class HandSim(Node):
         elif (wall - self._last_command > max(self.p.command_timeout, LOCKSTEP_IDLE)
               and wall - self._last_idle > 1.0 / self.p.state_rate):
             self._last_idle = wall            # no commands: the frozen state, to show life
-            self._publish_state()
+            if self._held is not None:        # pipelined: the newest state out, once more
+                for pub, msg in self._released:
+                    pub.publish(msg)
+            else:
+                self._publish_state()
 
     # -- outputs ----------------------------------------------------------------------
     def _publish_state(self, markers=False, full=True, out=None):
@@ -272,7 +279,7 @@ class HandSim(Node):
         """
         self._due_state = self._due_markers = False
         if out is None:
-            self._held = None
+            self._held = self._released = None
             publish = _publish
         else:
             def publish(pub, msg):
@@ -280,7 +287,7 @@ class HandSim(Node):
         w, frame = self.world, self.p.frame_id
         stamp = _stamp(self.session.clock)
         publish(self.pub_clock, Clock(clock=stamp))
-        js = self._js      # reused: a held one is published before the next is built
+        js = self._js[w.steps % 2]
         js.header.stamp = stamp
         js.position = doubles(w.joint_positions())
         js.velocity = doubles(w.joint_velocities())
