@@ -10,9 +10,10 @@ Everything runs in one invocation, as separate processes on an isolated domain:
   ``delay=0``, what the experiments run) and pipelined (``lockstep_delay: 1``: the step
   runs while the controller computes, each command acts one period later, the runner's
   ``delay=1``), reported side by side;
-* **free-running**: hand_sim on the wall clock (1 kHz steps, state published every step)
-  and the controller on its 1 kHz timer; the rate and p99 period are the controller's own
-  measured tick periods;
+* **free-running**: hand_sim on the wall clock (1 kHz steps; joints and tension published
+  every step, ``joint_rate: 1000``, poses and contacts at ``state_rate: 250``, as lock-step
+  sends them; until Dec 17 every topic every step) and the controller on its 1 kHz timer;
+  the rate and p99 period are the controller's own measured tick periods;
 * **floor**: a bare two-process ping-pong with the same message types (Float64MultiArray of
   9 efforts out, a 20-joint JointState back), the same QoS and the same executor
   (``ros/run.py``'s EventsExecutor), and beside it the SingleThreadedExecutor: the most
@@ -233,9 +234,11 @@ def reproductions(work, runs, lockstep, delay=0):
     from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
     from graspil_ros.ros.launch import Graph
 
+    # free-running: joints and tension every step, poses and contacts at 250 Hz (the
+    # controller parses those every 4th tick), as lock-step sends them
     sim = dict(LOCKSTEP_PARAMS, lockstep_delay=delay) if lockstep else {
-        'state_rate': 1000.0, 'tick_period': 0.001, 'command_timeout': 0.01,
-        'marker_rate': 0.0}
+        'state_rate': 250.0, 'joint_rate': 1000.0, 'tick_period': 0.001,
+        'command_timeout': 0.01, 'marker_rate': 0.0}
     label = (f'lock-step delay {delay}' if lockstep else 'free-running')
     out = []
     with Graph(log_dir=f'{work}/logs_{"lockstep" if lockstep else "free"}{delay}') as g:

@@ -8,6 +8,7 @@ hand_sim:
     max_catch_up: 50            # steps per tick before the sim falls behind
     fast_batch: 20              # steps per tick when not realtime
     state_rate: 250.0           # Hz of sim time for the state topics and /clock
+    joint_rate: 0.0             # Hz of sim time for joints, tension, /clock alone between full states (0 = off)
     marker_rate: 20.0           # Hz of sim time for ~/markers (0 = off)
     diagnostics_period: 1.0     # s
     command_timeout: 0.5        # s an effort command stays valid

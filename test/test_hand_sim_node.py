@@ -276,3 +276,23 @@ def test_lockstep_delay_is_the_period_a_command_acts_after(ros_graph, delay):
     count = len(joints)
     assert ros_graph.spin_until(lambda: len(joints) > count, 10), 'no idle republish'
     assert stamp(joints[-1]) == stamp(second)
+
+
+def test_joint_rate_sends_joints_and_tension_between_full_states(ros_graph):
+    """joint_rate 500 Hz beside state_rate 50 Hz: joints and tension 10x as often as poses."""
+    import numpy as np
+    ros_graph.start('hand_sim', params={'state_rate': 50.0, 'joint_rate': 500.0,
+                                        'marker_rate': 0.0},
+                    wait_topics=TOPICS, wait_services=SERVICES, timeout=60)
+    joints = _latest(ros_graph, JointState, '/hand_sim/joint_states', qos.SENSOR)
+    tension = _latest(ros_graph, GraspTension, '/hand_sim/tension', qos.RELIABLE)
+    palms = _latest(ros_graph, PoseStamped, '/hand_sim/palm_pose', qos.SENSOR)
+    assert ros_graph.spin_until(lambda: len(palms) > 20 and len(joints) > 200, 30)
+
+    def gap(msgs):
+        t = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in list(msgs)[2:]]
+        return float(np.median(np.diff(t)))
+
+    assert gap(palms) == pytest.approx(0.02, rel=0.25)
+    assert gap(joints) == pytest.approx(0.002, rel=0.25)
+    assert gap(tension) == pytest.approx(0.002, rel=0.25)

@@ -80,7 +80,7 @@ class HandSim(Node):
         self._effort = [0.0] * len(JOINTS)
         self._master_rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
         self.status = SimStatus(self.session, time.monotonic())
-        self._due_state = self._due_markers = False
+        self._due_state = self._due_markers = self._due_joints = False
         self._last_command = self._last_idle = 0.0
         # lockstep_delay 1: [(publisher, message)] of the newest step, and of the one before
         self._held = self._released = None
@@ -123,6 +123,8 @@ class HandSim(Node):
     def _rates(self):
         p = self.p
         self._state_every = max(1, round(p.physics_rate / p.state_rate))
+        self._joint_every = (max(1, round(p.physics_rate / p.joint_rate)) if p.joint_rate > 0
+                             else self._state_every)
         self._marker_every = (max(1, round(p.physics_rate / p.marker_rate))
                               if p.marker_rate > 0 else 0)
 
@@ -238,13 +240,15 @@ class HandSim(Node):
                     ok = False
                     continue
                 self._due_state |= w.steps % self._state_every == 0
+                self._due_joints |= w.steps % self._joint_every == 0
                 self._due_markers |= bool(self._marker_every) and (
                     w.steps % self._marker_every == 0)
                 if publish_each and (self.p.lockstep or not self.p.realtime):
-                    if self.p.lockstep or self._due_state:
+                    if self.p.lockstep or self._due_state or self._due_joints:
                         self._publish_state(self._due_markers, full=self._due_state, out=out)
-            if publish_each and (self._due_state or self._due_markers):
-                self._publish_state(self._due_markers, out=out)
+            if publish_each and (self._due_state or self._due_markers or self._due_joints):
+                self._publish_state(self._due_markers, full=self._due_state or self._due_markers,
+                                    out=out)
         except DIVERGENCES as error:
             # found while reading the state after a step: same handling as in step()
             self.get_logger().error(f'{self.session.recover(error)}; the world was reset')
@@ -277,7 +281,7 @@ class HandSim(Node):
         ``out``: a list that takes the (publisher, message) pairs, in publishing order,
         instead; without it the world's state is out and nothing is held back any more.
         """
-        self._due_state = self._due_markers = False
+        self._due_state = self._due_markers = self._due_joints = False
         if out is None:
             self._held = self._released = None
             publish = _publish

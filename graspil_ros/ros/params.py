@@ -297,6 +297,11 @@ HAND_SIM = [
           high=10000),
     Param('state_rate', 250.0, 'Hz of sim time for joint_states, poses, contacts, tension, '
           'fingertip_forces and /clock', low=1.0, high=1000.0),
+    Param('joint_rate', 0.0, 'Hz of sim time for joint_states, tension and /clock alone, '
+          'between the full states of state_rate (0 = at state_rate only): a 1 kHz '
+          'controller on the wall clock needs the joints every step, poses and contacts '
+          'less often; lock-step publishes joints and tension after every step anyway',
+          low=0.0, high=1000.0),
     Param('marker_rate', 20.0, 'Hz of sim time for ~/markers (0 = off)', low=0.0, high=200.0),
     Param('diagnostics_period', 1.0, 'wall seconds between /diagnostics reports', low=0.05,
           high=60.0),
