@@ -18,6 +18,8 @@ Everything runs in one invocation, as separate processes on an isolated domain:
   9 efforts out, a 20-joint JointState back), the same QoS and the same executor
   (``ros/run.py``'s EventsExecutor), and beside it the SingleThreadedExecutor: the most
   round trips per second any lock-step loop on these processes could make;
+* **wake**: one JointState decode back to back, and after sleeping 1 ms and 5 ms (what a
+  callback after a wake-up costs on this machine);
 * **codec**: rclpy's serialization against the codec rosbags generates from the ``.msg``
   for the per-step messages (``ros/codec.py`` uses the generated one only where rclpy is
   >= 1.5x slower).
@@ -224,6 +226,37 @@ def codec_table(n=2000, repeats=5):
                 'rclpy_over_generated': round(a / b, 2)} for k, (a, b) in rows.items()}
 
 
+# -- what a wake-up costs ------------------------------------------------------------------
+def wake_table(n=1500, gaps=(0.0, 0.001, 0.005)):
+    """Median us of one 20-joint JointState decode (rclpy) run back to back or after a sleep.
+
+    A loop whose processes sleep between messages runs each callback after a wake-up; on a
+    shared (virtual) machine the code then runs slower than a back-to-back microbenchmark
+    says. This puts a number on it, in the same run as the reproductions.
+    """
+    from rclpy.serialization import deserialize_message, serialize_message
+    from sensor_msgs.msg import JointState
+
+    from graspil_ros.hand.layout import JOINTS
+    from graspil_ros.ros.messages import doubles
+
+    js = JointState(name=list(JOINTS))
+    js.position = js.velocity = js.effort = doubles(np.linspace(0.0, 1.0, len(JOINTS)))
+    data = serialize_message(js)
+    out = {}
+    for gap in gaps:
+        times = []
+        for _ in range(n):
+            if gap:
+                time.sleep(gap)
+            t = time.perf_counter_ns()
+            deserialize_message(data, JointState)
+            times.append(time.perf_counter_ns() - t)
+        key = 'back_to_back' if gap == 0 else f'after_{gap * 1e3:g}ms_asleep'
+        out[key] = round(float(np.median(times)) / 1e3, 1)
+    return out
+
+
 # -- the reproductions ---------------------------------------------------------------------
 def reproductions(work, runs, lockstep, delay=0):
     """Reproduce ``runs`` times; return [(rate, p50_ms, p99_ms, held, message)].
@@ -296,6 +329,8 @@ def main():
     pipeline.learn(demos, 'tension', n_states=4).save(f'{work}/tension.npz')
     print('codec: rclpy against the generated codec ...', flush=True)
     codec = codec_table()
+    wake = wake_table()
+    print(f'JointState decode, median us: {wake}', flush=True)
     lease = isolated_domain()
     try:
         env = ros_environment(lease.domain_id, dict(os.environ))
@@ -315,6 +350,7 @@ def main():
                   'executor': 'events (rclpy.experimental.EventsExecutor)',
                   'messages': 'Float64MultiArray (9) -> JointState (20 joints)'},
         'codec': codec,
+        'wake_decode_us': wake,
         'sphere': {'radius_m': 0.04, 'mass_kg': 0.40},
         'load': {'before': load_before, 'after': _load()},
         'command': ' '.join([Path(sys.executable).name] + sys.argv),
