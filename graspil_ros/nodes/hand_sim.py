@@ -16,13 +16,10 @@ parameter that is not read-only is live (``ros2 param set /hand_sim state_rate 1
 ``object.*`` set live replace the sphere and reset the world.
 """
 
-import math
 import time
 
-from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
-import numpy as np
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
@@ -33,11 +30,9 @@ from visualization_msgs.msg import MarkerArray
 from graspil_interfaces.msg import ContactState, FingertipForceCommand, GraspTension
 from graspil_interfaces.srv import SetObject
 from graspil_ros.control.servo import HandServo
-from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.ros import qos
 from graspil_ros.ros.diagnostics import publish_status
-from graspil_ros.ros.markers import pose, world_markers
-from graspil_ros.ros.messages import contact_state, doubles, grasp_tension
+from graspil_ros.ros.messages import SimState
 from graspil_ros.ros.params import (
     declare,
     hand_sim_check,
@@ -51,7 +46,7 @@ from graspil_ros.ros.params import HAND_SIM as PARAMS
 from graspil_ros.ros.params import HAND_SIM_LOCKSTEP as LOCKSTEP_PARAMS  # noqa: F401
 from graspil_ros.ros.run import run_node
 from graspil_ros.sim.bounds import OBJECT_RANGES
-from graspil_ros.sim.grasp_state import tension_report
+from graspil_ros.sim.schedule import Held, StateSchedule
 from graspil_ros.sim.session import DIVERGENCES, SessionParams, SimSession
 from graspil_ros.sim.status import SimStatus
 from graspil_ros.sim.viewer import LiveView
@@ -74,25 +69,21 @@ class HandSim(Node):
             command_timeout=p.command_timeout, servo=hand_sim_servo(p)),
             reset_kwargs=hand_sim_reset(p))
         self.session.paused = p.start_paused
+        self.due, self.pipe, self.messages = StateSchedule(), Held(), SimState()
         self._rates()
-        # reused (the names are set once), two: a held state's and the one released before
-        self._js = [JointState(name=list(JOINTS)) for _ in range(2)]
-        self._effort = [0.0] * len(JOINTS)
-        self._master_rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
         self.status = SimStatus(self.session, time.monotonic())
-        self._due_state = self._due_markers = self._due_joints = False
         self._last_command = self._last_idle = 0.0
-        # lockstep_delay 1: [(publisher, message)] of the newest step, and of the one before
-        self._held = self._released = None
         pub = self.create_publisher
-        self.pub_joints = pub(JointState, '~/joint_states', qos.SENSOR)
-        self.pub_palm = pub(PoseStamped, '~/palm_pose', qos.SENSOR)
-        self.pub_object = pub(PoseStamped, '~/object_pose', qos.SENSOR)
-        self.pub_forces = pub(FingertipForceCommand, '~/fingertip_forces', qos.SENSOR)
-        self.pub_contacts = pub(ContactState, '~/contacts', qos.RELIABLE)
-        self.pub_tension = pub(GraspTension, '~/tension', qos.RELIABLE)
-        self.pub_markers = pub(MarkerArray, '~/markers', 10)
-        self.pub_clock = pub(Clock, '/clock', 10)
+        self.pubs = {key: pub(kind, topic, profile) for key, (kind, topic, profile) in {
+            'joint_states': (JointState, '~/joint_states', qos.SENSOR),
+            'palm_pose': (PoseStamped, '~/palm_pose', qos.SENSOR),
+            'object_pose': (PoseStamped, '~/object_pose', qos.SENSOR),
+            'fingertip_forces': (FingertipForceCommand, '~/fingertip_forces', qos.SENSOR),
+            'contacts': (ContactState, '~/contacts', qos.RELIABLE),
+            'tension': (GraspTension, '~/tension', qos.RELIABLE),
+            'markers': (MarkerArray, '~/markers', 10),
+            'clock': (Clock, '/clock', 10)}.items()}
+        self.pub_markers = self.pubs['markers']
         self.pub_diag = pub(DiagnosticArray, '/diagnostics', qos.RELIABLE)
         self.create_subscription(Float64MultiArray, '~/commands', self._on_commands,
                                  qos.COMMANDS)
@@ -107,7 +98,7 @@ class HandSim(Node):
         self.diag_timer = self.create_timer(p.diagnostics_period, self._publish_diagnostics)
         self._publish_state(markers=True)
         obj = self.world.obj
-        pacing = ('lock-step (one step per command)' if p.lockstep else
+        pacing = (f'lock-step (one step per command, delay {p.lockstep_delay})' if p.lockstep else
                   'wall-clock locked' if p.realtime else 'as fast as possible')
         self.get_logger().info(
             f'hand_sim: {p.physics_rate:g} Hz physics, '
@@ -121,12 +112,8 @@ class HandSim(Node):
         return p.tick_period if p.realtime else 0.0
 
     def _rates(self):
-        p = self.p
-        self._state_every = max(1, round(p.physics_rate / p.state_rate))
-        self._joint_every = (max(1, round(p.physics_rate / p.joint_rate)) if p.joint_rate > 0
-                             else self._state_every)
-        self._marker_every = (max(1, round(p.physics_rate / p.marker_rate))
-                              if p.marker_rate > 0 else 0)
+        self.due.set_rates(self.p.physics_rate, self.p.state_rate, self.p.joint_rate,
+                           self.p.marker_rate)
 
     def _apply(self, names):
         p, s = self.p, self.session
@@ -164,17 +151,17 @@ class HandSim(Node):
 
     def _pipelined(self, now):
         """Lock-step, delay 1: release the held state, then step ahead and hold that one."""
-        held, self._held = self._held, None
+        held = self.pipe.take()
         if held is None:        # nothing stepped ahead (start, reset): this step's state now
             held = []
             if not self._steps(1, now, out=held):
                 return
         for pub, msg in held:
             pub.publish(msg)
-        self._released = held
+        self.pipe.sent(held)
         ahead = []
         if self._steps(1, now, out=ahead):
-            self._held = ahead
+            self.pipe.hold(ahead)
 
     def _on_targets(self, msg):
         ok, reason = self.session.command_targets(msg.name, msg.position, msg.velocity)
@@ -228,7 +215,7 @@ class HandSim(Node):
         ``out``: a list that takes the (publisher, message) pairs instead of publishing.
         Returns False if the world diverged (and was reset, its state published).
         """
-        s, w = self.session, self.world
+        s, w, due = self.session, self.world, self.due
         ok = True
         try:
             for _ in range(n):
@@ -239,16 +226,12 @@ class HandSim(Node):
                     self._publish_diagnostics()          # the count, at once
                     ok = False
                     continue
-                self._due_state |= w.steps % self._state_every == 0
-                self._due_joints |= w.steps % self._joint_every == 0
-                self._due_markers |= bool(self._marker_every) and (
-                    w.steps % self._marker_every == 0)
+                due.step(w.steps)
                 if publish_each and (self.p.lockstep or not self.p.realtime):
-                    if self.p.lockstep or self._due_state or self._due_joints:
-                        self._publish_state(self._due_markers, full=self._due_state, out=out)
-            if publish_each and (self._due_state or self._due_markers or self._due_joints):
-                self._publish_state(self._due_markers, full=self._due_state or self._due_markers,
-                                    out=out)
+                    if self.p.lockstep or due.state or due.joints:
+                        self._publish_state(due.markers, full=due.state, out=out)
+            if publish_each and due.any:
+                self._publish_state(due.markers, full=due.state or due.markers, out=out)
         except DIVERGENCES as error:
             # found while reading the state after a step: same handling as in step()
             self.get_logger().error(f'{self.session.recover(error)}; the world was reset')
@@ -268,10 +251,10 @@ class HandSim(Node):
         elif (wall - self._last_command > max(self.p.command_timeout, LOCKSTEP_IDLE)
               and wall - self._last_idle > 1.0 / self.p.state_rate):
             self._last_idle = wall            # no commands: the frozen state, to show life
-            if self._held is not None:        # pipelined: the newest state out, once more
-                for pub, msg in self._released:
-                    pub.publish(msg)
-            else:
+            again = self.pipe.again()          # pipelined: the newest state out, once more
+            for pub, msg in again or ():
+                pub.publish(msg)
+            if again is None:
                 self._publish_state()
 
     # -- outputs ----------------------------------------------------------------------
@@ -281,41 +264,17 @@ class HandSim(Node):
         ``out``: a list that takes the (publisher, message) pairs, in publishing order,
         instead; without it the world's state is out and nothing is held back any more.
         """
-        self._due_state = self._due_markers = self._due_joints = False
-        if out is None:
-            self._held = self._released = None
-            publish = _publish
-        else:
-            def publish(pub, msg):
-                out.append((pub, msg))
-        w, frame = self.world, self.p.frame_id
-        stamp = _stamp(self.session.clock)
-        publish(self.pub_clock, Clock(clock=stamp))
-        js = self._js[w.steps % 2]
-        js.header.stamp = stamp
-        js.position = doubles(w.joint_positions())
-        js.velocity = doubles(w.joint_velocities())
-        for r, t in zip(self._master_rows, w.torques):
-            self._effort[r] = float(t)
-        js.effort = doubles(self._effort)
-        if full:             # before the joints: a lock-step controller starts on those
-            publish(self.pub_palm, pose(stamp, frame, *w.palm_pose()))
-            publish(self.pub_object, pose(stamp, frame, *w.object_pose()))
-        publish(self.pub_joints, js)
-        msg = grasp_tension(tension_report(w), stamp, frame)
-        if not full:
-            publish(self.pub_tension, msg)
+        self.due.clear()
+        markers = markers and self.pub_markers.get_subscription_count() > 0
+        items = [(self.pubs[k], m) for k, m in self.messages.build(
+            self.world, self.session.clock, self.p.frame_id, full, markers,
+            self.p.feedback_gain)]
+        if out is not None:
+            out += items
             return
-        contacts = w.contacts()
-        publish(self.pub_contacts, contact_state(stamp, frame, contacts,
-                                                 float(w.ground_force[2])))
-        ff = FingertipForceCommand(finger_names=list(FINGERS), forces=[
-            float(self.p.feedback_gain * np.linalg.norm(c.force)) for c in contacts])
-        ff.header.stamp, ff.header.frame_id = stamp, frame
-        publish(self.pub_forces, ff)
-        publish(self.pub_tension, msg)       # last: a subscriber takes it as the state's end
-        if markers and self.pub_markers.get_subscription_count():
-            publish(self.pub_markers, world_markers(w, stamp, frame, contacts))
+        self.pipe.clear()
+        for pub, msg in items:
+            pub.publish(msg)
 
     def _publish_diagnostics(self):
         publish_status(self, self.pub_diag, 'hand_sim: physics', 'pybullet',
@@ -326,15 +285,6 @@ class HandSim(Node):
         if self.view is not None:
             self.view.close()
         self.world.close()
-
-
-def _publish(pub, msg):
-    pub.publish(msg)
-
-
-def _stamp(t):
-    sec = int(math.floor(t))
-    return Time(sec=sec, nanosec=int((t - sec) * 1e9))
 
 
 def main(args=None):

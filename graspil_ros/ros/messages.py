@@ -1,12 +1,20 @@
 """Messages of the simulator's state built for publishing (rclpy's, or the generated codec's)."""
 
 from array import array
+import math
+from typing import Any
 
+from builtin_interfaces.msg import Time
 import numpy as np
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
 
-from graspil_interfaces.msg import ContactState, GraspTension
+from graspil_interfaces.msg import ContactState, FingertipForceCommand, GraspTension
+from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS, MASTER_JOINT
 from graspil_ros.ros import codec
+from graspil_ros.ros.markers import pose, world_markers
 from graspil_ros.ros.markers import vector as _vector
+from graspil_ros.sim.grasp_state import tension_report
 
 _encode_contacts = None
 
@@ -60,3 +68,59 @@ def contact_state(stamp, frame, contacts, ground_force):
             normal=V(*c.normal.tolist()), normal_force=float(c.normal_force),
             friction_force=V(*c.friction_force.tolist()), force=V(*c.force.tolist()))
             for c in contacts], object_on_ground=ground_force > 0.0, ground_force=ground_force))
+
+
+def stamp(t: float) -> Time:
+    """Return simulated time ``t`` (s) as a builtin_interfaces/Time."""
+    sec = int(math.floor(t))
+    return Time(sec=sec, nanosec=int((t - sec) * 1e9))
+
+
+class SimState:
+    """hand_sim's state topics of one step, built in publishing order (its one path).
+
+    :meth:`build` returns ``[(topic key, message)]``: ``clock``, then (full) ``palm_pose``
+    and ``object_pose``, ``joint_states``, (full) ``contacts`` and ``fingertip_forces``,
+    ``tension`` last (a lock-step controller takes it as the state's end), then
+    ``markers`` if asked. Two JointState messages are reused in turn (a pipelined
+    lock-step holds one while the one before may be sent again).
+    """
+
+    def __init__(self) -> None:
+        self._js = [JointState(name=list(JOINTS)) for _ in range(2)]
+        self._effort = [0.0] * len(JOINTS)
+        self._rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
+
+    def build(self, w: Any, clock: float, frame: str, full: bool = True,
+              markers: bool = False, feedback_gain: float = 1.0) -> list[tuple[str, Any]]:
+        """Return the messages of World ``w``'s state at simulated time ``clock`` (s).
+
+        ``full=False``: /clock, joints and tension only. ``feedback_gain`` scales the
+        fingertip force (N) into the CyberGrasp command.
+        """
+        t = stamp(clock)
+        out = [('clock', Clock(clock=t))]
+        js = self._js[w.steps % 2]
+        js.header.stamp = t
+        js.position = doubles(w.joint_positions())
+        js.velocity = doubles(w.joint_velocities())
+        for r, tau in zip(self._rows, w.torques):
+            self._effort[r] = float(tau)
+        js.effort = doubles(self._effort)
+        if full:             # before the joints: a lock-step controller starts on those
+            out += [('palm_pose', pose(t, frame, *w.palm_pose())),
+                    ('object_pose', pose(t, frame, *w.object_pose()))]
+        out.append(('joint_states', js))
+        tension = grasp_tension(tension_report(w), t, frame)
+        if not full:
+            out.append(('tension', tension))
+            return out
+        contacts = w.contacts()
+        ff = FingertipForceCommand(finger_names=list(FINGERS), forces=[
+            float(feedback_gain * np.linalg.norm(c.force)) for c in contacts])
+        ff.header.stamp, ff.header.frame_id = t, frame
+        out += [('contacts', contact_state(t, frame, contacts, float(w.ground_force[2]))),
+                ('fingertip_forces', ff), ('tension', tension)]
+        if markers:
+            out.append(('markers', world_markers(w, t, frame, contacts)))
+        return out
