@@ -24,8 +24,8 @@ def models(tmp_path_factory):
     return directory
 
 
-def _start(graph, models, tmp_path, **params):
-    graph.start('hand_sim', params=SIM, wait_services=['/hand_sim/reset'])
+def _start(graph, models, tmp_path, sim=SIM, **params):
+    graph.start('hand_sim', params=sim, wait_services=['/hand_sim/reset'])
     params = dict({'model_directory': str(models), 'bag_directory': str(tmp_path / 'bags'),
                    'hold_time': 1.0, 'approach_time': 0.3, 'lockstep': True}, **params)
     return graph.start('controller', params=params,
@@ -37,11 +37,13 @@ def _request(model='tension', radius=0.04, mass=0.40, force_control=True):
                              force_control=force_control, smoothing=0.0)
 
 
+@pytest.mark.parametrize('delay', [0, 1])
 def test_reproduction_over_dds_lifts_and_holds_at_the_learned_tension(ros_graph, models,
-                                                                      tmp_path):
+                                                                      tmp_path, delay):
+    """Strict lock-step (delay 0) and pipelined (hand_sim ``lockstep_delay: 1``)."""
     from graspil_ros.learning.model import SkillModel
 
-    _start(ros_graph, models, tmp_path)
+    _start(ros_graph, models, tmp_path, sim=dict(SIM, lockstep_delay=delay))
     learned = SkillModel.load(models / 'tension.npz')
     sigma_learned = float(learned.predict([learned.duration_])[0][
         learned.dimension_names_.index('sigma')])
