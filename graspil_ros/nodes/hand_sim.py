@@ -266,15 +266,14 @@ class HandSim(Node):
         """
         self.due.clear()
         markers = markers and self.pub_markers.get_subscription_count() > 0
-        items = [(self.pubs[k], m) for k, m in self.messages.build(
-            self.world, self.session.clock, self.p.frame_id, full, markers,
-            self.p.feedback_gain)]
+        items = self.messages.build(self.world, self.session.clock, self.p.frame_id, full,
+                                    markers, self.p.feedback_gain)
         if out is not None:
-            out += items
+            out += [(self.pubs[k], m) for k, m in items]
             return
         self.pipe.clear()
-        for pub, msg in items:
-            pub.publish(msg)
+        for key, msg in items:          # each as soon as it is built
+            self.pubs[key].publish(msg)
 
     def _publish_diagnostics(self):
         publish_status(self, self.pub_diag, 'hand_sim: physics', 'pybullet',

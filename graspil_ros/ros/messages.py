@@ -2,7 +2,7 @@
 
 from array import array
 import math
-from typing import Any
+from typing import Any, Iterator
 
 from builtin_interfaces.msg import Time
 import numpy as np
@@ -77,13 +77,14 @@ def stamp(t: float) -> Time:
 
 
 class SimState:
-    """hand_sim's state topics of one step, built in publishing order (its one path).
+    """hand_sim's state topics of one step, in publishing order (its one path).
 
-    :meth:`build` returns ``[(topic key, message)]``: ``clock``, then (full) ``palm_pose``
-    and ``object_pose``, ``joint_states``, (full) ``contacts`` and ``fingertip_forces``,
-    ``tension`` last (a lock-step controller takes it as the state's end), then
-    ``markers`` if asked. Two JointState messages are reused in turn (a pipelined
-    lock-step holds one while the one before may be sent again).
+    :meth:`build` yields ``(topic key, message)``, each as soon as it is built, so a node
+    that publishes while iterating sends the joints before the tension is computed:
+    ``clock``, then (full) ``palm_pose`` and ``object_pose``, ``joint_states``, (full)
+    ``contacts`` and ``fingertip_forces``, ``tension`` last (a lock-step controller takes
+    it as the state's end), then ``markers`` if asked. Two JointState messages are reused
+    in turn (a pipelined lock-step holds one while the one before may be sent again).
     """
 
     def __init__(self) -> None:
@@ -92,14 +93,15 @@ class SimState:
         self._rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
 
     def build(self, w: Any, clock: float, frame: str, full: bool = True,
-              markers: bool = False, feedback_gain: float = 1.0) -> list[tuple[str, Any]]:
-        """Return the messages of World ``w``'s state at simulated time ``clock`` (s).
+              markers: bool = False, feedback_gain: float = 1.0) -> Iterator[tuple[str, Any]]:
+        """Yield the messages of World ``w``'s state at simulated time ``clock`` (s).
 
         ``full=False``: /clock, joints and tension only. ``feedback_gain`` scales the
-        fingertip force (N) into the CyberGrasp command.
+        fingertip force (N) into the CyberGrasp command. The world must not step until
+        the last one is taken.
         """
         t = stamp(clock)
-        out = [('clock', Clock(clock=t))]
+        yield 'clock', Clock(clock=t)
         js = self._js[w.steps % 2]
         js.header.stamp = t
         js.position = doubles(w.joint_positions())
@@ -108,19 +110,19 @@ class SimState:
             self._effort[r] = float(tau)
         js.effort = doubles(self._effort)
         if full:             # before the joints: a lock-step controller starts on those
-            out += [('palm_pose', pose(t, frame, *w.palm_pose())),
-                    ('object_pose', pose(t, frame, *w.object_pose()))]
-        out.append(('joint_states', js))
+            yield 'palm_pose', pose(t, frame, *w.palm_pose())
+            yield 'object_pose', pose(t, frame, *w.object_pose())
+        yield 'joint_states', js
         tension = grasp_tension(tension_report(w), t, frame)
         if not full:
-            out.append(('tension', tension))
-            return out
+            yield 'tension', tension
+            return
         contacts = w.contacts()
+        yield 'contacts', contact_state(t, frame, contacts, float(w.ground_force[2]))
         ff = FingertipForceCommand(finger_names=list(FINGERS), forces=[
             float(feedback_gain * np.linalg.norm(c.force)) for c in contacts])
         ff.header.stamp, ff.header.frame_id = t, frame
-        out += [('contacts', contact_state(t, frame, contacts, float(w.ground_force[2]))),
-                ('fingertip_forces', ff), ('tension', tension)]
+        yield 'fingertip_forces', ff
+        yield 'tension', tension
         if markers:
-            out.append(('markers', world_markers(w, t, frame, contacts)))
-        return out
+            yield 'markers', world_markers(w, t, frame, contacts)
