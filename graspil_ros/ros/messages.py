@@ -80,11 +80,12 @@ class SimState:
     """hand_sim's state topics of one step, in publishing order (its one path).
 
     :meth:`build` yields ``(topic key, message)``, each as soon as it is built, so a node
-    that publishes while iterating sends the joints before the tension is computed:
-    ``clock``, then (full) ``palm_pose`` and ``object_pose``, ``joint_states``, (full)
-    ``contacts`` and ``fingertip_forces``, ``tension`` last (a lock-step controller takes
-    it as the state's end), then ``markers`` if asked. Two JointState messages are reused
-    in turn (a pipelined lock-step holds one while the one before may be sent again).
+    that publishes while iterating sends the first before the next is computed. The order
+    is what a lock-step controller needs first: ``joint_states``, ``tension`` (it answers
+    on those two), then (full) ``palm_pose``, ``object_pose``, ``contacts`` and
+    ``fingertip_forces`` (it keeps them for the coming periods, as between two full
+    states), ``clock``, and ``markers`` if asked. Two JointState messages are reused in
+    turn (a pipelined lock-step holds one while the one before may be sent again).
     """
 
     def __init__(self) -> None:
@@ -96,12 +97,11 @@ class SimState:
               markers: bool = False, feedback_gain: float = 1.0) -> Iterator[tuple[str, Any]]:
         """Yield the messages of World ``w``'s state at simulated time ``clock`` (s).
 
-        ``full=False``: /clock, joints and tension only. ``feedback_gain`` scales the
+        ``full=False``: joints, tension and /clock only. ``feedback_gain`` scales the
         fingertip force (N) into the CyberGrasp command. The world must not step until
         the last one is taken.
         """
         t = stamp(clock)
-        yield 'clock', Clock(clock=t)
         js = self._js[w.steps % 2]
         js.header.stamp = t
         js.position = doubles(w.joint_positions())
@@ -109,20 +109,17 @@ class SimState:
         for r, tau in zip(self._rows, w.torques):
             self._effort[r] = float(tau)
         js.effort = doubles(self._effort)
-        if full:             # before the joints: a lock-step controller starts on those
+        yield 'joint_states', js
+        yield 'tension', grasp_tension(tension_report(w), t, frame)
+        if full:
             yield 'palm_pose', pose(t, frame, *w.palm_pose())
             yield 'object_pose', pose(t, frame, *w.object_pose())
-        yield 'joint_states', js
-        tension = grasp_tension(tension_report(w), t, frame)
-        if not full:
-            yield 'tension', tension
-            return
-        contacts = w.contacts()
-        yield 'contacts', contact_state(t, frame, contacts, float(w.ground_force[2]))
-        ff = FingertipForceCommand(finger_names=list(FINGERS), forces=[
-            float(feedback_gain * np.linalg.norm(c.force)) for c in contacts])
-        ff.header.stamp, ff.header.frame_id = t, frame
-        yield 'fingertip_forces', ff
-        yield 'tension', tension
-        if markers:
+            contacts = w.contacts()
+            yield 'contacts', contact_state(t, frame, contacts, float(w.ground_force[2]))
+            ff = FingertipForceCommand(finger_names=list(FINGERS), forces=[
+                float(feedback_gain * np.linalg.norm(c.force)) for c in contacts])
+            ff.header.stamp, ff.header.frame_id = t, frame
+            yield 'fingertip_forces', ff
+        yield 'clock', Clock(clock=t)
+        if full and markers:
             yield 'markers', world_markers(w, t, frame, contacts)
