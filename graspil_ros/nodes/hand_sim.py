@@ -83,7 +83,6 @@ class HandSim(Node):
             'tension': (GraspTension, '~/tension', qos.RELIABLE),
             'markers': (MarkerArray, '~/markers', 10),
             'clock': (Clock, '/clock', 10)}.items()}
-        self.pub_markers = self.pubs['markers']
         self.pub_diag = pub(DiagnosticArray, '/diagnostics', qos.RELIABLE)
         self.create_subscription(Float64MultiArray, '~/commands', self._on_commands,
                                  qos.COMMANDS)
@@ -156,8 +155,7 @@ class HandSim(Node):
             held = []
             if not self._steps(1, now, out=held):
                 return
-        for pub, msg in held:
-            pub.publish(msg)
+        _send(held)
         self.pipe.sent(held)
         ahead = []
         if self._steps(1, now, out=ahead):
@@ -252,10 +250,10 @@ class HandSim(Node):
               and wall - self._last_idle > 1.0 / self.p.state_rate):
             self._last_idle = wall            # no commands: the frozen state, to show life
             again = self.pipe.again()          # pipelined: the newest state out, once more
-            for pub, msg in again or ():
-                pub.publish(msg)
             if again is None:
                 self._publish_state()
+            else:
+                _send(again)
 
     # -- outputs ----------------------------------------------------------------------
     def _publish_state(self, markers=False, full=True, out=None):
@@ -265,15 +263,15 @@ class HandSim(Node):
         instead; without it the world's state is out and nothing is held back any more.
         """
         self.due.clear()
-        markers = markers and self.pub_markers.get_subscription_count() > 0
-        items = self.messages.build(self.world, self.session.clock, self.p.frame_id, full,
-                                    markers, self.p.feedback_gain)
+        markers = markers and self.pubs['markers'].get_subscription_count() > 0
+        items = ((self.pubs[k], m) for k, m in self.messages.build(
+            self.world, self.session.clock, self.p.frame_id, full, markers,
+            self.p.feedback_gain))
         if out is not None:
-            out += [(self.pubs[k], m) for k, m in items]
+            out += items
             return
         self.pipe.clear()
-        for key, msg in items:          # each as soon as it is built
-            self.pubs[key].publish(msg)
+        _send(items)                    # each as soon as it is built
 
     def _publish_diagnostics(self):
         publish_status(self, self.pub_diag, 'hand_sim: physics', 'pybullet',
@@ -284,6 +282,11 @@ class HandSim(Node):
         if self.view is not None:
             self.view.close()
         self.world.close()
+
+
+def _send(items):
+    for pub, msg in items:
+        pub.publish(msg)
 
 
 def main(args=None):
