@@ -14,6 +14,13 @@ Everything runs in one invocation, as separate processes on an isolated domain:
   every step, ``joint_rate: 1000``, poses and contacts at ``state_rate: 250``, as lock-step
   sends them; until Dec 17 every topic every step) and the controller on its 1 kHz timer;
   the rate and p99 period are the controller's own measured tick periods;
+* **real-time scheduling** (``free_running_rt``, ``lockstep_rt``; ``--priority N``, default
+  50): the same reproductions with both nodes' ``thread_priority`` N (every thread of
+  hand_sim and of the controller SCHED_FIFO, as ros2_control's controller_manager runs its
+  update thread); the default-scheduling runs beside them are the labelled peer. Each
+  mode's ``scheduling`` says what the nodes' threads ran with, read from ``/proc`` while
+  they ran (never what was asked). ``lockstep_rt`` is measured against a floor whose two
+  processes run SCHED_FIFO N too;
 * **floor**: a bare two-process ping-pong with the same message types (Float64MultiArray of
   9 efforts out, a 20-joint JointState back), the same QoS and the same executor
   (``ros/run.py``'s EventsExecutor), and beside it the SingleThreadedExecutor: the most
@@ -32,7 +39,7 @@ Every reproduction is the same learned tension skill on the 4.0 cm / 0.40 kg sph
   in this process, stage by stage (:func:`node_period_profile`).
 
     .venv/bin/python bench/controller_bench.py --json bench_out/controller.json [--runs 3]
-        [--profile | --profile-only]
+        [--load N] [--priority N] [--modes ...] [--profile | --profile-only]
 """
 
 import argparse
@@ -60,7 +67,15 @@ def _load():
 
 
 # -- the floor: a bare ping-pong ----------------------------------------------------------
-def echo(executor):
+def _realtime(priority):
+    """Give this process's threads SCHED_FIFO ``priority`` (0: nothing); say what they got."""
+    from graspil_ros import scheduling
+
+    if priority:
+        print(scheduling.realtime_process(priority).describe(), file=sys.stderr, flush=True)
+
+
+def echo(executor, priority=0):
     """Answer every Float64MultiArray on ``bench/cmd`` with a JointState on ``bench/js``."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
@@ -84,13 +99,14 @@ def echo(executor):
     node.create_subscription(Float64MultiArray, 'bench/cmd', on_cmd, qos.COMMANDS)
     ex = make_executor(executor)
     ex.add_node(node)
+    _realtime(priority)
     try:
         spin(ex)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
 
 
-def drive(executor, seconds):
+def drive(executor, seconds, priority=0):
     """Ping-pong with :func:`echo` for ``seconds``; print ``FLOOR <round trips/s>``."""
     import rclpy
     from rclpy.task import Future
@@ -130,18 +146,20 @@ def drive(executor, seconds):
                       else None)
     ex = make_executor(executor)
     ex.add_node(node)
+    _realtime(priority)
     deadline = time.monotonic() + seconds + 30
     while not done.done() and time.monotonic() < deadline:
         ex.spin_until_future_complete(done, timeout_sec=0.5)
     print(f'FLOOR {done.result() if done.done() else float("nan")}')
 
 
-def floor(env, executor, seconds):
-    """Round trips per second of the two-process ping-pong on ``executor``."""
-    e = subprocess.Popen([sys.executable, __file__, '--echo', executor], env=env)
+def floor(env, executor, seconds, priority=0):
+    """Round trips per second of the two-process ping-pong on ``executor`` (at ``priority``)."""
+    prio = ['--priority', str(priority)]
+    e = subprocess.Popen([sys.executable, __file__, '--echo', executor, *prio], env=env)
     try:
         out = subprocess.run([sys.executable, __file__, '--drive', executor,
-                              '--seconds', str(seconds)], env=env, capture_output=True,
+                              '--seconds', str(seconds), *prio], env=env, capture_output=True,
                              text=True, timeout=seconds + 60).stdout
     finally:
         e.send_signal(signal.SIGINT)
@@ -473,29 +491,37 @@ def _kernel_split(ctl, n=3000, repeats=7):
 
 
 # -- the reproductions ---------------------------------------------------------------------
-def reproductions(work, runs, lockstep, delay=0, record=False):
-    """Reproduce ``runs`` times; return [(rate, p50_ms, p99_ms, held, message, bag path)].
+def reproductions(work, runs, lockstep, delay=0, record=False, priority=0):
+    """Reproduce ``runs`` times; return the rows and the nodes' scheduling.
 
-    ``delay``: hand_sim's ``lockstep_delay`` (lock-step only); ``record``: the controller
-    writes a bag of each reproduction (its receive and send times of every state and
-    command: :func:`state_delays`).
+    Rows: [(rate, p50_ms, p99_ms, held, message, bag path)]. ``delay``: hand_sim's
+    ``lockstep_delay`` (lock-step only); ``record``: the controller writes a bag of each
+    reproduction (its receive and send times of every state and command:
+    :func:`state_delays`); ``priority``: both nodes' ``thread_priority`` (0: default
+    scheduling). The scheduling is ``{node: policy of its threads}``, read from ``/proc``
+    after the last reproduction, while the nodes run.
     """
     from graspil_interfaces.srv import Reproduce
     from graspil_ros.nodes.hand_sim import LOCKSTEP_PARAMS
     from graspil_ros.ros.launch import Graph
+    from graspil_ros.scheduling import Scheduling, thread_scheduling
 
     # free-running: joints and tension every step, poses and contacts at 250 Hz (the
     # controller parses those every 4th tick), as lock-step sends them
     sim = dict(LOCKSTEP_PARAMS, lockstep_delay=delay) if lockstep else {
         'state_rate': 250.0, 'joint_rate': 1000.0, 'tick_period': 0.001,
         'command_timeout': 0.01, 'marker_rate': 0.0}
-    label = (f'lock-step delay {delay}' if lockstep else 'free-running')
+    label = (f'lock-step delay {delay}' if lockstep else 'free-running') + (
+        f', SCHED_FIFO {priority}' if priority else '')
     out = []
-    with Graph(log_dir=f'{work}/logs_{"lockstep" if lockstep else "free"}{delay}') as g:
-        g.start('hand_sim', params=sim, wait_services=['/hand_sim/reset'])
-        g.start('controller', params={'model_directory': work, 'bag_directory': work,
-                                      'record': record, 'lockstep': lockstep},
-                wait_services=['/controller/reproduce'])
+    logs = f'{work}/logs_{"lockstep" if lockstep else "free"}{delay}_p{priority}'
+    with Graph(log_dir=logs) as g:
+        procs = {'hand_sim': g.start('hand_sim', params=dict(sim, thread_priority=priority),
+                                     wait_services=['/hand_sim/reset']),
+                 'controller': g.start('controller', params={
+                     'model_directory': work, 'bag_directory': work, 'record': record,
+                     'lockstep': lockstep, 'thread_priority': priority},
+                     wait_services=['/controller/reproduce'])}
         for k in range(runs):
             req = Reproduce.Request(model='tension', object_radius=0.04, object_mass=0.4,
                                     force_control=True, smoothing=0.0)
@@ -507,7 +533,10 @@ def reproductions(work, runs, lockstep, delay=0, record=False):
             out.append(row + (bool(res.success), res.message, res.bag_path))
             print(f'  {label} run {k + 1}: '
                   f'{time.monotonic() - start:.1f} s wall; {res.message}', flush=True)
-    return out
+        sched = {name: Scheduling(priority, thread_scheduling(p.pid)).policy()
+                 for name, p in procs.items()}
+    print(f"  {label}: the nodes' threads ran {sched}", flush=True)
+    return out, sched
 
 
 def state_delays(bag_path, dt=0.001):
@@ -576,9 +605,15 @@ def _burn():
         pass
 
 
-#: the reproductions of a run: key -> (reproductions' lockstep, lockstep_delay, rate key)
-_MODES = {'lockstep': (True, 0, 'states_per_s'), 'lockstep_pipelined': (True, 1, 'states_per_s'),
-          'free_running': (False, 0, 'hz')}
+#: the reproductions of a run: key -> (lockstep, lockstep_delay, rate key, real-time, label)
+_MODES = {'lockstep': (True, 0, 'states_per_s', False, 'lock-step, delay 0 (states/s)'),
+          'lockstep_pipelined': (True, 1, 'states_per_s', False,
+                                 'lock-step, delay 1 (states/s)'),
+          'free_running': (False, 0, 'hz', False, 'free-running (Hz)'),
+          'free_running_rt': (False, 0, 'hz', True, 'free-running, FIFO (Hz)'),
+          'lockstep_rt': (True, 0, 'states_per_s', True, 'lock-step 0, FIFO (st/s)')}
+#: the modes run by default (lockstep_rt: on request, it needs its own real-time floor)
+_DEFAULT_MODES = ('lockstep', 'lockstep_pipelined', 'free_running', 'free_running_rt')
 
 
 def _summary(rows, rate_key):
@@ -603,8 +638,11 @@ def main():
     ap.add_argument('--record', action='store_true',
                     help='free-running reproductions write bags: the state-delay distribution '
                          '(always with --load)')
-    ap.add_argument('--modes', nargs='+', default=list(_MODES), choices=list(_MODES),
-                    help='which reproductions to run (default all three)')
+    ap.add_argument('--modes', nargs='+', default=list(_DEFAULT_MODES), choices=list(_MODES),
+                    help=f'which reproductions to run (default {" ".join(_DEFAULT_MODES)})')
+    ap.add_argument('--priority', type=int, default=50, metavar='N',
+                    help='SCHED_FIFO priority of the real-time modes (thread_priority of both '
+                         'nodes; default 50, as ros2_control)')
     ap.add_argument('--profile', action='store_true',
                     help="also profile the controller node's lock-step period, stage by stage")
     ap.add_argument('--profile-only', action='store_true',
@@ -617,9 +655,9 @@ def main():
     if args.burn:
         return _burn()
     if args.echo:
-        return echo(args.echo)
+        return echo(args.echo, args.priority)
     if args.drive:
-        return drive(args.drive, args.seconds)
+        return drive(args.drive, args.seconds, args.priority)
     burners = [subprocess.Popen([sys.executable, __file__, '--burn'])
                for _ in range(args.load)]
     try:
@@ -659,23 +697,33 @@ def _run(args, burners):
     try:
         env = ros_environment(lease.domain_id, dict(os.environ))
         floors = {ex: floor(env, ex, args.floor_seconds) for ex in ('events', 'single')}
+        if 'lockstep_rt' in args.modes:
+            floors['events_rt'] = floor(env, 'events', args.floor_seconds, args.priority)
     finally:
         lease.release()
     print(f'floor: {floors}', flush=True)
-    runs = {key: reproductions(work, args.runs, lockstep=_MODES[key][0], delay=_MODES[key][1],
-                               record=key == 'free_running' and (args.record or args.load > 0))
-            for key in args.modes}
+    runs, scheds = {}, {}
+    for key in args.modes:
+        lockstep, delay, _, rt, _ = _MODES[key]
+        runs[key], scheds[key] = reproductions(
+            work, args.runs, lockstep=lockstep, delay=delay, priority=args.priority if rt else 0,
+            record=not lockstep and (args.record or args.load > 0))
     result = {key: _summary(rows, _MODES[key][2]) for key, rows in runs.items()}
-    if 'free_running' in runs:
-        result['free_running']['state_delay'] = _delay_summary(runs['free_running'])
-    for key in ('lockstep', 'lockstep_pipelined'):
+    for key in runs:
+        result[key].update(thread_priority=args.priority if _MODES[key][3] else 0,
+                           scheduling=scheds[key])
+        if not _MODES[key][0]:
+            result[key]['state_delay'] = _delay_summary(runs[key])
+    for key in ('lockstep', 'lockstep_pipelined', 'lockstep_rt'):
         if key in result:
-            result[key].update(lockstep_delay=_MODES[key][1],
-                               ratio_to_floor=result[key]['states_per_s'] / floors['events'])
+            base = 'events_rt' if _MODES[key][3] else 'events'
+            result[key].update(lockstep_delay=_MODES[key][1], floor=base,
+                               ratio_to_floor=result[key]['states_per_s'] / floors[base])
     result.update({
         'cpu_bound_processes_beside': len(burners),
         'floor': {'round_trips_per_s': floors['events'],
                   'single_threaded_round_trips_per_s': floors['single'],
+                  'sched_fifo_round_trips_per_s': floors.get('events_rt'),
                   'executor': 'events (rclpy.experimental.EventsExecutor)',
                   'messages': 'Float64MultiArray (9) -> JointState (20 joints)'},
         'codec': codec,
@@ -689,28 +737,32 @@ def _run(args, burners):
         return r['states_per_s'] >= 1000 and r['p99_ms'] <= 2.0 and r['held']
 
     result['targets_met'] = {key: lock_met(result[key]) for key in
-                             ('lockstep', 'lockstep_pipelined') if key in result}
-    if 'free_running' in result:
-        r = result['free_running']
-        result['targets_met']['free_running'] = r['hz'] >= 950 and r['p99_ms'] <= 3.0 and r[
-            'held']
-    print()
-    print(f'{"":<28}{"rate":>10}{"p99 ms":>9}{"held":>7}')
-    for key, name in (('lockstep', 'lock-step, delay 0 (states/s)'),
-                      ('lockstep_pipelined', 'lock-step, delay 1 (states/s)'),
-                      ('free_running', 'free-running (Hz)')):
+                             ('lockstep', 'lockstep_pipelined', 'lockstep_rt') if key in result}
+    for key in ('free_running', 'free_running_rt'):
         if key in result:
             r = result[key]
-            print(f'{name:<28}{r[_MODES[key][2]]:>10.0f}{r["p99_ms"]:>9.2f}{r["held_runs"]:>7}')
-    delays = result.get('free_running', {}).get('state_delay')
-    if delays and delays['late_extra_periods']:
-        late, held = delays['late_extra_periods'], delays['held_steps']
-        print(f'free-running, {late["commands"]} commands: extra periods late (share) '
-              f'{late["share"]}; simulator steps each was held (share) {held["share"]}')
+            result['targets_met'][key] = r['hz'] >= 950 and r['p99_ms'] <= 3.0 and r['held']
+    print()
+    print(f'{"":<28}{"rate":>10}{"p99 ms":>9}{"held":>7}  scheduling (read from /proc)')
+    for key, (*_, name) in _MODES.items():
+        if key in result:
+            r = result[key]
+            print(f'{name:<28}{r[_MODES[key][2]]:>10.0f}{r["p99_ms"]:>9.2f}{r["held_runs"]:>7}'
+                  f'  {r["scheduling"]}')
+    for key in ('free_running', 'free_running_rt'):
+        delays = result.get(key, {}).get('state_delay')
+        if delays and delays['late_extra_periods']:
+            late, held = delays['late_extra_periods'], delays['held_steps']
+            print(f'{key}, {late["commands"]} commands: extra periods late (share) '
+                  f'{late["share"]}; simulator steps each was held (share) {held["share"]}; '
+                  f'held 3 or more steps {held["share_3_or_more"]:.4f} (max {held["max"]})')
     print(f'{"floor ping-pong (events)":<28}{floors["events"]:>10.0f}')
     print(f'{"floor ping-pong (single)":<28}{floors["single"]:>10.0f}')
-    ratios = ', '.join(f'{result[k]["ratio_to_floor"]:.2f} (delay {_MODES[k][1]})'
-                       for k in ('lockstep', 'lockstep_pipelined') if k in result)
+    if 'events_rt' in floors:
+        print(f'{"floor ping-pong (events, FIFO)":<28}{floors["events_rt"]:>10.0f}')
+    ratios = ', '.join(f'{result[k]["ratio_to_floor"]:.2f} ({k})'
+                       for k in ('lockstep', 'lockstep_pipelined', 'lockstep_rt')
+                       if k in result)
     print(f'lock-step / floor: {ratios or "-"}; load before {" ".join(load_before)}, after '
           f'{" ".join(result["load"]["after"])} ({len(burners)} CPU-bound processes beside); '
           f'targets met: {result["targets_met"]}')

@@ -27,3 +27,6 @@ controller:
     diagnostics_period: 1.0     # s
     lockstep: false             # true (with hand_sim lockstep): one command per new state, at once
     resend_after: 0.1           # s, lockstep: unanswered (lost) command sent again
+    thread_priority: 0          # SCHED_FIFO priority 1-99 of the node's threads (ros2_control's thread_priority);
+                                # 0 = default scheduling. 50 keeps the free-running 1 kHz loop on a busy host
+                                # (docs/control.md); the OS may refuse it (a warning; needs CAP_SYS_NICE / rtprio)

@@ -13,11 +13,11 @@ the reader thread closes the old link and connects the new one.
 
 from collections import deque
 from dataclasses import dataclass
-import os
 import threading
 import time
 from typing import Callable
 
+from graspil_ros import scheduling
 from graspil_ros.devices.link import DeviceLink
 from graspil_ros.devices.transports import EndOfReplay, TransportError
 
@@ -147,12 +147,12 @@ class DeviceRunner:
         if not self.priority:
             return
         try:
-            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(self.priority))
+            scheduling.set_fifo(self.priority)
             self.log('info', f'reader thread runs SCHED_FIFO priority {self.priority}')
         except (OSError, AttributeError) as error:
             self.log('warn', f'cannot give the reader thread SCHED_FIFO priority '
                      f'{self.priority} ({error}); it runs with normal priority (needs '
-                     f'CAP_SYS_NICE or an rtprio limit)')
+                     f'{scheduling.NEEDS})')
 
     def _run(self):
         self._set_priority()

@@ -292,6 +292,15 @@ def _actuators(names):
     return {'low': tuple(ACTUATOR_LOW[i] for i in idx),
                 'high': tuple(ACTUATOR_HIGH[i] for i in idx)}
 
+def _thread_priority(loop):
+    return Param('thread_priority', 0, f'SCHED_FIFO priority (1-99) of every thread of this '
+                 f"process ({loop}), as ros2_control's controller_manager thread_priority; 0 "
+                 '= default scheduling. Set at start; refused by the OS (no CAP_SYS_NICE, '
+                 'rtprio limit too low), the node warns and runs on with default scheduling. '
+                 'The log line and /diagnostics say what the threads got', low=0, high=99,
+                 read_only=True)
+
+
 #: controller (nodes/controller.py)
 CONTROLLER = [
     Param('rate', 1000.0, 'control rate, Hz (free-running)', low=10.0, high=5000.0,
@@ -350,6 +359,7 @@ CONTROLLER = [
     Param('steady_window', 1.0, 'mean sigma: s at the end averaged over', low=0.01, high=60.0),
     Param('service_timeout', 5.0, 's to wait for a simulator service', low=0.1, high=120.0),
     Param('diagnostics_period', 1.0, 's between /diagnostics reports', low=0.05, high=60.0),
+    _thread_priority('the 1 kHz control loop and its DDS threads'),
 ]
 #: the parameters that are fields of ControllerParams
 GAINS = {f.name for f in fields(ControllerParams)}
@@ -467,6 +477,8 @@ HAND_SIM = [
     Param('posture_start', [0.0] * 9, 'actuator positions at start and reset, rad, '
           'ACTUATORS order, each inside its range (set live: from the next reset)',
           length=(9,), **_actuators(ACTUATORS)),
+    _thread_priority('the physics loop and its DDS threads; only with realtime or '
+                     'lockstep: as fast as possible, a real-time thread would hold a core'),
 ]
 
 
@@ -508,13 +520,17 @@ def hand_sim_reset(p):
 def hand_sim_check(p):
     """Check hand_sim's parameter values: an error text or None.
 
-    Besides each row's range: a fingertip's deepest press must not look like a blow-up,
+    Besides each row's range: a real-time ``thread_priority`` only for a paced loop
+    (``realtime`` or ``lockstep``), a fingertip's deepest press must not look like a blow-up,
     the sphere must be simulable with the fingertip springs at the physics step, the servo
     gains stable at it (:func:`~graspil_ros.sim.bounds.check_contact`,
     :func:`~graspil_ros.sim.bounds.check_object_dynamics`,
     :meth:`~graspil_ros.control.servo.ServoGains.check_stable`).
     """
     dt = 1.0 / p.physics_rate
+    if p.thread_priority and not (p.realtime or p.lockstep):
+        return (f'thread_priority {p.thread_priority} needs realtime or lockstep: stepping '
+                'as fast as possible, a SCHED_FIFO thread never sleeps and holds its core')
     try:
         check_contact(p.haptics_c_f, p.haptics_max_penetration)
     except ValueError as error:

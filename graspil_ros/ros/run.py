@@ -94,6 +94,24 @@ def _claim(node):
     return held
 
 
+def _schedule(node):
+    """Give the process the node's ``thread_priority`` (if it declares one); log what ran.
+
+    Every thread that exists now (the executor's, the DDS transport's, the node's own) is
+    set, and threads started later inherit it (:mod:`graspil_ros.scheduling`); the log line
+    and ``node.scheduling`` (for the node's diagnostics) are what the threads were read back
+    to run with. A refusal is a warning: the node runs on with default scheduling.
+    """
+    from graspil_ros import scheduling
+
+    if not node.has_parameter('thread_priority'):
+        return
+    result = scheduling.realtime_process(int(node.get_parameter('thread_priority').value))
+    node.scheduling = result
+    log = node.get_logger()
+    (log.warning if result.requested and not result.granted else log.info)(result.describe())
+
+
 def run_node(factory, args=None):
     """Create the node with ``factory()`` and spin it until SIGINT / SIGTERM or shutdown.
 
@@ -110,7 +128,8 @@ def run_node(factory, args=None):
 
     Once built, the node claims its name on its domain for this process
     (:mod:`graspil_ros.ros.registry`): ``graspil launch`` refuses to start a second one and
-    knows its own nodes are up.
+    knows its own nodes are up. A node with a ``thread_priority`` parameter (the two 1 kHz
+    nodes) then gets its real-time scheduling (:func:`_schedule`), before it spins.
     """
     from rclpy.signals import SignalHandlerOptions
 
@@ -132,6 +151,7 @@ def run_node(factory, args=None):
         claim = _claim(node)
         executor = make_executor(executor_name(node))
         executor.add_node(node)
+        _schedule(node)
         # what start-up made (modules, compiled kernels, the node) stays alive: out of the
         # collector's generations, a full collection during a 1 kHz loop does not walk it
         gc.freeze()
