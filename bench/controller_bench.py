@@ -549,8 +549,10 @@ def state_delays(bag_path, dt=0.001):
     command beside the one expected (0: the command reached the next step; a lower bound:
     a command still on its way when the next state is sent counts as 0). ``held``: the
     simulator steps between the states two successive commands answer (1 at a 1 kHz
-    controller that keeps up; 3: each command held for 3 steps). Return ``({extra
-    periods: commands}, {steps: commands})``.
+    controller that keeps up; 3: each command held for 3 steps); ``streak``: the longest
+    run of successive commands each held 3 or more steps (a sustained delay beyond the
+    servo's 2-period margin, against isolated ones). Return ``({extra periods: commands},
+    {steps: commands}, streak)``.
     """
     from rosbags.rosbag2 import Reader
 
@@ -558,6 +560,7 @@ def state_delays(bag_path, dt=0.001):
 
     store = typestore()
     newest, answered, pending, late, held = None, None, [], {}, {}
+    run = streak = 0
     with Reader(bag_path) as reader:
         conns = [c for c in reader.connections
                  if c.topic.endswith('/joint_states') or c.topic.endswith('/commands')]
@@ -568,6 +571,8 @@ def state_delays(bag_path, dt=0.001):
                     if answered is not None and newest != answered:
                         steps = int(round((newest - answered) / dt))
                         held[steps] = held.get(steps, 0) + 1
+                        run = run + 1 if steps >= 3 else 0
+                        streak = max(streak, run)
                     answered = newest
                 continue
             msg = store.deserialize_cdr(raw, conn.msgtype)
@@ -577,7 +582,7 @@ def state_delays(bag_path, dt=0.001):
                 late[extra] = late.get(extra, 0) + 1
             pending = []
             newest = stamp
-    return dict(sorted(late.items())), dict(sorted(held.items()))
+    return dict(sorted(late.items())), dict(sorted(held.items())), streak
 
 
 def _shares(counts):
@@ -588,15 +593,27 @@ def _shares(counts):
 
 
 def _delay_summary(rows):
-    """Return the state-delay distributions over the bags of ``rows`` (shares of commands)."""
-    late, held = {}, {}
+    """Return the state-delay distributions over the bags of ``rows`` (shares of commands).
+
+    ``held_steps`` also gives ``steps_share_3_or_more`` (the share of simulator steps driven
+    by a command held 3 or more steps: of the simulated time, how much ran on a state older
+    than the servo's margin) and ``longest_streak_3_or_more`` (successive such commands).
+    """
+    late, held, streak = {}, {}, 0
     for row in rows:
         if row[5]:
-            a, b = state_delays(row[5])
+            a, b, run = state_delays(row[5])
+            streak = max(streak, run)
             for total, counts in ((late, a), (held, b)):
                 for k, v in counts.items():
                     total[k] = total.get(k, 0) + v
-    return {'late_extra_periods': _shares(late), 'held_steps': _shares(held)}
+    out = {'late_extra_periods': _shares(late), 'held_steps': _shares(held)}
+    steps = sum(k * v for k, v in held.items())
+    if steps:
+        out['held_steps'].update(
+            steps_share_3_or_more=round(sum(k * v for k, v in held.items() if k >= 3) / steps,
+                                        4), longest_streak_3_or_more=streak)
+    return out
 
 
 def _burn():
@@ -755,7 +772,9 @@ def _run(args, burners):
             late, held = delays['late_extra_periods'], delays['held_steps']
             print(f'{key}, {late["commands"]} commands: extra periods late (share) '
                   f'{late["share"]}; simulator steps each was held (share) {held["share"]}; '
-                  f'held 3 or more steps {held["share_3_or_more"]:.4f} (max {held["max"]})')
+                  f'held 3 or more steps {held["share_3_or_more"]:.4f} of commands, '
+                  f'{held["steps_share_3_or_more"]:.4f} of steps (max {held["max"]}, longest '
+                  f'streak {held["longest_streak_3_or_more"]})')
     print(f'{"floor ping-pong (events)":<28}{floors["events"]:>10.0f}')
     print(f'{"floor ping-pong (single)":<28}{floors["single"]:>10.0f}')
     if 'events_rt' in floors:
