@@ -33,7 +33,7 @@ $(VENV)/.stamp-interfaces: $(VENV)/.stamp-requirements $(IFACE_SOURCES) tools/bu
 	tools/build_interfaces.sh $(VENV) build/graspil_interfaces
 	@touch $@
 
-$(VENV)/.stamp-package: $(VENV)/.stamp-interfaces $(PKG_SOURCES)
+$(VENV)/.stamp-package: $(VENV)/.stamp-interfaces $(PKG_SOURCES) tools/compile_numba.sh
 	@echo "setup: installing graspil_ros into $(VENV)"
 	@# numba's cache index checks only the file of each compiled function, not the files of
 	@# the compiled functions it calls: a cache kept across a source change can run the old
@@ -42,14 +42,9 @@ $(VENV)/.stamp-package: $(VENV)/.stamp-interfaces $(PKG_SOURCES)
 	$(PIP) install --no-deps --no-build-isolation --force-reinstall .
 	@rm -rf build/lib build/bdist* graspil_ros.egg-info
 	@# compile the simulator's, the learning core's and the controller's numba code into
-	@# their caches, for
-	@# the installed copy (nodes, the demo) and for this checkout (tests import it from here)
-	cd / && $(abspath $(PY)) -m graspil_ros.sim.compile
-	$(PY) -m graspil_ros.sim.compile
-	cd / && $(abspath $(PY)) -m graspil_ros.learning.compile
-	$(PY) -m graspil_ros.learning.compile
-	cd / && $(abspath $(PY)) -m graspil_ros.reproduction.compile
-	$(PY) -m graspil_ros.reproduction.compile
+	@# their caches, for the installed copy (nodes, the demo) and for this checkout (tests
+	@# import it from here), the two copies at once
+	tools/compile_numba.sh $(PY)
 	@touch $@
 
 $(VENV)/.stamp-xvfb: $(VENV)/.stamp-venv tools/install_xvfb.sh
