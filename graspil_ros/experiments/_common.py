@@ -64,8 +64,8 @@ def add_setting_arguments(parser):
     parser.add_argument('--hold', type=float, default=1.5,
                         help='s of hold after the learned trajectory (default: 1.5)')
     d = ControllerParams()
-    for name, help_text in (('kp', 'PD K_p of thumb and index, N m/rad'),
-                            ('kd', 'PD K_d of thumb and index, N m s/rad'),
+    for name, help_text in (('kp', "PD K_p of the grasp's fingers (the others: half), N m/rad"),
+                            ('kd', 'PD K_d of every finger, N m s/rad'),
                             ('force_gain', 'P gain on the internal-force error (eq. 5: 1)'),
                             ('ki', 'integral gain of equation (5), 1/s')):
         parser.add_argument(f'--{name.replace("_", "-")}', type=float,

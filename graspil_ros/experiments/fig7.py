@@ -358,10 +358,11 @@ def plot(results, trajs, path, label=''):
             ax.set_xlabel('t [s]')
             ax.legend(loc='best', fontsize=7)
             ax.grid(alpha=0.3)
+    # the label on a line of its own: a long one clipped the title's single line
     fig.suptitle('Fig. 7: grasp attempts after learning per-finger forces vs tension'
-                 + (f' ({label})' if label else '') + '\n(dotted: the hold starts; red: the '
+                 + (f'\n{label}' if label else '') + '\n(dotted: the hold starts; red: the '
                  'sphere is no longer held)')
-    fig.tight_layout()
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 0.97 if label else 0.98))
     fig.savefig(path, dpi=100)
     plt.close(fig)
     common.say(f'wrote {path}')
