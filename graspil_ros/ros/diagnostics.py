@@ -8,8 +8,9 @@ def publish_status(node, publisher, name, hardware_id, warn, message, values):
 
     A node given its scheduling by ``ros/run.py`` (``node.scheduling``, the 1 kHz nodes'
     ``thread_priority``) also reports what its threads run with (``scheduling``, read back
-    from ``/proc``) and what was asked (``thread_priority``); real-time scheduling asked
-    for and not granted is a WARN.
+    from ``/proc`` once, when it was set: reading ~20 threads' stat files costs ~0.9 ms,
+    too much for a 1 kHz loop's thread every report) and what was asked
+    (``thread_priority``); real-time scheduling asked for and not granted is a WARN.
     """
     sched = getattr(node, 'scheduling', None)
     if sched is not None:
