@@ -184,13 +184,40 @@ def palm_row(position: ArrayLike, orientation: ArrayLike,
 
     ``orientation``: a quaternion (x, y, z, w), normalised here (a zero one is refused).
     """
-    x, y, z, w = (float(v) for v in orientation)
+    row = np.empty(PALM_WIDTH)
+    if not palm_row_into(row, tuple(float(v) for v in position),
+                         tuple(float(v) for v in orientation),
+                         tuple(float(v) for v in velocity),
+                         tuple(float(v) for v in angular_velocity)):
+        raise ValueError(f'the palm orientation must be a non-zero quaternion, got {orientation}')
+    return row
+
+
+_palm_columns = njit(cache=True)(palm_columns)
+
+
+@njit(cache=True)
+def palm_row_into(row: np.ndarray, position: tuple[float, float, float],
+                  orientation: tuple[float, float, float, float],
+                  velocity: tuple[float, float, float],
+                  angular_velocity: tuple[float, float, float]) -> bool:
+    """Write :func:`palm_row` into ``row`` (``PALM_WIDTH``) from float 3- and 4-tuples.
+
+    Return False (``row`` untouched) for a zero (or non-finite) quaternion.
+    """
+    x, y, z, w = orientation
     n = math.sqrt(x * x + y * y + z * z + w * w)
     if not n > 0.0:
-        raise ValueError(f'the palm orientation must be a non-zero quaternion, got {orientation}')
-    cols = palm_columns((x / n, y / n, z / n, w / n))
-    return np.array([*position, *cols[0], *cols[1], *cols[2], *velocity, *angular_velocity],
-                    float)
+        return False
+    X, Y, Z = _palm_columns((x / n, y / n, z / n, w / n))
+    for k in range(3):
+        row[PALM_POS + k] = position[k]
+        row[PALM_X + k] = X[k]
+        row[PALM_Y + k] = Y[k]
+        row[PALM_Z + k] = Z[k]
+        row[PALM_VEL + k] = velocity[k]
+        row[PALM_W + k] = angular_velocity[k]
+    return True
 
 
 @njit(cache=True)

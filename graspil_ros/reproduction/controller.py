@@ -312,7 +312,7 @@ class GraspController:
         """Fingertip points (n, 3) of the grasp's contacts (from the last step if same state)."""
         cached, tips, _ = self.last_tips
         if cached is state and tips is not None:
-            return tips
+            return tips.row[self._tips].reshape(-1, 3) if isinstance(tips, Command) else tips
         return self.tips_and_jacobians(state)[0]
 
     def step(self, t: float, dt: float, state: 'HandState',
@@ -321,10 +321,9 @@ class GraspController:
 
         ``predict`` (s, default ``params.predict``): the state's age when the command will
         act; the PD law uses ``q + qd * predict`` (latency compensation for a controller in
-        another process than the simulator). One call of the compiled
-        :func:`graspil_ros.control.kernels.control_period` on the controller's arrays.
+        another process than the simulator). The state is copied into :attr:`state_arrays`
+        and :meth:`period` runs.
         """
-        lead = self._lead if predict is None else float(predict)
         self._q[:] = state.q
         self._qd[:] = state.qd
         self._palm[:3] = state.palm_position
@@ -335,11 +334,32 @@ class GraspController:
         self._fi[:] = 0.0 if f is None else f
         e = state.e12
         self._e[:] = math.nan if e is None else e
-        if kernels.control_period(float(t), float(dt), lead, any(state.touching), *self._args):
+        return self.period(t, dt, any(state.touching), predict, state)
+
+    @property
+    def state_arrays(self) -> tuple:
+        """The arrays :meth:`period` reads the measured state from (filled in place).
+
+        ``(q (20,), qd (20,), palm (7,) position and quaternion x, y, z, w, contact_forces
+        (n, 3), internal_forces (n, 3), e12 (L, 3))`` as :class:`HandState` has them
+        (``internal_forces`` 0 and ``e12`` NaN where not measured).
+        """
+        return self._q, self._qd, self._palm, self._cf, self._fi, self._e
+
+    def period(self, t: float, dt: float, touching: bool, predict: float | None = None,
+               state: 'HandState | None' = None) -> 'Command':
+        """:meth:`step` on the state already in :attr:`state_arrays`; ``touching``: any contact.
+
+        One call of the compiled :func:`graspil_ros.control.kernels.control_period` on the
+        controller's arrays (``state``: the HandState they came from, if any, for
+        :meth:`tips`).
+        """
+        lead = self._lead if predict is None else float(predict)
+        if kernels.control_period(float(t), float(dt), lead, touching, *self._args):
             raise ValueError(f'the palm orientation must be a non-zero quaternion, got '
-                             f'{state.palm_orientation}')
+                             f'{self._palm[3:].tolist()}')
         cmd = Command(self._out.copy(), self._layout, self._e_shape)
-        self.last_tips = (state, cmd.row[self._tips].reshape(-1, 3), None)
+        self.last_tips = (state, cmd, None)      # tips(state): the command's row holds them
         if cmd.saturated:
             self.saturated_steps += 1
             self.saturated_counts += cmd.row[self._flags] != 0.0

@@ -29,6 +29,7 @@ from typing import Callable, TYPE_CHECKING
 
 import numpy as np
 
+from graspil_ros.control import kernels
 from graspil_ros.hand.layout import FINGERS, GraspType, PINCH
 from graspil_ros.reproduction.controller import GraspController, HandState
 from graspil_ros.reproduction.metrics import evaluate, MetricParams
@@ -174,20 +175,37 @@ def reproduce(trajectory: 'SkillTrajectory', obj: ObjectParams, mode: str = 'ten
         proxies = world.proxies
         fi = [FINGERS.index(f) for f in ctl.contacts]
         t_log, sigma_log, touch_log, sat_log = log.t, log.sigma, log.touching, log.saturated
+        # the pinch's state goes straight into the controller's arrays (one compiled read,
+        # World.pair_state_into: the values of hand_state, without its records); other
+        # grasps through hand_state
+        pinch = ctl.grasp == PINCH
+        arrays = ctl.state_arrays
+        palm_now = arrays[2]
+        set_palm, step, tip = world.set_palm_target, world.step, world.fingertip_position
+        u_at, palm_at = kernels.U, kernels.PALM_TARGET     # in the command's row
         start = time.perf_counter()
         k = -1
         for k in range(n):
             try:
-                state = hand_state(world, ctl.grasp)
+                if pinch:
+                    ta, tb, sigma = world.pair_state_into(*_PINCH, *arrays)
+                    touching = (ta, tb)
+                else:
+                    state = hand_state(world, ctl.grasp)
+                    sigma, touching = state.sigma, state.touching
             except SimulationDivergedError as error:
                 diverged = error.reason
                 break
             t = world.time
-            cmd = ctl.step(t, t - t_prev if k else world.dt, state)
+            dt = t - t_prev if k else world.dt
+            if pinch:
+                cmd = ctl.period(t, dt, ta or tb)
+            else:
+                cmd = ctl.step(t, dt, state)
             t_prev = t
             t_log.append(t)
-            sigma_log.append(state.sigma)
-            touch_log.append(state.touching)
+            sigma_log.append(sigma)
+            touch_log.append(touching)
             sat_log.append(cmd.saturated)
             if k % record_every == 0 or k == n - 1:
                 log.ts.append(t)
@@ -195,8 +213,8 @@ def reproduce(trajectory: 'SkillTrajectory', obj: ObjectParams, mode: str = 'ten
                 log.force_actual.append(cmd.force_actual)
                 log.integral_force.append(cmd.integral_force)
                 log.object_position.append(world.object_pose()[0])
-                log.palm_position.append(state.palm_position)
-                log.tips.append(world.fingertip_positions()[fi])
+                log.palm_position.append(palm_now[:3].copy() if pinch else state.palm_position)
+                log.tips.append(np.array([tip(i) for i in fi]))   # only the grasp's
                 log.normal_force.append(tuple(proxies[i].normal_force if proxies[i].in_contact
                                               else 0.0 for i in fi))
                 log.u.append(cmd.u)
@@ -205,9 +223,10 @@ def reproduce(trajectory: 'SkillTrajectory', obj: ObjectParams, mode: str = 'ten
             pending.append(cmd)
             if len(pending) > delay:
                 cmd = pending.pop(0)
-            world.set_palm_target(cmd.palm_position.tolist(), cmd.palm_orientation.tolist())
+            row = cmd.row.tolist()
+            set_palm(row[palm_at:palm_at + 3], row[palm_at + 3:palm_at + 7])
             try:
-                world.step(cmd.u.tolist())
+                step(row[u_at:u_at + 9])
             except SimulationDivergedError as error:
                 diverged = error.reason
                 break

@@ -492,3 +492,44 @@ def jacobians_transpose_packed(fb: np.ndarray, ib: np.ndarray, fingers: np.ndarr
         out += jacobian_transpose_packed(fb, ib, fingers[i], steps, forces[i, 0], forces[i, 1],
                                          forces[i, 2])
     return out
+
+
+@njit(cache=True)
+def pair_state_packed(fb: np.ndarray, ib: np.ndarray, a: int, b: int,
+                      position: tuple[float, float, float],
+                      orientation: tuple[float, float, float, float], q: np.ndarray,
+                      qd: np.ndarray, palm: np.ndarray, forces: np.ndarray,
+                      internal: np.ndarray, e: np.ndarray) -> tuple[bool, bool, float]:
+    """A controller's state of the contacts of fingers ``a`` and ``b``, into its arrays.
+
+    Writes the joints (``q``, ``qd`` (20,), JOINTS order, from the step state's rows), the
+    palm pose given (``palm`` (7,): position, quaternion x, y, z, w), the forces each
+    finger applies to the object (``forces`` (2, 3): the negated proxy force, 0 off the
+    sphere) and, while both touch, the two-contact virtual linkage (:func:`pair_link`):
+    ``internal`` (2, 3) ``+sigma e12`` and ``-sigma e12``, ``e`` (1, 3) e12; else
+    ``internal`` 0 and ``e`` NaN. Return ``(a touches, b touches, sigma)`` (sigma 0 unless
+    both touch). The values are those of ``sim.grasp_state.thumb_index`` /
+    ``contact_forces`` (the same operations on the same floats).
+    """
+    o, n = ib[4 * S_Q], ib[4 * S_Q + 1] * ib[4 * S_Q + 2]
+    od = ib[4 * S_QD]
+    for i in range(n):
+        q[i] = fb[o + i]
+        qd[i] = fb[od + i]
+    palm[0], palm[1], palm[2] = position
+    palm[3], palm[4], palm[5], palm[6] = orientation
+    px = _f2(fb, ib, S_PROXIES)
+    s, t = px[a], px[b]
+    ta, tb = s[P_IN_CONTACT] != 0.0, t[P_IN_CONTACT] != 0.0
+    for j in range(3):
+        forces[0, j] = -s[P_FORCE + j] if ta else 0.0
+        forces[1, j] = -t[P_FORCE + j] if tb else 0.0
+    if not (ta and tb):
+        internal[:] = 0.0
+        e[:] = math.nan
+        return ta, tb, 0.0
+    sigma, ex, ey, ez = pair_link(px, a, b)
+    internal[0, 0], internal[0, 1], internal[0, 2] = sigma * ex, sigma * ey, sigma * ez
+    internal[1, 0], internal[1, 1], internal[1, 2] = -sigma * ex, -sigma * ey, -sigma * ez
+    e[0, 0], e[0, 1], e[0, 2] = ex, ey, ez
+    return ta, tb, sigma

@@ -47,7 +47,7 @@ from numpy.typing import ArrayLike
 import pybullet as pb
 
 from graspil_ros.hand import kinematics
-from graspil_ros.hand.chain import palm_row
+from graspil_ros.hand.chain import palm_row_into
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS
 from graspil_ros.sim.analysis import ContactInfo, GraspAnalysis
 from graspil_ros.sim.bounds import check_object_dynamics
@@ -56,6 +56,7 @@ from graspil_ros.sim.kernels import (
     jacobian_transpose_packed,
     jacobians_transpose_packed,
     O_MU,
+    pair_state_packed,
 )
 from graspil_ros.sim.scene import (
     default_palm_position,
@@ -172,7 +173,9 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
     def _set_palm_state(self, position, orientation, velocity):
         """Note the palm's pose and velocity (the finger bases move with it)."""
         self._palm_state = (position, orientation)
-        self._palm_row[:] = palm_row(position, orientation, *velocity)
+        if not palm_row_into(self._palm_row, position, orientation, velocity[0], velocity[1]):
+            raise ValueError(f'the palm orientation must be a non-zero quaternion, got '
+                             f'{orientation}')
 
     def set_object_state(self, position: ArrayLike | None = None,
                          orientation: ArrayLike | None = None, velocity: ArrayLike | None = None,
@@ -328,12 +331,34 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
 
     def palm_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Palm position (3,) and quaternion (x, y, z, w)."""
+        read = self._palm_now()
+        return np.array(read[1]), np.array(read[2])
+
+    def _palm_now(self):
+        """``(step, position, orientation)`` of the palm in this step (3- and 4-tuples)."""
         read = self._palm_read
         if read[0] != self.steps:     # not read in this step yet (the step reads it while
             read = (self.steps, *pb.getBasePositionAndOrientation(    # the palm may move)
                 self._palm, physicsClientId=self._cid))
             self._palm_read = read
-        return np.array(read[1]), np.array(read[2])
+        return read
+
+    def pair_state_into(self, a: int, b: int, q: np.ndarray, qd: np.ndarray, palm: np.ndarray,
+                        forces: np.ndarray, internal: np.ndarray,
+                        e: np.ndarray) -> tuple[bool, bool, float]:
+        """A controller's state of fingers ``a`` and ``b`` (FINGERS indices), into its arrays.
+
+        What :meth:`joint_states`, :meth:`palm_pose` and the two contacts' records
+        (``sim.grasp_state.thumb_index``) give, written in one compiled call
+        (:func:`~graspil_ros.sim.kernels.pair_state_packed`: ``q``, ``qd`` (20,), ``palm``
+        (7,), ``forces`` and ``internal`` (2, 3) N on the object, ``e`` (1, 3)) for a
+        per-period controller; the joint limits are checked first, as by the getters.
+        Return ``(a touches, b touches, sigma)``, sigma in N (0 unless both touch).
+        """
+        self._read_masters()
+        _, position, orientation = self._palm_now()
+        return pair_state_packed(self._F, self._I, a, b, position, orientation, q, qd, palm,
+                                 forces, internal, e)
 
     def finger_points(self) -> list:
         """Per finger the world positions (6, 3) of its base, its 4 joints and its tip."""
