@@ -500,7 +500,7 @@ def pair_state_packed(fb: np.ndarray, ib: np.ndarray, a: int, b: int,
                       orientation: tuple[float, float, float, float], q: np.ndarray,
                       qd: np.ndarray, palm: np.ndarray, forces: np.ndarray,
                       internal: np.ndarray, e: np.ndarray) -> tuple[bool, bool, float]:
-    """A controller's state of the contacts of fingers ``a`` and ``b``, into its arrays.
+    """Write a controller's state of the contacts of fingers ``a`` and ``b`` into its arrays.
 
     Writes the joints (``q``, ``qd`` (20,), JOINTS order, from the step state's rows), the
     palm pose given (``palm`` (7,): position, quaternion x, y, z, w), the forces each

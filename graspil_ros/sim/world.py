@@ -346,7 +346,7 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
     def pair_state_into(self, a: int, b: int, q: np.ndarray, qd: np.ndarray, palm: np.ndarray,
                         forces: np.ndarray, internal: np.ndarray,
                         e: np.ndarray) -> tuple[bool, bool, float]:
-        """A controller's state of fingers ``a`` and ``b`` (FINGERS indices), into its arrays.
+        """Write a controller's state of fingers ``a`` and ``b`` (FINGERS indices) into its arrays.
 
         What :meth:`joint_states`, :meth:`palm_pose` and the two contacts' records
         (``sim.grasp_state.thumb_index``) give, written in one compiled call
