@@ -37,6 +37,7 @@ import math
 from numba import njit
 import numpy as np
 
+from graspil_ros.control.kernels import pi_forces
 from graspil_ros.grasp import virtual_linkage_floats
 from graspil_ros.hand.chain import chain_fk, FK_COLS, PALM_VEL, PALM_W
 from graspil_ros.sim.haptics import (
@@ -533,3 +534,29 @@ def pair_state_packed(fb: np.ndarray, ib: np.ndarray, a: int, b: int,
     internal[1, 0], internal[1, 1], internal[1, 2] = -sigma * ex, -sigma * ey, -sigma * ez
     e[0, 0], e[0, 1], e[0, 2] = ex, ey, ez
     return ta, tb, sigma
+
+
+@njit(cache=True)
+def pair_tension_packed(fb: np.ndarray, ib: np.ndarray, fingers: np.ndarray, steps: int,
+                        sigma_d: float, dt: float, kp: float, ki: float, limit: float,
+                        pi_state: np.ndarray, work: np.ndarray) -> np.ndarray:
+    """Equation (5) on the virtual link of two fingers and its ``J^T F``, actuator torques (9,).
+
+    ``fingers`` (2,): FINGERS indices ``a``, ``b``. The link (:func:`pair_link`: sigma and
+    e12, zero unless both touch) gives the desired and the actual internal forces ``(+s
+    e12, -s e12)`` for ``s = sigma_d`` and ``sigma``; :func:`~graspil_ros.control.kernels.
+    pi_forces` (gains ``kp``, ``ki``, clamp ``limit``, ``pi_state`` its integral, switched on
+    while either finger touches) makes the two fingertip forces, and
+    :func:`jacobians_transpose_packed` their torques. ``work`` (18,): scratch.
+    """
+    px = _f2(fb, ib, S_PROXIES)
+    a, b = fingers[0], fingers[1]
+    sigma, ex, ey, ez = pair_link(px, a, b)
+    f_des, f_int, force = work[0:6], work[6:12], work[12:18]
+    f_des[0], f_des[1], f_des[2] = sigma_d * ex, sigma_d * ey, sigma_d * ez
+    f_des[3], f_des[4], f_des[5] = -sigma_d * ex, -sigma_d * ey, -sigma_d * ez
+    f_int[0], f_int[1], f_int[2] = sigma * ex, sigma * ey, sigma * ez
+    f_int[3], f_int[4], f_int[5] = -sigma * ex, -sigma * ey, -sigma * ez
+    touching = px[a, P_IN_CONTACT] != 0.0 or px[b, P_IN_CONTACT] != 0.0
+    pi_forces(f_des, f_int, pi_state, touching, dt, kp, ki, limit, force)
+    return jacobians_transpose_packed(fb, ib, fingers, force.reshape((2, 3)), steps)

@@ -243,6 +243,7 @@ class SceneBuilding:
             np.asarray(kin.coupling, float).reshape(len(FINGERS), 4, len(ACTUATORS)))
         self._finger_index = {f: i for i, f in enumerate(FINGERS)}
         self._finger_sets = {}      # World.jacobians_transpose: fingers -> their indices
+        self._pair_work = np.zeros(18)   # World.pair_tension_torques' scratch
         nb = len(self._bodies)
         self._sleep_steps = max(int(round(self.params.sleep_after / self.dt)), 1)
         self._asleep = [False] * nb
@@ -315,6 +316,15 @@ class SceneBuilding:
         if int(self._I[4 * SEGMENTS.index('_QD')]) != o + self._Q.size:
             raise ValueError('the step state must keep QD right after Q')
         self._QQD = self._F[o:o + n]
+        # per body, what the step hands to the engine: its id, every link and its masters'
+        # links, with the rows of _torque_out they take (views: no slicing per step)
+        out = self._torque_out
+        self._body_calls = [(body, self._body_links[bi], links, out[bi, :len(self._body_links[bi])],
+                             out[bi, :b - a])
+                            for bi, body, links, a, b, _, _ in self._torque_plan]
+        # per body, where its joint-state read goes: per finger the rows of Q / QD, picker
+        self._body_stores = [[(self._Q[f], self._QD[f], self._finger_pick[f])
+                              for f in self._body_fingers[bi]] for bi in range(len(self._bodies))]
 
     def _make_sphere(self):
         """Make the sphere: a :class:`SphereBody` the world integrates, a PyBullet visual."""

@@ -22,6 +22,7 @@ no control law of its own: it commands the hand's one servo and the one equation
 """
 
 from dataclasses import dataclass, field
+import math
 from typing import Any, TYPE_CHECKING
 
 import numpy as np
@@ -109,16 +110,13 @@ class ScriptedGrasp:
 
     def _tension(self, world: 'World') -> np.ndarray:
         """Equation (5) for thumb and index, ``C^T J^T F`` (9,): sigma_d +-e12 vs f_int."""
-        # the virtual linkage of the two contacts (World.virtual_link: the compiled
-        # virtual_linkage_floats; zero unless both touch): f_int = (+sigma e12, -sigma e12)
-        sigma, (ex, ey, ez) = world.virtual_link()
-        sd = self.sigma_d
-        f_des = (sd * ex, sd * ey, sd * ez, -sd * ex, -sd * ey, -sd * ez)
-        f_int = (sigma * ex, sigma * ey, sigma * ez, -sigma * ex, -sigma * ey, -sigma * ez)
-        F = self.pi.finger_forces6(f_des, f_int,
-                                   world.in_contact('thumb') or world.in_contact('index'),
-                                   world.dt)
-        return world.jacobians_transpose(GRASP_FINGERS, F)   # J_thumb^T F_thumb + J_index^T ...
+        # the virtual linkage of the two contacts (the compiled virtual_linkage_floats; zero
+        # unless both touch): f_int = (+sigma e12, -sigma e12), f_d = (+sigma_d e12, ...),
+        # the PI's forces and J_thumb^T F_thumb + J_index^T F_index, in one compiled call
+        pi = self.pi
+        limit = math.inf if pi.integral_limit is None else pi.integral_limit
+        return world.pair_tension_torques(GRASP_FINGERS, self.sigma_d, pi.kp, pi.ki, limit,
+                                          pi.state)
 
 
 @dataclass

@@ -27,6 +27,7 @@ from graspil_ros.sim.kernels import (
 from graspil_ros.sim.sphere import B_VEL
 
 _POS, _VEL = itemgetter(0), itemgetter(1)
+_TORQUE = pb.TORQUE_CONTROL
 #: rad: a joint-limit motor holds a joint back at its limit (within this) while the torque
 #: still pushes it into the limit
 LIMIT_HOLD = 2e-3
@@ -86,23 +87,22 @@ class StepLoop:
                 f'{proxy.name} fingertip {proxy.penetration * 1e3:.1f} mm deep in the sphere',
                 self.time)
         speed = limited or self._speeding    # a velocity motor to set or release
-        out = self._torque_out
+        calls = self._body_calls
         for bi, flags in enumerate(self._body_act.tolist()):
             if not flags:                    # asleep, and its command has not changed
                 continue
             if flags & ACT_WAKE:
                 self._wake(bi)
-            _, body, links, a, b, _, _ = self._torque_plan[bi]
+            body, every, links, out_every, out_masters = calls[bi]
             if speed:
+                _, _, _, a, b, _, _ = self._torque_plan[bi]
                 self._speed_motors(body, links, a, b)
             if flags & ACT_HIT:              # the rendered J^T f plus the motors' torques
-                every = self._body_links[bi]
-                pb.setJointMotorControlArray(body, every, pb.TORQUE_CONTROL,
-                                             forces=out[bi, :len(every)].tolist(),
+                pb.setJointMotorControlArray(body, every, _TORQUE, forces=out_every.tolist(),
                                              physicsClientId=c)
             elif flags & ACT_TORQUE:
-                pb.setJointMotorControlArray(body, links, pb.TORQUE_CONTROL,
-                                             forces=out[bi, :b - a].tolist(), physicsClientId=c)
+                pb.setJointMotorControlArray(body, links, _TORQUE, forces=out_masters.tolist(),
+                                             physicsClientId=c)
         pb.stepSimulation(physicsClientId=c)
         self.steps = steps = steps + 1
         self.time = steps * self.dt
@@ -194,10 +194,9 @@ class StepLoop:
         q = [*map(_POS, states), 0.0]     # index -1 picks a held joint's 0
         qd = [*map(_VEL, states), 0.0]
         self._state_at[bi] = self.steps
-        for f in self._body_fingers[bi]:
-            pick = self._finger_pick[f]
-            self._Q[f] = pick(q)
-            self._QD[f] = pick(qd)
+        for q_row, qd_row, pick in self._body_stores[bi]:
+            q_row[:] = pick(q)
+            qd_row[:] = pick(qd)
 
     def _read_awake(self):
         """Bring every awake body's rows of ``_Q``/``_QD`` to now."""

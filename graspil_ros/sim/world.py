@@ -57,6 +57,7 @@ from graspil_ros.sim.kernels import (
     jacobians_transpose_packed,
     O_MU,
     pair_state_packed,
+    pair_tension_packed,
 )
 from graspil_ros.sim.scene import (
     default_palm_position,
@@ -320,6 +321,29 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
             if fk_at[f] != steps:     # its kinematics of this step need its joints
                 self._read_body(self._finger_bi[f])
         return jacobians_transpose_packed(self._F, self._I, idx, F, steps)
+
+    def pair_tension_torques(self, fingers: Sequence[str], sigma_d: float, kp: float,
+                             ki: float, limit: float, pi_state: np.ndarray) -> np.ndarray:
+        """Actuator torques (9,) of equation (5) on the two fingers' virtual link, ``J^T F``.
+
+        One compiled call (:func:`~graspil_ros.sim.kernels.pair_tension_packed`) of what
+        :meth:`virtual_link`, ``TensionPI.finger_forces6`` (``kp``, ``ki`` 1/s, ``limit`` N s,
+        ``inf`` for none; ``pi_state`` its integral, advanced by ``dt`` here) and
+        :meth:`jacobians_transpose` give: ``sigma_d`` N the desired tension.
+        """
+        key = tuple(fingers)
+        idx = self._finger_sets.get(key)
+        if idx is None:
+            if len(key) != 2:
+                raise ValueError(f'a virtual link joins two fingers, got {list(key)}')
+            idx = self._finger_sets[key] = np.array([self._finger_index[f] for f in key],
+                                                    np.int64)
+        steps, fk_at = self.steps, self._fk_at
+        for f in idx.tolist():
+            if fk_at[f] != steps:     # its kinematics of this step need its joints
+                self._read_body(self._finger_bi[f])
+        return pair_tension_packed(self._F, self._I, idx, steps, float(sigma_d), self.dt,
+                                   kp, ki, limit, pi_state, self._pair_work)
 
     def object_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Sphere position (3,) and quaternion (x, y, z, w)."""
