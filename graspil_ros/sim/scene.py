@@ -318,9 +318,8 @@ class SceneBuilding:
         self._QQD = self._F[o:o + n]
         # per body, what the step hands to the engine: its id, every link and its masters'
         # links, with the rows of _torque_out they take (views: no slicing per step)
-        out = self._torque_out
-        self._body_calls = [(body, self._body_links[bi], links, out[bi, :len(self._body_links[bi])],
-                             out[bi, :b - a])
+        out, every = self._torque_out, self._body_links
+        self._body_calls = [(body, every[bi], links, out[bi, :len(every[bi])], out[bi, :b - a])
                             for bi, body, links, a, b, _, _ in self._torque_plan]
         # per body, where its joint-state read goes: per finger the rows of Q / QD, picker
         self._body_stores = [[(self._Q[f], self._QD[f], self._finger_pick[f])
