@@ -79,21 +79,29 @@ def profile_reproduction(world, traj, mode, args):
               (TensionPI, 'finger_forces_flat', 'controller: equation (5) PI'),
               (GraspController, '_force_torques', 'controller: J^T F and C^T, rest'),
               (GraspController, 'prepare', 'controller: prepare, rest'),
-              (GraspController, 'step', 'controller: state in, saturation, Command'))
+              (GraspController, 'step', 'controller: state in, saturation, Command'),
+              (GraspController, 'period', 'controller: saturation, Command'))
     prof = StageProfile()
-    read = prof.timed('period: state read (runner.hand_state)', runner.hand_state)
     first = [True]
 
-    def period_start(*a, **kw):          # a period starts with its state read
-        if not first[0]:
-            prof.end()
-        first[0] = False
-        prof.start()
-        return read(*a, **kw)
+    def period_start(read):          # a period starts with its state read
+        def start(*a, **kw):
+            if not first[0]:
+                prof.end()
+            first[0] = False
+            prof.start()
+            return read(*a, **kw)
+        return start
     with prof.active():
         patch_world_step(prof)
+        # the state read: the pinch's one compiled read into the controller's arrays (Dec 23
+        # on), else (and for other grasps) runner.hand_state's records
+        from graspil_ros.sim.world import World
+        if 'pair_state_into' in World.__dict__:
+            prof.patch(World, 'pair_state_into', 'period: state read (World.pair_state_into)')
+            World.pair_state_into = period_start(World.pair_state_into)
         prof.patch(runner, 'hand_state', 'period: state read (runner.hand_state)')
-        runner.hand_state = period_start
+        runner.hand_state = period_start(runner.hand_state)
         prof.patch(runner, 'thumb_index', 'period: contacts and linkage read')
         for owner, name, stage in stages:
             if name in vars(owner):

@@ -166,6 +166,9 @@ def profile_grasp(world, plan):
         prof.patch(World, 'jacobian_transpose', 'controller: J^T F (compiled)')
         if 'jacobians_transpose' in World.__dict__:
             prof.patch(World, 'jacobians_transpose', 'controller: J^T F (compiled)')
+        if 'pair_tension_torques' in World.__dict__:     # Dec 23 on: eq. (5) with J^T F
+            prof.patch(World, 'pair_tension_torques',
+                       'controller: equation (5) PI and J^T F (compiled)')
         prof.patch(analysis.GraspAnalysis, 'virtual_link', 'controller: virtual link')
         prof.patch(analysis.GraspAnalysis, 'in_contact', 'controller: contact flags')
         world.reset(palm_position=plan.palm_position, q_act=plan.q_open)

@@ -324,6 +324,16 @@ class SceneBuilding:
         # per body, where its joint-state read goes: per finger the rows of Q / QD, picker
         self._body_stores = [[(self._Q[f], self._QD[f], self._finger_pick[f])
                               for f in self._body_fingers[bi]] for bi in range(len(self._bodies))]
+        # a body of one finger whose read fills its last joints in order (a held first joint
+        # stays 0): a (2, n) view of Q and QD, filled by one assignment
+        both = self._QQD.reshape(2, self._Q.shape[0], self._Q.shape[1])
+        self._body_fast = []
+        for bi, fingers in enumerate(self._body_fingers):
+            n = len(self._body_links[bi])
+            cols = self._finger_cols[fingers[0]] if len(fingers) == 1 else None
+            held = 4 - n
+            fast = cols == [-1] * held + list(range(n))
+            self._body_fast.append(both[:, fingers[0], held:] if fast else None)
 
     def _make_sphere(self):
         """Make the sphere: a :class:`SphereBody` the world integrates, a PyBullet visual."""

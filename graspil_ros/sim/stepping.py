@@ -191,9 +191,14 @@ class StepLoop:
             return
         states = pb.getJointStates(self._bodies[bi], self._body_links[bi],
                                    physicsClientId=self._cid)
+        self._state_at[bi] = self.steps
+        fast = self._body_fast[bi]
+        if fast is not None:              # one finger, its joints in order: one assignment
+            pos, vel, _, _ = zip(*states)
+            fast[:] = (pos, vel)
+            return
         q = [*map(_POS, states), 0.0]     # index -1 picks a held joint's 0
         qd = [*map(_VEL, states), 0.0]
-        self._state_at[bi] = self.steps
         for q_row, qd_row, pick in self._body_stores[bi]:
             q_row[:] = pick(q)
             qd_row[:] = pick(qd)
