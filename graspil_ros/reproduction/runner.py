@@ -181,8 +181,9 @@ def reproduce(trajectory: 'SkillTrajectory', obj: ObjectParams, mode: str = 'ten
         pinch = ctl.grasp == PINCH
         arrays = ctl.state_arrays
         palm_now = arrays[2]
-        set_palm, step, tip = world.set_palm_target, world.step, world.fingertip_position
+        set_palm, step, tips = world.set_palm_target, world.step, world.fingertip_positions
         u_at, palm_at = kernels.U, kernels.PALM_TARGET     # in the command's row
+        head = max(u_at + 9, palm_at + 7)
         start = time.perf_counter()
         k = -1
         for k in range(n):
@@ -214,16 +215,17 @@ def reproduce(trajectory: 'SkillTrajectory', obj: ObjectParams, mode: str = 'ten
                 log.integral_force.append(cmd.integral_force)
                 log.object_position.append(world.object_pose()[0])
                 log.palm_position.append(palm_now[:3].copy() if pinch else state.palm_position)
-                log.tips.append(np.array([tip(i) for i in fi]))   # only the grasp's
+                log.tips.append(tips(fi))    # only the grasp's fingers'
                 log.normal_force.append(tuple(proxies[i].normal_force if proxies[i].in_contact
                                               else 0.0 for i in fi))
                 log.u.append(cmd.u)
                 log.tau_p.append(cmd.tau_p)
                 log.tau_f.append(cmd.tau_f)
-            pending.append(cmd)
-            if len(pending) > delay:
-                cmd = pending.pop(0)
-            row = cmd.row.tolist()
+            if delay:
+                pending.append(cmd)
+                if len(pending) > delay:
+                    cmd = pending.pop(0)
+            row = cmd.row[:head].tolist()
             set_palm(row[palm_at:palm_at + 3], row[palm_at + 3:palm_at + 7])
             try:
                 step(row[u_at:u_at + 9])

@@ -47,7 +47,7 @@ from numpy.typing import ArrayLike
 import pybullet as pb
 
 from graspil_ros.hand import kinematics
-from graspil_ros.hand.chain import palm_row_into
+from graspil_ros.hand.chain import FK_TIP, palm_row_into
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS
 from graspil_ros.sim.analysis import ContactInfo, GraspAnalysis
 from graspil_ros.sim.bounds import check_object_dynamics
@@ -55,6 +55,7 @@ from graspil_ros.sim.haptics import Proxy
 from graspil_ros.sim.kernels import (
     jacobian_transpose_packed,
     jacobians_transpose_packed,
+    kinematics_packed,
     O_MU,
     pair_state_packed,
     pair_tension_packed,
@@ -270,9 +271,20 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         """Fingertip point of finger index ``finger`` (FINGERS order), current: a 3-tuple, m."""
         return self._fk(finger)[0]
 
-    def fingertip_positions(self) -> np.ndarray:
-        """Fingertip points (5, 3) in FINGERS order, current."""
-        return np.array([self._fk(f)[0] for f in range(len(FINGERS))])
+    def fingertip_positions(self, fingers: Sequence[int] | None = None) -> np.ndarray:
+        """Fingertip points (5, 3) in FINGERS order, current; ``fingers``: only these (n, 3).
+
+        ``fingers``: FINGERS indices (a per-period logger's few, without the others'
+        kinematics).
+        """
+        if fingers is None:
+            return np.array([self._fk(f)[0] for f in range(len(FINGERS))])
+        steps = self.steps
+        for f in fingers:
+            if self._fk_at[f] != steps:
+                self._read_body(self._finger_bi[f])
+                kinematics_packed(self._F, self._I, f, steps)
+        return self._fk_rows[list(fingers), FK_TIP:FK_TIP + 3]
 
     def fingertip_velocities(self) -> np.ndarray:
         """Fingertip velocities (5, 3) in the world (finger motion plus palm motion)."""
