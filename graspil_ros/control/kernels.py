@@ -46,6 +46,106 @@ U, U_RAW, TAU_P, TAU_F, A_DESIRED, SAT_FLAGS = 0, 9, 18, 27, 36, 45
 PALM_TARGET, N_SATURATED, TAIL = 54, 61, 62
 
 
+# -- arrays in two flat buffers ------------------------------------------------------------
+#
+# A compiled call costs ~0.07 us per argument before it runs (numba checks each argument's
+# type; 44 arguments ~3 us, 2 ~0.3 us, measured). The 1 kHz loops therefore keep their
+# arrays as views into one float buffer ``F`` and one int buffer ``I`` (:class:`Packed`),
+# and their compiled entry points take the two buffers and find each array by the segment
+# table at the head of ``I`` (:func:`f1` ... :func:`i2`): the controller's period here
+# (:func:`control_period_packed`), the simulator's step in :mod:`graspil_ros.sim.kernels`.
+
+
+class Packed:
+    """A float buffer ``F`` and an int buffer ``I`` holding a list of arrays (segments).
+
+    ``shapes``: each segment's shape, the ``n_float`` float ones first, then the int ones.
+    :meth:`view` gives segment ``k`` as a numpy view; the head of ``I`` holds per segment
+    its offset and up to 3 dimensions.
+    """
+
+    def __init__(self, shapes: list, n_float: int) -> None:
+        head_size = 4 * len(shapes)
+        head, offsets = np.zeros(head_size, np.int64), []
+        n_f, n_i = 0, head_size
+        for k, shape in enumerate(shapes):
+            size = int(np.prod(shape))
+            if k < n_float:
+                offsets.append(n_f)
+                n_f += size
+            else:
+                offsets.append(n_i)
+                n_i += size
+            head[4 * k] = offsets[-1]
+            head[4 * k + 1:4 * k + 1 + len(shape)] = shape
+        self.n_float = int(n_float)
+        self.shapes = [tuple(int(d) for d in s) for s in shapes]
+        self.F = np.zeros(n_f)
+        self.I = np.zeros(n_i, np.int64)
+        self.I[:head_size] = head
+
+    def view(self, k: int) -> np.ndarray:
+        """Return segment ``k`` as a view of its buffer, in its shape."""
+        buf = self.F if k < self.n_float else self.I
+        o = int(self.I[4 * k])
+        shape = self.shapes[k]
+        return buf[o:o + int(np.prod(shape))].reshape(shape)
+
+    def pack(self, arrays: list) -> list:
+        """Copy ``arrays`` (one per segment, in order) in; return their views."""
+        views = [self.view(k) for k in range(len(self.shapes))]
+        for view, a in zip(views, arrays):
+            view[...] = a
+        return views
+
+
+@njit(cache=True)
+def f1(fb: np.ndarray, ib: np.ndarray, k: int) -> np.ndarray:
+    """Float segment ``k`` of :class:`Packed` buffers, 1-d."""
+    o = ib[4 * k]
+    return fb[o:o + ib[4 * k + 1]]
+
+
+@njit(cache=True)
+def f2(fb: np.ndarray, ib: np.ndarray, k: int) -> np.ndarray:
+    """Float segment ``k`` of :class:`Packed` buffers, 2-d."""
+    o, a, b = ib[4 * k], ib[4 * k + 1], ib[4 * k + 2]
+    return fb[o:o + a * b].reshape((a, b))
+
+
+@njit(cache=True)
+def f3(fb: np.ndarray, ib: np.ndarray, k: int) -> np.ndarray:
+    """Float segment ``k`` of :class:`Packed` buffers, 3-d."""
+    o, a, b, c = ib[4 * k], ib[4 * k + 1], ib[4 * k + 2], ib[4 * k + 3]
+    return fb[o:o + a * b * c].reshape((a, b, c))
+
+
+@njit(cache=True)
+def i1(ib: np.ndarray, k: int) -> np.ndarray:
+    """Int segment ``k`` of :class:`Packed` buffers, 1-d."""
+    o = ib[4 * k]
+    return ib[o:o + ib[4 * k + 1]]
+
+
+@njit(cache=True)
+def i2(ib: np.ndarray, k: int) -> np.ndarray:
+    """Int segment ``k`` of :class:`Packed` buffers, 2-d."""
+    o, a, b = ib[4 * k], ib[4 * k + 1], ib[4 * k + 2]
+    return ib[o:o + a * b].reshape((a, b))
+
+
+#: :func:`control_period`'s arrays in the controller's :class:`Packed` buffers, in order
+#: (floats first; ``scalars``: max_dt, kf, ki, limit; ``flags``: mode, per_finger)
+PERIOD_SEGMENTS = ('times', 'inv', 'means', 'steps', 'velocities', 'CS', 'C', 'joints',
+                   'a_base', 'limits', 'specs', 'q', 'qd', 'palm', 'contact_forces',
+                   'internal_forces', 'e_measured', 'pi_state', 'work', 'out', 'scalars',
+                   'learned', 'forces_from', 'palm_from', 'rows', 'links', 'flags')
+(P_TIMES, P_INV, P_MEANS, P_STEPS, P_VELOCITIES, P_CS, P_C, P_JOINTS, P_A_BASE, P_LIMITS,
+ P_SPECS, P_Q, P_QD, P_PALM, P_CF, P_FI, P_E, P_PI, P_WORK, P_OUT, P_SCALARS,
+ P_LEARNED, P_FORCES_FROM, P_PALM_FROM, P_ROWS, P_LINKS, P_FLAGS) = range(len(PERIOD_SEGMENTS))
+PERIOD_FLOATS = P_LEARNED      # the float segments come first
+
+
 def output_layout(n: int, n_links: int) -> dict[str, slice]:
     """Slices of :func:`control_period`'s output row for ``n`` contacts and ``n_links`` links.
 
@@ -363,3 +463,20 @@ def control_period(t: float, dt: float, lead: float, touching: bool, max_dt: flo
         out[SAT_FLAGS + a] = 1.0 if abs(raw) > lim else 0.0
     out[N_SATURATED] = clipped
     return 0
+
+
+@njit(cache=True)
+def control_period_packed(t: float, dt: float, lead: float, touching: bool, fb: np.ndarray,
+                          ib: np.ndarray) -> int:
+    """:func:`control_period` on the controller's :class:`Packed` buffers (``PERIOD_SEGMENTS``)."""
+    sc, fl = f1(fb, ib, P_SCALARS), i1(ib, P_FLAGS)
+    return control_period(t, dt, lead, touching, sc[0], fl[0], fl[1] != 0, sc[1], sc[2], sc[3],
+                          f1(fb, ib, P_TIMES), f1(fb, ib, P_INV), f2(fb, ib, P_MEANS),
+                          f2(fb, ib, P_STEPS), f2(fb, ib, P_VELOCITIES), i2(ib, P_LEARNED),
+                          i1(ib, P_FORCES_FROM), i1(ib, P_PALM_FROM), f2(fb, ib, P_CS),
+                          f2(fb, ib, P_C), f2(fb, ib, P_JOINTS), f1(fb, ib, P_A_BASE),
+                          f1(fb, ib, P_LIMITS), f3(fb, ib, P_SPECS), i2(ib, P_ROWS),
+                          i2(ib, P_LINKS), f1(fb, ib, P_Q), f1(fb, ib, P_QD),
+                          f1(fb, ib, P_PALM), f2(fb, ib, P_CF), f2(fb, ib, P_FI),
+                          f2(fb, ib, P_E), f1(fb, ib, P_PI), f1(fb, ib, P_WORK),
+                          f1(fb, ib, P_OUT))

@@ -244,11 +244,25 @@ class GraspController:
         self._layout = layout
         self._tips, self._flags = layout['tips'], layout['saturated_flags']
         self._e_shape = (3,) if n_links == 1 else (n_links, 3)
+        # all of them in two buffers (kernels.Packed, PERIOD_SEGMENTS order): the compiled
+        # period takes 2 arrays instead of 29 (~3 us of argument checks per call less)
+        arrays = [*self._trajectory, self._CS, self.C, self._joints, self._a_base, self.limits,
+                  self._specs, self._q, self._qd, self._palm, self._cf, self._fi, self._e,
+                  self.pi.state, self._work, self._out, np.zeros(4), self._learned,
+                  self._forces_from, self._palm_from, self._rows, self._links,
+                  np.zeros(2, np.int64)]
+        packed = kernels.Packed([a.shape for a in arrays], kernels.PERIOD_FLOATS)
+        views = packed.pack(arrays)
+        (self._CS, _, self._joints, self._a_base, self.limits, self._specs, self._q, self._qd,
+         self._palm, self._cf, self._fi, self._e, self.pi.state, self._work, self._out,
+         self._scalars, self._learned, self._forces_from, self._palm_from, self._rows,
+         self._links, self._period_flags) = views[len(self._trajectory):]
+        self._fb, self._ib = packed.F, packed.I
         self.set_params(params)
         # load the compiled period now, not in the first period: its cache takes ~0.7 s to
         # load in a fresh process, and a free-running simulator steps on meanwhile (the
         # session's clock would jump over the approach). Nothing touches: no state changes.
-        kernels.control_period(0.0, 0.0, 0.0, False, *self._args)
+        kernels.control_period_packed(0.0, 0.0, 0.0, False, self._fb, self._ib)
 
     def set_params(self, params: 'ControllerParams') -> None:
         """Take new gains and limits while running (live parameters; the integral is kept).
@@ -275,13 +289,10 @@ class GraspController:
         j[kernels.KP], j[kernels.KD] = kp, kd
         limit = self.pi.integral_limit
         self._lead = float(p.predict)
-        # control_period's arguments after (t, dt, lead, touching), in its order
-        self._args = (float(p.max_dt), self._mode, p.f_int == 'per-finger', self.pi.kp,
-                      self.pi.ki, math.inf if limit is None else float(limit),
-                      *self._trajectory, self._learned, self._forces_from, self._palm_from,
-                      self._CS, self.C, self._joints, self._a_base, self.limits, self._specs,
-                      self._rows, self._links, self._q, self._qd, self._palm, self._cf,
-                      self._fi, self._e, self.pi.state, self._work, self._out)
+        # control_period's scalars: (max_dt, kf, ki, limit) and (mode, per_finger)
+        self._scalars[:] = (float(p.max_dt), self.pi.kp, self.pi.ki,
+                            math.inf if limit is None else float(limit))
+        self._period_flags[:] = (self._mode, int(p.f_int == 'per-finger'))
 
     @property
     def joint_gains(self) -> tuple[np.ndarray, np.ndarray]:
@@ -351,11 +362,12 @@ class GraspController:
         """:meth:`step` on the state already in :attr:`state_arrays`; ``touching``: any contact.
 
         One call of the compiled :func:`graspil_ros.control.kernels.control_period` on the
-        controller's arrays (``state``: the HandState they came from, if any, for
+        controller's arrays (``control_period_packed``; ``state``: the HandState they came from, if any, for
         :meth:`tips`).
         """
         lead = self._lead if predict is None else float(predict)
-        if kernels.control_period(float(t), float(dt), lead, touching, *self._args):
+        if kernels.control_period_packed(float(t), float(dt), lead, touching, self._fb,
+                                         self._ib):
             raise ValueError(f'the palm orientation must be a non-zero quaternion, got '
                              f'{self._palm[3:].tolist()}')
         cmd = Command(self._out.copy(), self._layout, self._e_shape)

@@ -37,7 +37,7 @@ import math
 from numba import njit
 import numpy as np
 
-from graspil_ros.control.kernels import pi_forces
+from graspil_ros.control.kernels import f1, f2, f3, i1, i2, Packed, pi_forces
 from graspil_ros.grasp import virtual_linkage_floats
 from graspil_ros.hand.chain import chain_fk, FK_COLS, PALM_VEL, PALM_W
 from graspil_ros.sim.haptics import (
@@ -274,8 +274,9 @@ def read_masters(Q: np.ndarray, QD: np.ndarray, where: np.ndarray, lower: np.nda
 # A compiled call costs ~0.1-0.2 us per argument before it runs (numba checks each
 # argument's type): render_contacts' 21 arrays cost ~2-5 us a step, as much as the
 # rendering. The World therefore keeps its per-step arrays as views into one float buffer
-# ``F`` and one int buffer ``I`` (:class:`StepBuffers`); the ``*_packed`` entry points take
-# the two buffers and find each array by the segment table at the head of ``I``.
+# ``F`` and one int buffer ``I`` (:class:`StepBuffers`, the controller's
+# :class:`~graspil_ros.control.kernels.Packed`); the ``*_packed`` entry points take the two
+# buffers and find each array by the segment table at the head of ``I``.
 
 #: the step state's segments: the World's array of each, in buffer order (floats first)
 SEGMENTS = ('_specs', '_Q', '_QD', '_palm_row', '_fk_rows', '_tip_rows', '_px', '_ball_row',
@@ -293,88 +294,36 @@ SEGMENTS = ('_specs', '_Q', '_QD', '_palm_row', '_fk_rows', '_tip_rows', '_px', 
  S_ACT) = range(len(SEGMENTS))
 N_SEGMENTS = len(SEGMENTS)
 N_FLOAT = S_FK_AT              # the float segments come first
-_HEAD = 4 * N_SEGMENTS         # per segment: offset, then up to 3 dimensions
 #: a body's row of ``_body_plan``: its actuators ``a:b``, sleepable, links, masters
 BP_A, BP_B, BP_CAN, BP_LINKS, BP_MASTERS = range(5)
 #: :func:`prestep_packed`'s action flags per body (``_body_act``)
 ACT_APPLY, ACT_WAKE, ACT_TORQUE, ACT_HIT = 1, 2, 4, 8
 
 
-class StepBuffers:
+class StepBuffers(Packed):
     """The float buffer ``F`` and the int buffer ``I`` of a world's step state.
 
-    :meth:`view` gives segment ``S_*`` as a numpy view (the world keeps these as its
-    arrays, so everything it writes is where the ``*_packed`` kernels read it).
+    :class:`~graspil_ros.control.kernels.Packed` with the :data:`SEGMENTS`; :meth:`view`
+    gives segment ``S_*`` as a numpy view (the world keeps these as its arrays, so
+    everything it writes is where the ``*_packed`` kernels read it).
     """
 
     def __init__(self, shapes: list) -> None:
         if len(shapes) != N_SEGMENTS:
             raise ValueError(f'expected {N_SEGMENTS} segment shapes, got {len(shapes)}')
-        head, offsets = np.zeros(_HEAD, np.int64), []
-        n_float, n_int = 0, _HEAD
-        for k, shape in enumerate(shapes):
-            size = int(np.prod(shape))
-            if k < N_FLOAT:
-                offsets.append(n_float)
-                n_float += size
-            else:
-                offsets.append(n_int)
-                n_int += size
-            head[4 * k] = offsets[-1]
-            head[4 * k + 1:4 * k + 1 + len(shape)] = shape
-        self.shapes = [tuple(int(d) for d in s) for s in shapes]
-        self.F = np.zeros(n_float)
-        self.I = np.zeros(n_int, np.int64)
-        self.I[:_HEAD] = head
-
-    def view(self, k: int) -> np.ndarray:
-        """Return segment ``k`` (``S_*``) as a view of its buffer, in its shape."""
-        buf = self.F if k < N_FLOAT else self.I
-        o = int(self.I[4 * k])
-        shape = self.shapes[k]
-        return buf[o:o + int(np.prod(shape))].reshape(shape)
-
-
-@njit(cache=True)
-def _f1(fb, ib, k):
-    o = ib[4 * k]
-    return fb[o:o + ib[4 * k + 1]]
-
-
-@njit(cache=True)
-def _f2(fb, ib, k):
-    o, a, b = ib[4 * k], ib[4 * k + 1], ib[4 * k + 2]
-    return fb[o:o + a * b].reshape((a, b))
-
-
-@njit(cache=True)
-def _f3(fb, ib, k):
-    o, a, b, c = ib[4 * k], ib[4 * k + 1], ib[4 * k + 2], ib[4 * k + 3]
-    return fb[o:o + a * b * c].reshape((a, b, c))
-
-
-@njit(cache=True)
-def _i1(ib, k):
-    o = ib[4 * k]
-    return ib[o:o + ib[4 * k + 1]]
-
-
-@njit(cache=True)
-def _i2(ib, k):
-    o, a, b = ib[4 * k], ib[4 * k + 1], ib[4 * k + 2]
-    return ib[o:o + a * b].reshape((a, b))
+        super().__init__(shapes, N_FLOAT)
 
 
 @njit(cache=True)
 def contacts_packed(fb: np.ndarray, ib: np.ndarray, steps: int, dt: float) -> int:
     """:func:`render_contacts` on the step state's buffers (see :class:`StepBuffers`)."""
-    return render_contacts(_f3(fb, ib, S_SPECS), _f2(fb, ib, S_Q), _f2(fb, ib, S_QD),
-                           _f1(fb, ib, S_PALM), _f2(fb, ib, S_FK), _i1(ib, S_FK_AT),
-                           _f2(fb, ib, S_TIPS), _i1(ib, S_TIPS_AT), _i1(ib, S_NEXT_CHECK),
-                           _f2(fb, ib, S_PROXIES), _f1(fb, ib, S_BALL), _f1(fb, ib, S_OBJ),
-                           _f1(fb, ib, S_CP), steps, dt, _i1(ib, S_FINGER_BODY),
-                           _i2(ib, S_FINGER_COLS), _f2(fb, ib, S_EXT), _i1(ib, S_TOUCHED),
-                           _f1(fb, ib, S_GROUND), _f2(fb, ib, S_TIP_BOUNDS))
+    return render_contacts(f3(fb, ib, S_SPECS), f2(fb, ib, S_Q), f2(fb, ib, S_QD),
+                           f1(fb, ib, S_PALM), f2(fb, ib, S_FK), i1(ib, S_FK_AT),
+                           f2(fb, ib, S_TIPS), i1(ib, S_TIPS_AT), i1(ib, S_NEXT_CHECK),
+                           f2(fb, ib, S_PROXIES), f1(fb, ib, S_BALL), f1(fb, ib, S_OBJ),
+                           f1(fb, ib, S_CP), steps, dt, i1(ib, S_FINGER_BODY),
+                           i2(ib, S_FINGER_COLS), f2(fb, ib, S_EXT), i1(ib, S_TOUCHED),
+                           f1(fb, ib, S_GROUND), f2(fb, ib, S_TIP_BOUNDS))
 
 
 @njit(cache=True)
@@ -394,18 +343,18 @@ def prestep_packed(fb: np.ndarray, ib: np.ndarray, steps: int, dt: float,
     torques when any is nonzero (TORQUE_CONTROL lasts one step: zero needs no call). A
     motor the speed limit marked contributes 0 (a velocity motor drives it).
     """
-    tau = _f1(fb, ib, S_TAU)
-    drive = _i1(ib, S_DRIVE)
-    limited = speed_limited(_f2(fb, ib, S_QD), _f1(fb, ib, S_QDA_PREV), _i2(ib, S_MASTER_FJ),
-                            tau, _f1(fb, ib, S_MAX_SPEED), _i1(ib, S_LIMIT_ON),
-                            _i1(ib, S_SPEED_ON), drive)
+    tau = f1(fb, ib, S_TAU)
+    drive = i1(ib, S_DRIVE)
+    limited = speed_limited(f2(fb, ib, S_QD), f1(fb, ib, S_QDA_PREV), i2(ib, S_MASTER_FJ),
+                            tau, f1(fb, ib, S_MAX_SPEED), i1(ib, S_LIMIT_ON),
+                            i1(ib, S_SPEED_ON), drive)
     code = contacts_packed(fb, ib, steps, dt)
     if code >= 0:
         return code, limited
-    ext, out = _f2(fb, ib, S_EXT), _f2(fb, ib, S_OUT)
-    calm, calm_since = _f1(fb, ib, S_CALM), _i1(ib, S_CALM_SINCE)
-    touched, asleep, act = _i1(ib, S_TOUCHED), _i1(ib, S_ASLEEP), _i1(ib, S_ACT)
-    plan, mpos = _i2(ib, S_BODY_PLAN), _i1(ib, S_MASTER_POS)
+    ext, out = f2(fb, ib, S_EXT), f2(fb, ib, S_OUT)
+    calm, calm_since = f1(fb, ib, S_CALM), i1(ib, S_CALM_SINCE)
+    touched, asleep, act = i1(ib, S_TOUCHED), i1(ib, S_ASLEEP), i1(ib, S_ACT)
+    plan, mpos = i2(ib, S_BODY_PLAN), i1(ib, S_MASTER_POS)
     for bi in range(plan.shape[0]):
         a, b = plan[bi, BP_A], plan[bi, BP_B]
         hit = touched[bi] != 0
@@ -458,25 +407,25 @@ def prestep_packed(fb: np.ndarray, ib: np.ndarray, steps: int, dt: float,
 def masters_packed(fb: np.ndarray, ib: np.ndarray,
                    max_speed: float) -> tuple[float, bool, bool]:
     """:func:`read_masters` on the step state's buffers (into ``S_QA`` / ``S_QDA``)."""
-    return read_masters(_f2(fb, ib, S_Q), _f2(fb, ib, S_QD), _i2(ib, S_MASTER_FJ),
-                        _f1(fb, ib, S_LOWER), _f1(fb, ib, S_UPPER), max_speed,
-                        _f1(fb, ib, S_QA), _f1(fb, ib, S_QDA))
+    return read_masters(f2(fb, ib, S_Q), f2(fb, ib, S_QD), i2(ib, S_MASTER_FJ),
+                        f1(fb, ib, S_LOWER), f1(fb, ib, S_UPPER), max_speed,
+                        f1(fb, ib, S_QA), f1(fb, ib, S_QDA))
 
 
 @njit(cache=True)
 def kinematics_packed(fb: np.ndarray, ib: np.ndarray, f: int, steps: int) -> None:
     """:func:`finger_kinematics` of finger ``f`` on the step state's buffers."""
-    finger_kinematics(_f3(fb, ib, S_SPECS), f, _f2(fb, ib, S_Q), _f2(fb, ib, S_QD),
-                      _f1(fb, ib, S_PALM), _f2(fb, ib, S_FK), _i1(ib, S_FK_AT), steps)
+    finger_kinematics(f3(fb, ib, S_SPECS), f, f2(fb, ib, S_Q), f2(fb, ib, S_QD),
+                      f1(fb, ib, S_PALM), f2(fb, ib, S_FK), i1(ib, S_FK_AT), steps)
 
 
 @njit(cache=True)
 def jacobian_transpose_packed(fb: np.ndarray, ib: np.ndarray, f: int, steps: int, fx: float,
                               fy: float, fz: float) -> np.ndarray:
     """:func:`finger_jacobian_transpose` of finger ``f`` on the step state's buffers."""
-    return finger_jacobian_transpose(_f3(fb, ib, S_SPECS), f, _f2(fb, ib, S_Q), _f2(fb, ib, S_QD),
-                                     _f1(fb, ib, S_PALM), _f2(fb, ib, S_FK), _i1(ib, S_FK_AT),
-                                     steps, _f3(fb, ib, S_COUPLING), fx, fy, fz)
+    return finger_jacobian_transpose(f3(fb, ib, S_SPECS), f, f2(fb, ib, S_Q), f2(fb, ib, S_QD),
+                                     f1(fb, ib, S_PALM), f2(fb, ib, S_FK), i1(ib, S_FK_AT),
+                                     steps, f3(fb, ib, S_COUPLING), fx, fy, fz)
 
 
 @njit(cache=True)
@@ -519,7 +468,7 @@ def pair_state_packed(fb: np.ndarray, ib: np.ndarray, a: int, b: int,
         qd[i] = fb[od + i]
     palm[0], palm[1], palm[2] = position
     palm[3], palm[4], palm[5], palm[6] = orientation
-    px = _f2(fb, ib, S_PROXIES)
+    px = f2(fb, ib, S_PROXIES)
     s, t = px[a], px[b]
     ta, tb = s[P_IN_CONTACT] != 0.0, t[P_IN_CONTACT] != 0.0
     for j in range(3):
@@ -549,7 +498,7 @@ def pair_tension_packed(fb: np.ndarray, ib: np.ndarray, fingers: np.ndarray, ste
     while either finger touches) makes the two fingertip forces, and
     :func:`jacobians_transpose_packed` their torques. ``work`` (18,): scratch.
     """
-    px = _f2(fb, ib, S_PROXIES)
+    px = f2(fb, ib, S_PROXIES)
     a, b = fingers[0], fingers[1]
     sigma, ex, ey, ez = pair_link(px, a, b)
     f_des, f_int, force = work[0:6], work[6:12], work[12:18]
