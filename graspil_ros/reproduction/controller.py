@@ -362,8 +362,8 @@ class GraspController:
         """:meth:`step` on the state already in :attr:`state_arrays`; ``touching``: any contact.
 
         One call of the compiled :func:`graspil_ros.control.kernels.control_period` on the
-        controller's arrays (``control_period_packed``; ``state``: the HandState they came from, if any, for
-        :meth:`tips`).
+        controller's arrays (``control_period_packed``; ``state``: the HandState they came
+        from, if any, for :meth:`tips`).
         """
         lead = self._lead if predict is None else float(predict)
         if kernels.control_period_packed(float(t), float(dt), lead, touching, self._fb,
