@@ -161,7 +161,9 @@ def profile_grasp(world, plan):
     with prof.active():
         patch_world_step(prof)
         prof.patch(scripted.ScriptedGrasp, '__call__', 'controller: scripted grasp')
-        prof.patch(HandServo, 'joint_torques', 'controller: servo, equation (4)')
+        for name in ('joint_torques', 'motor_torques'):     # numpy before Dec 23, compiled
+            if name in HandServo.__dict__:
+                prof.patch(HandServo, name, 'controller: servo, equation (4)')
         prof.patch(TensionPI, 'finger_forces6', 'controller: equation (5) PI')
         prof.patch(World, 'jacobian_transpose', 'controller: J^T F (compiled)')
         if 'jacobians_transpose' in World.__dict__:

@@ -203,6 +203,33 @@ def sample_into(times: np.ndarray, inv: np.ndarray, means: np.ndarray, steps: np
 
 
 @njit(cache=True)
+def servo_joint(kp: float, kd: float, q_d: float, dq_d: float, q: float, qd: float,
+                C: np.ndarray, j: int, out: np.ndarray, o: int) -> None:
+    """Equation (4) at joint ``j``, summed onto the motors: ``out[o + a] += C[j, a] tau_j``.
+
+    ``tau_j = kp (q_d - q) + kd (dq_d - qd)`` (N m); ``C`` (20, 9) the coupling. The one
+    evaluation of the servo: :func:`control_period` and :func:`servo_torques` call it.
+    """
+    tau = kp * (q_d - q) + kd * (dq_d - qd)
+    for a in range(C.shape[1]):
+        out[o + a] += C[j, a] * tau
+
+
+@njit(cache=True)
+def servo_torques(kp: np.ndarray, kd: np.ndarray, q_d: np.ndarray, dq_d: np.ndarray,
+                  q: np.ndarray, qd: np.ndarray, C: np.ndarray, out: np.ndarray) -> None:
+    """The hand's servo, equation (4) over the joints with ``C^T``: motor torques into ``out``.
+
+    ``kp``, ``kd``, ``q_d``, ``dq_d``, ``q``, ``qd`` (20,), ``C`` (20, 9), ``out`` (9,) N m
+    (:func:`servo_joint` joint by joint, as :func:`control_period` sums them).
+    """
+    for a in range(C.shape[1]):
+        out[a] = 0.0
+    for j in range(C.shape[0]):
+        servo_joint(kp[j], kd[j], q_d[j], dq_d[j], q[j], qd[j], C, j, out, 0)
+
+
+@njit(cache=True)
 def pi_forces(f_desired: np.ndarray, f_internal: np.ndarray, state: np.ndarray,
               touching: bool, dt: float, kp: float, ki: float, limit: float,
               out: np.ndarray) -> None:
@@ -311,9 +338,7 @@ def control_period(t: float, dt: float, lead: float, touching: bool, max_dt: flo
             dqdes += CS[j, c] * rate[c]
         qdes = min(max(qdes, joints[Q_LOWER, j]), joints[Q_UPPER, j])
         qj = q[j] + qd[j] * lead if lead > 0 else q[j]
-        tau = joints[KP, j] * (qdes - qj) + joints[KD, j] * (dqdes - qd[j])
-        for a in range(n_a):
-            out[TAU_P + a] += C[j, a] * tau
+        servo_joint(joints[KP, j], joints[KD, j], qdes, dqdes, qj, qd[j], C, j, out, TAU_P)
     for g in range(learned.shape[0]):
         a = learned[g, 0]
         out[A_DESIRED + a] = a_base[a] + value[learned[g, 1]]

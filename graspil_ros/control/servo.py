@@ -127,6 +127,8 @@ class HandServo:
     that joint into its stop against the coupling), ``a_d``/``da_d`` (9,) actuator targets
     (rad, rad/s), ``q``/``qd`` (20,) joint positions and velocities; returns (9,) motor
     torques, N m (not saturated: the caller applies the motor limits, equation (6)).
+    Evaluated by the compiled :func:`graspil_ros.control.kernels.servo_torques`, the servo
+    of the reproduction controller's period (one implementation).
     """
 
     def __init__(self, coupling: np.ndarray, gains: ServoGains = SERVO_GAINS,
@@ -134,9 +136,10 @@ class HandServo:
         gains.check()
         self.gains = gains
         self.grasp = grasp
-        self.C = np.asarray(coupling, float)
-        self.CT = np.ascontiguousarray(self.C.T)
-        self.pd = PDController(*joint_gains(self.C, gains, grasp))
+        self.C = np.ascontiguousarray(coupling, float)
+        self.pd = PDController(*joint_gains(self.C, gains, grasp))   # its per-joint gains
+        from graspil_ros.control.kernels import servo_torques  # numba: loaded by who runs it
+        self._servo = servo_torques
         n = self.C.shape[0]
         self.lower, self.upper = ((np.full(n, -np.inf), np.full(n, np.inf)) if limits is None
                                   else (np.asarray(limits[0], float),
@@ -159,12 +162,20 @@ class HandServo:
         """``q_d = C a_d`` (20,) inside the joint limits, rad."""
         return self.within_limits(self.C @ np.asarray(a_d, float))
 
-    def joint_torques(self, q_d: ArrayLike, qd_d: ArrayLike, q: ArrayLike,
+    def motor_torques(self, q_d: ArrayLike, qd_d: ArrayLike, q: ArrayLike,
                       qd: ArrayLike) -> np.ndarray:
-        """tau_p* of equation (4) over the joints (20,), N m."""
-        return self.pd.torques(q_d, qd_d, q, qd)
+        """Motor torques (9,) ``C^T tau_p*`` of equation (4) for joint targets, N m.
+
+        ``q_d``, ``qd_d``, ``q``, ``qd`` (20,), rad and rad/s. One compiled call
+        (:func:`graspil_ros.control.kernels.servo_torques`, the servo the controller's
+        period evaluates too); a new array.
+        """
+        out = np.empty(self.C.shape[1])
+        self._servo(self.pd.kp, self.pd.kd, np.asarray(q_d, float), np.asarray(qd_d, float),
+                    np.asarray(q, float), np.asarray(qd, float), self.C, out)
+        return out
 
     def torques(self, a_d: ArrayLike, da_d: ArrayLike, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
         """Motor torques (9,) of equation (4) for actuator targets; see the class doc."""
-        return self.CT @ self.joint_torques(self.joint_targets(a_d),
-                                            self.C @ np.asarray(da_d, float), q, qd)
+        return self.motor_torques(self.joint_targets(a_d), self.C @ np.asarray(da_d, float), q,
+                                  qd)

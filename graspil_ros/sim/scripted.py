@@ -93,7 +93,7 @@ class ScriptedGrasp:
             self._q_d = servo.joint_targets(a_d)     # q_d = C a_d, constant after closing
         # equation (4): the hand's servo over the 20 joints (set-point at rest), C^T
         q, qd = world.joint_states()
-        tau = servo.CT @ servo.joint_torques(self._q_d, _AT_REST, q, qd)
+        tau = servo.motor_torques(self._q_d, _AT_REST, q, qd)
         if self.phase != 'close':
             tau = tau + self._tension(world)
             if self.phase == 'squeeze' and t - self._t_phase >= self.squeeze_time:
