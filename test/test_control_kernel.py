@@ -112,9 +112,10 @@ def test_the_compiled_period_equals_the_interpreted_law_on_recorded_states(recor
 
 def test_the_runner_and_the_node_session_run_the_one_compiled_period(monkeypatch, tmp_path):
     """Every period of an in-process reproduction and of the node's session is one call of
-    ``control_period``, and neither compiles it again (``make setup`` cached its types);
-    each controller calls it once when it is built (the cache loaded before the first
-    period, not in it)."""
+    ``control_period`` (``control_period_packed``, its entry on the controller's packed
+    buffers), and neither compiles it again (``make setup`` cached its types); each
+    controller calls it once when it is built (the cache loaded before the first period,
+    not in it)."""
     from graspil_ros.reproduction import pipeline, runner
     from graspil_ros.reproduction.compile import compile_all
     from graspil_ros.reproduction.metrics import MetricParams
@@ -122,15 +123,15 @@ def test_the_runner_and_the_node_session_run_the_one_compiled_period(monkeypatch
     from graspil_ros.sim.world import ObjectParams, World
 
     compile_all()
-    signatures = list(kernels.control_period.signatures)
+    signatures = list(kernels.control_period_packed.signatures)
     assert len(signatures) == 1
     calls = []
-    compiled = kernels.control_period
+    compiled = kernels.control_period_packed
 
     def counted(*args):
         calls.append(args[0])
         return compiled(*args)
-    monkeypatch.setattr(kernels, 'control_period', counted)
+    monkeypatch.setattr(kernels, 'control_period_packed', counted)
     demos = pipeline.demonstration_vectors('synthetic', n=2, seed=1)
     model = pipeline.learn(demos, 'tension', n_states=2)
     traj = pipeline.trajectory(model)

@@ -218,7 +218,7 @@ def servo_joint(kp: float, kd: float, q_d: float, dq_d: float, q: float, qd: flo
 @njit(cache=True)
 def servo_torques(kp: np.ndarray, kd: np.ndarray, q_d: np.ndarray, dq_d: np.ndarray,
                   q: np.ndarray, qd: np.ndarray, C: np.ndarray, out: np.ndarray) -> None:
-    """The hand's servo, equation (4) over the joints with ``C^T``: motor torques into ``out``.
+    """Write the hand's servo's motor torques into ``out``: equation (4) with ``C^T``.
 
     ``kp``, ``kd``, ``q_d``, ``dq_d``, ``q``, ``qd`` (20,), ``C`` (20, 9), ``out`` (9,) N m
     (:func:`servo_joint` joint by joint, as :func:`control_period` sums them).
