@@ -80,7 +80,8 @@ def profile_reproduction(world, traj, mode, args):
               (GraspController, '_force_torques', 'controller: J^T F and C^T, rest'),
               (GraspController, 'prepare', 'controller: prepare, rest'),
               (GraspController, 'step', 'controller: state in, saturation, Command'),
-              (GraspController, 'period', 'controller: saturation, Command'))
+              (GraspController, 'period', 'controller: saturation, Command'),
+              (GraspController, 'command', 'controller: Command, saturation counts'))
     prof = StageProfile()
     first = [True]
 
@@ -94,12 +95,13 @@ def profile_reproduction(world, traj, mode, args):
         return start
     with prof.active():
         patch_world_step(prof)
-        # the state read: the pinch's one compiled read into the controller's arrays (Dec 23
-        # on), else (and for other grasps) runner.hand_state's records
+        # the state read: the pinch's one compiled read into the controller's arrays with its
+        # period (Dec 23 on), else (and for other grasps) runner.hand_state's records
         from graspil_ros.sim.world import World
-        if 'pair_state_into' in World.__dict__:
-            prof.patch(World, 'pair_state_into', 'period: state read (World.pair_state_into)')
-            World.pair_state_into = period_start(World.pair_state_into)
+        if 'pair_period' in World.__dict__:    # the state read and the compiled period
+            prof.patch(World, 'pair_period', 'period: state read and compiled law (World.'
+                                             'pair_period)')
+            World.pair_period = period_start(World.pair_period)
         prof.patch(runner, 'hand_state', 'period: state read (runner.hand_state)')
         runner.hand_state = period_start(runner.hand_state)
         prof.patch(runner, 'thumb_index', 'period: contacts and linkage read')

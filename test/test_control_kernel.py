@@ -113,9 +113,10 @@ def test_the_compiled_period_equals_the_interpreted_law_on_recorded_states(recor
 def test_the_runner_and_the_node_session_run_the_one_compiled_period(monkeypatch, tmp_path):
     """Every period of an in-process reproduction and of the node's session is one call of
     ``control_period`` (``control_period_packed``, its entry on the controller's packed
-    buffers), and neither compiles it again (``make setup`` cached its types); each
-    controller calls it once when it is built (the cache loaded before the first period,
-    not in it)."""
+    buffers; the runner's pinch periods through ``World.pair_period``, the state read and
+    the period in one compiled call), and neither compiles it again (``make setup`` cached
+    its types); each controller calls it once when it is built (the cache loaded before the
+    first period, not in it)."""
     from graspil_ros.reproduction import pipeline, runner
     from graspil_ros.reproduction.compile import compile_all
     from graspil_ros.reproduction.metrics import MetricParams
@@ -123,15 +124,23 @@ def test_the_runner_and_the_node_session_run_the_one_compiled_period(monkeypatch
     from graspil_ros.sim.world import ObjectParams, World
 
     compile_all()
+    from graspil_ros.sim import kernels as sim_kernels
     signatures = list(kernels.control_period_packed.signatures)
-    assert len(signatures) == 1
+    pair_signatures = list(sim_kernels.pair_period_packed.signatures)
+    assert len(signatures) == 1 and len(pair_signatures) == 1
     calls = []
     compiled = kernels.control_period_packed
+    pair_period = World.pair_period
 
     def counted(*args):
         calls.append(args[0])
         return compiled(*args)
+
+    def counted_pair(self, *args):
+        calls.append(args[2])
+        return pair_period(self, *args)
     monkeypatch.setattr(kernels, 'control_period_packed', counted)
+    monkeypatch.setattr(World, 'pair_period', counted_pair)
     demos = pipeline.demonstration_vectors('synthetic', n=2, seed=1)
     model = pipeline.learn(demos, 'tension', n_states=2)
     traj = pipeline.trajectory(model)
@@ -150,3 +159,4 @@ def test_the_runner_and_the_node_session_run_the_one_compiled_period(monkeypatch
             world.step([0.0] * 9)
     assert len(calls) == 2 + 200      # the warm-up calls of the skill's and the approach's
     assert list(compiled.signatures) == signatures       # nothing compiled at run time
+    assert list(sim_kernels.pair_period_packed.signatures) == pair_signatures

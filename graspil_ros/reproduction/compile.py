@@ -21,11 +21,13 @@ def compile_all() -> None:
     from graspil_ros.control.tension import TensionPI
     from graspil_ros.demos.vector import dimensions
     from graspil_ros.hand import kinematics
-    from graspil_ros.hand.layout import GRASPS
+    from graspil_ros.hand.layout import GRASPS, PINCH
     from graspil_ros.reproduction.controller import ControllerParams, GraspController, HandState
     from graspil_ros.reproduction.skill import SkillTrajectory
+    from graspil_ros.sim.world import ObjectParams, World
 
     kin = kinematics.load()
+    world = World(ObjectParams())
     for grasp in GRASPS.values():
         n, n_links = len(grasp.fingers), len(grasp.links)
         for mode in ('tension', 'fingertip_forces'):
@@ -40,7 +42,11 @@ def compile_all() -> None:
                               internal_forces=np.zeros((n, 3)), sigma=np.zeros(n_links),
                               e12=np.zeros((n_links, 3)))
             for m in ('position', mode):
-                GraspController(traj, kin, m, ControllerParams()).step(0.5, 0.001, state)
+                ctl = GraspController(traj, kin, m, ControllerParams())
+                ctl.step(0.5, 0.001, state)
+                if grasp == PINCH:     # the runner's period: the World's state read and it
+                    ctl.command(world.pair_period(0, 1, 0.5, 0.001, ctl.lead, ctl.packed)[0])
+    world.close()
     TensionPI(ki=10.0).finger_forces_flat([0.0] * 6, [0.0] * 6, True, 0.001)
 
 

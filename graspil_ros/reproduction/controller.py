@@ -366,8 +366,27 @@ class GraspController:
         from, if any, for :meth:`tips`).
         """
         lead = self._lead if predict is None else float(predict)
-        if kernels.control_period_packed(float(t), float(dt), lead, touching, self._fb,
-                                         self._ib):
+        return self.command(kernels.control_period_packed(float(t), float(dt), lead, touching,
+                                                          self._fb, self._ib), state)
+
+    @property
+    def packed(self) -> tuple[np.ndarray, np.ndarray]:
+        """The float and int buffers of the compiled period (``kernels.PERIOD_SEGMENTS``).
+
+        For a compiled caller that fills the state segments and runs
+        ``kernels.control_period_packed`` itself (``World.pair_period``), then
+        :meth:`command`.
+        """
+        return self._fb, self._ib
+
+    @property
+    def lead(self) -> float:
+        """The period's default prediction ``params.predict``, s."""
+        return self._lead
+
+    def command(self, code: int = 0, state: 'HandState | None' = None) -> 'Command':
+        """Return the :class:`Command` of the period just run (``code``: what it returned)."""
+        if code:
             raise ValueError(f'the palm orientation must be a non-zero quaternion, got '
                              f'{self._palm[3:].tolist()}')
         cmd = Command(self._out.copy(), self._layout, self._e_shape)

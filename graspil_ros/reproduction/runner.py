@@ -175,21 +175,23 @@ def reproduce(trajectory: 'SkillTrajectory', obj: ObjectParams, mode: str = 'ten
         proxies = world.proxies
         fi = [FINGERS.index(f) for f in ctl.contacts]
         t_log, sigma_log, touch_log, sat_log = log.t, log.sigma, log.touching, log.saturated
-        # the pinch's state goes straight into the controller's arrays (one compiled read,
-        # World.pair_state_into: the values of hand_state, without its records); other
-        # grasps through hand_state
+        # the pinch's state goes straight into the controller's arrays and its period runs
+        # in the same compiled call (World.pair_period: the values of hand_state, without
+        # its records); other grasps through hand_state and GraspController.step
         pinch = ctl.grasp == PINCH
-        arrays = ctl.state_arrays
-        palm_now = arrays[2]
+        palm_now = ctl.state_arrays[2]
+        period, packed, lead = world.pair_period, ctl.packed, ctl.lead
         set_palm, step, tips = world.set_palm_target, world.step, world.fingertip_positions
         u_at, palm_at = kernels.U, kernels.PALM_TARGET     # in the command's row
         head = max(u_at + 9, palm_at + 7)
         start = time.perf_counter()
         k = -1
         for k in range(n):
+            t = world.time
+            dt = t - t_prev if k else world.dt
             try:
-                if pinch:
-                    ta, tb, sigma = world.pair_state_into(*_PINCH, *arrays)
+                if pinch:     # the state read and the controller's period: one call
+                    code, ta, tb, sigma = period(*_PINCH, t, dt, lead, packed)
                     touching = (ta, tb)
                 else:
                     state = hand_state(world, ctl.grasp)
@@ -197,12 +199,7 @@ def reproduce(trajectory: 'SkillTrajectory', obj: ObjectParams, mode: str = 'ten
             except SimulationDivergedError as error:
                 diverged = error.reason
                 break
-            t = world.time
-            dt = t - t_prev if k else world.dt
-            if pinch:
-                cmd = ctl.period(t, dt, ta or tb)
-            else:
-                cmd = ctl.step(t, dt, state)
+            cmd = ctl.command(code) if pinch else ctl.step(t, dt, state)
             t_prev = t
             t_log.append(t)
             sigma_log.append(sigma)

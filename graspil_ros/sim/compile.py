@@ -13,8 +13,6 @@ import time
 
 def compile_all() -> None:
     """Call every compiled function once with the types the simulator uses."""
-    import numpy as np
-
     from graspil_ros.hand.chain import FingerChain, palm_columns
     from graspil_ros.sim.haptics import ContactParams, ground_contact, Proxy
     from graspil_ros.sim.sphere import SphereBody
@@ -26,8 +24,6 @@ def compile_all() -> None:
         world.sigma()
         world.jacobian_transpose('thumb', (0.0, 0.0, 1.0))
         world.jacobians_transpose(('thumb', 'index'), [0.0] * 6)
-        world.pair_state_into(0, 1, np.zeros(20), np.zeros(20), np.zeros(7), np.zeros((2, 3)),
-                              np.zeros((2, 3)), np.zeros((1, 3)))
         chain = FingerChain(world.kin, 'index')
     chain.evaluate([0.1] * 4, [0.0] * 4, chain.base((0.0, 0.0, 0.0),
                                                     palm_columns((0.0, 0.0, 0.0, 1.0))))

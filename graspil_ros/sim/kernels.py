@@ -37,7 +37,22 @@ import math
 from numba import njit
 import numpy as np
 
-from graspil_ros.control.kernels import f1, f2, f3, i1, i2, Packed, pi_forces
+from graspil_ros.control.kernels import (
+    control_period_packed,
+    f1,
+    f2,
+    f3,
+    i1,
+    i2,
+    P_CF,
+    P_E,
+    P_FI,
+    P_PALM,
+    P_Q,
+    P_QD,
+    Packed,
+    pi_forces,
+)
 from graspil_ros.grasp import virtual_linkage_floats
 from graspil_ros.hand.chain import chain_fk, FK_COLS, PALM_VEL, PALM_W
 from graspil_ros.sim.haptics import (
@@ -509,3 +524,26 @@ def pair_tension_packed(fb: np.ndarray, ib: np.ndarray, fingers: np.ndarray, ste
     touching = px[a, P_IN_CONTACT] != 0.0 or px[b, P_IN_CONTACT] != 0.0
     pi_forces(f_des, f_int, pi_state, touching, dt, kp, ki, limit, force)
     return jacobians_transpose_packed(fb, ib, fingers, force.reshape((2, 3)), steps)
+
+
+@njit(cache=True)
+def pair_period_packed(fb: np.ndarray, ib: np.ndarray, a: int, b: int,
+                       position: tuple[float, float, float],
+                       orientation: tuple[float, float, float, float], t: float, dt: float,
+                       lead: float, cfb: np.ndarray,
+                       cib: np.ndarray) -> tuple[int, bool, bool, float]:
+    """Run a reproduction controller's period on the pinch of this step: state read, law.
+
+    :func:`pair_state_packed` into the controller's :class:`~graspil_ros.control.kernels.
+    Packed` buffers ``cfb``/``cib`` (its state segments), then
+    :func:`~graspil_ros.control.kernels.control_period_packed` at ``t``, ``dt``, ``lead``
+    (s) with the contact flag of either finger. Return ``(code, a touches, b touches,
+    sigma)``: the period's code (0, or -1 for a zero palm quaternion), the contacts and the
+    link tension (N).
+    """
+    ta, tb, sigma = pair_state_packed(fb, ib, a, b, position, orientation, f1(cfb, cib, P_Q),
+                                      f1(cfb, cib, P_QD), f1(cfb, cib, P_PALM),
+                                      f2(cfb, cib, P_CF), f2(cfb, cib, P_FI),
+                                      f2(cfb, cib, P_E))
+    code = control_period_packed(t, dt, lead, ta or tb, cfb, cib)
+    return code, ta, tb, sigma

@@ -57,7 +57,7 @@ from graspil_ros.sim.kernels import (
     jacobians_transpose_packed,
     kinematics_packed,
     O_MU,
-    pair_state_packed,
+    pair_period_packed,
     pair_tension_packed,
 )
 from graspil_ros.sim.scene import (
@@ -334,6 +334,23 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
                 self._read_body(self._finger_bi[f])
         return jacobians_transpose_packed(self._F, self._I, idx, F, steps)
 
+    def pair_period(self, a: int, b: int, t: float, dt: float, lead: float, buffers: tuple,
+                    ) -> tuple[int, bool, bool, float]:
+        """Run a reproduction controller's period on fingers ``a`` and ``b`` in one call.
+
+        This step's joints, palm pose and the two contacts with their link (what
+        :meth:`joint_states`, :meth:`palm_pose` and ``sim.grasp_state.thumb_index`` give; the
+        joint limits checked first, as by the getters) and the controller's compiled period
+        (:func:`~graspil_ros.sim.kernels.pair_period_packed`) on its packed ``buffers``
+        (``GraspController.packed``) at trajectory time ``t``, period ``dt``, prediction
+        ``lead`` (s). Return ``(code, a touches, b touches, sigma)``; the controller's
+        ``command(code)`` reads the output.
+        """
+        self._read_masters()
+        _, position, orientation = self._palm_now()
+        return pair_period_packed(self._F, self._I, a, b, position, orientation, float(t),
+                                  float(dt), float(lead), buffers[0], buffers[1])
+
     def pair_tension_torques(self, fingers: Sequence[str], sigma_d: float, kp: float,
                              ki: float, limit: float, pi_state: np.ndarray) -> np.ndarray:
         """Actuator torques (9,) of equation (5) on the two fingers' virtual link, ``J^T F``.
@@ -378,23 +395,6 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
                 self._palm, physicsClientId=self._cid))
             self._palm_read = read
         return read
-
-    def pair_state_into(self, a: int, b: int, q: np.ndarray, qd: np.ndarray, palm: np.ndarray,
-                        forces: np.ndarray, internal: np.ndarray,
-                        e: np.ndarray) -> tuple[bool, bool, float]:
-        """Write a controller's state of fingers ``a`` and ``b`` (FINGERS indices) into its arrays.
-
-        What :meth:`joint_states`, :meth:`palm_pose` and the two contacts' records
-        (``sim.grasp_state.thumb_index``) give, written in one compiled call
-        (:func:`~graspil_ros.sim.kernels.pair_state_packed`: ``q``, ``qd`` (20,), ``palm``
-        (7,), ``forces`` and ``internal`` (2, 3) N on the object, ``e`` (1, 3)) for a
-        per-period controller; the joint limits are checked first, as by the getters.
-        Return ``(a touches, b touches, sigma)``, sigma in N (0 unless both touch).
-        """
-        self._read_masters()
-        _, position, orientation = self._palm_now()
-        return pair_state_packed(self._F, self._I, a, b, position, orientation, q, qd, palm,
-                                 forces, internal, e)
 
     def finger_points(self) -> list:
         """Per finger the world positions (6, 3) of its base, its 4 joints and its tip."""
