@@ -105,7 +105,15 @@ def test_commands_in_joint_states_and_tension_out(ros_graph):
         return joints[-1].position[mcp] < before - 0.2
 
     assert ros_graph.spin_until(opened, 20), 'effort commands did not move index_mcp'
-    assert joints[-1].effort[mcp] == pytest.approx(-0.3)
+
+    # the joint state reports the commanded effort while commands keep arriving (on a
+    # loaded host the newest state may follow a gap past command_timeout, which zeroes it)
+    def reported():
+        commands.publish(Float64MultiArray(data=effort))
+        return joints[-1].effort[mcp] == pytest.approx(-0.3)
+
+    assert ros_graph.spin_until(reported, 10), \
+        f'index_mcp effort reported {joints[-1].effort[mcp]}, commanded -0.3'
 
 
 def test_bad_input_services_pause_and_step(ros_graph):
