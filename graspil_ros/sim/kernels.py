@@ -37,6 +37,7 @@ import math
 from numba import njit
 import numpy as np
 
+from graspil_ros.control.kernels import pi_forces
 from graspil_ros.grasp import virtual_linkage_floats
 from graspil_ros.hand.chain import chain_fk, FK_COLS, PALM_VEL, PALM_W
 from graspil_ros.sim.haptics import (
@@ -492,3 +493,70 @@ def jacobians_transpose_packed(fb: np.ndarray, ib: np.ndarray, fingers: np.ndarr
         out += jacobian_transpose_packed(fb, ib, fingers[i], steps, forces[i, 0], forces[i, 1],
                                          forces[i, 2])
     return out
+
+
+@njit(cache=True)
+def pair_state_packed(fb: np.ndarray, ib: np.ndarray, a: int, b: int,
+                      position: tuple[float, float, float],
+                      orientation: tuple[float, float, float, float], q: np.ndarray,
+                      qd: np.ndarray, palm: np.ndarray, forces: np.ndarray,
+                      internal: np.ndarray, e: np.ndarray) -> tuple[bool, bool, float]:
+    """Write a controller's state of the contacts of fingers ``a`` and ``b`` into its arrays.
+
+    Writes the joints (``q``, ``qd`` (20,), JOINTS order, from the step state's rows), the
+    palm pose given (``palm`` (7,): position, quaternion x, y, z, w), the forces each
+    finger applies to the object (``forces`` (2, 3): the negated proxy force, 0 off the
+    sphere) and, while both touch, the two-contact virtual linkage (:func:`pair_link`):
+    ``internal`` (2, 3) ``+sigma e12`` and ``-sigma e12``, ``e`` (1, 3) e12; else
+    ``internal`` 0 and ``e`` NaN. Return ``(a touches, b touches, sigma)`` (sigma 0 unless
+    both touch). The values are those of ``sim.grasp_state.thumb_index`` /
+    ``contact_forces`` (the same operations on the same floats).
+    """
+    o, n = ib[4 * S_Q], ib[4 * S_Q + 1] * ib[4 * S_Q + 2]
+    od = ib[4 * S_QD]
+    for i in range(n):
+        q[i] = fb[o + i]
+        qd[i] = fb[od + i]
+    palm[0], palm[1], palm[2] = position
+    palm[3], palm[4], palm[5], palm[6] = orientation
+    px = _f2(fb, ib, S_PROXIES)
+    s, t = px[a], px[b]
+    ta, tb = s[P_IN_CONTACT] != 0.0, t[P_IN_CONTACT] != 0.0
+    for j in range(3):
+        forces[0, j] = -s[P_FORCE + j] if ta else 0.0
+        forces[1, j] = -t[P_FORCE + j] if tb else 0.0
+    if not (ta and tb):
+        internal[:] = 0.0
+        e[:] = math.nan
+        return ta, tb, 0.0
+    sigma, ex, ey, ez = pair_link(px, a, b)
+    internal[0, 0], internal[0, 1], internal[0, 2] = sigma * ex, sigma * ey, sigma * ez
+    internal[1, 0], internal[1, 1], internal[1, 2] = -sigma * ex, -sigma * ey, -sigma * ez
+    e[0, 0], e[0, 1], e[0, 2] = ex, ey, ez
+    return ta, tb, sigma
+
+
+@njit(cache=True)
+def pair_tension_packed(fb: np.ndarray, ib: np.ndarray, fingers: np.ndarray, steps: int,
+                        sigma_d: float, dt: float, kp: float, ki: float, limit: float,
+                        pi_state: np.ndarray, work: np.ndarray) -> np.ndarray:
+    """Equation (5) on the virtual link of two fingers and its ``J^T F``, actuator torques (9,).
+
+    ``fingers`` (2,): FINGERS indices ``a``, ``b``. The link (:func:`pair_link`: sigma and
+    e12, zero unless both touch) gives the desired and the actual internal forces ``(+s
+    e12, -s e12)`` for ``s = sigma_d`` and ``sigma``; :func:`~graspil_ros.control.kernels.
+    pi_forces` (gains ``kp``, ``ki``, clamp ``limit``, ``pi_state`` its integral, switched on
+    while either finger touches) makes the two fingertip forces, and
+    :func:`jacobians_transpose_packed` their torques. ``work`` (18,): scratch.
+    """
+    px = _f2(fb, ib, S_PROXIES)
+    a, b = fingers[0], fingers[1]
+    sigma, ex, ey, ez = pair_link(px, a, b)
+    f_des, f_int, force = work[0:6], work[6:12], work[12:18]
+    f_des[0], f_des[1], f_des[2] = sigma_d * ex, sigma_d * ey, sigma_d * ez
+    f_des[3], f_des[4], f_des[5] = -sigma_d * ex, -sigma_d * ey, -sigma_d * ez
+    f_int[0], f_int[1], f_int[2] = sigma * ex, sigma * ey, sigma * ez
+    f_int[3], f_int[4], f_int[5] = -sigma * ex, -sigma * ey, -sigma * ez
+    touching = px[a, P_IN_CONTACT] != 0.0 or px[b, P_IN_CONTACT] != 0.0
+    pi_forces(f_des, f_int, pi_state, touching, dt, kp, ki, limit, force)
+    return jacobians_transpose_packed(fb, ib, fingers, force.reshape((2, 3)), steps)

@@ -47,7 +47,7 @@ from numpy.typing import ArrayLike
 import pybullet as pb
 
 from graspil_ros.hand import kinematics
-from graspil_ros.hand.chain import palm_row
+from graspil_ros.hand.chain import FK_TIP, palm_row_into
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, JOINTS
 from graspil_ros.sim.analysis import ContactInfo, GraspAnalysis
 from graspil_ros.sim.bounds import check_object_dynamics
@@ -55,7 +55,10 @@ from graspil_ros.sim.haptics import Proxy
 from graspil_ros.sim.kernels import (
     jacobian_transpose_packed,
     jacobians_transpose_packed,
+    kinematics_packed,
     O_MU,
+    pair_state_packed,
+    pair_tension_packed,
 )
 from graspil_ros.sim.scene import (
     default_palm_position,
@@ -172,7 +175,9 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
     def _set_palm_state(self, position, orientation, velocity):
         """Note the palm's pose and velocity (the finger bases move with it)."""
         self._palm_state = (position, orientation)
-        self._palm_row[:] = palm_row(position, orientation, *velocity)
+        if not palm_row_into(self._palm_row, position, orientation, velocity[0], velocity[1]):
+            raise ValueError(f'the palm orientation must be a non-zero quaternion, got '
+                             f'{orientation}')
 
     def set_object_state(self, position: ArrayLike | None = None,
                          orientation: ArrayLike | None = None, velocity: ArrayLike | None = None,
@@ -266,9 +271,20 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         """Fingertip point of finger index ``finger`` (FINGERS order), current: a 3-tuple, m."""
         return self._fk(finger)[0]
 
-    def fingertip_positions(self) -> np.ndarray:
-        """Fingertip points (5, 3) in FINGERS order, current."""
-        return np.array([self._fk(f)[0] for f in range(len(FINGERS))])
+    def fingertip_positions(self, fingers: Sequence[int] | None = None) -> np.ndarray:
+        """Fingertip points (5, 3) in FINGERS order, current; ``fingers``: only these (n, 3).
+
+        ``fingers``: FINGERS indices (a per-period logger's few, without the others'
+        kinematics).
+        """
+        if fingers is None:
+            return np.array([self._fk(f)[0] for f in range(len(FINGERS))])
+        steps = self.steps
+        for f in fingers:
+            if self._fk_at[f] != steps:
+                self._read_body(self._finger_bi[f])
+                kinematics_packed(self._F, self._I, f, steps)
+        return self._fk_rows[list(fingers), FK_TIP:FK_TIP + 3]
 
     def fingertip_velocities(self) -> np.ndarray:
         """Fingertip velocities (5, 3) in the world (finger motion plus palm motion)."""
@@ -318,6 +334,29 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
                 self._read_body(self._finger_bi[f])
         return jacobians_transpose_packed(self._F, self._I, idx, F, steps)
 
+    def pair_tension_torques(self, fingers: Sequence[str], sigma_d: float, kp: float,
+                             ki: float, limit: float, pi_state: np.ndarray) -> np.ndarray:
+        """Actuator torques (9,) of equation (5) on the two fingers' virtual link, ``J^T F``.
+
+        One compiled call (:func:`~graspil_ros.sim.kernels.pair_tension_packed`) of what
+        :meth:`virtual_link`, ``TensionPI.finger_forces6`` (``kp``, ``ki`` 1/s, ``limit`` N s,
+        ``inf`` for none; ``pi_state`` its integral, advanced by ``dt`` here) and
+        :meth:`jacobians_transpose` give: ``sigma_d`` N the desired tension.
+        """
+        key = tuple(fingers)
+        idx = self._finger_sets.get(key)
+        if idx is None:
+            if len(key) != 2:
+                raise ValueError(f'a virtual link joins two fingers, got {list(key)}')
+            idx = self._finger_sets[key] = np.array([self._finger_index[f] for f in key],
+                                                    np.int64)
+        steps, fk_at = self.steps, self._fk_at
+        for f in idx.tolist():
+            if fk_at[f] != steps:     # its kinematics of this step need its joints
+                self._read_body(self._finger_bi[f])
+        return pair_tension_packed(self._F, self._I, idx, steps, float(sigma_d), self.dt,
+                                   kp, ki, limit, pi_state, self._pair_work)
+
     def object_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Sphere position (3,) and quaternion (x, y, z, w)."""
         return np.array(self._ball.position), np.array(self._ball.orientation)
@@ -328,12 +367,34 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
 
     def palm_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Palm position (3,) and quaternion (x, y, z, w)."""
+        read = self._palm_now()
+        return np.array(read[1]), np.array(read[2])
+
+    def _palm_now(self):
+        """``(step, position, orientation)`` of the palm in this step (3- and 4-tuples)."""
         read = self._palm_read
         if read[0] != self.steps:     # not read in this step yet (the step reads it while
             read = (self.steps, *pb.getBasePositionAndOrientation(    # the palm may move)
                 self._palm, physicsClientId=self._cid))
             self._palm_read = read
-        return np.array(read[1]), np.array(read[2])
+        return read
+
+    def pair_state_into(self, a: int, b: int, q: np.ndarray, qd: np.ndarray, palm: np.ndarray,
+                        forces: np.ndarray, internal: np.ndarray,
+                        e: np.ndarray) -> tuple[bool, bool, float]:
+        """Write a controller's state of fingers ``a`` and ``b`` (FINGERS indices) into its arrays.
+
+        What :meth:`joint_states`, :meth:`palm_pose` and the two contacts' records
+        (``sim.grasp_state.thumb_index``) give, written in one compiled call
+        (:func:`~graspil_ros.sim.kernels.pair_state_packed`: ``q``, ``qd`` (20,), ``palm``
+        (7,), ``forces`` and ``internal`` (2, 3) N on the object, ``e`` (1, 3)) for a
+        per-period controller; the joint limits are checked first, as by the getters.
+        Return ``(a touches, b touches, sigma)``, sigma in N (0 unless both touch).
+        """
+        self._read_masters()
+        _, position, orientation = self._palm_now()
+        return pair_state_packed(self._F, self._I, a, b, position, orientation, q, qd, palm,
+                                 forces, internal, e)
 
     def finger_points(self) -> list:
         """Per finger the world positions (6, 3) of its base, its 4 joints and its tip."""
