@@ -308,6 +308,8 @@ _STAGES = (
      'law: state copied in, Command (the rest of step)'),
     ('graspil_ros.control.kernels', None, 'control_period',
      'law: eqs. (4)-(6) compiled, all stages'),
+    ('graspil_ros.control.kernels', None, 'control_period_packed',
+     'law: eqs. (4)-(6) compiled, all stages'),
     ('graspil_ros.reproduction.controller', 'GraspController', 'prepare',
      'law: prepare rest (a_d, palm target)'),
     ('graspil_ros.control.trajectory', 'TrajectorySampler', 'sample', 'law: trajectory sample'),
@@ -469,23 +471,37 @@ def _kernel_split(ctl, n=3000, repeats=7):
     """
     import time as _time
 
-    if not hasattr(ctl, '_args'):          # the interpreted law had no compiled period
-        return {}
     from graspil_ros.control import kernels
 
-    args = list(ctl._args)
+    packed = getattr(ctl, 'packed', None)      # Dec 23 on: the period on two buffers
+    if packed is None and not hasattr(ctl, '_args'):   # the interpreted law: no compiled one
+        return {}
+    if packed is not None:
+        flags = packed[1][int(packed[1][4 * kernels.P_FLAGS]):][:2]   # (mode, per_finger)
+        saved = flags.copy()
+
+        def period(mode):
+            flags[0] = mode
+            kernels.control_period_packed(0.5, 0.001, 0.0, True, *packed)
+    else:
+        args = list(ctl._args)
+
+        def period(mode):
+            args[1] = mode
+            kernels.control_period(0.5, 0.001, 0.0, True, *args)
     out = {}
     state = ctl.pi.state.copy()
     for label, mode in (('position', kernels.POSITION), ('tension', kernels.TENSION)):
-        args[1] = mode
         best = []
         for _ in range(repeats):
             t0 = _time.perf_counter()
             for _ in range(n):
-                kernels.control_period(0.5, 0.001, 0.0, True, *args)
+                period(mode)
             best.append((_time.perf_counter() - t0) / n * 1e6)
         out[f'{label}_us'] = round(min(best), 2)
     ctl.pi.state[:] = state
+    if packed is not None:
+        flags[:] = saved
     out['force_part_us'] = round(out['tension_us'] - out['position_us'], 2)
     return out
 
