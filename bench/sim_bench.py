@@ -161,11 +161,16 @@ def profile_grasp(world, plan):
     with prof.active():
         patch_world_step(prof)
         prof.patch(scripted.ScriptedGrasp, '__call__', 'controller: scripted grasp')
-        prof.patch(HandServo, 'joint_torques', 'controller: servo, equation (4)')
+        for name in ('joint_torques', 'motor_torques'):     # numpy before Dec 23, compiled
+            if name in HandServo.__dict__:
+                prof.patch(HandServo, name, 'controller: servo, equation (4)')
         prof.patch(TensionPI, 'finger_forces6', 'controller: equation (5) PI')
         prof.patch(World, 'jacobian_transpose', 'controller: J^T F (compiled)')
         if 'jacobians_transpose' in World.__dict__:
             prof.patch(World, 'jacobians_transpose', 'controller: J^T F (compiled)')
+        if 'pair_tension_torques' in World.__dict__:     # Dec 23 on: eq. (5) with J^T F
+            prof.patch(World, 'pair_tension_torques',
+                       'controller: equation (5) PI and J^T F (compiled)')
         prof.patch(analysis.GraspAnalysis, 'virtual_link', 'controller: virtual link')
         prof.patch(analysis.GraspAnalysis, 'in_contact', 'controller: contact flags')
         world.reset(palm_position=plan.palm_position, q_act=plan.q_open)

@@ -244,11 +244,25 @@ class GraspController:
         self._layout = layout
         self._tips, self._flags = layout['tips'], layout['saturated_flags']
         self._e_shape = (3,) if n_links == 1 else (n_links, 3)
+        # all of them in two buffers (kernels.Packed, PERIOD_SEGMENTS order): the compiled
+        # period takes 2 arrays instead of 29 (~3 us of argument checks per call less)
+        arrays = [*self._trajectory, self._CS, self.C, self._joints, self._a_base, self.limits,
+                  self._specs, self._q, self._qd, self._palm, self._cf, self._fi, self._e,
+                  self.pi.state, self._work, self._out, np.zeros(4), self._learned,
+                  self._forces_from, self._palm_from, self._rows, self._links,
+                  np.zeros(2, np.int64)]
+        packed = kernels.Packed([a.shape for a in arrays], kernels.PERIOD_FLOATS)
+        views = packed.pack(arrays)
+        (self._CS, _, self._joints, self._a_base, self.limits, self._specs, self._q, self._qd,
+         self._palm, self._cf, self._fi, self._e, self.pi.state, self._work, self._out,
+         self._scalars, self._learned, self._forces_from, self._palm_from, self._rows,
+         self._links, self._period_flags) = views[len(self._trajectory):]
+        self._fb, self._ib = packed.F, packed.I
         self.set_params(params)
         # load the compiled period now, not in the first period: its cache takes ~0.7 s to
         # load in a fresh process, and a free-running simulator steps on meanwhile (the
         # session's clock would jump over the approach). Nothing touches: no state changes.
-        kernels.control_period(0.0, 0.0, 0.0, False, *self._args)
+        kernels.control_period_packed(0.0, 0.0, 0.0, False, self._fb, self._ib)
 
     def set_params(self, params: 'ControllerParams') -> None:
         """Take new gains and limits while running (live parameters; the integral is kept).
@@ -275,13 +289,10 @@ class GraspController:
         j[kernels.KP], j[kernels.KD] = kp, kd
         limit = self.pi.integral_limit
         self._lead = float(p.predict)
-        # control_period's arguments after (t, dt, lead, touching), in its order
-        self._args = (float(p.max_dt), self._mode, p.f_int == 'per-finger', self.pi.kp,
-                      self.pi.ki, math.inf if limit is None else float(limit),
-                      *self._trajectory, self._learned, self._forces_from, self._palm_from,
-                      self._CS, self.C, self._joints, self._a_base, self.limits, self._specs,
-                      self._rows, self._links, self._q, self._qd, self._palm, self._cf,
-                      self._fi, self._e, self.pi.state, self._work, self._out)
+        # control_period's scalars: (max_dt, kf, ki, limit) and (mode, per_finger)
+        self._scalars[:] = (float(p.max_dt), self.pi.kp, self.pi.ki,
+                            math.inf if limit is None else float(limit))
+        self._period_flags[:] = (self._mode, int(p.f_int == 'per-finger'))
 
     @property
     def joint_gains(self) -> tuple[np.ndarray, np.ndarray]:
@@ -312,7 +323,7 @@ class GraspController:
         """Fingertip points (n, 3) of the grasp's contacts (from the last step if same state)."""
         cached, tips, _ = self.last_tips
         if cached is state and tips is not None:
-            return tips
+            return tips.row[self._tips].reshape(-1, 3) if isinstance(tips, Command) else tips
         return self.tips_and_jacobians(state)[0]
 
     def step(self, t: float, dt: float, state: 'HandState',
@@ -321,10 +332,9 @@ class GraspController:
 
         ``predict`` (s, default ``params.predict``): the state's age when the command will
         act; the PD law uses ``q + qd * predict`` (latency compensation for a controller in
-        another process than the simulator). One call of the compiled
-        :func:`graspil_ros.control.kernels.control_period` on the controller's arrays.
+        another process than the simulator). The state is copied into :attr:`state_arrays`
+        and :meth:`period` runs.
         """
-        lead = self._lead if predict is None else float(predict)
         self._q[:] = state.q
         self._qd[:] = state.qd
         self._palm[:3] = state.palm_position
@@ -335,11 +345,52 @@ class GraspController:
         self._fi[:] = 0.0 if f is None else f
         e = state.e12
         self._e[:] = math.nan if e is None else e
-        if kernels.control_period(float(t), float(dt), lead, any(state.touching), *self._args):
+        return self.period(t, dt, any(state.touching), predict, state)
+
+    @property
+    def state_arrays(self) -> tuple:
+        """The arrays :meth:`period` reads the measured state from (filled in place).
+
+        ``(q (20,), qd (20,), palm (7,) position and quaternion x, y, z, w, contact_forces
+        (n, 3), internal_forces (n, 3), e12 (L, 3))`` as :class:`HandState` has them
+        (``internal_forces`` 0 and ``e12`` NaN where not measured).
+        """
+        return self._q, self._qd, self._palm, self._cf, self._fi, self._e
+
+    def period(self, t: float, dt: float, touching: bool, predict: float | None = None,
+               state: 'HandState | None' = None) -> 'Command':
+        """:meth:`step` on the state already in :attr:`state_arrays`; ``touching``: any contact.
+
+        One call of the compiled :func:`graspil_ros.control.kernels.control_period` on the
+        controller's arrays (``control_period_packed``; ``state``: the HandState they came
+        from, if any, for :meth:`tips`).
+        """
+        lead = self._lead if predict is None else float(predict)
+        return self.command(kernels.control_period_packed(float(t), float(dt), lead, touching,
+                                                          self._fb, self._ib), state)
+
+    @property
+    def packed(self) -> tuple[np.ndarray, np.ndarray]:
+        """The float and int buffers of the compiled period (``kernels.PERIOD_SEGMENTS``).
+
+        For a compiled caller that fills the state segments and runs
+        ``kernels.control_period_packed`` itself (``World.pair_period``), then
+        :meth:`command`.
+        """
+        return self._fb, self._ib
+
+    @property
+    def lead(self) -> float:
+        """The period's default prediction ``params.predict``, s."""
+        return self._lead
+
+    def command(self, code: int = 0, state: 'HandState | None' = None) -> 'Command':
+        """Return the :class:`Command` of the period just run (``code``: what it returned)."""
+        if code:
             raise ValueError(f'the palm orientation must be a non-zero quaternion, got '
-                             f'{state.palm_orientation}')
+                             f'{self._palm[3:].tolist()}')
         cmd = Command(self._out.copy(), self._layout, self._e_shape)
-        self.last_tips = (state, cmd.row[self._tips].reshape(-1, 3), None)
+        self.last_tips = (state, cmd, None)      # tips(state): the command's row holds them
         if cmd.saturated:
             self.saturated_steps += 1
             self.saturated_counts += cmd.row[self._flags] != 0.0
