@@ -17,7 +17,8 @@ Everything runs in one invocation, as separate processes on an isolated domain:
 * **real-time scheduling** (``free_running_rt``, ``lockstep_rt``; ``--priority N``, default
   50): the same reproductions with both nodes' ``thread_priority`` N (every thread of
   hand_sim and of the controller SCHED_FIFO, as ros2_control's controller_manager runs its
-  update thread); the default-scheduling runs beside them are the labelled peer. Each
+  update thread), each node pinned to a CPU of its own (``cpu_affinity``, :func:`_pins`);
+  the default-scheduling runs beside them are the labelled peer. Each
   mode's ``scheduling`` says what the nodes' threads ran with, read from ``/proc`` while
   they ran (never what was asked). ``lockstep_rt`` is measured against a floor whose two
   processes run SCHED_FIFO N too;
@@ -531,12 +532,15 @@ def reproductions(work, runs, lockstep, delay=0, record=False, priority=0):
         f', SCHED_FIFO {priority}' if priority else '')
     out = []
     logs = f'{work}/logs_{"lockstep" if lockstep else "free"}{delay}_p{priority}'
+    pins = _pins() if priority else {}
     with Graph(log_dir=logs) as g:
-        procs = {'hand_sim': g.start('hand_sim', params=dict(sim, thread_priority=priority),
-                                     wait_services=['/hand_sim/reset']),
+        procs = {'hand_sim': g.start('hand_sim', params=dict(
+                     sim, thread_priority=priority, **pins.get('hand_sim', {})),
+                     wait_services=['/hand_sim/reset']),
                  'controller': g.start('controller', params={
                      'model_directory': work, 'bag_directory': work, 'record': record,
-                     'lockstep': lockstep, 'thread_priority': priority},
+                     'lockstep': lockstep, 'thread_priority': priority,
+                     **pins.get('controller', {})},
                      wait_services=['/controller/reproduce'])}
         for k in range(runs):
             req = Reproduce.Request(model='tension', object_radius=0.04, object_mass=0.4,
@@ -549,10 +553,37 @@ def reproductions(work, runs, lockstep, delay=0, record=False, priority=0):
             out.append(row + (bool(res.success), res.message, res.bag_path))
             print(f'  {label} run {k + 1}: '
                   f'{time.monotonic() - start:.1f} s wall; {res.message}', flush=True)
-        sched = {name: Scheduling(priority, thread_scheduling(p.pid)).policy()
-                 for name, p in procs.items()}
+        sched = {name: Scheduling(priority, thread_scheduling(p.pid)).policy() + (
+                     f' on CPU {_affinity(p.pid)}' if pins else '') for name, p in procs.items()}
     print(f"  {label}: the nodes' threads ran {sched}", flush=True)
     return out, sched
+
+
+def _pins():
+    """Return the real-time modes' ``cpu_affinity``: hand_sim and the controller on a CPU each.
+
+    At 1 kHz each needs ~0.8 of a CPU; unpinned, two SCHED_FIFO processes can meet on one
+    CPU, whose real-time time then exceeds the kernel's 95 % per second, and it is
+    throttled for the rest of the second (up to 50 ms). Seen here (Dec 23): the kernel
+    logged "RT throttling activated" during the first unpinned SCHED_FIFO run, and one
+    unpinned reproduction at 23:47 lost its sphere after state gaps of 56 and 102 ms.
+    With fewer than 2 CPUs nothing is pinned.
+    """
+    cpus = sorted(os.sched_getaffinity(0))
+    if len(cpus) < 2:
+        return {}
+    return {'hand_sim': {'cpu_affinity': [cpus[0]]}, 'controller': {'cpu_affinity': [cpus[1]]}}
+
+
+def _affinity(pid):
+    """Return the CPUs every thread of ``pid`` may run on (their union), as ``0`` or ``0,1``."""
+    cpus = set()
+    for tid in os.listdir(f'/proc/{pid}/task'):
+        try:
+            cpus |= os.sched_getaffinity(int(tid))
+        except ProcessLookupError:
+            continue
+    return ','.join(map(str, sorted(cpus)))
 
 
 def state_delays(bag_path, dt=0.001):

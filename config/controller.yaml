@@ -30,3 +30,4 @@ controller:
     thread_priority: 0          # SCHED_FIFO priority 1-99 of the node's threads (ros2_control's thread_priority);
                                 # 0 = default scheduling. 50 keeps the free-running 1 kHz loop on a busy host
                                 # (docs/control.md); the OS may refuse it (a warning; needs CAP_SYS_NICE / rtprio)
+    cpu_affinity: [-1]          # CPUs every thread is pinned to (ros2_control's cpu_affinity); [-1] = no pinning

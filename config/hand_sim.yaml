@@ -21,6 +21,7 @@ hand_sim:
     grasp: pinch                # ~/tension decomposes this grasp's contacts: pinch | tripod | five
     thread_priority: 0          # SCHED_FIFO priority 1-99 of the node's threads, 0 = default scheduling;
                                 # only with realtime or lockstep (docs/control.md; needs CAP_SYS_NICE / rtprio)
+    cpu_affinity: [-1]          # CPUs every thread is pinned to; [-1] = no pinning
     # The sphere, object.radius (m), object.mass (kg), object.stiffness (N/m, sphere-ground
     # c_s), object.damping (N s/m, d_s), object.friction (fingertip-sphere mu_s): not set
     # here, so the node's defaults apply, the paper's sphere, written in one place only

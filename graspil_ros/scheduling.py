@@ -13,7 +13,10 @@ creator's policy, so threads made after the call run SCHED_FIFO as well.
 
 A SCHED_FIFO thread runs until it blocks: a loop that never sleeps would hold its core
 (the kernel's real-time throttling, ``kernel.sched_rt_runtime_us``, leaves the others 5 %
-by default). Ask for it only for loops paced by a clock or by messages.
+by default). Ask for it only for loops paced by a clock or by messages. The throttling is
+counted per CPU: two real-time processes that together need more than one CPU can meet on
+one and be stopped for the rest of the second (50 ms); pinning each to its own CPU
+(``cpus``, ros2_control's ``cpu_affinity``) keeps them apart.
 """
 
 from dataclasses import dataclass, field
@@ -68,6 +71,8 @@ class Scheduling:
     requested: int                  # the SCHED_FIFO priority asked for (0: default scheduling)
     threads: list = field(default_factory=list)     # ThreadScheduling, read back
     refused: str = ''               # the OS's refusal, '' if none
+    cpus: tuple = ()                # the CPUs asked for (): every CPU)
+    allowed: tuple = ()             # the CPUs the calling thread may run on, read back
 
     @property
     def realtime(self) -> int:
@@ -89,13 +94,16 @@ class Scheduling:
     def describe(self) -> str:
         """Return the log line: what was asked and what the threads run with."""
         n = len(self.threads)
+        where = (f', on CPU {",".join(map(str, self.allowed))} (cpu_affinity '
+                 f'{",".join(map(str, self.cpus))})' if self.cpus else '')
         if not self.requested:
-            return f'scheduling: default ({self.policy()} on {n} threads; thread_priority 0)'
+            return (f'scheduling: default ({self.policy()} on {n} threads; thread_priority '
+                    f'0){where}')
         if self.granted:
-            return f'scheduling: SCHED_FIFO priority {self.requested} on all {n} threads'
+            return f'scheduling: SCHED_FIFO priority {self.requested} on all {n} threads{where}'
         why = f'refused by the OS ({self.refused}); ' if self.refused else ''
         return (f'scheduling: SCHED_FIFO priority {self.requested} {why}the threads run '
-                f'{self.policy()} ({self.realtime} of {n} real-time); needs {NEEDS}')
+                f'{self.policy()} ({self.realtime} of {n} real-time); needs {NEEDS}{where}')
 
 
 def set_fifo(priority: int, tid: int = 0) -> None:
@@ -106,10 +114,12 @@ def set_fifo(priority: int, tid: int = 0) -> None:
     os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
 
 
-def realtime_process(priority: int) -> Scheduling:
+def realtime_process(priority: int, cpus: tuple = ()) -> Scheduling:
     """Give every thread of this process SCHED_FIFO at ``priority``; return what they got.
 
-    ``priority`` 0 changes nothing (default scheduling). The threads are walked until no
+    ``priority`` 0 changes nothing (default scheduling). ``cpus``: the CPU numbers every
+    thread is pinned to (empty: no pinning); a CPU this machine does not have raises
+    ValueError. The threads are walked until no
     new one appears (one started meanwhile inherits from a thread already set, or is set on
     the next walk). A refusal stops the walk and is returned, not raised: the process runs
     on with whatever its threads have, and :meth:`Scheduling.describe` says so.
@@ -118,6 +128,17 @@ def realtime_process(priority: int) -> Scheduling:
     """
     if not 0 <= priority <= 99:
         raise ValueError(f'thread priority {priority} outside 0-99 (0: default scheduling)')
+    cpus = tuple(int(c) for c in cpus)
+    have = os.sched_getaffinity(0)
+    if set(cpus) - have:
+        raise ValueError(f'cpu_affinity {list(cpus)}: this process may run on CPUs '
+                         f'{sorted(have)} only')
+    if cpus:
+        for t in thread_scheduling():
+            try:
+                os.sched_setaffinity(t.tid, cpus)
+            except ProcessLookupError:
+                pass
     refused = ''
     if priority:
         done = set()
@@ -135,4 +156,5 @@ def realtime_process(priority: int) -> Scheduling:
             except OSError as error:
                 refused = f'{type(error).__name__}: {error.strerror or error}'
                 break
-    return Scheduling(priority, thread_scheduling(), refused)
+    return Scheduling(priority, thread_scheduling(), refused, cpus,
+                      tuple(sorted(os.sched_getaffinity(0))))

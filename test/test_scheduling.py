@@ -31,6 +31,17 @@ def _policies(pid):
     return out
 
 
+def _cpus(pid):
+    """{CPUs allowed} of every thread of ``pid``, asked of the kernel thread by thread."""
+    out = set()
+    for tid in os.listdir(f'/proc/{pid}/task'):
+        try:
+            out.add(tuple(sorted(os.sched_getaffinity(int(tid)))))
+        except ProcessLookupError:
+            continue
+    return out
+
+
 def test_thread_scheduling_reads_what_the_kernel_holds_and_priority_0_changes_nothing():
     before = scheduling.thread_scheduling()
     assert before and all(t.policy == 'SCHED_OTHER' and t.priority == 0 for t in before)
@@ -57,7 +68,9 @@ def _logged(ros_graph, proc, text):
 
 @pytest.mark.ros
 def test_hand_sim_and_controller_run_sched_fifo_on_every_thread_when_asked(ros_graph):
-    sim = ros_graph.start('hand_sim', params={'thread_priority': 30, 'diagnostics_period': 0.2},
+    last = max(os.sched_getaffinity(0))
+    sim = ros_graph.start('hand_sim', params={'thread_priority': 30, 'diagnostics_period': 0.2,
+                                              'cpu_affinity': [last]},
                           wait_services=['/hand_sim/reset'])
     ctl = ros_graph.start('controller', params={'thread_priority': 31},
                           wait_services=['/controller/reproduce'])
@@ -66,6 +79,10 @@ def test_hand_sim_and_controller_run_sched_fifo_on_every_thread_when_asked(ros_g
         # every thread: the node's, the executor's, the DDS transport's (> 10 of them)
         assert len(os.listdir(f'/proc/{proc.pid}/task')) > 10
         assert _policies(proc.pid) == {(os.SCHED_FIFO, prio)}
+    # cpu_affinity pins every thread of hand_sim; the controller (not asked) stays free
+    assert _cpus(sim.pid) == {(last,)}, _cpus(sim.pid)
+    assert _cpus(ctl.pid) == {tuple(sorted(os.sched_getaffinity(0)))}
+    assert f'on CPU {last} (cpu_affinity {last})' in sim.log()
     level, _, values = _diagnostics(ros_graph, 'hand_sim')
     assert level == DiagnosticStatus.OK, level
     assert values['scheduling'] == 'SCHED_FIFO 30' and values['thread_priority'] == '30'

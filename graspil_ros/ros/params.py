@@ -301,6 +301,14 @@ def _thread_priority(loop):
                  read_only=True)
 
 
+#: cpu_affinity: the CPUs every thread of the node is pinned to (ros2_control's cpu_affinity)
+CPU_AFFINITY = Param('cpu_affinity', [-1], "CPU numbers every thread of this process is pinned "
+                     "to, as ros2_control's controller_manager cpu_affinity (two real-time "
+                     'nodes that need more than one CPU between them, each on its own CPU, '
+                     'are never throttled together); [-1] = no pinning. Set at start',
+                     low=0, high=4095, special=([-1],), read_only=True)
+
+
 #: controller (nodes/controller.py)
 CONTROLLER = [
     Param('rate', 1000.0, 'control rate, Hz (free-running)', low=10.0, high=5000.0,
@@ -360,6 +368,7 @@ CONTROLLER = [
     Param('service_timeout', 5.0, 's to wait for a simulator service', low=0.1, high=120.0),
     Param('diagnostics_period', 1.0, 's between /diagnostics reports', low=0.05, high=60.0),
     _thread_priority('the 1 kHz control loop and its DDS threads'),
+    CPU_AFFINITY,
 ]
 #: the parameters that are fields of ControllerParams
 GAINS = {f.name for f in fields(ControllerParams)}
@@ -479,6 +488,7 @@ HAND_SIM = [
           length=(9,), **_actuators(ACTUATORS)),
     _thread_priority('the physics loop and its DDS threads; only with realtime or '
                      'lockstep: as fast as possible, a real-time thread would hold a core'),
+    CPU_AFFINITY,
 ]
 
 

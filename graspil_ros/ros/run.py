@@ -95,7 +95,7 @@ def _claim(node):
 
 
 def _schedule(node):
-    """Give the process the node's ``thread_priority`` (if it declares one); log what ran.
+    """Give the process the node's ``thread_priority`` and ``cpu_affinity``; log what ran.
 
     Every thread that exists now (the executor's, the DDS transport's, the node's own) is
     set, and threads started later inherit it (:mod:`graspil_ros.scheduling`); the log line
@@ -106,7 +106,10 @@ def _schedule(node):
 
     if not node.has_parameter('thread_priority'):
         return
-    result = scheduling.realtime_process(int(node.get_parameter('thread_priority').value))
+    cpus = [int(c) for c in node.get_parameter('cpu_affinity').value
+            if int(c) >= 0] if node.has_parameter('cpu_affinity') else []
+    result = scheduling.realtime_process(int(node.get_parameter('thread_priority').value),
+                                         tuple(cpus))
     node.scheduling = result
     log = node.get_logger()
     (log.warning if result.requested and not result.granted else log.info)(result.describe())
