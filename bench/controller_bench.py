@@ -21,7 +21,7 @@ Everything runs in one invocation, as separate processes on an isolated domain:
   the default-scheduling runs beside them are the labelled peer. Each
   mode's ``scheduling`` says what the nodes' threads ran with, read from ``/proc`` while
   they ran (never what was asked). ``lockstep_rt`` is measured against a floor whose two
-  processes run SCHED_FIFO N too;
+  processes run SCHED_FIFO N too, pinned the same way;
 * **floor**: a bare two-process ping-pong with the same message types (Float64MultiArray of
   9 efforts out, a 20-joint JointState back), the same QoS and the same executor
   (``ros/run.py``'s EventsExecutor), and beside it the SingleThreadedExecutor: the most
@@ -68,12 +68,18 @@ def _load():
 
 
 # -- the floor: a bare ping-pong ----------------------------------------------------------
-def _realtime(priority):
-    """Give this process's threads SCHED_FIFO ``priority`` (0: nothing); say what they got."""
+def _realtime(priority, role):
+    """Give this process's threads SCHED_FIFO ``priority`` (0: nothing); say what they got.
+
+    Pinned as the real-time reproductions pin the node in ``role``'s place (:func:`_pins`):
+    the echo where hand_sim runs, the driver where the controller runs.
+    """
     from graspil_ros import scheduling
 
     if priority:
-        print(scheduling.realtime_process(priority).describe(), file=sys.stderr, flush=True)
+        cpus = _pins().get(role, {}).get('cpu_affinity', ())
+        print(scheduling.realtime_process(priority, tuple(cpus)).describe(), file=sys.stderr,
+              flush=True)
 
 
 def echo(executor, priority=0):
@@ -100,7 +106,7 @@ def echo(executor, priority=0):
     node.create_subscription(Float64MultiArray, 'bench/cmd', on_cmd, qos.COMMANDS)
     ex = make_executor(executor)
     ex.add_node(node)
-    _realtime(priority)
+    _realtime(priority, 'hand_sim')
     try:
         spin(ex)
     except (KeyboardInterrupt, ExternalShutdownException):
@@ -147,7 +153,7 @@ def drive(executor, seconds, priority=0):
                       else None)
     ex = make_executor(executor)
     ex.add_node(node)
-    _realtime(priority)
+    _realtime(priority, 'controller')
     deadline = time.monotonic() + seconds + 30
     while not done.done() and time.monotonic() < deadline:
         ex.spin_until_future_complete(done, timeout_sec=0.5)
