@@ -12,9 +12,10 @@ no control law of its own: it commands the hand's one servo and the one equation
   :data:`~graspil_ros.control.servo.SERVO_GAINS`), towards the closing posture; once both
   fingertips touch, the servo holds the actuators where they touched and the tension part,
   :class:`~graspil_ros.control.tension.TensionPI` (equation (5) on the internal forces of
-  the virtual linkage, :meth:`World.virtual_link`, gains
-  :data:`~graspil_ros.control.tension.TENSION_GAINS`, those of the reproduction
-  controller), adds ``J_thumb^T F_thumb + J_index^T F_index`` to squeeze to ``sigma_d``;
+  the virtual linkage, gains :data:`~graspil_ros.control.tension.TENSION_GAINS`, those
+  of the reproduction controller), adds ``J_thumb^T F_thumb + J_index^T F_index`` to
+  squeeze to ``sigma_d`` (the link, its PI and ``J^T F`` in one compiled call,
+  :meth:`World.pair_tension_torques`);
   then the palm target rises by ``lift_height`` and the grasp is held. The other fingers
   are held open by the servo.
 * :func:`run_scripted_grasp` runs it on a :class:`~graspil_ros.sim.world.World` and returns
