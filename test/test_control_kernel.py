@@ -160,3 +160,4 @@ def test_the_runner_and_the_node_session_run_the_one_compiled_period(monkeypatch
     assert len(calls) == 2 + 200      # the warm-up calls of the skill's and the approach's
     assert list(compiled.signatures) == signatures       # nothing compiled at run time
     assert list(sim_kernels.pair_period_packed.signatures) == pair_signatures
+

@@ -368,3 +368,34 @@ def test_session_time_starts_at_its_first_state_not_when_it_was_built(quick_skil
         assert session.phase == 'approach' and session.t == pytest.approx(-0.2)
         session.tick(state, 11.6)
         assert session.phase == 'skill' and session.t == pytest.approx(0.1)
+
+
+def test_the_runners_compiled_pinch_period_equals_hand_state_and_step(quick_skills):
+    """The runner's pinch period (``World.pair_period``: the state read and the period in one
+    compiled call) commands exactly what ``hand_state`` + ``GraspController.step`` do: the
+    same torques and tensions at every period of a reproduction that grasps, bit for bit."""
+    from graspil_ros.reproduction.runner import hand_state
+    _, trajs = quick_skills
+    traj = trajs['tension']
+    obj = ObjectParams(radius=0.04, mass=0.4)
+    with World(obj) as world:     # each on a fresh world (a reused one carries its
+        res = reproduce(traj, obj, 'tension', world=world, hold=0.2, record_every=1)
+        log = res.log.arrays()
+    with World(obj) as world:     # engine's state of the last run: docs/control.md)
+        world.set_object(obj)
+        ctl = GraspController(traj, world.kin, 'tension', ControllerParams())
+        a0, palm_p, palm_q = ctl.start_posture()
+        world.reset(palm_position=tuple(palm_p), palm_orientation=tuple(palm_q), q_act=a0)
+        u, sigma, t_prev = [], [], world.time
+        for k in range(res.steps):
+            state = hand_state(world)
+            t = world.time
+            cmd = ctl.step(t, t - t_prev if k else world.dt, state)
+            t_prev = t
+            u.append(cmd.u.copy())
+            sigma.append(state.sigma)
+            world.set_palm_target(cmd.palm_position.tolist(), cmd.palm_orientation.tolist())
+            world.step(cmd.u.tolist())
+    assert res.steps > 1000 and max(sigma) > 0.5     # it touched and squeezed
+    assert np.array_equal(log['u'], np.array(u))
+    assert np.array_equal(log['sigma'], np.array(sigma))
