@@ -306,7 +306,8 @@ CPU_AFFINITY = Param('cpu_affinity', [-1], "CPU numbers every thread of this pro
                      "to, as ros2_control's controller_manager cpu_affinity (two real-time "
                      'nodes that need more than one CPU between them, each on its own CPU, '
                      'are never throttled together); [-1] = no pinning. Set at start',
-                     low=0, high=4095, special=([-1],), read_only=True)
+                     low=0, high=4095, length=range(1, 4097), special=([-1],),
+                     read_only=True)
 
 
 #: controller (nodes/controller.py)
