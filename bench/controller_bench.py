@@ -812,6 +812,14 @@ def _run(args, burners):
         if key in result:
             r = result[key]
             result['targets_met'][key] = r['hz'] >= 950 and r['p99_ms'] <= 3.0 and r['held']
+    # the loop against its floor: strict lock-step >= 0.40 of it (its own floor for the
+    # real-time mode), free-running holding in every run
+    result['ratio_targets_met'] = {key: result[key]['ratio_to_floor'] >= 0.40 for key in
+                                   ('lockstep', 'lockstep_rt') if key in result}
+    for key in ('free_running', 'free_running_rt'):
+        if key in result:
+            held, runs = result[key]['held_runs'].split('/')
+            result['ratio_targets_met'][key] = held == runs != '0'
     print()
     print(f'{"":<28}{"rate":>10}{"p99 ms":>9}{"held":>7}  scheduling (read from /proc)')
     for key, (*_, name) in _MODES.items():
@@ -836,8 +844,11 @@ def _run(args, burners):
                        for k in ('lockstep', 'lockstep_pipelined', 'lockstep_rt')
                        if k in result)
     print(f'lock-step / floor: {ratios or "-"}; load before {" ".join(load_before)}, after '
-          f'{" ".join(result["load"]["after"])} ({len(burners)} CPU-bound processes beside); '
-          f'targets met: {result["targets_met"]}')
+          f'{" ".join(result["load"]["after"])} ({len(burners)} CPU-bound processes beside)')
+    print(f'rate targets met (lock-step >= 1000 states/s and p99 <= 2 ms, free-running >= 950 '
+          f'Hz and p99 <= 3 ms, each holding): {result["targets_met"]}')
+    print(f'floor targets met (strict lock-step >= 0.40 of its floor, free-running held in '
+          f'every run): {result["ratio_targets_met"]}')
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.json).write_text(json.dumps(result, indent=2))
