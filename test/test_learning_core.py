@@ -296,6 +296,24 @@ def test_a_choice_at_the_top_of_the_range_grows_it_until_it_is_inside():
     assert 'at the bottom' in topology.describe_choice(2, {2: 0.0, 3: 1.0})
 
 
+def test_a_best_choice_below_skipped_counts_ends_the_growth():
+    # the first hour's short recordings on a busy machine: 5 states and more received no
+    # samples (select_bic skips them), 4 scored best; the range used to grow 5..8 again
+    # and again, forever
+    demos = smooth_demos(n=2, T=200, D=1)
+    asked, said = [], []
+
+    def select(demos, states):
+        asked.extend(states)
+        assert len(asked) < 100, f'the same states asked again and again: {asked[-8:]}'
+        scores = {k: -float(k) for k in states if k <= 4}
+        return min(scores, key=scores.get), scores
+
+    best, scores = topology.select_growing(select, demos, 2, 12, 24, said.append)
+    assert best == 4 and sorted(scores) == [2, 3, 4]
+    assert sorted(asked) == list(range(2, 13)) and said == []
+
+
 def test_the_model_grows_its_bic_range_from_an_edge_choice(monkeypatch):
     demos = smooth_demos(n=2, T=200, D=1)
     monkeypatch.setattr(topology, 'select_bic',

@@ -120,14 +120,17 @@ def select_growing(select: Callable, demos: Sequence[np.ndarray], low: int, high
 
     ``select`` is :func:`select_bic` or :func:`select_cv` with its other arguments bound.
     While the best K is the largest one tried and below ``min(cap, max_states(demos))``,
-    the next :data:`GROW_STEP` states are tried too. Returns ``(best K, {K: score})`` over
-    every K tried.
+    the next :data:`GROW_STEP` states are tried too; a K that ``select`` skipped (more
+    states than the data supports) counts as tried, so a best K below it ends the growth.
+    Each K is tried once. Returns ``(best K, {K: score})`` over every K that scored.
     """
     limit = min(max(int(cap), int(high)), max_states(demos))
     states = candidates(demos, low, high)
     scores: dict[int, float] = {}
+    tried: set[int] = set()
     while True:
-        new = [k for k in states if k not in scores]
+        new = [k for k in states if k not in tried]
+        tried.update(new)
         if new:
             try:
                 scores.update(select(demos, new)[1])
@@ -135,7 +138,7 @@ def select_growing(select: Callable, demos: Sequence[np.ndarray], low: int, high
                 if not scores:
                     raise
         best = min(scores, key=scores.get)
-        top = max(scores)
+        top = max(tried)
         if best < top or top >= limit or not new:
             return best, scores
         states = list(range(top + 1, min(limit, top + GROW_STEP) + 1))
