@@ -4,8 +4,9 @@
 # (graspil_ros.{sim,learning,reproduction}.compile) for the installed copy of graspil_ros
 # (run from /, so the venv's site-packages copy is imported: the nodes and the demo run it)
 # and for this checkout (the tests import it from here). Each copy has its own cache next
-# to its sources; the two copies compile at once, one CPU-bound process each (measured on
-# 2 cores: the six compiles take ~140 s in turn). Exits non-zero when either copy fails.
+# to its sources; the two copies compile at once, one CPU-bound process each (a clean
+# clone on 2 cores, Dec 24: sim 15.5 / 15.7 s, learning 14.0 / 14.4 s, reproduction 11.6 /
+# 12.0 s per copy, ~42 s for both). Exits non-zero when either copy fails.
 set -uo pipefail
 py="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"    # absolute, not resolved: the venv's
 modules=(graspil_ros.sim.compile graspil_ros.learning.compile graspil_ros.reproduction.compile)

@@ -242,7 +242,7 @@ class SceneBuilding:
         self._finger_coupling = np.ascontiguousarray(
             np.asarray(kin.coupling, float).reshape(len(FINGERS), 4, len(ACTUATORS)))
         self._finger_index = {f: i for i, f in enumerate(FINGERS)}
-        self._finger_sets = {}      # World.jacobians_transpose: fingers -> their indices
+        self._finger_sets = {}      # World._finger_set: fingers -> their indices
         self._pair_work = np.zeros(18)   # World.pair_tension_torques' scratch
         nb = len(self._bodies)
         self._sleep_steps = max(int(round(self.params.sleep_after / self.dt)), 1)

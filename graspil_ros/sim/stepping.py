@@ -216,10 +216,14 @@ class StepLoop:
         World frame, 3-tuples; the velocity includes the palm's motion; the 4 columns are
         ``axis_k x (tip - origin_k)`` (the held joints' too).
         """
+        self._kinematics_now(f)
+        return fk_tuples(self._fk_rows[f])
+
+    def _kinematics_now(self, f):
+        """Bring finger ``f``'s row of ``_fk_rows`` to this step (its joints read first)."""
         if self._fk_at[f] != self.steps:
             self._read_body(self._finger_bi[f])
             kinematics_packed(self._F, self._I, f, self.steps)
-        return fk_tuples(self._fk_rows[f])
 
     def _read_masters(self):
         """Read the 9 actuated joints, enforce their limits and check for runaway speeds.

@@ -55,7 +55,6 @@ from graspil_ros.sim.haptics import Proxy
 from graspil_ros.sim.kernels import (
     jacobian_transpose_packed,
     jacobians_transpose_packed,
-    kinematics_packed,
     O_MU,
     pair_period_packed,
     pair_tension_packed,
@@ -279,11 +278,8 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         """
         if fingers is None:
             return np.array([self._fk(f)[0] for f in range(len(FINGERS))])
-        steps = self.steps
         for f in fingers:
-            if self._fk_at[f] != steps:
-                self._read_body(self._finger_bi[f])
-                kinematics_packed(self._F, self._I, f, steps)
+            self._kinematics_now(f)
         return self._fk_rows[list(fingers), FK_TIP:FK_TIP + 3]
 
     def fingertip_velocities(self) -> np.ndarray:
@@ -322,17 +318,25 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         One compiled call for every finger: each ``J^T F`` is :meth:`jacobian_transpose`'s,
         added in the order given.
         """
+        idx = self._finger_set(fingers)
+        F = np.asarray(forces, float).reshape(len(idx), 3)
+        return jacobians_transpose_packed(self._F, self._I, idx, F, self.steps)
+
+    def _finger_set(self, fingers):
+        """FINGERS indices (n,) of ``fingers`` (kept per set), their joints read this step.
+
+        Their kinematics of this step need their joints (the compiled callers compute it).
+        """
         key = tuple(fingers)
         idx = self._finger_sets.get(key)
         if idx is None:
             idx = self._finger_sets[key] = np.array([self._finger_index[f] for f in key],
                                                     np.int64)
-        F = np.asarray(forces, float).reshape(len(key), 3)
         steps, fk_at = self.steps, self._fk_at
         for f in idx.tolist():
-            if fk_at[f] != steps:     # its kinematics of this step need its joints
+            if fk_at[f] != steps:
                 self._read_body(self._finger_bi[f])
-        return jacobians_transpose_packed(self._F, self._I, idx, F, steps)
+        return idx
 
     def pair_period(self, a: int, b: int, t: float, dt: float, lead: float, buffers: tuple,
                     ) -> tuple[int, bool, bool, float]:
@@ -360,19 +364,11 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         ``inf`` for none; ``pi_state`` its integral, advanced by ``dt`` here) and
         :meth:`jacobians_transpose` give: ``sigma_d`` N the desired tension.
         """
-        key = tuple(fingers)
-        idx = self._finger_sets.get(key)
-        if idx is None:
-            if len(key) != 2:
-                raise ValueError(f'a virtual link joins two fingers, got {list(key)}')
-            idx = self._finger_sets[key] = np.array([self._finger_index[f] for f in key],
-                                                    np.int64)
-        steps, fk_at = self.steps, self._fk_at
-        for f in idx.tolist():
-            if fk_at[f] != steps:     # its kinematics of this step need its joints
-                self._read_body(self._finger_bi[f])
-        return pair_tension_packed(self._F, self._I, idx, steps, float(sigma_d), self.dt,
-                                   kp, ki, limit, pi_state, self._pair_work)
+        if len(fingers) != 2:
+            raise ValueError(f'a virtual link joins two fingers, got {list(fingers)}')
+        idx = self._finger_set(fingers)
+        return pair_tension_packed(self._F, self._I, idx, self.steps, float(sigma_d),
+                                   self.dt, kp, ki, limit, pi_state, self._pair_work)
 
     def object_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Sphere position (3,) and quaternion (x, y, z, w)."""
