@@ -460,6 +460,13 @@ def jacobians_transpose_packed(fb: np.ndarray, ib: np.ndarray, fingers: np.ndarr
 
 
 @njit(cache=True)
+def _link_forces(out: np.ndarray, s: float, ex: float, ey: float, ez: float) -> None:
+    """Write a link's two contact forces ``(+s e12, -s e12)`` into ``out`` (6,)."""
+    out[0], out[1], out[2] = s * ex, s * ey, s * ez
+    out[3], out[4], out[5] = -s * ex, -s * ey, -s * ez
+
+
+@njit(cache=True)
 def pair_state_packed(fb: np.ndarray, ib: np.ndarray, a: int, b: int,
                       position: tuple[float, float, float],
                       orientation: tuple[float, float, float, float], q: np.ndarray,
@@ -494,8 +501,7 @@ def pair_state_packed(fb: np.ndarray, ib: np.ndarray, a: int, b: int,
         e[:] = math.nan
         return ta, tb, 0.0
     sigma, ex, ey, ez = pair_link(px, a, b)
-    internal[0, 0], internal[0, 1], internal[0, 2] = sigma * ex, sigma * ey, sigma * ez
-    internal[1, 0], internal[1, 1], internal[1, 2] = -sigma * ex, -sigma * ey, -sigma * ez
+    _link_forces(internal.reshape(6), sigma, ex, ey, ez)
     e[0, 0], e[0, 1], e[0, 2] = ex, ey, ez
     return ta, tb, sigma
 
@@ -517,10 +523,8 @@ def pair_tension_packed(fb: np.ndarray, ib: np.ndarray, fingers: np.ndarray, ste
     a, b = fingers[0], fingers[1]
     sigma, ex, ey, ez = pair_link(px, a, b)
     f_des, f_int, force = work[0:6], work[6:12], work[12:18]
-    f_des[0], f_des[1], f_des[2] = sigma_d * ex, sigma_d * ey, sigma_d * ez
-    f_des[3], f_des[4], f_des[5] = -sigma_d * ex, -sigma_d * ey, -sigma_d * ez
-    f_int[0], f_int[1], f_int[2] = sigma * ex, sigma * ey, sigma * ez
-    f_int[3], f_int[4], f_int[5] = -sigma * ex, -sigma * ey, -sigma * ez
+    _link_forces(f_des, sigma_d, ex, ey, ez)
+    _link_forces(f_int, sigma, ex, ey, ez)
     touching = px[a, P_IN_CONTACT] != 0.0 or px[b, P_IN_CONTACT] != 0.0
     pi_forces(f_des, f_int, pi_state, touching, dt, kp, ki, limit, force)
     return jacobians_transpose_packed(fb, ib, fingers, force.reshape((2, 3)), steps)
