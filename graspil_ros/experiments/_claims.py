@@ -303,6 +303,14 @@ def tally(outcomes: Iterable[Mapping], group: Sequence[str] = ('n_states',)) -> 
     return out
 
 
+def quartiles(values: Sequence[float]) -> dict:
+    """Median and quartiles of ``values``: ``{'median', 'q1', 'q3'}`` (None when empty)."""
+    if not len(values):
+        return {'median': None, 'q1': None, 'q3': None}
+    q1, med, q3 = np.percentile(values, (25, 50, 75)).tolist()
+    return {'median': med, 'q1': q1, 'q3': q3}
+
+
 def cell_values(rows: Iterable[Mapping], column: str) -> list:
     """Return the values of ``column`` a Table II cell reports, from that cell's rows.
 
@@ -334,11 +342,9 @@ def cell_stats(tables: Iterable[Mapping], group: Sequence[str] = ('n_states',)) 
     for (key, fc, m, r), rows in cells.items():
         for column in COLUMNS:
             values = cell_values(rows, column)
-            q1, med, q3 = (np.percentile(values, (25, 50, 75)).tolist() if values
-                           else (None, None, None))
             out.append({**dict(zip(group, key)), 'force_control': fc, 'mass_kg': m,
                         'radius_m': r, 'column': column,
-                        'paper': paper_value(m, r, fc, column), 'median': med, 'q1': q1,
-                        'q3': q3, 'n': len(rows), 'n_values': len(values),
+                        'paper': paper_value(m, r, fc, column), **quartiles(values),
+                        'n': len(rows), 'n_values': len(values),
                         'held': sum(_ok(x) for x in rows)})
     return out

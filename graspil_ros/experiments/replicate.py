@@ -451,10 +451,7 @@ def palm_summary(sets: list) -> list:
         for r in s['runs']:
             groups.setdefault((s['start_height_m'], r['n_states']), []).append(r['palm'])
     out = []
-
-    def quartiles(values):
-        q1, med, q3 = np.percentile(values, (25, 50, 75)).tolist()
-        return {'median': med, 'q1': q1, 'q3': q3}
+    quartiles = claims.quartiles
     for (h, n), palms in groups.items():
         out.append({'start_height_m': h, 'n_states': n, 'sets': len(palms),
                     'below_every_demonstration': sum(p['overshoot_m'] > 0 for p in palms),
