@@ -68,7 +68,8 @@ def reproduce_attempt(trajectory: 'object', mass: float, radius: float, force_co
     """Reproduce one attempt on this worker's World (made on first use, then reused).
 
     ``mode``: the control mode (default ``tension`` with force control, else
-    ``position``). Reusing a World gives the same result as a fresh one (tested).
+    ``position``). A reused World gives the same outcomes as a fresh one, not always
+    the same last digits (~1e-6 relative in late torques, measured: docs/control.md).
     """
     from graspil_ros.reproduction.runner import reproduce
     from graspil_ros.sim.world import World
