@@ -154,10 +154,14 @@ def test_operator_waits_for_a_firm_grip_and_regulates_it_both_ways(geo):
 @pytest.mark.slow
 @pytest.mark.ros
 def test_one_demonstration_through_the_real_pipeline(tmp_path):
+    import json
+
     from graspil_ros.cli import main
+    from graspil_ros.commands.record_demos import grasp_check
     from graspil_ros.demos.loading import load_demonstration
-    out = tmp_path / 'bags'
-    assert main(['record-demos', '--out', str(out), '--sets', 'one:1', '--seed', '5']) == 0
+    out, logs = tmp_path / 'bags', tmp_path / 'logs'
+    assert main(['record-demos', '--out', str(out), '--sets', 'one:1', '--seed', '5',
+                 '--logs', str(logs)]) == 0
     bag = out / 'one' / 'demo_01'
     side = yaml.safe_load((bag / 'graspil.yaml').read_text())
     assert side['metadata']['synthetic'] == 'true'
@@ -174,4 +178,12 @@ def test_one_demonstration_through_the_real_pipeline(tmp_path):
         conns = [c for c in reader.connections if c.topic == '/hand_sim/object_pose']
         z = [reader.deserialize(raw, c.msgtype).pose.position.z
              for c, _, raw in reader.messages(connections=conns)]
-    assert max(z) > 0.04 + 0.03, 'the sphere was not lifted'
+    attempts = json.loads((out / 'record_demos.json').read_text())['attempts']
+    kept = attempts[-1]
+    # the manifest says what the bag shows
+    plan = type('Plan', (), {'lift_height': kept['plan']['lift_height']})
+    assert grasp_check(bag, plan) == kept['check']
+    if max(z) <= 0.04 + 0.03:        # say what every attempt did, with the nodes' logs
+        for f in sorted(logs.glob('*.log')):
+            print(f'----- {f.name}\n{f.read_text()[-3000:]}')
+    assert max(z) > 0.04 + 0.03, f'the sphere was not lifted: {[a["check"] for a in attempts]}'

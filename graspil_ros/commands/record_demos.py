@@ -239,22 +239,46 @@ def _recorder_ready(graph) -> bool:
     return True
 
 
-class GraphWatch:
-    """What the command follows in the graph: ``/clock`` and the operator's ``~/phase``.
+#: What the operator's devices feed hand_sim through the hand_mapper, and from which driver:
+#: a demonstration starts only while every one of them streams (:meth:`GraphWatch.silent`).
+STREAMS = {'/hand_sim/joint_targets': 'cyberglove_driver', '/hand_sim/palm_target': 'fob_driver'}
+STREAM_FRESH_S = 0.5   # s (wall): a stream whose last message is older is silent
 
-    ``clock`` follows the simulator's clock; ``phase`` is the latest phase published.
+
+class GraphWatch:
+    """What the command follows in the graph: ``/clock``, the operator's ``~/phase`` and
+    the teleoperation streams :data:`STREAMS`.
+
+    ``clock`` follows the simulator's clock; ``phase`` is the latest phase published;
+    ``last[topic]`` the monotonic time (s) of the latest message of each stream.
     """
 
     def __init__(self, graph):
+        from geometry_msgs.msg import PoseStamped
         from rosgraph_msgs.msg import Clock
+        from sensor_msgs.msg import JointState
         from std_msgs.msg import String
 
         from graspil_ros.ros import qos
         self.clock = FollowedClock()
         self.phase = None
+        self.last = {topic: -math.inf for topic in STREAMS}
         graph.node.create_subscription(Clock, '/clock', self._on_clock, qos.RELIABLE)
         graph.node.create_subscription(String, '/operator_emulator/phase', self._on_phase,
                                        qos.LATCHED)
+        for topic, kind in (('/hand_sim/joint_targets', JointState),
+                            ('/hand_sim/palm_target', PoseStamped)):
+            graph.node.create_subscription(kind, topic, self._stamper(topic), qos.SENSOR)
+
+    def _stamper(self, topic: str) -> Callable:
+        def on_message(_msg) -> None:
+            self.last[topic] = time.monotonic()
+        return on_message
+
+    def silent(self) -> List[str]:
+        """The streams of :data:`STREAMS` with no message in the last :data:`STREAM_FRESH_S`."""
+        now = time.monotonic()
+        return [t for t, at in self.last.items() if now - at > STREAM_FRESH_S]
 
     def _on_clock(self, msg) -> None:
         self.clock.update(msg.clock.sec + msg.clock.nanosec * 1e-9)
@@ -315,6 +339,12 @@ def record_one(graph, watch: GraphWatch, plan: OperatorPlan, name: str, set_name
         raise RuntimeError(f'hand_sim did not reset: {res.message}')
     if not graph.spin_until(lambda: watch.clock.started, 30):
         raise RuntimeError('no /clock from hand_sim')
+    # the operator's glove and tracker must reach hand_sim before the plan starts: a
+    # tracker still connecting leaves the palm where it is while the fingers close in air
+    if not graph.spin_until(lambda: not watch.silent(), 30):
+        raise RuntimeError('the operator\'s devices do not reach hand_sim: nothing on '
+                           + ', '.join(f'{t} (from {STREAMS[t]} through hand_mapper)'
+                                       for t in watch.silent()) + ' for 30 s')
     watch.phase = None
     request = PerformDemonstration.Request(seed=plan.seed, plan_json=json.dumps(asdict(plan)),
                                            lead_time=LEAD_S)
@@ -353,24 +383,38 @@ def record_one(graph, watch: GraphWatch, plan: OperatorPlan, name: str, set_name
 def grasp_check(bag, plan: OperatorPlan) -> dict:
     """Did the demonstration lift the sphere and hold it? Read back from the bag.
 
-    Returns ``{'ok': bool, 'reason': str}`` and the rise of the sphere (m).
+    Returns ``{'ok': bool, 'reason': str}`` with the rise of the sphere (``rise_m``, its
+    height at the end over its first, ``final_rise_m``), the palm's from its lowest
+    (``palm_rise_m``, m)
+    and the largest internal tension of the grasp (``max_tension_n``, N): a reason that
+    says how a grasp failed (the fingers never squeezed, the palm did not rise, the sphere
+    slipped).
     """
     from rosbags.highlevel import AnyReader
 
     from graspil_ros.bags.typestore import typestore
+    series = {'/hand_sim/object_pose': [], '/hand_sim/palm_pose': [], '/hand_sim/tension': []}
     with AnyReader([Path(bag)], default_typestore=typestore()) as reader:
-        conns = [c for c in reader.connections if c.topic == '/hand_sim/object_pose']
-        z = np.array([reader.deserialize(raw, c.msgtype).pose.position.z
-                      for c, _, raw in reader.messages(connections=conns)])
+        conns = [c for c in reader.connections if c.topic in series]
+        for c, _, raw in reader.messages(connections=conns):
+            msg = reader.deserialize(raw, c.msgtype)
+            series[c.topic].append(max(msg.sigma, default=0.0) if c.topic.endswith('tension')
+                                   else msg.pose.position.z)
+    z = np.array(series['/hand_sim/object_pose'])
     if len(z) < 10:
         return {'ok': False, 'reason': 'no object poses recorded'}
+    palm = np.array(series['/hand_sim/palm_pose'] or [math.nan])
     rise = float(z.max() - z[0])
     end = float(z[-len(z) // 10:].mean() - z[0])
-    out = {'rise_m': round(rise, 4), 'final_rise_m': round(end, 4)}
+    out = {'rise_m': round(rise, 4), 'final_rise_m': round(end, 4),
+           'palm_rise_m': round(float(palm[int(np.argmin(palm)):].max() - palm.min()), 4),
+           'max_tension_n': round(float(max(series['/hand_sim/tension'], default=0.0)), 3)}
+    how = (f' (largest tension {out["max_tension_n"]:.2f} N; the palm rose '
+           f'{out["palm_rise_m"] * 100:.1f} cm from its lowest)')
     if rise < 0.5 * plan.lift_height:
-        out.update(ok=False, reason=f'the sphere rose only {rise * 100:.1f} cm')
+        out.update(ok=False, reason=f'the sphere rose only {rise * 100:.1f} cm' + how)
     elif end < 0.5 * plan.lift_height:
-        out.update(ok=False, reason='the sphere was dropped before the end of the hold')
+        out.update(ok=False, reason='the sphere was dropped before the end of the hold' + how)
     else:
         out.update(ok=True, reason='lifted and held')
     return out
