@@ -246,11 +246,11 @@ STREAM_FRESH_S = 0.5   # s (wall): a stream whose last message is older is silen
 
 
 class GraphWatch:
-    """What the command follows in the graph: ``/clock``, the operator's ``~/phase`` and
-    the teleoperation streams :data:`STREAMS`.
+    """What the command follows in the graph: ``/clock``, ``~/phase``, the teleop streams.
 
     ``clock`` follows the simulator's clock; ``phase`` is the latest phase published;
-    ``last[topic]`` the monotonic time (s) of the latest message of each stream.
+    ``last[topic]`` the monotonic time (s) of the latest message of each stream of
+    :data:`STREAMS`.
     """
 
     def __init__(self, graph):
@@ -262,7 +262,7 @@ class GraphWatch:
         from graspil_ros.ros import qos
         self.clock = FollowedClock()
         self.phase = None
-        self.last = {topic: -math.inf for topic in STREAMS}
+        self.last = dict.fromkeys(STREAMS, -math.inf)
         graph.node.create_subscription(Clock, '/clock', self._on_clock, qos.RELIABLE)
         graph.node.create_subscription(String, '/operator_emulator/phase', self._on_phase,
                                        qos.LATCHED)
@@ -276,7 +276,7 @@ class GraphWatch:
         return on_message
 
     def silent(self) -> List[str]:
-        """The streams of :data:`STREAMS` with no message in the last :data:`STREAM_FRESH_S`."""
+        """Return the streams with no message in the last :data:`STREAM_FRESH_S` (s)."""
         now = time.monotonic()
         return [t for t, at in self.last.items() if now - at > STREAM_FRESH_S]
 
@@ -342,7 +342,7 @@ def record_one(graph, watch: GraphWatch, plan: OperatorPlan, name: str, set_name
     # the operator's glove and tracker must reach hand_sim before the plan starts: a
     # tracker still connecting leaves the palm where it is while the fingers close in air
     if not graph.spin_until(lambda: not watch.silent(), 30):
-        raise RuntimeError('the operator\'s devices do not reach hand_sim: nothing on '
+        raise RuntimeError("the operator's devices do not reach hand_sim: nothing on "
                            + ', '.join(f'{t} (from {STREAMS[t]} through hand_mapper)'
                                        for t in watch.silent()) + ' for 30 s')
     watch.phase = None
