@@ -15,12 +15,22 @@ def compile_all() -> None:
     """Call every compiled function once with the types the simulator uses."""
     from graspil_ros.hand.chain import FingerChain, palm_columns
     from graspil_ros.sim.haptics import ContactParams, ground_contact, Proxy
+    from graspil_ros.sim.session import SimSession
     from graspil_ros.sim.sphere import SphereBody
     from graspil_ros.sim.world import ObjectParams, World
 
     with World(ObjectParams()) as world:
         for _ in range(3):
             world.step([0.0] * 9)
+        # hand_sim's and the scripted grasp's servo (position mode: HandServo, the compiled
+        # servo_torques) and the fingertips' kinematics (kinematics_packed): until Dec 24
+        # absent here, so the first process that ran them compiled them, in the installed
+        # copy the first hand_sim of a teleop graph (test/test_numba_coverage.py)
+        session = SimSession(world)
+        session.command_targets(['index_mcp'], [0.3], [])
+        for k in range(3):
+            session.step(k * world.dt)
+        world.fingertip_positions()
         world.sigma()
         world.jacobian_transpose('thumb', (0.0, 0.0, 1.0))
         world.jacobians_transpose(('thumb', 'index'), [0.0] * 6)
