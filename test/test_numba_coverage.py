@@ -2,9 +2,11 @@
 
 The compile modules (``graspil_ros.{sim,learning,reproduction}.compile``) call the compiled
 code once so that its cache exists before any node starts; a signature they miss is
-compiled by the first process that runs it, mid-run (10-30 s on a busy machine). On Dec 24
-the teleoperated hand's servo (``servo_torques``) and the fingertips' kinematics
-(``kinematics_packed``) were missed: the first hand_sim of a teleop graph compiled them.
+compiled by the first process that runs it (10-30 s on a busy machine). On Dec 24 the
+teleoperated hand's servo (``servo_torques``) and the fingertips' kinematics
+(``kinematics_packed``) were missed: the first hand_sim of a teleop graph after ``make
+setup`` compiled both while it started (``NUMBA_DEBUG_CACHE=1``: "index saved" in its log
+before it served), and the first process of the checkout that ran a scripted grasp.
 """
 
 import json

@@ -7,7 +7,7 @@ experiments run: a scripted demonstration, hand_sim's session in position mode (
 teleoperated hand's servo) with its state messages (what hand_sim publishes), an
 in-process reproduction of every mode. Prints JSON ``{function: [signature, ...]}`` of the
 signatures the workload added: each is a compilation the first process to run it pays
-(10-30 s on a busy machine), in a node mid-run.
+(10-30 s on a busy machine).
 """
 
 import importlib
