@@ -3,9 +3,9 @@
 ``python numba_coverage.py`` (a fresh process: numba's dispatchers start with no
 signature): run the three compile modules' ``compile_all`` (what ``make setup`` runs for
 both copies), note every dispatcher's signatures, then run what the nodes and the
-experiments run: a scripted demonstration, hand_sim's session in position mode (the
-teleoperated hand's servo) with its state messages (what hand_sim publishes), an
-in-process reproduction of every mode. Prints JSON ``{function: [signature, ...]}`` of the
+experiments run: one scripted demonstration (lifted or not), hand_sim's session in
+position mode (the teleoperated hand's servo) with its state messages (what hand_sim
+publishes), an in-process reproduction of every mode. Prints JSON ``{function: [signature, ...]}`` of the
 signatures the workload added: each is a compilation the first process to run it pays
 (10-30 s on a busy machine).
 """
@@ -37,15 +37,16 @@ def workload() -> None:
     import numpy as np
 
     from graspil_ros.demos.vector import dimensions
-    from graspil_ros.reproduction.demonstrate import demonstrations
+    from graspil_ros.reproduction.demonstrate import demonstrate, SimulatedOperator
     from graspil_ros.reproduction.runner import reproduce
     from graspil_ros.reproduction.skill import SkillTrajectory
     from graspil_ros.ros.messages import SimState
     from graspil_ros.sim.session import SimSession
     from graspil_ros.sim.world import ObjectParams, World
 
-    demonstrations(n=1, seed=1, scale=0.5)
     with World(ObjectParams()) as world:
+        # one scripted demonstration, whether or not it lifts the sphere (its code ran)
+        demonstrate(SimulatedOperator.random(np.random.default_rng(1), 0.5), world=world)
         session = SimSession(world)
         session.command_targets(['index_mcp', 'thumb_flexion'], [0.3, 0.4], [])
         state = SimState()
