@@ -5,9 +5,9 @@ signature): run the three compile modules' ``compile_all`` (what ``make setup`` 
 both copies), note every dispatcher's signatures, then run what the nodes and the
 experiments run: one scripted demonstration (lifted or not), hand_sim's session in
 position mode (the teleoperated hand's servo) with its state messages (what hand_sim
-publishes), an in-process reproduction of every mode. Prints JSON ``{function: [signature, ...]}`` of the
-signatures the workload added: each is a compilation the first process to run it pays
-(10-30 s on a busy machine).
+publishes), an in-process reproduction of every mode. Prints JSON ``{function:
+[signature, ...]}`` of the signatures the workload added: each is a compilation the first
+process to run it pays (10-30 s on a busy machine).
 """
 
 import importlib
