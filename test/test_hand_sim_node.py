@@ -268,14 +268,28 @@ def test_lockstep_delay_is_the_period_a_command_acts_after(ros_graph, delay):
         return js.header.stamp.sec + js.header.stamp.nanosec * 1e-9
 
     def answer(u):
-        """Send the efforts ``u``; return the state that comes back (newer than any before)."""
+        """Send the efforts ``u``; return the state that comes back (newer than any before).
+
+        A command lost on the way (best effort: e.g. the first, while hand_sim's reader has
+        not yet matched this publisher though this side has) is sent again after 1 s, as the
+        controller's pacer does (``resend_after``).
+        """
         newest = stamp(joints[-1])
-        commands.publish(Float64MultiArray(data=u))
-        assert ros_graph.spin_until(lambda: stamp(joints[-1]) > newest, 10), (
-            'no state came back for a lock-step command')
-        return joints[-1]
+        for _ in range(10):
+            commands.publish(Float64MultiArray(data=u))
+            if ros_graph.spin_until(lambda: stamp(joints[-1]) > newest, 1.0):
+                return joints[-1]
+        raise AssertionError('no state came back for a lock-step command sent 10 times')
 
     zero = [0.0] * len(ACTUATORS)
+    # CI (Dec 24) saw no state come back within 10 s for one of the first commands: answer
+    # resends. A first command sent twice steps twice: before the probe, wait for the idle
+    # republish (the newest state repeated: every command sent has been answered)
+    first = answer(zero)
+    count = len(joints)
+    assert ros_graph.spin_until(lambda: len(joints) > count
+                                and stamp(joints[-1]) == stamp(joints[-2]) >= stamp(first),
+                                10), 'no idle republish after the first command'
     states = [answer(zero) for _ in range(6)]
     assert all(stamp(b) - stamp(a) == pytest.approx(0.001, abs=1e-6)
                for a, b in zip(states, states[1:])), 'one step per command'
