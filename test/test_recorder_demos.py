@@ -181,8 +181,7 @@ def test_one_demonstration_through_the_real_pipeline(tmp_path):
     attempts = json.loads((out / 'record_demos.json').read_text())['attempts']
     kept = attempts[-1]
     # the manifest says what the bag shows
-    plan = type('Plan', (), {'lift_height': kept['plan']['lift_height']})
-    assert grasp_check(bag, plan) == kept['check']
+    assert grasp_check(bag, OperatorPlan.from_dict(kept['plan'])) == kept['check']
     if max(z) <= 0.04 + 0.03:        # say what every attempt did, with the nodes' logs
         for f in sorted(logs.glob('*.log')):
             print(f'----- {f.name}\n{f.read_text()[-3000:]}')

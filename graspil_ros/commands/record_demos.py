@@ -266,9 +266,10 @@ class GraphWatch:
         graph.node.create_subscription(Clock, '/clock', self._on_clock, qos.RELIABLE)
         graph.node.create_subscription(String, '/operator_emulator/phase', self._on_phase,
                                        qos.LATCHED)
-        for topic, kind in (('/hand_sim/joint_targets', JointState),
-                            ('/hand_sim/palm_target', PoseStamped)):
-            graph.node.create_subscription(kind, topic, self._stamper(topic), qos.SENSOR)
+        kinds = {'/hand_sim/joint_targets': JointState, '/hand_sim/palm_target': PoseStamped}
+        for topic in STREAMS:     # only a message's arrival counts: kept undecoded
+            graph.node.create_subscription(kinds[topic], topic, self._stamper(topic),
+                                           qos.SENSOR, raw=True)
 
     def _stamper(self, topic: str) -> Callable:
         def on_message(_msg) -> None:
@@ -385,10 +386,9 @@ def grasp_check(bag, plan: OperatorPlan) -> dict:
 
     Returns ``{'ok': bool, 'reason': str}`` with the rise of the sphere (``rise_m``, its
     height at the end over its first, ``final_rise_m``), the palm's from its lowest
-    (``palm_rise_m``, m)
-    and the largest internal tension of the grasp (``max_tension_n``, N): a reason that
-    says how a grasp failed (the fingers never squeezed, the palm did not rise, the sphere
-    slipped).
+    (``palm_rise_m``, m) and the largest internal tension of the grasp (``max_tension_n``,
+    N): a reason that says how a grasp failed (the fingers never squeezed, the palm did
+    not rise, the sphere slipped).
     """
     from rosbags.highlevel import AnyReader
 

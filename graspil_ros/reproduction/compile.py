@@ -12,6 +12,30 @@ the cached types are the ones they pass.
 
 import sys
 import time
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:     # for the hints only
+    from graspil_ros.hand.layout import GraspType
+    from graspil_ros.reproduction.skill import SkillTrajectory
+
+
+def still_trajectory(mode: str, grasp: 'GraspType | None' = None,
+                     duration: float = 1.0) -> 'SkillTrajectory':
+    """Return a SkillTrajectory of ``mode`` (``grasp``: default the pinch) that stays still.
+
+    Every learned value 0 but the palm's orientation (the identity quaternion), from 0 to
+    ``duration`` s: the controller's code runs on it without a demonstration.
+    """
+    import numpy as np
+
+    from graspil_ros.demos.vector import dimensions
+    from graspil_ros.hand.layout import PINCH
+    from graspil_ros.reproduction.skill import SkillTrajectory
+
+    names, _ = dimensions(mode, grasp or PINCH)
+    row = np.zeros(len(names))
+    row[names.index('palm_qw')] = 1.0
+    return SkillTrajectory([0.0, duration], [row, row], names)
 
 
 def compile_all() -> None:
@@ -19,11 +43,9 @@ def compile_all() -> None:
     import numpy as np
 
     from graspil_ros.control.tension import TensionPI
-    from graspil_ros.demos.vector import dimensions
     from graspil_ros.hand import kinematics
     from graspil_ros.hand.layout import GRASPS, PINCH
     from graspil_ros.reproduction.controller import ControllerParams, GraspController, HandState
-    from graspil_ros.reproduction.skill import SkillTrajectory
     from graspil_ros.sim.world import ObjectParams, World
 
     kin = kinematics.load()
@@ -31,10 +53,7 @@ def compile_all() -> None:
     for grasp in GRASPS.values():
         n, n_links = len(grasp.fingers), len(grasp.links)
         for mode in ('tension', 'fingertip_forces'):
-            names, _ = dimensions(mode, grasp)
-            row = np.zeros(len(names))
-            row[names.index('palm_qw')] = 1.0
-            traj = SkillTrajectory([0.0, 1.0], [row, row], names)
+            traj = still_trajectory(mode, grasp)
             traj.sampler.sample(0.5)
             state = HandState(q=np.zeros(20), qd=np.zeros(20), palm_position=np.zeros(3),
                               palm_orientation=np.array([0.0, 0.0, 0.0, 1.0]),

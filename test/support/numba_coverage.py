@@ -36,10 +36,9 @@ def workload() -> None:
     """What hand_sim, the scripted operator and the runner call."""
     import numpy as np
 
-    from graspil_ros.demos.vector import dimensions
+    from graspil_ros.reproduction.compile import still_trajectory
     from graspil_ros.reproduction.demonstrate import demonstrate, SimulatedOperator
     from graspil_ros.reproduction.runner import reproduce
-    from graspil_ros.reproduction.skill import SkillTrajectory
     from graspil_ros.ros.messages import SimState
     from graspil_ros.sim.session import SimSession
     from graspil_ros.sim.world import ObjectParams, World
@@ -55,17 +54,10 @@ def workload() -> None:
             if k % 30 == 0:
                 list(state.build(world, session.clock, 'world'))
         world.fingertip_positions()
-        names, _ = dimensions('tension')
-        row = np.zeros(len(names))
-        row[names.index('palm_qw')] = 1.0
-        traj = SkillTrajectory([0.0, 0.3], [row, row], names)
-        for mode in ('position', 'tension', 'fingertip_forces'):
-            if mode == 'fingertip_forces':
-                names, _ = dimensions(mode)
-                row = np.zeros(len(names))
-                row[names.index('palm_qw')] = 1.0
-                traj = SkillTrajectory([0.0, 0.3], [row, row], names)
-            reproduce(traj, ObjectParams(), mode, hold=0.1, world=world)
+        for mode, learned in (('position', 'tension'), ('tension', 'tension'),
+                              ('fingertip_forces', 'fingertip_forces')):
+            reproduce(still_trajectory(learned, duration=0.3), ObjectParams(), mode, hold=0.1,
+                      world=world)
 
 
 def main() -> None:
