@@ -29,8 +29,9 @@ Everything runs in one invocation, as separate processes on an isolated domain:
 * **wake**: one JointState decode back to back, and after sleeping 1 ms and 5 ms (what a
   callback after a wake-up costs on this machine);
 * **codec**: rclpy's serialization against the codec rosbags generates from the ``.msg``
-  for the per-step messages (``ros/codec.py`` uses the generated one only where rclpy is
-  >= 1.5x slower).
+  and ``bags/cdr.py``'s readers and templates, for the per-step messages (``ros/codec.py``
+  uses the generated one only where rclpy is >= 1.5x slower; the nodes read and write the
+  per-step messages with ``bags/cdr.py``).
 
 Every reproduction is the same learned tension skill on the 4.0 cm / 0.40 kg sphere;
 ``held`` is the reproduction's success (lifted and held to the end). The machine load
@@ -180,7 +181,10 @@ def floor(env, executor, seconds, priority=0):
 
 # -- the codec ---------------------------------------------------------------------------
 def codec_table(n=2000, repeats=5):
-    """Time per message (us): rclpy against the generated codec, build + encode / decode."""
+    """Time per message (us), build + encode / decode: rclpy, the generated codec, bags/cdr.py.
+
+    Best of ``repeats`` x ``n`` calls; a cell is None where that path is not measured.
+    """
     from geometry_msgs.msg import Point, Vector3
     from rclpy.serialization import deserialize_message, serialize_message
 
@@ -242,21 +246,83 @@ def codec_table(n=2000, repeats=5):
 
     data_cs, data_t = rclpy_contacts(), rclpy_tension()
     data_p = serialize_message(PoseStamped())
+
+    # the per-step messages of the 1 kHz loop: rclpy, the generated codec, bags/cdr.py's
+    # readers and templates (hand_sim's JointState, GraspTension, /clock; the commands)
+    from rosgraph_msgs.msg import Clock
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Float64MultiArray
+
+    from graspil_ros.bags import cdr
+    from graspil_ros.bags.typestore import typestore
+    from graspil_ros.hand.layout import JOINTS
+    q = np.linspace(0.0, 1.0, len(JOINTS))
+    u = np.linspace(-0.1, 0.1, 9)
+    zeros = [0.0] * len(JOINTS)
+    t_js = cdr.joint_state_template(serialize_message(JointState(
+        name=list(JOINTS), position=zeros, velocity=zeros, effort=zeros)))
+    t_t = cdr.grasp_tension_template(data_t)
+    t_cmd = cdr.float64_array_template(serialize_message(Float64MultiArray(data=[0.0] * 9)))
+    t_clock = cdr.clock_template(serialize_message(Clock()))
+
+    def rclpy_js():
+        js = JointState(name=list(JOINTS), position=q.tolist(), velocity=q.tolist(),
+                        effort=q.tolist())
+        js.header.stamp.sec, js.header.stamp.nanosec = 1, 2
+        return serialize_message(js)
+
+    def generated_js():
+        return bytes(g_serialize(g['sensor_msgs/msg/JointState'](
+            header=g['std_msgs/msg/Header'](stamp=g['builtin_interfaces/msg/Time'](
+                sec=1, nanosec=2), frame_id=''), name=list(JOINTS), position=q, velocity=q,
+            effort=q), 'sensor_msgs/msg/JointState'))
+
+    def rclpy_clock():
+        c = Clock()
+        c.clock.sec, c.clock.nanosec = 1, 2
+        return serialize_message(c)
+
+    g_serialize = typestore().serialize_cdr
+    data_js, data_cmd = rclpy_js(), serialize_message(Float64MultiArray(data=u.tolist()))
+    tension = ((1.0,), ((1.0, 0.0, 0.0),), ((1.0, 0.0, 0.0), (-1.0, 0.0, 0.0)), (0.0, 0.0, 1.0))
     rows = {
-        'ContactState encode': (best(rclpy_contacts), best(generated_contacts)),
+        'JointState encode': (rclpy_js, generated_js, lambda: t_js.write(
+            (1, 2), position=q, velocity=q, effort=q)),
+        'JointState decode': (
+            lambda: deserialize_message(data_js, JointState),
+            lambda: codec.decoder(JointState, generated=True)(data_js),
+            lambda: cdr.joint_state(data_js)),
+        'Float64MultiArray encode': (
+            lambda: serialize_message(Float64MultiArray(data=u.tolist())), None,
+            lambda: t_cmd.write(data=u)),
+        'Float64MultiArray decode': (
+            lambda: deserialize_message(data_cmd, Float64MultiArray), None,
+            lambda: cdr.float64_array(data_cmd)),
+        'Clock encode': (rclpy_clock, None, lambda: t_clock.write((1, 2))),
+        'ContactState encode': (rclpy_contacts, generated_contacts, None),
         'ContactState decode': (
-            best(lambda: deserialize_message(data_cs, ContactState)),
-            best(lambda: codec.decoder(ContactState, generated=True)(data_cs))),
-        'GraspTension encode': (best(rclpy_tension), best(generated_tension)),
+            lambda: deserialize_message(data_cs, ContactState),
+            lambda: codec.decoder(ContactState, generated=True)(data_cs),
+            lambda: cdr.contact_state(data_cs)),
+        'GraspTension encode': (rclpy_tension, generated_tension, lambda: t_t.write(
+            (1, 2), sigma=tension[0], e12=tension[1], internal_forces=tension[2],
+            external_force=tension[3])),
         'PoseStamped decode': (
-            best(lambda: deserialize_message(data_p, PoseStamped)),
-            best(lambda: codec.decoder(PoseStamped, generated=True)(data_p))),
+            lambda: deserialize_message(data_p, PoseStamped),
+            lambda: codec.decoder(PoseStamped, generated=True)(data_p),
+            lambda: cdr.pose_stamped(data_p)),
         'GraspTension decode': (
-            best(lambda: deserialize_message(data_t, GraspTension)),
-            best(lambda: codec.decoder(GraspTension, generated=True)(data_t))),
+            lambda: deserialize_message(data_t, GraspTension),
+            lambda: codec.decoder(GraspTension, generated=True)(data_t),
+            lambda: cdr.grasp_tension(data_t)),
     }
-    return {k: {'rclpy_us': round(a, 1), 'generated_us': round(b, 1),
-                'rclpy_over_generated': round(a / b, 2)} for k, (a, b) in rows.items()}
+    out = {}
+    for key, fns in rows.items():
+        a, b, c = (None if f is None else round(best(f), 1) for f in fns)
+        out[key] = {'rclpy_us': a, 'generated_us': b, 'cdr_us': c,
+                    'rclpy_over_generated': None if b is None else round(a / b, 2),
+                    'rclpy_over_cdr': None if c is None else round(a / c, 2)}
+    return out
 
 
 # -- what a wake-up costs ------------------------------------------------------------------
@@ -335,6 +401,7 @@ _STAGES = (
     ('graspil_ros.reproduction.controller', None, 'saturate', 'law: eq. (6) saturation'),
     ('graspil_ros.nodes.controller', None, 'pose', 'message: palm target built'),
     ('graspil_ros.nodes.controller', None, 'doubles', 'message: command data'),
+    ('graspil_ros.bags.cdr', 'Template', 'write', 'message: command data'),
 )
 
 
@@ -759,8 +826,13 @@ def _run(args, burners):
                     {'node_period_profile': prof, 'kernel_split': split, 'load': _load()},
                     indent=2))
             return 0
-    print('codec: rclpy against the generated codec ...', flush=True)
+    print('codec: rclpy against the generated codec and bags/cdr.py ...', flush=True)
     codec = codec_table()
+    print(f'{"codec, us per message":<28}{"rclpy":>8}{"generated":>11}{"cdr.py":>8}')
+    for key, row in codec.items():
+        cells = (row[k] for k in ('rclpy_us', 'generated_us', 'cdr_us'))
+        print(f'{key:<28}' + ''.join(f'{"-" if v is None else v:>{w}}'
+                                     for v, w in zip(cells, (8, 11, 8))), flush=True)
     wake = wake_table()
     print(f'JointState decode, median us: {wake}', flush=True)
     lease = isolated_domain()

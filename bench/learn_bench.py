@@ -257,8 +257,8 @@ def time_bags():
     from rosbags.rosbag2 import Reader
     import ruamel.yaml.main
 
+    from graspil_ros.bags import cdr as fields
     from graspil_ros.bags.typestore import typestore
-    from graspil_ros.demos import fields
 
     loading.warm_up()
     store = typestore()

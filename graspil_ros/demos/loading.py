@@ -40,7 +40,7 @@ interpolation needs no others, so the result is identical). The skipped messages
 still checked for NaN/inf values: the bytes of every 8-byte-aligned word are screened for
 the IEEE-754 all-ones exponent, and any message that might hold one is deserialised and
 checked like the others. Bags whose recorded type hashes equal ours are opened with
-rosbags' rosbag2 ``Reader`` and their needed fields read by :mod:`graspil_ros.demos.fields`
+rosbags' rosbag2 ``Reader`` and their needed fields read by :mod:`graspil_ros.bags.cdr`
 (the rest through ``AnyReader`` and rosbags' deserialisation); ``bench/learn_bench.py``
 times both.
 
@@ -65,11 +65,12 @@ import numpy as np
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import Reader
 
+from graspil_ros.bags import cdr as fields
 from graspil_ros.bags import discovery
 from graspil_ros.bags.lock import is_locked
 from graspil_ros.bags.typestore import typestore
 from graspil_ros.bags.writer import bag_metadata, bag_role, BagFileError, REPRODUCTION
-from graspil_ros.demos import fields, integrity
+from graspil_ros.demos import integrity
 from graspil_ros.demos.vector import dimensions, MODES
 from graspil_ros.hand.layout import GRASPS, GraspType, MASTER_JOINT, PINCH
 
@@ -243,7 +244,7 @@ _EXTRACT = {JOINT_STATES: _joint_values, JOINT_TARGETS: _target_values,
 
 
 # -- loading -------------------------------------------------------------------------------
-#: Read the needed fields straight from the bytes (:mod:`graspil_ros.demos.fields`) when
+#: Read the needed fields straight from the bytes (:mod:`graspil_ros.bags.cdr`) when
 #: the bag's definitions are ours; False deserialises every message with rosbags.
 FIELD_READERS = True
 

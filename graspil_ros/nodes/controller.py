@@ -31,6 +31,7 @@ from std_srvs.srv import Trigger
 
 from graspil_interfaces.msg import ContactState, GraspTension
 from graspil_interfaces.srv import Reproduce, SetObject
+from graspil_ros.bags import cdr
 from graspil_ros.hand import kinematics
 from graspil_ros.hand.layout import ACTUATORS
 from graspil_ros.reproduction.messages import divergences_of, Inbox, seconds, StateFromMessages
@@ -40,7 +41,6 @@ from graspil_ros.ros import codec, qos
 from graspil_ros.ros.blocking import BlockingServices, wait
 from graspil_ros.ros.diagnostics import publish_status
 from graspil_ros.ros.markers import pose
-from graspil_ros.ros.messages import doubles
 from graspil_ros.ros.params import CONTROLLER as PARAMS
 from graspil_ros.ros.params import controller_check, declare, GAINS, retime
 from graspil_ros.ros.params import controller_gains as gains
@@ -49,6 +49,10 @@ from graspil_ros.sim.bounds import OBJECT_RANGES
 
 _TYPES = {'joint_states': JointState, 'palm_pose': PoseStamped, 'object_pose': PoseStamped,
           'contacts': ContactState, 'tension': GraspTension}
+#: the fields the state is built from, read from the bytes (bags/cdr.py; the rest: rclpy)
+_READERS = {'joint_states': cdr.joint_state, 'palm_pose': cdr.pose_stamped,
+            'object_pose': cdr.pose_stamped, 'contacts': cdr.contact_state,
+            'tension': cdr.grasp_tension}
 _BAG_TOPICS = {k: codec.type_name(t) for k, t in _TYPES.items()}
 _BAG_TOPICS['commands'] = 'std_msgs/msg/Float64MultiArray'
 _EVERY = {'contacts': 4, 'palm_pose': 4, 'object_pose': 4}   # free-running: ticks per parse
@@ -67,7 +71,11 @@ class Controller(Node):
         self.pub_palm = self.create_publisher(PoseStamped, f'{ns}/palm_target', qos.SENSOR)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', qos.RELIABLE)
         self.state = StateFromMessages()
-        self.inbox = Inbox({k: codec.decoder(t) for k, t in _TYPES.items()}, _EVERY)
+        self.inbox = Inbox({k: codec.decoder(t, reader=_READERS[k]) for k, t in _TYPES.items()},
+                           _EVERY)
+        # the 9 efforts written into a message rclpy serialized once (its bytes, in place)
+        self._command = cdr.float64_array_template(serialize_message(
+            Float64MultiArray(data=[0.0] * len(ACTUATORS))))
         self._tension_stamp = None
         for key, msgtype in _TYPES.items():
             profile = qos.RELIABLE if key in ('contacts', 'tension') else qos.SENSOR
@@ -213,15 +221,12 @@ class Controller(Node):
             self._palm_cycle = self.cycles
             self.pub_palm.publish(pose(self.get_clock().now().to_msg(), 'world',
                                        cmd.palm_position, cmd.palm_orientation))
-        msg = Float64MultiArray(data=doubles(u))
+        data = self._command.write(data=u)        # serialized once: DDS and the bag
+        self.pub_cmd.publish(data)
         s = self.session
         if s is not None and s.bag is not None:
-            data = serialize_message(msg)         # serialized once: DDS and the bag
-            self.pub_cmd.publish(data)
             s.write_bag('commands', data)
-        else:
-            self.pub_cmd.publish(msg)
-        self._last_msg = msg
+        self._last_msg = data
 
     def _finish(self):
         with self._lock:

@@ -30,7 +30,8 @@ from visualization_msgs.msg import MarkerArray
 
 from graspil_interfaces.msg import ContactState, FingertipForceCommand, GraspTension
 from graspil_interfaces.srv import SetObject
-from graspil_ros.ros import qos
+from graspil_ros.bags import cdr
+from graspil_ros.ros import codec, qos
 from graspil_ros.ros.diagnostics import publish_status
 from graspil_ros.ros.messages import SimState
 from graspil_ros.ros.params import (
@@ -84,8 +85,9 @@ class HandSim(Node):
             'markers': (MarkerArray, '~/markers', 10),
             'clock': (Clock, '/clock', 10)}.items()}
         self.pub_diag = pub(DiagnosticArray, '/diagnostics', qos.RELIABLE)
+        self._command = codec.decoder(Float64MultiArray, reader=cdr.float64_array)
         self.create_subscription(Float64MultiArray, '~/commands', self._on_commands,
-                                 qos.COMMANDS)
+                                 qos.COMMANDS, raw=True)
         self.create_subscription(JointState, '~/joint_targets', self._on_targets, qos.SENSOR)
         self.create_subscription(PoseStamped, '~/palm_target', self._on_palm, qos.SENSOR)
         self.create_service(Trigger, '~/reset', self._srv_reset)
@@ -138,9 +140,9 @@ class HandSim(Node):
         self.get_logger().info(f'parameters set: {", ".join(sorted(names))}')
 
     # -- inputs -----------------------------------------------------------------------
-    def _on_commands(self, msg):
+    def _on_commands(self, data):
         now = time.monotonic()
-        ok, reason = self.session.command_efforts(msg.data, now)
+        ok, reason = self.session.command_efforts(self._command(data).data, now)
         if not ok:
             self.get_logger().warning(f'rejected command: {reason}',
                                       throttle_duration_sec=1.0)

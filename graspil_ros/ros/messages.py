@@ -6,10 +6,12 @@ from typing import Any, Iterator
 
 from builtin_interfaces.msg import Time
 import numpy as np
+from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from graspil_interfaces.msg import ContactState, FingertipForceCommand, GraspTension
+from graspil_ros.bags import cdr
 from graspil_ros.hand.layout import ACTUATORS, FINGERS, GraspType, JOINTS, MASTER_JOINT, PINCH
 from graspil_ros.ros import codec
 from graspil_ros.ros.markers import pose, world_markers
@@ -84,14 +86,34 @@ class SimState:
     is what a lock-step controller needs first: ``joint_states``, ``tension`` (it answers
     on those two), then (full) ``palm_pose``, ``object_pose``, ``contacts`` and
     ``fingertip_forces`` (it keeps them for the coming periods, as between two full
-    states), ``clock``, and ``markers`` if asked. Two JointState messages are reused in
-    turn (a pipelined lock-step holds one while the one before may be sent again).
+    states), ``clock``, and ``markers`` if asked.
+
+    The three messages of every step (``joint_states``, ``tension``, ``clock``) come
+    serialized, written in place into a message rclpy serialized once
+    (:class:`graspil_ros.bags.cdr.Template`: rclpy's own bytes for the same values, a
+    fraction of its cost to build and publish: ``bench/controller_bench.py``'s codec
+    table); the rest are messages (or bytes, ``contacts``) as before. Bytes are immutable:
+    a pipelined lock-step may hold one step's while the one before is sent again.
     """
 
     def __init__(self) -> None:
-        self._js = [JointState(name=list(JOINTS)) for _ in range(2)]
-        self._effort = [0.0] * len(JOINTS)
-        self._rows = [JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS]
+        self._js = cdr.joint_state_template(serialize_message(JointState(
+            name=list(JOINTS), position=[0.0] * len(JOINTS), velocity=[0.0] * len(JOINTS),
+            effort=[0.0] * len(JOINTS))))
+        self._effort = np.zeros(len(JOINTS))
+        self._rows = np.array([JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS])
+        self._clock = cdr.clock_template(serialize_message(Clock()))
+        self._tension = {}             # (frame, links, fingers) -> its GraspTension template
+
+    def _tension_bytes(self, report, t, frame):
+        key = (frame, tuple(report.link_a), tuple(report.link_b), tuple(report.finger_names))
+        template = self._tension.get(key)
+        if template is None:
+            template = self._tension[key] = cdr.grasp_tension_template(
+                serialize_message(grasp_tension(report, t, frame)))
+        return template.write((t.sec, t.nanosec), sigma=report.sigma, e12=report.e12,
+                              internal_forces=report.internal_forces,
+                              external_force=report.external_force)
 
     def build(self, w: Any, clock: float, frame: str, full: bool = True,
               markers: bool = False, feedback_gain: float = 1.0,
@@ -103,15 +125,12 @@ class SimState:
         tension carries. The world must not step until the last one is taken.
         """
         t = stamp(clock)
-        js = self._js[w.steps % 2]
-        js.header.stamp = t
-        js.position = doubles(w.joint_positions())
-        js.velocity = doubles(w.joint_velocities())
-        for r, tau in zip(self._rows, w.torques):
-            self._effort[r] = float(tau)
-        js.effort = doubles(self._effort)
-        yield 'joint_states', js
-        yield 'tension', grasp_tension(tension_report(w, grasp), t, frame)
+        sec = (t.sec, t.nanosec)
+        self._effort[self._rows] = w.torques
+        yield 'joint_states', self._js.write(sec, position=w.joint_positions(),
+                                             velocity=w.joint_velocities(),
+                                             effort=self._effort)
+        yield 'tension', self._tension_bytes(tension_report(w, grasp), t, frame)
         if full:
             yield 'palm_pose', pose(t, frame, *w.palm_pose())
             yield 'object_pose', pose(t, frame, *w.object_pose())
@@ -121,6 +140,6 @@ class SimState:
                 float(feedback_gain * np.linalg.norm(c.force)) for c in contacts])
             ff.header.stamp, ff.header.frame_id = t, frame
             yield 'fingertip_forces', ff
-        yield 'clock', Clock(clock=t)
+        yield 'clock', self._clock.write(sec)
         if full and markers:
             yield 'markers', world_markers(w, t, frame, contacts)
