@@ -337,10 +337,9 @@ def wake_table(n=1500, gaps=(0.0, 0.001, 0.005)):
     from sensor_msgs.msg import JointState
 
     from graspil_ros.hand.layout import JOINTS
-    from graspil_ros.ros.messages import doubles
 
     js = JointState(name=list(JOINTS))
-    js.position = js.velocity = js.effort = doubles(np.linspace(0.0, 1.0, len(JOINTS)))
+    js.position = js.velocity = js.effort = np.linspace(0.0, 1.0, len(JOINTS)).tolist()
     data = serialize_message(js)
     out = {}
     for gap in gaps:

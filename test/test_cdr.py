@@ -193,12 +193,13 @@ def test_float64_array_and_clock_templates_and_the_array_reader():
 
 
 def test_hand_sims_step_messages_are_the_rclpy_messages_of_the_same_state():
-    """SimState's bytes (joints, tension, /clock) equal the messages it built before."""
+    """SimState's bytes equal rclpy's messages of the same state (what it built before)."""
+    from geometry_msgs.msg import PoseStamped
     from rclpy.serialization import deserialize_message
     from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import JointState
 
-    from graspil_interfaces.msg import GraspTension
+    from graspil_interfaces.msg import ContactState, FingertipForceCommand, GraspTension
     from graspil_ros.hand.layout import ACTUATORS, GRASPS, JOINTS, MASTER_JOINT
     from graspil_ros.ros import messages
     from graspil_ros.sim import ObjectParams, World
@@ -214,8 +215,8 @@ def test_hand_sims_step_messages_are_the_rclpy_messages_of_the_same_state():
         if k % 200:
             continue
         for grasp in ('pinch', 'tripod'):
-            out = dict(state.build(world, 1.5 + k * 1e-3, 'world', full=False,
-                                   grasp=GRASPS[grasp]))
+            out = dict(state.build(world, 1.5 + k * 1e-3, 'world', full=True,
+                                   feedback_gain=0.5, grasp=GRASPS[grasp]))
             t = messages.stamp(1.5 + k * 1e-3)
             js = deserialize_message(out['joint_states'], JointState)
             effort = np.zeros(len(JOINTS))
@@ -232,6 +233,16 @@ def test_hand_sims_step_messages_are_the_rclpy_messages_of_the_same_state():
             got.e12 = ref.e12 = []
             assert got == ref
             assert deserialize_message(out['clock'], Clock) == Clock(clock=t)
+            for key, where in (('palm_pose', world.palm_pose()),
+                               ('object_pose', world.object_pose())):
+                assert deserialize_message(out[key], PoseStamped) == messages.pose(
+                    t, 'world', *where)
+            contacts = world.contacts()
+            assert deserialize_message(out['contacts'], ContactState) == \
+                messages.contact_state(t, 'world', contacts, float(world.ground_force[2]))
+            assert deserialize_message(out['fingertip_forces'], FingertipForceCommand) == \
+                messages.fingertip_forces(t, 'world', contacts, 0.5)
             checked += 1
     touching = sum(p.in_contact for p in world.proxies)
     assert checked == 14 and touching >= 2
+    assert any(c.in_contact for c in contacts) and float(world.ground_force[2]) == 0.0

@@ -249,38 +249,63 @@ READERS = {
 
 
 class Template:
-    """A serialized message whose stamp and float64 fields change, its layout not.
+    """A serialized message whose stamp, float64 and bool fields change, its layout not.
 
     ``data``: the message serialized once (any values; the strings and sequence lengths
     are the template's for good); ``stamp``: the byte offset of its ``builtin_interfaces/
     Time`` (None: no stamp); ``runs``: field name -> (byte offset, count, width) of a
-    float64 sequence or array (width 3: a Vector3 per item). Made by the functions below.
+    float64 sequence or array (width 3: a Vector3 per item); ``rows``: field name -> the
+    (byte offset, count) of each item's float64 run, for a sequence of messages with
+    strings between them (a ContactState's contacts); ``bools``: field name -> the byte
+    offset of each item's bool. Made by the functions below.
     """
 
     def __init__(self, data: bytes, stamp: int | None,
-                 runs: dict[str, tuple[int, int, int]]) -> None:
+                 runs: dict[str, tuple[int, int, int]],
+                 rows: dict[str, list[tuple[int, int]]] | None = None,
+                 bools: dict[str, list[int]] | None = None) -> None:
         self._buf = bytearray(data)
         self._stamp = stamp
         self.fields = {}
         for name, (at, count, width) in runs.items():
             view = np.frombuffer(self._buf, '<f8', count * width, at)
             self.fields[name] = view.reshape(count, width) if width > 1 else view
+        self._rows = {name: [np.frombuffer(self._buf, '<f8', count, at) for at, count in items]
+                      for name, items in (rows or {}).items()}
+        self._bools = dict(bools or {})
 
     def write(self, stamp: tuple[int, int] | None = None, **values: Any) -> bytes:
         """Return the message with ``stamp`` (sec, nanosec) and these fields' values.
 
         ``values``: field name -> numbers of the template's length (a Vector3 field: that
-        many 3-sequences); a field not given keeps its last value. Raises ValueError on
-        another length.
+        many 3-sequences; a ``rows`` field: one sequence per item; a ``bools`` field: one
+        truth value per item); a field not given keeps its last value. Raises ValueError
+        on another length.
         """
         if stamp is not None:
             _STAMP.pack_into(self._buf, self._stamp, *stamp)
+        buf = self._buf
         for name, v in values.items():
-            view = self.fields[name]
+            view = self.fields.get(name)
+            if view is None:
+                view = self._rows.get(name)
+                if view is None:
+                    for at, b in zip(self._bools[name], _same_length(name, v, self._bools)):
+                        buf[at] = 1 if b else 0
+                    continue
+                for row, r in zip(view, _same_length(name, v, self._rows)):
+                    row[...] = r
+                continue
             if len(v) != len(view):
                 raise ValueError(f'{name}: {len(v)} values for a template of {len(view)}')
             view[...] = v
-        return bytes(self._buf)
+        return bytes(buf)
+
+
+def _same_length(name, values, table):
+    if len(values) != len(table[name]):
+        raise ValueError(f'{name}: {len(values)} values for a template of {len(table[name])}')
+    return values
 
 
 def _template(reader):
@@ -332,6 +357,53 @@ def float64_array_template(data: bytes) -> Template:
         w.o += 8
     w.u32()
     return Template(data, None, {'data': (*w.run(), 1)})
+
+
+@_template
+def pose_stamped_template(data: bytes) -> Template:
+    """Return a PoseStamped's :class:`Template`: ``pose`` (x, y, z, qx, qy, qz, qw)."""
+    w = _Walk(data)
+    w.header()
+    w.align(8)
+    if w.o + 56 > w.n:
+        raise FieldError('truncated pose')
+    return Template(data, 4, {'pose': (w.o, 7, 1)})
+
+
+@_template
+def fingertip_force_template(data: bytes) -> Template:
+    """Return a graspil_interfaces/FingertipForceCommand's :class:`Template`: ``forces``."""
+    w = _Walk(data)
+    w.header()
+    w.skip_strings()
+    return Template(data, 4, {'forces': (*w.run(), 1)})
+
+
+@_template
+def contact_state_template(data: bytes) -> Template:
+    """Return a ContactState's :class:`Template`.
+
+    Its fields: ``in_contact``, ``sliding`` (a bool per contact); ``contacts`` (16 numbers
+    per contact: point, proxy_position, normal, normal_force, friction_force, force);
+    ``object_on_ground`` (one bool) and ``ground_force`` (one number).
+    """
+    w = _Walk(data)
+    w.header()
+    rows, flags = [], {'in_contact': [], 'sliding': []}
+    for _ in range(w.u32()):
+        w.skip_string()
+        flags['in_contact'].append(w.o)
+        flags['sliding'].append(w.o + 1)
+        w.o += 2
+        w.align(8)
+        rows.append((w.o, 16))
+        w.o += 128
+    flags['object_on_ground'] = [w.o]
+    w.o += 1
+    w.align(8)
+    if w.o + 8 > w.n:
+        raise FieldError('truncated contact state')
+    return Template(data, 4, {'ground_force': (w.o, 1, 1)}, {'contacts': rows}, flags)
 
 
 def clock_template(data: bytes) -> Template:

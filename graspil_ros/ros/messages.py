@@ -1,6 +1,5 @@
-"""Messages of the simulator's state built for publishing (rclpy's, or the generated codec's)."""
+"""The simulator's state messages, serialized for publishing (bags/cdr.py templates of rclpy's)."""
 
-from array import array
 import math
 from typing import Any, Iterator
 
@@ -9,25 +8,14 @@ import numpy as np
 from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Header
 
-from graspil_interfaces.msg import ContactState, FingertipForceCommand, GraspTension
+from graspil_interfaces.msg import Contact, ContactState, FingertipForceCommand, GraspTension
 from graspil_ros.bags import cdr
-from graspil_ros.hand.layout import ACTUATORS, FINGERS, GraspType, JOINTS, MASTER_JOINT, PINCH
-from graspil_ros.ros import codec
-from graspil_ros.ros.markers import pose, world_markers
+from graspil_ros.hand.layout import ACTUATORS, GraspType, JOINTS, MASTER_JOINT, PINCH
+from graspil_ros.ros.markers import point, pose, world_markers
 from graspil_ros.ros.markers import vector as _vector
 from graspil_ros.sim.grasp_state import tension_report
-
-_encode_contacts = None
-
-
-def doubles(values):
-    """Return float64 ``values`` (an array or a list) as the ``array('d')`` a message field keeps.
-
-    rclpy's setter of a ``float64[]`` field takes an ``array('d')`` as it is; a list is
-    checked element by element in Python first.
-    """
-    return array('d', np.asarray(values, float).tobytes())
 
 
 def grasp_tension(report, stamp, frame):
@@ -46,30 +34,21 @@ def grasp_tension(report, stamp, frame):
     return msg
 
 
-def _header(g, stamp, frame):
-    return g['std_msgs/msg/Header'](stamp=g['builtin_interfaces/msg/Time'](
-        sec=stamp.sec, nanosec=stamp.nanosec), frame_id=frame)
-
-
 def contact_state(stamp, frame, contacts, ground_force):
-    """Return the serialized ContactState of ``World.contacts()``.
+    """Return the ContactState (rclpy's message) of ``World.contacts()``."""
+    return ContactState(header=Header(stamp=stamp, frame_id=frame), contacts=[Contact(
+        finger=c.finger, in_contact=bool(c.in_contact), sliding=bool(c.sliding),
+        point=point(c.point), proxy_position=point(c.proxy), normal=_vector(c.normal),
+        normal_force=float(c.normal_force), friction_force=_vector(c.friction_force),
+        force=_vector(c.force)) for c in contacts], object_on_ground=ground_force > 0.0,
+        ground_force=float(ground_force))
 
-    Built with the generated codec: ros/codec.py measured rclpy's path >= 1.5x slower.
-    """
-    global _encode_contacts
-    if _encode_contacts is None:
-        _encode_contacts = codec.encoder(ContactState)
-    g = codec.generated_types()
-    P, V = g['geometry_msgs/msg/Point'], g['geometry_msgs/msg/Vector3']
-    contact = g['graspil_interfaces/msg/Contact']
-    header = _header(g, stamp, frame)
-    return _encode_contacts(g['graspil_interfaces/msg/ContactState'](
-        header=header, contacts=[contact(
-            finger=c.finger, in_contact=bool(c.in_contact), sliding=bool(c.sliding),
-            point=P(*c.point.tolist()), proxy_position=P(*c.proxy.tolist()),
-            normal=V(*c.normal.tolist()), normal_force=float(c.normal_force),
-            friction_force=V(*c.friction_force.tolist()), force=V(*c.force.tolist()))
-            for c in contacts], object_on_ground=ground_force > 0.0, ground_force=ground_force))
+
+def fingertip_forces(stamp, frame, contacts, feedback_gain):
+    """Return the FingertipForceCommand (rclpy's message): ``feedback_gain`` x |force| (N)."""
+    return FingertipForceCommand(
+        header=Header(stamp=stamp, frame_id=frame), finger_names=[c.finger for c in contacts],
+        forces=[float(feedback_gain * np.linalg.norm(c.force)) for c in contacts])
 
 
 def stamp(t: float) -> Time:
@@ -88,12 +67,12 @@ class SimState:
     ``fingertip_forces`` (it keeps them for the coming periods, as between two full
     states), ``clock``, and ``markers`` if asked.
 
-    The three messages of every step (``joint_states``, ``tension``, ``clock``) come
-    serialized, written in place into a message rclpy serialized once
-    (:class:`graspil_ros.bags.cdr.Template`: rclpy's own bytes for the same values, a
-    fraction of its cost to build and publish: ``bench/controller_bench.py``'s codec
-    table); the rest are messages (or bytes, ``contacts``) as before. Bytes are immutable:
-    a pipelined lock-step may hold one step's while the one before is sent again.
+    Every message but the markers comes serialized, written in place into a message rclpy
+    serialized once (:class:`graspil_ros.bags.cdr.Template`, one per topic, frame and the
+    names it carries: rclpy's own bytes for the same values, a fraction of its cost to
+    build and to publish: ``bench/controller_bench.py``'s codec table). Bytes are
+    immutable: a pipelined lock-step may hold one step's while the one before is sent
+    again.
     """
 
     def __init__(self) -> None:
@@ -103,17 +82,44 @@ class SimState:
         self._effort = np.zeros(len(JOINTS))
         self._rows = np.array([JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS])
         self._clock = cdr.clock_template(serialize_message(Clock()))
-        self._tension = {}             # (frame, links, fingers) -> its GraspTension template
+        self._templates = {}      # (topic, frame, names) -> the Template of its messages
 
-    def _tension_bytes(self, report, t, frame):
-        key = (frame, tuple(report.link_a), tuple(report.link_b), tuple(report.finger_names))
-        template = self._tension.get(key)
+    def _template(self, key, make, prototype):
+        """Return the template of ``key``, made once from ``prototype()`` (rclpy's bytes)."""
+        template = self._templates.get(key)
         if template is None:
-            template = self._tension[key] = cdr.grasp_tension_template(
-                serialize_message(grasp_tension(report, t, frame)))
-        return template.write((t.sec, t.nanosec), sigma=report.sigma, e12=report.e12,
-                              internal_forces=report.internal_forces,
-                              external_force=report.external_force)
+            template = self._templates[key] = make(serialize_message(prototype()))
+        return template
+
+    def _tension(self, report, t, frame):
+        key = ('tension', frame, tuple(report.link_a), tuple(report.link_b),
+               tuple(report.finger_names))
+        return self._template(key, cdr.grasp_tension_template,
+                              lambda: grasp_tension(report, t, frame)).write(
+            (t.sec, t.nanosec), sigma=report.sigma, e12=report.e12,
+            internal_forces=report.internal_forces, external_force=report.external_force)
+
+    def _pose(self, t, frame, position, orientation):
+        return self._template(('pose', frame), cdr.pose_stamped_template,
+                              lambda: pose(t, frame, position, orientation)).write(
+            (t.sec, t.nanosec), pose=(*position, *orientation))
+
+    def _contacts(self, t, frame, contacts, ground_force, feedback_gain):
+        names = tuple(c.finger for c in contacts)
+        sec = (t.sec, t.nanosec)
+        state = self._template(('contacts', frame, names), cdr.contact_state_template,
+                               lambda: contact_state(t, frame, contacts, ground_force))
+        forces = self._template(('fingertip_forces', frame, names),
+                                cdr.fingertip_force_template,
+                                lambda: fingertip_forces(t, frame, contacts, feedback_gain))
+        rows = [np.concatenate((c.point, c.proxy, c.normal, (c.normal_force,),
+                                c.friction_force, c.force)) for c in contacts]
+        return (state.write(sec, in_contact=[c.in_contact for c in contacts],
+                            sliding=[c.sliding for c in contacts], contacts=rows,
+                            object_on_ground=(ground_force > 0.0,),
+                            ground_force=(ground_force,)),
+                forces.write(sec, forces=[feedback_gain * np.linalg.norm(c.force)
+                                          for c in contacts]))
 
     def build(self, w: Any, clock: float, frame: str, full: bool = True,
               markers: bool = False, feedback_gain: float = 1.0,
@@ -130,16 +136,15 @@ class SimState:
         yield 'joint_states', self._js.write(sec, position=w.joint_positions(),
                                              velocity=w.joint_velocities(),
                                              effort=self._effort)
-        yield 'tension', self._tension_bytes(tension_report(w, grasp), t, frame)
+        yield 'tension', self._tension(tension_report(w, grasp), t, frame)
         if full:
-            yield 'palm_pose', pose(t, frame, *w.palm_pose())
-            yield 'object_pose', pose(t, frame, *w.object_pose())
+            yield 'palm_pose', self._pose(t, frame, *w.palm_pose())
+            yield 'object_pose', self._pose(t, frame, *w.object_pose())
             contacts = w.contacts()
-            yield 'contacts', contact_state(t, frame, contacts, float(w.ground_force[2]))
-            ff = FingertipForceCommand(finger_names=list(FINGERS), forces=[
-                float(feedback_gain * np.linalg.norm(c.force)) for c in contacts])
-            ff.header.stamp, ff.header.frame_id = t, frame
-            yield 'fingertip_forces', ff
+            state, forces = self._contacts(t, frame, contacts, float(w.ground_force[2]),
+                                           feedback_gain)
+            yield 'contacts', state
+            yield 'fingertip_forces', forces
         yield 'clock', self._clock.write(sec)
         if full and markers:
             yield 'markers', world_markers(w, t, frame, contacts)
