@@ -106,6 +106,21 @@ class _Walk:
             raise FieldError('truncated float64 sequence')
         return at, count
 
+    def vector(self):
+        """Skip a geometry_msgs/Vector3 (not a sequence); return its offset."""
+        self.align(8)
+        at, self.o = self.o, self.o + 24
+        if self.o > self.n:
+            raise FieldError('truncated Vector3')
+        return at
+
+    def array_layout(self):
+        """Skip a std_msgs/MultiArrayLayout: its dimensions (label, size, stride), offset."""
+        for _ in range(self.u32()):
+            self.skip_string()
+            self.o += 8
+        self.u32()
+
     def vectors(self):
         """Read a geometry_msgs/Vector3[]: a list of namespaces with x, y, z."""
         at, count = self.run(3)
@@ -142,7 +157,9 @@ _LAST = {}     # reader -> (offset, bytes, value) of the last string block it de
 def _cached_strings(w, key):
     """``w.strings()``, reusing the last decoded list when its bytes repeat at this offset.
 
-    A publisher's joint and link names do not change between messages.
+    A publisher's joint and link names do not change between messages. The block holds
+    the alignment padding, which rclpy's serializer leaves undefined: its messages may miss
+    the cache (they are decoded, as without it); the templates' bytes repeat.
     """
     at, block, value = _LAST.get(key, (None, b'', None))
     start = w.o
@@ -177,9 +194,7 @@ def grasp_tension(data: bytes) -> SimpleNamespace:
     link_b = _cached_strings(w, 'link_b')
     sigma = w.doubles()
     e12 = w.vectors()
-    w.align(8)
-    x, y, z = _D3.unpack_from(w.b, w.o)
-    w.o += 24
+    x, y, z = _D3.unpack_from(w.b, w.vector())
     names = _cached_strings(w, 'finger_names')
     forces = w.vectors()
     return SimpleNamespace(header=w.stamp(), link_a=link_a, link_b=link_b, sigma=sigma,
@@ -232,10 +247,7 @@ def pose_stamped(data: bytes) -> SimpleNamespace:
 def float64_array(data: bytes) -> SimpleNamespace:
     """Read ``data`` (tuple) of a std_msgs/Float64MultiArray (its layout skipped)."""
     w = _Walk(data)
-    for _ in range(w.u32()):        # layout.dim: label, size, stride
-        w.skip_string()
-        w.o += 8
-    w.u32()                          # layout.data_offset
+    w.array_layout()
     return SimpleNamespace(data=w.doubles())
 
 
@@ -264,15 +276,16 @@ class Template:
                  runs: dict[str, tuple[int, int, int]],
                  rows: dict[str, list[tuple[int, int]]] | None = None,
                  bools: dict[str, list[int]] | None = None) -> None:
-        self._buf = bytearray(data)
+        self._buf = buf = bytearray(data)
         self._stamp = stamp
-        self.fields = {}
+        self._targets = {}       # name -> an array view, a list of row views, or bool offsets
         for name, (at, count, width) in runs.items():
-            view = np.frombuffer(self._buf, '<f8', count * width, at)
-            self.fields[name] = view.reshape(count, width) if width > 1 else view
-        self._rows = {name: [np.frombuffer(self._buf, '<f8', count, at) for at, count in items]
-                      for name, items in (rows or {}).items()}
-        self._bools = dict(bools or {})
+            view = np.frombuffer(buf, '<f8', count * width, at)
+            self._targets[name] = view.reshape(count, width) if width > 1 else view
+        for name, items in (rows or {}).items():
+            self._targets[name] = [np.frombuffer(buf, '<f8', count, at) for at, count in items]
+        self._bools = frozenset(bools or ())
+        self._targets.update(bools or {})
 
     def write(self, stamp: tuple[int, int] | None = None, **values: Any) -> bytes:
         """Return the message with ``stamp`` (sec, nanosec) and these fields' values.
@@ -282,44 +295,25 @@ class Template:
         truth value per item); a field not given keeps its last value. Raises ValueError
         on another length.
         """
-        if stamp is not None:
-            _STAMP.pack_into(self._buf, self._stamp, *stamp)
         buf = self._buf
+        if stamp is not None:
+            _STAMP.pack_into(buf, self._stamp, *stamp)
         for name, v in values.items():
-            view = self.fields.get(name)
-            if view is None:
-                view = self._rows.get(name)
-                if view is None:
-                    for at, b in zip(self._bools[name], _same_length(name, v, self._bools)):
-                        buf[at] = 1 if b else 0
-                    continue
-                for row, r in zip(view, _same_length(name, v, self._rows)):
+            target = self._targets[name]
+            if len(v) != len(target):
+                raise ValueError(f'{name}: {len(v)} values for a template of {len(target)}')
+            if name in self._bools:
+                for at, b in zip(target, v):
+                    buf[at] = 1 if b else 0
+            elif type(target) is list:
+                for row, r in zip(target, v):
                     row[...] = r
-                continue
-            if len(v) != len(view):
-                raise ValueError(f'{name}: {len(v)} values for a template of {len(view)}')
-            view[...] = v
+            else:
+                target[...] = v
         return bytes(buf)
 
 
-def _same_length(name, values, table):
-    if len(values) != len(table[name]):
-        raise ValueError(f'{name}: {len(values)} values for a template of {len(table[name])}')
-    return values
-
-
-def _template(reader):
-    def make(data: bytes) -> Template:
-        data = bytes(data)
-        try:
-            return reader(data)
-        except (struct.error, IndexError) as error:
-            raise FieldError(str(error)) from None
-    make.__name__, make.__doc__ = reader.__name__, reader.__doc__
-    return make
-
-
-@_template
+@_guard
 def joint_state_template(data: bytes) -> Template:
     """Return a JointState's :class:`Template`: ``position``, ``velocity``, ``effort``."""
     w = _Walk(data)
@@ -329,7 +323,7 @@ def joint_state_template(data: bytes) -> Template:
     return Template(data, 4, runs)
 
 
-@_template
+@_guard
 def grasp_tension_template(data: bytes) -> Template:
     """Return a GraspTension's :class:`Template`.
 
@@ -339,27 +333,21 @@ def grasp_tension_template(data: bytes) -> Template:
     w.header()
     w.skip_strings()
     w.skip_strings()
-    runs = {'sigma': (*w.run(), 1), 'e12': (*w.run(3), 3)}
-    w.align(8)
-    runs['external_force'] = (w.o, 3, 1)
-    w.o += 24
+    runs = {'sigma': (*w.run(), 1), 'e12': (*w.run(3), 3), 'external_force': (w.vector(), 3, 1)}
     w.skip_strings()
     runs['internal_forces'] = (*w.run(3), 3)
     return Template(data, 4, runs)
 
 
-@_template
+@_guard
 def float64_array_template(data: bytes) -> Template:
     """Return a Float64MultiArray's :class:`Template` (no stamp): ``data``."""
     w = _Walk(data)
-    for _ in range(w.u32()):
-        w.skip_string()
-        w.o += 8
-    w.u32()
+    w.array_layout()
     return Template(data, None, {'data': (*w.run(), 1)})
 
 
-@_template
+@_guard
 def pose_stamped_template(data: bytes) -> Template:
     """Return a PoseStamped's :class:`Template`: ``pose`` (x, y, z, qx, qy, qz, qw)."""
     w = _Walk(data)
@@ -370,7 +358,7 @@ def pose_stamped_template(data: bytes) -> Template:
     return Template(data, 4, {'pose': (w.o, 7, 1)})
 
 
-@_template
+@_guard
 def fingertip_force_template(data: bytes) -> Template:
     """Return a graspil_interfaces/FingertipForceCommand's :class:`Template`: ``forces``."""
     w = _Walk(data)
@@ -379,7 +367,7 @@ def fingertip_force_template(data: bytes) -> Template:
     return Template(data, 4, {'forces': (*w.run(), 1)})
 
 
-@_template
+@_guard
 def contact_state_template(data: bytes) -> Template:
     """Return a ContactState's :class:`Template`.
 
@@ -406,7 +394,8 @@ def contact_state_template(data: bytes) -> Template:
     return Template(data, 4, {'ground_force': (w.o, 1, 1)}, {'contacts': rows}, flags)
 
 
+@_guard
 def clock_template(data: bytes) -> Template:
     """Return a rosgraph_msgs/Clock's :class:`Template`: its stamp only."""
     _Walk(data)
-    return Template(bytes(data), 4, {})
+    return Template(data, 4, {})

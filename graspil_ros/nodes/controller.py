@@ -47,13 +47,14 @@ from graspil_ros.ros.params import controller_gains as gains
 from graspil_ros.ros.run import run_node
 from graspil_ros.sim.bounds import OBJECT_RANGES
 
-_TYPES = {'joint_states': JointState, 'palm_pose': PoseStamped, 'object_pose': PoseStamped,
-          'contacts': ContactState, 'tension': GraspTension}
-#: the fields the state is built from, read from the bytes (bags/cdr.py; the rest: rclpy)
-_READERS = {'joint_states': cdr.joint_state, 'palm_pose': cdr.pose_stamped,
-            'object_pose': cdr.pose_stamped, 'contacts': cdr.contact_state,
-            'tension': cdr.grasp_tension}
-_BAG_TOPICS = {k: codec.type_name(t) for k, t in _TYPES.items()}
+#: the simulator's state topics: their type and the reader of the fields the state is built
+#: from, straight from the bytes (bags/cdr.py; what it declines: rclpy)
+_TYPES = {'joint_states': (JointState, cdr.joint_state),
+          'palm_pose': (PoseStamped, cdr.pose_stamped),
+          'object_pose': (PoseStamped, cdr.pose_stamped),
+          'contacts': (ContactState, cdr.contact_state),
+          'tension': (GraspTension, cdr.grasp_tension)}
+_BAG_TOPICS = {k: codec.type_name(t) for k, (t, _) in _TYPES.items()}
 _BAG_TOPICS['commands'] = 'std_msgs/msg/Float64MultiArray'
 _EVERY = {'contacts': 4, 'palm_pose': 4, 'object_pose': 4}   # free-running: ticks per parse
 
@@ -71,13 +72,13 @@ class Controller(Node):
         self.pub_palm = self.create_publisher(PoseStamped, f'{ns}/palm_target', qos.SENSOR)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', qos.RELIABLE)
         self.state = StateFromMessages()
-        self.inbox = Inbox({k: codec.decoder(t, reader=_READERS[k]) for k, t in _TYPES.items()},
+        self.inbox = Inbox({k: codec.decoder(t, reader=read) for k, (t, read) in _TYPES.items()},
                            _EVERY)
         # the 9 efforts written into a message rclpy serialized once (its bytes, in place)
         self._command = cdr.float64_array_template(serialize_message(
             Float64MultiArray(data=[0.0] * len(ACTUATORS))))
         self._tension_stamp = None
-        for key, msgtype in _TYPES.items():
+        for key, (msgtype, _) in _TYPES.items():
             profile = qos.RELIABLE if key in ('contacts', 'tension') else qos.SENSOR
             self.create_subscription(msgtype, f'{ns}/{key}',
                                      lambda data, k=key: self._on_state(k, data), profile,

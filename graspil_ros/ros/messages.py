@@ -51,10 +51,16 @@ def fingertip_forces(stamp, frame, contacts, feedback_gain):
         forces=[float(feedback_gain * np.linalg.norm(c.force)) for c in contacts])
 
 
+def stamp_parts(t: float) -> tuple[int, int]:
+    """Return simulated time ``t`` (s) as builtin_interfaces/Time's (sec, nanosec)."""
+    sec = int(math.floor(t))
+    return sec, int((t - sec) * 1e9)
+
+
 def stamp(t: float) -> Time:
     """Return simulated time ``t`` (s) as a builtin_interfaces/Time."""
-    sec = int(math.floor(t))
-    return Time(sec=sec, nanosec=int((t - sec) * 1e9))
+    sec, nanosec = stamp_parts(t)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 class SimState:
@@ -82,7 +88,7 @@ class SimState:
         self._effort = np.zeros(len(JOINTS))
         self._rows = np.array([JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS])
         self._clock = cdr.clock_template(serialize_message(Clock()))
-        self._templates = {}      # (topic, frame, names) -> the Template of its messages
+        self._templates = {}      # (topic, frame, names or grasp) -> its messages' Template
 
     def _template(self, key, make, prototype):
         """Return the template of ``key``, made once from ``prototype()`` (rclpy's bytes)."""
@@ -91,27 +97,25 @@ class SimState:
             template = self._templates[key] = make(serialize_message(prototype()))
         return template
 
-    def _tension(self, report, t, frame):
-        key = ('tension', frame, tuple(report.link_a), tuple(report.link_b),
-               tuple(report.finger_names))
-        return self._template(key, cdr.grasp_tension_template,
-                              lambda: grasp_tension(report, t, frame)).write(
-            (t.sec, t.nanosec), sigma=report.sigma, e12=report.e12,
+    def _tension(self, report, sec, frame, grasp):
+        # the report's link and finger names are the grasp's (tension_report)
+        return self._template(('tension', frame, grasp), cdr.grasp_tension_template,
+                              lambda: grasp_tension(report, Time(), frame)).write(
+            sec, sigma=report.sigma, e12=report.e12,
             internal_forces=report.internal_forces, external_force=report.external_force)
 
-    def _pose(self, t, frame, position, orientation):
+    def _pose(self, sec, frame, position, orientation):
         return self._template(('pose', frame), cdr.pose_stamped_template,
-                              lambda: pose(t, frame, position, orientation)).write(
-            (t.sec, t.nanosec), pose=(*position, *orientation))
+                              lambda: pose(Time(), frame, position, orientation)).write(
+            sec, pose=(*position, *orientation))
 
-    def _contacts(self, t, frame, contacts, ground_force, feedback_gain):
+    def _contacts(self, sec, frame, contacts, ground_force, feedback_gain):
         names = tuple(c.finger for c in contacts)
-        sec = (t.sec, t.nanosec)
         state = self._template(('contacts', frame, names), cdr.contact_state_template,
-                               lambda: contact_state(t, frame, contacts, ground_force))
+                               lambda: contact_state(Time(), frame, contacts, ground_force))
         forces = self._template(('fingertip_forces', frame, names),
                                 cdr.fingertip_force_template,
-                                lambda: fingertip_forces(t, frame, contacts, feedback_gain))
+                                lambda: fingertip_forces(Time(), frame, contacts, feedback_gain))
         rows = [np.concatenate((c.point, c.proxy, c.normal, (c.normal_force,),
                                 c.friction_force, c.force)) for c in contacts]
         return (state.write(sec, in_contact=[c.in_contact for c in contacts],
@@ -130,21 +134,19 @@ class SimState:
         fingertip force (N) into the CyberGrasp command. ``grasp``: whose L links the
         tension carries. The world must not step until the last one is taken.
         """
-        t = stamp(clock)
-        sec = (t.sec, t.nanosec)
+        sec = stamp_parts(clock)
         self._effort[self._rows] = w.torques
-        yield 'joint_states', self._js.write(sec, position=w.joint_positions(),
-                                             velocity=w.joint_velocities(),
-                                             effort=self._effort)
-        yield 'tension', self._tension(tension_report(w, grasp), t, frame)
+        q, qd = w.joint_states()
+        yield 'joint_states', self._js.write(sec, position=q, velocity=qd, effort=self._effort)
+        yield 'tension', self._tension(tension_report(w, grasp), sec, frame, grasp)
         if full:
-            yield 'palm_pose', self._pose(t, frame, *w.palm_pose())
-            yield 'object_pose', self._pose(t, frame, *w.object_pose())
+            yield 'palm_pose', self._pose(sec, frame, *w.palm_pose())
+            yield 'object_pose', self._pose(sec, frame, *w.object_pose())
             contacts = w.contacts()
-            state, forces = self._contacts(t, frame, contacts, float(w.ground_force[2]),
+            state, forces = self._contacts(sec, frame, contacts, float(w.ground_force[2]),
                                            feedback_gain)
             yield 'contacts', state
             yield 'fingertip_forces', forces
         yield 'clock', self._clock.write(sec)
         if full and markers:
-            yield 'markers', world_markers(w, t, frame, contacts)
+            yield 'markers', world_markers(w, stamp(clock), frame, contacts)
