@@ -152,3 +152,35 @@ def test_the_operator_performs_a_tripod_in_process_and_records_its_learned_vecto
         assert learned_vector(rec, mode).shape == (len(rec['t']), 1 + len(names))
     vec = learned_vector(rec, 'tension')
     np.testing.assert_array_equal(vec[:, 8:11], rec['sigma'])
+
+
+def test_the_compiled_pair_report_is_the_tension_report_of_two_contacts():
+    """World.pair_report (hand_sim's GraspTension of a pinch, one compiled call) gives
+    tension_report's values, bit for bit, at every step of a scripted pinch: both fingers
+    off the sphere (the fingertips' points), one touching, both, and the lift."""
+    from graspil_ros.sim.kernels import R_E12, R_EXTERNAL, R_INTERNAL, R_SIGMA, R_WIDTH
+    from graspil_ros.sim.scripted import ScriptedGrasp
+    world = World(ObjectParams(radius=RADIUS, mass=MASS, friction=MU))
+    try:
+        plan = plan_grasp(world.kin, RADIUS)
+        world.reset(palm_position=plan.palm_position, q_act=plan.q_open)
+        ctl, out = ScriptedGrasp(plan, hold_time=0.1), np.full(R_WIDTH, np.nan)
+        seen = set()
+        while not ctl.done:
+            world.step(ctl(world))
+            if world.steps % 2:           # every other step: the other one reads first
+                ref = tension_report(world, PINCH)
+            world.pair_report(PINCH.fingers, out)
+            if world.steps % 2 == 0:
+                ref = tension_report(world, PINCH)
+            seen.add((world.proxies[0].in_contact, world.proxies[1].in_contact))
+            assert out[R_SIGMA] == ref.sigma[0]
+            assert tuple(out[R_E12:R_E12 + 3]) == ref.e12[0]
+            assert [tuple(r) for r in out[R_INTERNAL:R_INTERNAL + 6].reshape(2, 3)] == \
+                ref.internal_forces
+            assert tuple(out[R_EXTERNAL:R_EXTERNAL + 3]) == ref.external_force
+        assert {(False, False), (True, True)} <= seen and len(seen) >= 3 and out[R_SIGMA] > 2.0
+        with pytest.raises(ValueError, match='two fingers'):
+            world.pair_report(GRASPS['tripod'].fingers, out)
+    finally:
+        world.close()

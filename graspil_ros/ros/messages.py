@@ -16,6 +16,7 @@ from graspil_ros.hand.layout import ACTUATORS, GraspType, JOINTS, MASTER_JOINT, 
 from graspil_ros.ros.markers import point, pose, world_markers
 from graspil_ros.ros.markers import vector as _vector
 from graspil_ros.sim.grasp_state import tension_report
+from graspil_ros.sim.kernels import R_E12, R_EXTERNAL, R_INTERNAL, R_SIGMA, R_WIDTH
 
 
 def grasp_tension(report, stamp, frame):
@@ -89,6 +90,12 @@ class SimState:
         self._rows = np.array([JOINTS.index(MASTER_JOINT[a]) for a in ACTUATORS])
         self._clock = cdr.clock_template(serialize_message(Clock()))
         self._templates = {}      # (topic, frame, names or grasp) -> its messages' Template
+        # a two-contact grasp's tension fields (World.pair_report) and their views
+        self._pair = p = np.zeros(R_WIDTH)
+        self._pair_fields = {'sigma': p[R_SIGMA:R_SIGMA + 1],
+                             'e12': p[R_E12:R_E12 + 3].reshape(1, 3),
+                             'internal_forces': p[R_INTERNAL:R_INTERNAL + 6].reshape(2, 3),
+                             'external_force': p[R_EXTERNAL:R_EXTERNAL + 3]}
 
     def _template(self, key, make, prototype):
         """Return the template of ``key``, made once from ``prototype()`` (rclpy's bytes)."""
@@ -97,12 +104,18 @@ class SimState:
             template = self._templates[key] = make(serialize_message(prototype()))
         return template
 
-    def _tension(self, report, sec, frame, grasp):
+    def _tension(self, w, sec, frame, grasp):
         # the report's link and finger names are the grasp's (tension_report)
-        return self._template(('tension', frame, grasp), cdr.grasp_tension_template,
-                              lambda: grasp_tension(report, Time(), frame)).write(
-            sec, sigma=report.sigma, e12=report.e12,
-            internal_forces=report.internal_forces, external_force=report.external_force)
+        template = self._template(('tension', frame, grasp), cdr.grasp_tension_template,
+                                  lambda: grasp_tension(tension_report(w, grasp), Time(),
+                                                        frame))
+        if len(grasp.fingers) == 2:       # two contacts (the pinch): one compiled call
+            w.pair_report(grasp.fingers, self._pair)
+            return template.write(sec, **self._pair_fields)
+        report = tension_report(w, grasp)
+        return template.write(sec, sigma=report.sigma, e12=report.e12,
+                              internal_forces=report.internal_forces,
+                              external_force=report.external_force)
 
     def _pose(self, sec, frame, position, orientation):
         return self._template(('pose', frame), cdr.pose_stamped_template,
@@ -138,7 +151,7 @@ class SimState:
         self._effort[self._rows] = w.torques
         q, qd = w.joint_states()
         yield 'joint_states', self._js.write(sec, position=q, velocity=qd, effort=self._effort)
-        yield 'tension', self._tension(tension_report(w, grasp), sec, frame, grasp)
+        yield 'tension', self._tension(w, sec, frame, grasp)
         if full:
             yield 'palm_pose', self._pose(sec, frame, *w.palm_pose())
             yield 'object_pose', self._pose(sec, frame, *w.object_pose())

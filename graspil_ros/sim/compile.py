@@ -13,8 +13,11 @@ import time
 
 def compile_all() -> None:
     """Call every compiled function once with the types the simulator uses."""
+    import numpy as np
+
     from graspil_ros.hand.chain import FingerChain, palm_columns
     from graspil_ros.sim.haptics import ContactParams, ground_contact, Proxy
+    from graspil_ros.sim.kernels import R_WIDTH
     from graspil_ros.sim.session import SimSession
     from graspil_ros.sim.sphere import SphereBody
     from graspil_ros.sim.world import ObjectParams, World
@@ -34,6 +37,7 @@ def compile_all() -> None:
         world.sigma()
         world.jacobian_transpose('thumb', (0.0, 0.0, 1.0))
         world.jacobians_transpose(('thumb', 'index'), [0.0] * 6)
+        world.pair_report(('thumb', 'index'), np.zeros(R_WIDTH))     # hand_sim's pinch tension
         chain = FingerChain(world.kin, 'index')
     chain.evaluate([0.1] * 4, [0.0] * 4, chain.base((0.0, 0.0, 0.0),
                                                     palm_columns((0.0, 0.0, 0.0, 1.0))))

@@ -54,7 +54,7 @@ from graspil_ros.control.kernels import (
     pi_forces,
 )
 from graspil_ros.grasp import virtual_linkage_floats
-from graspil_ros.hand.chain import chain_fk, FK_COLS, PALM_VEL, PALM_W
+from graspil_ros.hand.chain import chain_fk, FK_COLS, FK_TIP, PALM_VEL, PALM_W
 from graspil_ros.sim.haptics import (
     ground_force,
     MAX_PENETRATION,
@@ -504,6 +504,51 @@ def pair_state_packed(fb: np.ndarray, ib: np.ndarray, a: int, b: int,
     _link_forces(internal.reshape(6), sigma, ex, ey, ez)
     e[0, 0], e[0, 1], e[0, 2] = ex, ey, ez
     return ta, tb, sigma
+
+
+#: :func:`pair_report_packed`'s output (13,): sigma, e12 (3), internal forces (2, 3),
+#: external force (3)
+R_SIGMA, R_E12, R_INTERNAL, R_EXTERNAL, R_WIDTH = 0, 1, 4, 10, 13
+
+
+@njit(cache=True)
+def pair_report_packed(fb: np.ndarray, ib: np.ndarray, a: int, b: int, steps: int,
+                       out: np.ndarray) -> None:
+    """Write the GraspTension of the two contacts of fingers ``a``, ``b`` into ``out`` (13,).
+
+    ``R_*`` layout: sigma (N), e12 (the unit vector from a's point to b's), the internal
+    forces (2, 3) ``+sigma e12`` and ``-sigma e12`` (N), the external force (3,), the sum
+    of the two forces on the object (N). A touching finger's point is its contact point
+    and its force the negated proxy force; a finger off the sphere gives its fingertip (its
+    kinematics of this step: its joints read first) and no force. The values of
+    ``sim.grasp_state.tension_report`` for a grasp of two contacts (the two-contact rule of
+    ``grasp.contact_linkage`` on the same floats).
+    """
+    px = f2(fb, ib, S_PROXIES)
+    fk = f2(fb, ib, S_FK)
+    s, t = px[a], px[b]
+    ta, tb = s[P_IN_CONTACT] != 0.0, t[P_IN_CONTACT] != 0.0
+    if ta:
+        pa = (s[P_POINT], s[P_POINT + 1], s[P_POINT + 2])
+        fa = (-s[P_FORCE], -s[P_FORCE + 1], -s[P_FORCE + 2])
+    else:
+        kinematics_packed(fb, ib, a, steps)
+        pa = (fk[a, FK_TIP], fk[a, FK_TIP + 1], fk[a, FK_TIP + 2])
+        fa = (0.0, 0.0, 0.0)
+    if tb:
+        pb = (t[P_POINT], t[P_POINT + 1], t[P_POINT + 2])
+        fc = (-t[P_FORCE], -t[P_FORCE + 1], -t[P_FORCE + 2])
+    else:
+        kinematics_packed(fb, ib, b, steps)
+        pb = (fk[b, FK_TIP], fk[b, FK_TIP + 1], fk[b, FK_TIP + 2])
+        fc = (0.0, 0.0, 0.0)
+    sigma, e = _virtual_linkage(pa, pb, fa, fc)
+    out[R_SIGMA] = sigma
+    out[R_E12], out[R_E12 + 1], out[R_E12 + 2] = e[0], e[1], e[2]
+    _link_forces(out[R_INTERNAL:R_INTERNAL + 6], sigma, e[0], e[1], e[2])
+    out[R_EXTERNAL] = fa[0] + fc[0]
+    out[R_EXTERNAL + 1] = fa[1] + fc[1]
+    out[R_EXTERNAL + 2] = fa[2] + fc[2]
 
 
 @njit(cache=True)

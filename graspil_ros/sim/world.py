@@ -57,6 +57,7 @@ from graspil_ros.sim.kernels import (
     jacobians_transpose_packed,
     O_MU,
     pair_period_packed,
+    pair_report_packed,
     pair_tension_packed,
 )
 from graspil_ros.sim.scene import (
@@ -369,6 +370,18 @@ class World(SceneBuilding, FingerSleep, StepLoop, GraspAnalysis):
         idx = self._finger_set(fingers)
         return pair_tension_packed(self._F, self._I, idx, self.steps, float(sigma_d),
                                    self.dt, kp, ki, limit, pi_state, self._pair_work)
+
+    def pair_report(self, fingers: Sequence[str], out: np.ndarray) -> None:
+        """Write the GraspTension fields of a grasp of two contacts into ``out`` (13,).
+
+        One compiled call (:func:`~graspil_ros.sim.kernels.pair_report_packed`, layout
+        ``R_*``: sigma, e12, the internal forces (2, 3), the external force (3,), N) of
+        what ``sim.grasp_state.tension_report`` gives for the two ``fingers``.
+        """
+        if len(fingers) != 2:
+            raise ValueError(f'a virtual link joins two fingers, got {list(fingers)}')
+        idx = self._finger_set(fingers)
+        pair_report_packed(self._F, self._I, idx[0], idx[1], self.steps, out)
 
     def object_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Sphere position (3,) and quaternion (x, y, z, w)."""
