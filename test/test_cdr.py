@@ -246,3 +246,16 @@ def test_hand_sims_step_messages_are_the_rclpy_messages_of_the_same_state():
     touching = sum(p.in_contact for p in world.proxies)
     assert checked == 14 and touching >= 2
     assert any(c.in_contact for c in contacts) and float(world.ground_force[2]) == 0.0
+
+
+def test_hand_sims_stamps_are_the_nearest_nanosecond_of_its_clock():
+    """Step k of an episode that began at 8.936 s is stamped 8.936 + k ms exactly (the
+    clock, SimSession.clock, is the earlier episodes' time plus ``steps * dt``, a sum of
+    floats; truncated, step 8937 was stamped 8.936999999 s)."""
+    from graspil_ros.ros.messages import stamp, stamp_parts
+    for origin_ms in (0, 8936, 17872, 3_600_000):
+        for k in range(3000):
+            ns = (origin_ms + k) * 1_000_000
+            assert stamp_parts(origin_ms / 1000 + k * 0.001) == divmod(ns, 1_000_000_000)
+    assert stamp_parts(0.9999999999) == (1, 0) and stamp_parts(2.5) == (2, 500_000_000)
+    assert (stamp(8.937).sec, stamp(8.937).nanosec) == (8, 937_000_000)

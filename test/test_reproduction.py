@@ -370,6 +370,34 @@ def test_session_time_starts_at_its_first_state_not_when_it_was_built(quick_skil
         assert session.phase == 'skill' and session.t == pytest.approx(0.1)
 
 
+def test_a_sessions_commands_do_not_depend_on_where_the_simulators_clock_stood(
+        quick_skills, tmp_path):
+    """hand_sim's clock runs on across resets: a reproduction that starts at 8.936 s (its
+    stamps exact nanoseconds, as messages.stamp_parts makes them) commands exactly what one
+    starting at 0 does, period for period. Before Dec 24 its periods were differences of
+    float seconds (8.937 - 8.936 = 0.0009999999999994 s) and its commands differed from the
+    first period on."""
+    from graspil_ros.reproduction.messages import seconds
+    from graspil_ros.reproduction.runner import hand_state
+    from graspil_ros.ros.messages import stamp_parts
+
+    with World(ObjectParams(friction=1.5)) as world:
+        states = []
+        for _ in range(40):
+            world.step([0.05] * 9)
+            states.append(hand_state(world))
+        runs = []
+        for origin in (0.0, 8.936, 17.872):
+            session = _tension_session(quick_skills, tmp_path, world, approach_time=0.01)
+            us = []
+            for k, state in enumerate(states):    # hand_sim's clock: offset + steps * dt
+                us.append(session.tick(state, seconds(stamp_parts(origin + k * 0.001))).u.copy())
+            runs.append((np.array(us), session.t))
+    for us, t in runs[1:]:
+        assert np.array_equal(us, runs[0][0]) and t == runs[0][1]
+    assert runs[0][1] == pytest.approx(0.039 - 0.01)
+
+
 def test_the_runners_compiled_pinch_period_equals_hand_state_and_step(quick_skills):
     """The runner's pinch period (``World.pair_period``: the state read and the period in one
     compiled call) commands exactly what ``hand_state`` + ``GraspController.step`` do: the

@@ -407,10 +407,16 @@ class ReproductionSession:
                 ctl.set_params(gains)
 
     def _sim_time(self, stamp):
-        """Seconds of simulation since the session's first state (the first stamp seen)."""
+        """Seconds of simulation since the session's first state (the first stamp seen).
+
+        Rounded to the nanosecond, the stamps' resolution: the difference of two stamps in
+        float seconds is not exact (8.937 - 8.936 is 0.0009999999999994 s), and unrounded
+        the periods, and so every command, depended on where the simulator's clock stood
+        when the session began (its clock runs on across resets).
+        """
         if self.start_stamp is None:
             self.start_stamp = stamp
-        return float(stamp - self.start_stamp)
+        return round(float(stamp - self.start_stamp) * 1e9) / 1e9
 
     def _phase_controller(self, t_sim):
         """Return (controller, its time) of the period at simulation time ``t_sim`` (s)."""

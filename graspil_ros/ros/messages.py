@@ -1,6 +1,5 @@
 """The simulator's state messages, serialized for publishing (bags/cdr.py templates of rclpy's)."""
 
-import math
 from typing import Any, Iterator
 
 from builtin_interfaces.msg import Time
@@ -53,9 +52,14 @@ def fingertip_forces(stamp, frame, contacts, feedback_gain):
 
 
 def stamp_parts(t: float) -> tuple[int, int]:
-    """Return simulated time ``t`` (s) as builtin_interfaces/Time's (sec, nanosec)."""
-    sec = int(math.floor(t))
-    return sec, int((t - sec) * 1e9)
+    """Return simulated time ``t`` (s, >= 0) as builtin_interfaces/Time's (sec, nanosec).
+
+    The nearest nanosecond: the clock is a sum of floats (``SimSession.clock``), and
+    truncating it stamped a step 1 ns early whenever the sum fell just below its
+    millisecond (8.936999999 s for step 8937 of a later episode).
+    """
+    sec, nanosec = divmod(round(t * 1e9), 1_000_000_000)
+    return sec, nanosec
 
 
 def stamp(t: float) -> Time:
