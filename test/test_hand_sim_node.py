@@ -259,6 +259,7 @@ def test_lockstep_delay_is_the_period_a_command_acts_after(ros_graph, delay):
                                         'command_timeout': 2.0, 'marker_rate': 0.0},
                     wait_topics=TOPICS, wait_services=SERVICES, timeout=60)
     joints = _latest(ros_graph, JointState, '/hand_sim/joint_states', qos.SENSOR)
+    contacts = _latest(ros_graph, ContactState, '/hand_sim/contacts', qos.RELIABLE)
     commands = ros_graph.node.create_publisher(Float64MultiArray, '/hand_sim/commands',
                                                qos.COMMANDS)
     assert ros_graph.spin_until(lambda: joints and commands.get_subscription_count(), 20)
@@ -304,11 +305,18 @@ def test_lockstep_delay_is_the_period_a_command_acts_after(ros_graph, delay):
         f'lockstep_delay {delay}: the torque should show in the '
         f'{"first" if delay == 0 else "second"} state: changes {jump_first:.4f}, '
         f'{jump_second:.4f} rad/s')
+    if round(stamp(second) * 1000) % 4 == 0:    # a step that sends the full state:
+        second = answer(zero)                   # one that sends joints and tension alone
     # no command for command_timeout: the idle republish repeats the newest state out (a
-    # newer one would put a second command in the loop)
-    count = len(joints)
-    assert ros_graph.spin_until(lambda: len(joints) > count, 10), 'no idle republish'
+    # newer one would put a second command in the loop), and the newest contacts out, of
+    # the last full state (state_rate 250 Hz: every 4th step), not this step's: those
+    # would reach a lock-step controller early, when the wall clock says (Dec 24)
+    count, seen = len(joints), len(contacts)
+    assert ros_graph.spin_until(lambda: len(joints) > count and len(contacts) > seen, 10), (
+        'no idle republish')
     assert stamp(joints[-1]) == stamp(second)
+    assert [round(stamp(c) * 1000) % 4 for c in contacts] == [0] * len(contacts)
+    assert stamp(contacts[-1]) < stamp(second)
 
 
 def test_joint_rate_sends_joints_and_tension_between_full_states(ros_graph):

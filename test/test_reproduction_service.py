@@ -89,7 +89,13 @@ def test_inbox_decodes_a_message_once_and_at_most_every_n_ticks():
     assert inbox.fresh('contacts', 2, every_tick=True) == b'b'
     inbox.put('contacts', b'c')
     assert inbox.fresh('contacts', 6) == b'c'
-    assert decoded == [b'a', b'b', b'c']
+    # lock-step (every_tick): every new message, also two within one tick (5 ms there:
+    # until Dec 24 the second waited for the next tick, a moment set by the wall clock)
+    for data in (b'd', b'e'):
+        inbox.put('contacts', data)
+        assert inbox.fresh('contacts', 6, every_tick=True) == data
+    assert inbox.fresh('contacts', 6, every_tick=True) is None    # unchanged
+    assert decoded == [b'a', b'b', b'c', b'd', b'e']
 
 
 def test_divergences_are_read_from_the_simulators_status_only():

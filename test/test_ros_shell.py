@@ -105,6 +105,29 @@ def test_pacer_answers_each_complete_state_once_and_resends_a_lost_command():
     p.answer((1, 1000), 10.001)
     assert p.periods == [pytest.approx(0.001)]
     assert not p.resend_due(10.05) and p.resend_due(10.2) and not p.resend_due(10.21)
+    assert p.incomplete == 1
+
+
+def test_pacer_waits_for_the_full_state_of_a_step_that_has_one():
+    """hand_sim's poses and contacts every 4 ms (full_every 4e6 ns): a state is complete
+    with the full state of the newest step that sent one, whatever order they came in."""
+    from graspil_ros.reproduction.session import Pacer
+
+    p = Pacer(resend_after=0.1)
+    p.reset(full_every=4_000_000)
+    ms = [(0, k * 1_000_000) for k in range(10)]
+    assert p.due(ms[1], ms[1], 0.0, ms[0])             # the full state of step 0 is in
+    p.answer(ms[1], 0.0)
+    assert p.due(ms[3], ms[3], 0.0, ms[0])
+    p.answer(ms[3], 0.001)
+    assert not p.due(ms[4], ms[4], 0.0, ms[0])         # step 4 has one: not yet in
+    assert not p.due(ms[4], ms[4], 0.0, None)          # a full-state topic not heard yet
+    assert p.due(ms[4], ms[4], 0.0, ms[4])
+    p.answer(ms[4], 0.002)
+    assert not p.due(ms[9], ms[9], 0.0, ms[4])         # step 8's is missing
+    assert p.due(ms[9], ms[9], 0.06, ms[4]) and p.incomplete == 1    # taken late, counted
+    p.reset()
+    assert p.due(ms[9], ms[9], 0.0, None) and p.incomplete == 0      # 0: no wait
 
 
 def test_request_and_mode_checks_say_what_to_change():

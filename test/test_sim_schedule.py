@@ -39,14 +39,15 @@ def test_a_flag_stays_due_until_cleared():
     assert not s.any
 
 
-def test_held_releases_once_and_repeats_only_the_released():
+def test_held_releases_once_and_repeats_the_newest_out_of_every_topic():
     h = Held()
     assert h.take() is None and h.again() is None
-    h.sent(['s1'])
-    h.hold(['s2'])
-    assert h.again() == ['s1']     # idle: the newest state out, not the held one
-    assert h.take() == ['s2'] and h.take() is None
-    assert h.again() is None       # nothing held: the node publishes the world's state
-    h.hold(['s3'])
+    for item in (('joints', 'j1'), ('contacts', 'c1'), ('joints', 'j2')):
+        h.sent(*item)              # published: a full state, then joints alone
+    h.hold([('joints', 'j3'), ('contacts', 'c3')])
+    # idle: the newest of each topic out, not the held step, not a new state
+    assert h.again() == [('joints', 'j2'), ('contacts', 'c1')]
+    assert h.take() == [('joints', 'j3'), ('contacts', 'c3')] and h.take() is None
+    h.hold([('joints', 'j4')])
     h.clear()
-    assert h.take() is None and h.again() is None
+    assert h.take() is None and h.again() == [('joints', 'j2'), ('contacts', 'c1')]

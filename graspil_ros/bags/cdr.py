@@ -204,7 +204,7 @@ def grasp_tension(data: bytes) -> SimpleNamespace:
 
 @_guard
 def contact_state(data: bytes) -> SimpleNamespace:
-    """``contacts``, each with ``finger``, ``in_contact``, ``normal_force``, ``force``.
+    """``header.stamp`` and ``contacts`` (``finger``, ``in_contact``, ``normal_force``, ``force``).
 
     ``force`` (x, y, z): the force on the fingertip, as ``Contact.force``.
     """
@@ -228,17 +228,17 @@ def contact_state(data: bytes) -> SimpleNamespace:
                                         force=SimpleNamespace(x=fx, y=fy, z=fz)))
     if w.o > w.n:
         raise FieldError('truncated contact')
-    return SimpleNamespace(contacts=contacts)
+    return SimpleNamespace(header=w.stamp(), contacts=contacts)
 
 
 @_guard
 def pose_stamped(data: bytes) -> SimpleNamespace:
-    """``pose.position`` (x, y, z) and ``pose.orientation`` (x, y, z, w) of a PoseStamped."""
+    """``header.stamp``, ``pose.position`` and ``pose.orientation`` (x, y, z, w): PoseStamped."""
     w = _Walk(data)
     w.header()
     w.align(8)
     px, py, pz, qx, qy, qz, qw = _D7.unpack_from(w.b, w.o)
-    return SimpleNamespace(pose=SimpleNamespace(
+    return SimpleNamespace(header=w.stamp(), pose=SimpleNamespace(
         position=SimpleNamespace(x=px, y=py, z=pz),
         orientation=SimpleNamespace(x=qx, y=qy, z=qz, w=qw)))
 

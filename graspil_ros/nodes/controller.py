@@ -34,7 +34,13 @@ from graspil_interfaces.srv import Reproduce, SetObject
 from graspil_ros.bags import cdr
 from graspil_ros.hand import kinematics
 from graspil_ros.hand.layout import ACTUATORS
-from graspil_ros.reproduction.messages import divergences_of, Inbox, seconds, StateFromMessages
+from graspil_ros.reproduction.messages import (
+    divergences_of,
+    Inbox,
+    seconds,
+    stamp_of,
+    StateFromMessages,
+)
 from graspil_ros.reproduction.service import FRESH_STATES, Reproducer, SimLink
 from graspil_ros.reproduction.session import controller_status, Pacer, Watchdog
 from graspil_ros.ros import codec, qos
@@ -46,6 +52,7 @@ from graspil_ros.ros.params import controller_check, declare, GAINS, retime
 from graspil_ros.ros.params import controller_gains as gains
 from graspil_ros.ros.run import run_node
 from graspil_ros.sim.bounds import OBJECT_RANGES
+from graspil_ros.sim.schedule import steps_between
 
 #: the simulator's state topics: their type and the reader of the fields the state is built
 #: from, straight from the bytes (bags/cdr.py; what it declines: rclpy)
@@ -78,6 +85,8 @@ class Controller(Node):
         self._command = cdr.float64_array_template(serialize_message(
             Float64MultiArray(data=[0.0] * len(ACTUATORS))))
         self._tension_stamp = None
+        self._full_at = dict.fromkeys(_EVERY)   # the full-state topics' newest stamps
+        self._full_every = 0                    # ns between hand_sim's full states (0: ?)
         for key, (msgtype, _) in _TYPES.items():
             profile = qos.RELIABLE if key in ('contacts', 'tension') else qos.SENSOR
             self.create_subscription(msgtype, f'{ns}/{key}',
@@ -156,13 +165,17 @@ class Controller(Node):
         else:
             if self.p.lockstep:         # decoded now, while the rest of the step comes
                 self._refresh((key,))
+                if key in self._full_at and s is not None and not s.watchdog and not s.done:
+                    self._answer(s, now)     # the full state a state waited for
             return
         if self.p.lockstep and s is not None and not s.watchdog and not s.done:
             self._answer(s, now)
 
     def _answer(self, s, now):
         """Lock-step: one command for a complete new state."""
-        if self.pacer.due(self.state.joint_stamp, self._tension_stamp, now - self.joint_wall):
+        full = self._full_at.values()
+        if self.pacer.due(self.state.joint_stamp, self._tension_stamp, now - self.joint_wall,
+                          None if None in full else min(full)):
             self.pacer.answer(self.state.joint_stamp, now)
             self.cycles += 1
             self._control(s)
@@ -173,6 +186,7 @@ class Controller(Node):
             msg = self.inbox.fresh(key, self.ticks, force or self.p.lockstep)
             if msg is not None:
                 getattr(self.state, key)(msg)
+                self._full_at[key] = stamp_of(msg)
 
     # -- the loop -----------------------------------------------------------------------
     def _tick(self):
@@ -234,6 +248,11 @@ class Controller(Node):
             s, self.session = self.session, None
         if s is None:        # already finished or aborted by the service thread
             return
+        if self.p.lockstep and self.pacer.incomplete:
+            self.get_logger().warning(
+                f'{self.pacer.incomplete} states answered without their tension or full '
+                f'state after {self.pacer.tension_wait * 1e3:.0f} ms: this reproduction '
+                'depended on when messages came')
         s.close(self.pacer.periods if self.p.lockstep else self.periods)
         if s.event is not None:
             s.event.set()
@@ -267,7 +286,24 @@ class Controller(Node):
         if res is None or not res.success:
             return f'simulator service {self.cli_reset.srv_name} failed'
         self._reset_count = self.joint_count
+        self._full_every = self._sim_full_every()
         return ''
+
+    def _sim_full_every(self):
+        """Return the ns between hand_sim's full states (0 if it does not tell).
+
+        From its ``physics_rate`` and ``state_rate`` (its ``StateSchedule``): a lock-step
+        period waits for the poses and contacts of the step that has them.
+        """
+        names = ['physics_rate', 'state_rate']
+        res = self.blocking.call(self.cli_params, GetParameters.Request(names=names),
+                                 self.p.service_timeout)
+        if res is None or len(res.values) != 2:
+            return 0
+        physics, state = (float(v.double_value) for v in res.values)
+        if physics <= 0.0:
+            return 0
+        return steps_between(physics, state) * round(1e9 / physics)
 
     def _sim_sphere(self):
         """Return the sphere hand_sim runs, its object.* parameters ({} if it does not tell)."""
@@ -287,7 +323,11 @@ class Controller(Node):
 
     def _start(self, session):
         self.periods, self._last_tick, self._last_msg = [], None, None
-        self.pacer.reset()
+        # the palm target with the session's first command and every 10th after it: at the
+        # same periods in every reproduction (a count left over from the one before moved
+        # them, and the palm with them)
+        self._palm_cycle = self.cycles - 10
+        self.pacer.reset(self._full_every)
         if session is not None:
             self.state.set_grasp(session.grasp)    # the contacts and links of its grasp
         self.session = session

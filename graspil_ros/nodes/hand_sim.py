@@ -160,8 +160,7 @@ class HandSim(Node):
             held = []
             if not self._steps(1, now, out=held):
                 return
-        _send(held)
-        self.pipe.sent(held)
+        self._send(held)
         ahead = []
         if self._steps(1, now, out=ahead):
             self.pipe.hold(ahead)
@@ -270,11 +269,11 @@ class HandSim(Node):
         elif (wall - self._last_command > max(self.p.command_timeout, LOCKSTEP_IDLE)
               and wall - self._last_idle > 1.0 / self.p.state_rate):
             self._last_idle = wall            # no commands: the frozen state, to show life
-            again = self.pipe.again()          # pipelined: the newest state out, once more
+            again = self.pipe.again()          # the newest message of every topic, again
             if again is None:
                 self._publish_state()
             else:
-                _send(again)
+                self._send(again)
 
     # -- outputs ----------------------------------------------------------------------
     def _publish_state(self, markers=False, full=True, out=None):
@@ -292,7 +291,14 @@ class HandSim(Node):
             out += items
             return
         self.pipe.clear()
-        _send(items)                    # each as soon as it is built
+        self._send(items)               # each as soon as it is built
+
+    def _send(self, items):
+        """Publish ``(publisher, message)`` items in order (each the newest of its topic)."""
+        sent = self.pipe.sent
+        for pub, msg in items:
+            pub.publish(msg)
+            sent(pub, msg)
 
     def _publish_diagnostics(self):
         publish_status(self, self.pub_diag, 'hand_sim: physics', 'pybullet',
@@ -303,11 +309,6 @@ class HandSim(Node):
         if self.view is not None:
             self.view.close()
         self.world.close()
-
-
-def _send(items):
-    for pub, msg in items:
-        pub.publish(msg)
 
 
 def main(args=None):

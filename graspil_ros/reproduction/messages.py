@@ -207,9 +207,10 @@ class Inbox:
         data = self.raw[key]
         if data is None or data is self._parsed.get(key):
             return None
-        every = 1 if every_tick else self.every.get(key, 1)
-        if tick - self._tick.get(key, -every) < every:
-            return None
+        if not every_tick:        # (lock-step: every message; a tick is 5 ms there)
+            every = self.every.get(key, 1)
+            if tick - self._tick.get(key, -every) < every:
+                return None
         self._tick[key] = tick
         self._parsed[key] = data
         return self.decode[key](data)

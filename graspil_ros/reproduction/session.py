@@ -175,13 +175,25 @@ class Watchdog:
         return ('wait' if self.lockstep else self.action), message
 
 
+def _ns(stamp: tuple[int, int]) -> int:
+    """Return a (sec, nanosec) stamp in ns."""
+    return stamp[0] * 1_000_000_000 + stamp[1]
+
+
 class Pacer:
     """Lock-step: answer each new simulator state once; resend a command that got lost.
 
     A state is complete when the joint state and the tension of the same step (equal
-    stamps) have come; a joint state whose tension is ``tension_wait`` s late is taken
-    alone. A command the simulator did not answer within ``resend_after`` s is sent again
-    (a late answer would make a second step, so not sooner).
+    stamps) have come and, with ``full_every`` set (ns: the simulator's full state, its
+    poses and contacts, every that many ns of its clock), the full state of the newest step
+    that has one: the stamp all the full-state topics have reached is less than
+    ``full_every`` behind the joints'. Those topics' messages of a step may come after the
+    next step's joints and tension (DDS keeps no order across topics): without the wait a
+    period used the poses and contacts of one step or of the one 4 ms before it as they
+    came, and reproductions of the same skill differed (Dec 24). A state still incomplete
+    after ``tension_wait`` s is taken as it is (counted in ``incomplete``). A command the
+    simulator did not answer within ``resend_after`` s is sent again (a late answer would
+    make a second step, so not sooner).
     """
 
     #: s between the lock-step controller's timer checks (watchdog, resend, a tension that
@@ -193,22 +205,41 @@ class Pacer:
     def __init__(self, resend_after: float, tension_wait: float = 0.05) -> None:
         self.resend_after = resend_after
         self.tension_wait = tension_wait
+        self.full_every = 0
         self.answered = None
         self.sent_at = None
         self.periods = []
+        self.incomplete = 0
 
-    def reset(self) -> None:
-        """Start a reproduction."""
+    def reset(self, full_every: int = 0) -> None:
+        """Start a reproduction.
+
+        ``full_every``: ns between the simulator's full states (0: do not wait for them).
+        """
+        self.full_every = int(full_every)
         self.answered = None
         self.sent_at = None
         self.periods = []
+        self.incomplete = 0
 
     def due(self, joint_stamp: tuple[int, int], tension_stamp: tuple[int, int] | None,
-            joint_age: float) -> bool:
-        """Return True if the state of ``joint_stamp`` is complete and not yet answered."""
+            joint_age: float, full_stamp: tuple[int, int] | None = None) -> bool:
+        """Return True if the state of ``joint_stamp`` is complete and not yet answered.
+
+        ``full_stamp``: the newest stamp every full-state topic has reached (None: not one
+        yet); ``joint_age``: s since the joint state came.
+        """
         if joint_stamp is None or joint_stamp == self.answered:
             return False
-        return tension_stamp == joint_stamp or joint_age > self.tension_wait
+        complete = tension_stamp == joint_stamp and (
+            not self.full_every or (full_stamp is not None and _ns(joint_stamp)
+                                    - _ns(full_stamp) < self.full_every))
+        if complete:
+            return True
+        if joint_age > self.tension_wait:
+            self.incomplete += 1
+            return True
+        return False
 
     def answer(self, joint_stamp: tuple[int, int], now: float) -> None:
         """Note that the state of ``joint_stamp`` is answered at ``now`` (monotonic s)."""

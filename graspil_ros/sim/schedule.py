@@ -7,8 +7,12 @@ the messages of a pipelined lock-step (``lockstep_delay: 1``) in :class:`Held`.
 from typing import Any
 
 
-def _every(physics_rate: float, rate: float) -> int:
-    """Return the steps between two publications at ``rate`` Hz of sim time (0 = never)."""
+def steps_between(physics_rate: float, rate: float) -> int:
+    """Return the steps between two publications at ``rate`` Hz of sim time (0 = never).
+
+    hand_sim publishes its full state at the steps ``steps % steps_between(physics_rate,
+    state_rate) == 0`` of an episode; a lock-step controller waits for it there.
+    """
     return max(1, round(physics_rate / rate)) if rate > 0 else 0
 
 
@@ -28,9 +32,9 @@ class StateSchedule:
     def set_rates(self, physics_rate: float, state_rate: float, joint_rate: float,
                   marker_rate: float) -> None:
         """Take the rates (Hz of sim time); the physics step is ``1 / physics_rate`` s."""
-        self._state = _every(physics_rate, state_rate)
-        self._joints = _every(physics_rate, joint_rate) or self._state
-        self._markers = _every(physics_rate, marker_rate)
+        self._state = steps_between(physics_rate, state_rate)
+        self._joints = steps_between(physics_rate, joint_rate) or self._state
+        self._markers = steps_between(physics_rate, marker_rate)
 
     def step(self, steps: int) -> None:
         """Mark what falls due at the world's step count ``steps``."""
@@ -49,32 +53,37 @@ class StateSchedule:
 
 
 class Held:
-    """Pipelined lock-step: the messages of the newest step, held back, and those released.
+    """Lock-step's messages: the newest step's held back (pipelined), and the newest out.
 
-    Items are whatever the node publishes, e.g. ``(publisher, message)`` pairs in order.
+    Items are whatever the node publishes, ``(topic, message)`` pairs (a topic: anything
+    hashable, e.g. its publisher) in order. :meth:`again` is what an idle republish sends:
+    the newest message out of every topic, the state as its subscribers have it. It never
+    builds the world's state anew: in strict lock-step that put the full state of a step
+    that sends only joints and tension into the loop (contacts 3 steps early, at a moment
+    set by the wall clock, so reproductions differed, Dec 24).
     """
 
     def __init__(self) -> None:
         self.held: list[Any] | None = None
-        self.released: list[Any] | None = None
+        self._out: dict[Any, Any] = {}
 
     def take(self) -> list[Any] | None:
         """Return the held messages and hold nothing (None if nothing was held)."""
         held, self.held = self.held, None
         return held
 
-    def sent(self, items: list[Any]) -> None:
-        """Remember ``items`` as the newest messages out (what :meth:`again` repeats)."""
-        self.released = items
+    def sent(self, topic: Any, message: Any) -> None:
+        """Note ``message`` as the newest out on ``topic``."""
+        self._out[topic] = message
 
     def hold(self, items: list[Any]) -> None:
         """Hold ``items`` (the newest step's messages) for the next command."""
         self.held = items
 
     def again(self) -> list[Any] | None:
-        """Return what an idle republish sends while a step is held (the released messages)."""
-        return self.released if self.held is not None else None
+        """Return the newest message out of every topic as items (None before any)."""
+        return list(self._out.items()) or None
 
     def clear(self) -> None:
-        """Drop both (the world's state went out directly, or the world was reset)."""
-        self.held = self.released = None
+        """Drop the held messages (the world's state goes out directly, or it was reset)."""
+        self.held = None
