@@ -108,22 +108,27 @@ def test_pacer_answers_each_complete_state_once_and_resends_a_lost_command():
     assert p.incomplete == 1
 
 
-def test_pacer_waits_for_the_full_state_of_a_step_that_has_one():
+def test_pacer_waits_for_the_full_state_of_the_newest_step_before_a_state():
     """hand_sim's poses and contacts every 4 ms (full_every 4e6 ns): a state is complete
-    with the full state of the newest step that sent one, whatever order they came in."""
+    with the full state of the newest step before it, whatever order they came in; one of
+    a step not yet answered is for the periods after it."""
     from graspil_ros.reproduction.session import Pacer
 
     p = Pacer(resend_after=0.1)
     p.reset(full_every=4_000_000)
     ms = [(0, k * 1_000_000) for k in range(10)]
-    assert p.due(ms[1], ms[1], 0.0, ms[0])             # the full state of step 0 is in
-    p.answer(ms[1], 0.0)
-    assert p.due(ms[3], ms[3], 0.0, ms[0])
-    p.answer(ms[3], 0.001)
-    assert not p.due(ms[4], ms[4], 0.0, ms[0])         # step 4 has one: not yet in
-    assert not p.due(ms[4], ms[4], 0.0, None)          # a full-state topic not heard yet
-    assert p.due(ms[4], ms[4], 0.0, ms[4])
-    p.answer(ms[4], 0.002)
+    assert p.usable(ms[5])                             # the state a reproduction starts from
+    assert not p.due(ms[0], ms[0], 0.0, None)          # a full-state topic not heard yet
+    assert p.due(ms[0], ms[0], 0.0, ms[0])
+    p.answer(ms[0], 0.0)
+    assert p.usable(ms[0]) and not p.usable(ms[4])     # step 4's: after step 4's answer
+    for k in (1, 2, 3, 4):                             # step 4 answered with step 0's
+        assert p.due(ms[k], ms[k], 0.0, ms[0])
+        p.answer(ms[k], k * 1e-3)
+    assert p.usable(ms[4])
+    assert not p.due(ms[5], ms[5], 0.0, ms[0])         # step 4's has not come yet
+    assert p.due(ms[5], ms[5], 0.0, ms[4])
+    p.answer(ms[5], 0.005)
     assert not p.due(ms[9], ms[9], 0.0, ms[4])         # step 8's is missing
     assert p.due(ms[9], ms[9], 0.06, ms[4]) and p.incomplete == 1    # taken late, counted
     p.reset()

@@ -86,6 +86,7 @@ class Controller(Node):
             Float64MultiArray(data=[0.0] * len(ACTUATORS))))
         self._tension_stamp = None
         self._full_at = dict.fromkeys(_EVERY)   # the full-state topics' newest stamps
+        self._held = {}          # lock-step: poses, contacts of a step not yet answered
         self._full_every = 0                    # ns between hand_sim's full states (0: ?)
         for key, (msgtype, _) in _TYPES.items():
             profile = qos.RELIABLE if key in ('contacts', 'tension') else qos.SENSOR
@@ -179,14 +180,26 @@ class Controller(Node):
             self.pacer.answer(self.state.joint_stamp, now)
             self.cycles += 1
             self._control(s)
+            for key, msg in list(self._held.items()):    # now for the coming periods
+                if self.pacer.usable(stamp_of(msg)):
+                    del self._held[key]
+                    self._take(key, msg)
 
     def _refresh(self, keys=tuple(_EVERY), force=False):
         """Take the newest changed poses and contacts (free-running: every ``_EVERY`` ticks)."""
         for key in keys:
             msg = self.inbox.fresh(key, self.ticks, force or self.p.lockstep)
-            if msg is not None:
-                getattr(self.state, key)(msg)
-                self._full_at[key] = stamp_of(msg)
+            if msg is None:
+                continue
+            if self.p.lockstep and not self.pacer.usable(stamp_of(msg)):
+                self._held[key] = msg       # of the step being answered: for the next ones
+            else:
+                self._take(key, msg)
+
+    def _take(self, key, msg):
+        """Put a decoded pose or contacts message into the state."""
+        getattr(self.state, key)(msg)
+        self._full_at[key] = stamp_of(msg)
 
     # -- the loop -----------------------------------------------------------------------
     def _tick(self):
@@ -328,6 +341,7 @@ class Controller(Node):
         # them, and the palm with them)
         self._palm_cycle = self.cycles - 10
         self.pacer.reset(self._full_every)
+        self._held.clear()
         if session is not None:
             self.state.set_grasp(session.grasp)    # the contacts and links of its grasp
         self.session = session

@@ -185,15 +185,17 @@ class Pacer:
 
     A state is complete when the joint state and the tension of the same step (equal
     stamps) have come and, with ``full_every`` set (ns: the simulator's full state, its
-    poses and contacts, every that many ns of its clock), the full state of the newest step
-    that has one: the stamp all the full-state topics have reached is less than
-    ``full_every`` behind the joints'. Those topics' messages of a step may come after the
-    next step's joints and tension (DDS keeps no order across topics): without the wait a
-    period used the poses and contacts of one step or of the one 4 ms before it as they
-    came, and reproductions of the same skill differed (Dec 24). A state still incomplete
-    after ``tension_wait`` s is taken as it is (counted in ``incomplete``). A command the
-    simulator did not answer within ``resend_after`` s is sent again (a late answer would
-    make a second step, so not sooner).
+    poses and contacts, every that many ns of its clock), the state holds the full state of
+    the newest step before it: the stamp all the full-state topics have reached is at most
+    ``full_every`` behind the joints'. A full-state message of a step not yet answered is
+    for the periods after it (:meth:`usable`: the node holds it until then), so a period's
+    poses and contacts are 1 to ``full_every`` old whatever order the messages came in (DDS
+    keeps no order across topics: a step's poses and contacts may come after the next
+    step's joints and tension, or before their own step's answer; until Dec 24 a period
+    took them as they came, and reproductions of the same skill differed). A state still
+    incomplete after ``tension_wait`` s is taken as it is (counted in ``incomplete``). A
+    command the simulator did not answer within ``resend_after`` s is sent again (a late
+    answer would make a second step, so not sooner).
     """
 
     #: s between the lock-step controller's timer checks (watchdog, resend, a tension that
@@ -232,14 +234,22 @@ class Pacer:
         if joint_stamp is None or joint_stamp == self.answered:
             return False
         complete = tension_stamp == joint_stamp and (
-            not self.full_every or (full_stamp is not None and _ns(joint_stamp)
-                                    - _ns(full_stamp) < self.full_every))
+            not self.full_every or (full_stamp is not None and (
+                self.answered is None or _ns(joint_stamp) - _ns(full_stamp) <= self.full_every)))
         if complete:
             return True
         if joint_age > self.tension_wait:
             self.incomplete += 1
             return True
         return False
+
+    def usable(self, stamp: tuple[int, int]) -> bool:
+        """Return True if a full-state message of ``stamp`` may enter the state now.
+
+        It may once its step is answered (or before the first answer: the state a
+        reproduction starts from); before, it is for the periods after that answer.
+        """
+        return self.answered is None or _ns(stamp) <= _ns(self.answered)
 
     def answer(self, joint_stamp: tuple[int, int], now: float) -> None:
         """Note that the state of ``joint_stamp`` is answered at ``now`` (monotonic s)."""
