@@ -452,8 +452,14 @@ def _lockstep_messages(n):
             palm.pose.position = Point(x=float(p[0]), y=float(p[1]), z=float(p[2]))
             q = palm.pose.orientation
             q.x, q.y, q.z, q.w = (float(v) for v in o)
+            # the sphere at rest (these states are from before the first contact): under
+            # the palm of the first state. It followed the palm until Dec 24, and jumped
+            # back by more than 2 cm when the states cycled, which the session takes for a
+            # sphere flung out; unseen while lock-step parsed one pose per 5 ms timer tick
+            # (the profile spins no timer: only the first pose was ever taken)
+            p0 = s['palm_position'][0]
             sphere = stamp(PoseStamped())
-            sphere.pose.position = Point(x=float(p[0]), y=float(p[1]), z=float(p[2]) - 0.05)
+            sphere.pose.position = Point(x=float(p0[0]), y=float(p0[1]), z=float(p0[2]) - 0.05)
             contacts = stamp(ContactState(contacts=[Contact(
                 finger=name, in_contact=bool(s['touching'][i][j]),
                 force=Vector3(x=-float(s['contact_forces'][i][j][0]),
