@@ -506,6 +506,22 @@ def pair_state_packed(fb: np.ndarray, ib: np.ndarray, a: int, b: int,
     return ta, tb, sigma
 
 
+@njit(cache=True)
+def _contact_point_force(fb: np.ndarray, ib: np.ndarray, f: int, steps: int) -> tuple:
+    """Finger ``f``'s contact ``(point, force on the object)``, 3-tuples (world, m and N).
+
+    Touching: the contact point and the negated proxy force; else its fingertip (its
+    kinematics of this step) and no force.
+    """
+    p = f2(fb, ib, S_PROXIES)[f]
+    if p[P_IN_CONTACT] != 0.0:
+        return ((p[P_POINT], p[P_POINT + 1], p[P_POINT + 2]),
+                (-p[P_FORCE], -p[P_FORCE + 1], -p[P_FORCE + 2]))
+    kinematics_packed(fb, ib, f, steps)
+    tip = f2(fb, ib, S_FK)[f]
+    return (tip[FK_TIP], tip[FK_TIP + 1], tip[FK_TIP + 2]), (0.0, 0.0, 0.0)
+
+
 #: :func:`pair_report_packed`'s output (13,): sigma, e12 (3), internal forces (2, 3),
 #: external force (3)
 R_SIGMA, R_E12, R_INTERNAL, R_EXTERNAL, R_WIDTH = 0, 1, 4, 10, 13
@@ -524,24 +540,8 @@ def pair_report_packed(fb: np.ndarray, ib: np.ndarray, a: int, b: int, steps: in
     ``sim.grasp_state.tension_report`` for a grasp of two contacts (the two-contact rule of
     ``grasp.contact_linkage`` on the same floats).
     """
-    px = f2(fb, ib, S_PROXIES)
-    fk = f2(fb, ib, S_FK)
-    s, t = px[a], px[b]
-    ta, tb = s[P_IN_CONTACT] != 0.0, t[P_IN_CONTACT] != 0.0
-    if ta:
-        pa = (s[P_POINT], s[P_POINT + 1], s[P_POINT + 2])
-        fa = (-s[P_FORCE], -s[P_FORCE + 1], -s[P_FORCE + 2])
-    else:
-        kinematics_packed(fb, ib, a, steps)
-        pa = (fk[a, FK_TIP], fk[a, FK_TIP + 1], fk[a, FK_TIP + 2])
-        fa = (0.0, 0.0, 0.0)
-    if tb:
-        pb = (t[P_POINT], t[P_POINT + 1], t[P_POINT + 2])
-        fc = (-t[P_FORCE], -t[P_FORCE + 1], -t[P_FORCE + 2])
-    else:
-        kinematics_packed(fb, ib, b, steps)
-        pb = (fk[b, FK_TIP], fk[b, FK_TIP + 1], fk[b, FK_TIP + 2])
-        fc = (0.0, 0.0, 0.0)
+    pa, fa = _contact_point_force(fb, ib, a, steps)
+    pb, fc = _contact_point_force(fb, ib, b, steps)
     sigma, e = _virtual_linkage(pa, pb, fa, fc)
     out[R_SIGMA] = sigma
     out[R_E12], out[R_E12 + 1], out[R_E12 + 2] = e[0], e[1], e[2]
