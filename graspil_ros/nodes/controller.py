@@ -306,7 +306,7 @@ class Controller(Node):
         """Return the ns between hand_sim's full states (0 if it does not tell).
 
         From its ``physics_rate`` and ``state_rate`` (its ``StateSchedule``): a lock-step
-        period waits for the poses and contacts of the step that has them.
+        period waits for the poses and contacts of the newest step before it that sent them.
         """
         names = ['physics_rate', 'state_rate']
         res = self.blocking.call(self.cli_params, GetParameters.Request(names=names),

@@ -1,7 +1,8 @@
 """Which of the simulator's state topics are due after a step, and what lock-step holds back.
 
 No ROS in here: ``hand_sim`` asks :class:`StateSchedule` after each physics step and keeps
-the messages of a pipelined lock-step (``lockstep_delay: 1``) in :class:`Held`.
+the messages of a pipelined lock-step (``lockstep_delay: 1``), and the newest out of every
+topic (what an idle republish repeats), in :class:`Held`.
 """
 
 from typing import Any
@@ -11,7 +12,8 @@ def steps_between(physics_rate: float, rate: float) -> int:
     """Return the steps between two publications at ``rate`` Hz of sim time (0 = never).
 
     hand_sim publishes its full state at the steps ``steps % steps_between(physics_rate,
-    state_rate) == 0`` of an episode; a lock-step controller waits for it there.
+    state_rate) == 0`` of an episode; a lock-step controller waits for the newest one before
+    the state it answers.
     """
     return max(1, round(physics_rate / rate)) if rate > 0 else 0
 
