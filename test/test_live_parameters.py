@@ -433,13 +433,25 @@ def test_operator_emulator_diagnostics_period_set_live(ros_graph, tmp_path):
         wait_services=['/operator_emulator/perform'], timeout=60)
     assert ros_graph.spin_until(lambda: len(diags) >= 1, 10)
     before = _rate(ros_graph, diags, 2.0)
+
+    def fast(label):
+        """Five reports within 3 s: at 10 Hz (at 1 Hz they take 4 s at least).
+
+        A count within a deadline, not a rate over a fixed 1 s window: that window failed
+        about 1 run in 8 here (Dec 24, before and after that day's changes) when the
+        emulator's threads starved its executor for a moment (3 Hz measured at 10 Hz).
+        """
+        n = len(diags)
+        assert ros_graph.spin_until(lambda: len(diags) >= n + 5, 3.0), (
+            label, before, len(diags) - n)
+
     res = _set(ros_graph, 'operator_emulator', diagnostics_period=0.1)
     assert res[0].successful, res[0].reason
-    after = _rate(ros_graph, diags, 1.0)
-    assert after > 3.0 * max(before, 0.5), (before, after)     # 1 Hz, then 10 Hz
+    fast('after the set')                                      # 1 Hz, then 10 Hz
     assert _refused(_set(ros_graph, 'operator_emulator', approach_height=-0.1),
                     'approach_height')[0]
     assert _refused(_set(ros_graph, 'operator_emulator', object_radius=0.05), 'read-only')[0]
     assert _refused(_set(ros_graph, 'operator_emulator', diagnostics_period=0.0),
                     'diagnostics_period')[0]
-    assert _rate(ros_graph, diags, 1.0) > 3.0 * max(before, 0.5)
+    fast('after the refused sets')                             # still 10 Hz
+    assert before < 1.5                                        # it was 1 Hz
