@@ -438,7 +438,7 @@ def test_operator_emulator_diagnostics_period_set_live(ros_graph, tmp_path):
         """Five reports within 3 s: at 10 Hz (at 1 Hz they take 4 s at least).
 
         A count within a deadline, not a rate over a fixed 1 s window: that window failed
-        about 1 run in 8 here (Dec 24, before and after that day's changes) when the
+        2 of 12 runs here, and 1 of 8 on the code before that day's changes (Dec 24), when the
         emulator's threads starved its executor for a moment (3 Hz measured at 10 Hz).
         """
         n = len(diags)

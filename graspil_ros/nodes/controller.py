@@ -166,7 +166,7 @@ class Controller(Node):
         else:
             if self.p.lockstep:         # decoded now, while the rest of the step comes
                 self._refresh((key,))
-                if key in self._full_at and s is not None and not s.watchdog and not s.done:
+                if s is not None and not s.watchdog and not s.done:
                     self._answer(s, now)     # the full state a state waited for
             return
         if self.p.lockstep and s is not None and not s.watchdog and not s.done:

@@ -46,6 +46,11 @@ def seconds(stamp: tuple[int, int]) -> float:
     return stamp[0] + stamp[1] * 1e-9
 
 
+def nanoseconds(stamp: tuple[int, int]) -> int:
+    """Return a (sec, nanosec) stamp in ns (exact, for comparing stamps)."""
+    return stamp[0] * 1_000_000_000 + stamp[1]
+
+
 class StateFromMessages:
     """Keep the newest decoded state messages; build :class:`HandState` from them."""
 

@@ -30,6 +30,7 @@ from graspil_ros.learning.gmr import SMOOTHING_RANGE
 from graspil_ros.learning.model import ModelFormatError, SkillModel
 from graspil_ros.ranges import check_request as check_fields
 from graspil_ros.ranges import Field
+from graspil_ros.reproduction.messages import nanoseconds
 from graspil_ros.reproduction.metrics import evaluate
 from graspil_ros.reproduction.runner import RunLog
 from graspil_ros.reproduction.skill import SkillTrajectory
@@ -175,11 +176,6 @@ class Watchdog:
         return ('wait' if self.lockstep else self.action), message
 
 
-def _ns(stamp: tuple[int, int]) -> int:
-    """Return a (sec, nanosec) stamp in ns."""
-    return stamp[0] * 1_000_000_000 + stamp[1]
-
-
 class Pacer:
     """Lock-step: answer each new simulator state once; resend a command that got lost.
 
@@ -235,7 +231,8 @@ class Pacer:
             return False
         complete = tension_stamp == joint_stamp and (
             not self.full_every or (full_stamp is not None and (
-                self.answered is None or _ns(joint_stamp) - _ns(full_stamp) <= self.full_every)))
+                self.answered is None
+                or nanoseconds(joint_stamp) - nanoseconds(full_stamp) <= self.full_every)))
         if complete:
             return True
         if joint_age > self.tension_wait:
@@ -249,7 +246,7 @@ class Pacer:
         It may once its step is answered (or before the first answer: the state a
         reproduction starts from); before, it is for the periods after that answer.
         """
-        return self.answered is None or _ns(stamp) <= _ns(self.answered)
+        return self.answered is None or nanoseconds(stamp) <= nanoseconds(self.answered)
 
     def answer(self, joint_stamp: tuple[int, int], now: float) -> None:
         """Note that the state of ``joint_stamp`` is answered at ``now`` (monotonic s)."""
