@@ -453,7 +453,9 @@ class Launcher:
     Every process's output is printed line by line behind ``[label]``; a process that exits
     is reported with its exit code and its log; at the end (a signal, or nothing left
     running) every process is stopped (SIGINT to all at once, then SIGTERM, then SIGKILL)
-    and waited for.
+    and waited for. A process still running 5 s after the SIGINT is named, with the log that
+    its threads' stacks went to (``NodeProcess.dump_stacks``); one that had to be killed is
+    an error (exit code 1: its clean-up did not run).
     """
 
     def __init__(self, name, entries, log_dir, out=None, timeout=60.0):
@@ -475,7 +477,7 @@ class Launcher:
 
     def run(self) -> int:
         """Start, supervise, stop; return 0 after a clean stop, 1 if a process failed."""
-        from graspil_ros.ros.launch import Graph
+        from graspil_ros.ros.launch import Graph, INTERRUPT_WAIT
 
         def terminate(signum, _frame):
             raise KeyboardInterrupt(signal.Signals(signum).name)
@@ -515,7 +517,10 @@ class Launcher:
                 if code == 0 and self.failed:
                     code = 1
                 running = [p for p in self.graph.processes if p.alive()]
-                self.graph.interrupt_all()
+                for p in self.graph.interrupt_all():
+                    self.say('launch', f'WARNING: {p.name} (pid {p.pid}) did not stop within '
+                             f"{INTERRUPT_WAIT:g} s of SIGINT; its threads' stacks are in "
+                             f'{p.log_path}')
                 self.graph.shutdown()
                 for p in running:           # one line per process this stop ended
                     if p.alive():
@@ -523,6 +528,9 @@ class Launcher:
                     self.reported.add(p.pid)
                     self.say('launch', f'{p.name} (pid {p.pid}) stopped: exit code '
                              f'{p.popen.returncode}')
+                    if p.popen.returncode == -signal.SIGKILL:   # its clean-up did not run
+                        self.say('launch', f'ERROR: {p.name} (pid {p.pid}) had to be killed')
+                        code = 1
                 left = [p for p in self.graph.processes if p.alive()]
                 if left:
                     self.say('launch', f'ERROR: still running: {[p.pid for p in left]}')

@@ -15,6 +15,7 @@ import fcntl
 import importlib
 import os
 from pathlib import Path
+import re
 import signal
 import subprocess
 import sys
@@ -27,8 +28,11 @@ from rclpy.executors import SingleThreadedExecutor
 
 from graspil_ros import share
 from graspil_ros.ros.client import Requests
+from graspil_ros.ros.run import STACKS_SIGNAL
 
 PACKAGE = 'graspil_ros'
+#: s a node has to end after SIGINT before it is asked for its stacks and escalated on
+INTERRUPT_WAIT = 5.0
 _LOCK_DIR = Path(tempfile.gettempdir()) / 'graspil_ros_domains'
 
 
@@ -164,12 +168,41 @@ class NodeProcess:
             if sig in (signal.SIGKILL, signal.SIGTERM):
                 self.popen.wait(10)
 
-    def stop(self, timeout=5.0):
-        """SIGINT (as Ctrl-C), then SIGTERM, then SIGKILL; return the exit code."""
+    def catches(self, sig) -> bool:
+        """Return True if the process has a handler for ``sig`` (/proc: SigCgt), now."""
+        try:
+            status = Path(f'/proc/{self.popen.pid}/status').read_text()
+        except OSError:
+            return False
+        caught = re.search(r'^SigCgt:\s*([0-9a-fA-F]+)', status, re.M)
+        return bool(caught) and bool(int(caught.group(1), 16) >> (int(sig) - 1) & 1)
+
+    def dump_stacks(self) -> bool:
+        """Ask the running node for every thread's Python stack (into its log).
+
+        Sends SIGUSR1 (``ros/run.py`` ``STACKS_SIGNAL``) only to a process that catches it
+        (a graspil node); returns True if it was sent.
+        """
+        if not self.alive() or not self.catches(STACKS_SIGNAL):
+            return False
+        try:
+            os.kill(self.popen.pid, STACKS_SIGNAL)
+        except ProcessLookupError:
+            return False
+        return True
+
+    def stop(self, timeout=INTERRUPT_WAIT):
+        """SIGINT (as Ctrl-C), then SIGTERM, then SIGKILL; return the exit code.
+
+        Before the SIGTERM, a node still running prints its threads' stacks into its log
+        (:meth:`dump_stacks`).
+        """
         for sig, wait in ((signal.SIGINT, timeout), (signal.SIGTERM, 2.0),
                           (signal.SIGKILL, 5.0)):
             if not self.alive():
                 break
+            if sig == signal.SIGTERM and self.dump_stacks():
+                time.sleep(0.2)             # the dump is written before the SIGTERM lands
             try:
                 os.killpg(self.popen.pid, sig)
             except ProcessLookupError:
@@ -352,15 +385,17 @@ class Graph:
                          f'{proc.log()}')
         return '\n'.join(parts)
 
-    def interrupt_all(self, timeout=5.0):
+    def interrupt_all(self, timeout=INTERRUPT_WAIT):
         """SIGINT every process (as Ctrl-C in each) and wait for them; providers last.
 
         Two waves: first every process that is not a :attr:`NodeProcess.provider`, all at
         once, then the providers (the device emulators whose ports the drivers read), so
         that a driver closes its own port before its device goes away instead of reporting
         a lost device. At most ``timeout`` s per wave; :meth:`shutdown` then escalates on
-        any still running.
+        any still running. Returns the processes that outlived their wave; each was asked
+        for its threads' stacks (:meth:`NodeProcess.dump_stacks`).
         """
+        late = []
         for wave in ([p for p in self.processes if not p.provider],
                      [p for p in self.processes if p.provider]):
             for proc in wave:
@@ -374,7 +409,9 @@ class Graph:
                 try:
                     proc.popen.wait(max(0.0, deadline - time.monotonic()))
                 except subprocess.TimeoutExpired:
-                    pass
+                    proc.dump_stacks()
+                    late.append(proc)
+        return late
 
     def shutdown(self):
         """Stop every process, then the probe node, then release the domain."""

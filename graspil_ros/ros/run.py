@@ -20,6 +20,7 @@ hand records from their reader thread through a guard condition, so their class 
 ``EXECUTOR = 'single'``; the recorder takes its receive stamps itself.
 """
 
+import faulthandler
 import gc
 import os
 import signal
@@ -34,6 +35,15 @@ EXECUTORS = ('events', 'single')
 
 #: s per spin slice (the loop re-checks shutdown in between; callbacks run meanwhile)
 SLICE = 0.5
+
+#: the signal on which a node prints every thread's Python stack to stderr (its log) and
+#: runs on: ``kill -USR1 <pid>``; ``graspil launch`` sends it to a node that outlives its
+#: SIGINT, before it escalates
+STACKS_SIGNAL = signal.SIGUSR1
+
+#: s the clean-up after the spin may take before the node prints every thread's stack
+#: (a clean-up that hangs says where; the node is not stopped by it)
+CLEANUP_DUMP = 3.0
 
 
 def executor_name(node=None):
@@ -129,6 +139,11 @@ def run_node(factory, args=None):
     then the node, the executor and the context are shut down in that order; the exit
     code is 0.
 
+    A node that does not stop says where it is: SIGUSR1 (:data:`STACKS_SIGNAL`) prints every
+    thread's Python stack to stderr at any time (:mod:`faulthandler`, from its C signal
+    handler, so also while the main thread is inside the middleware), and a clean-up that
+    takes longer than :data:`CLEANUP_DUMP` s prints them by itself.
+
     Once built, the node claims its name on its domain for this process
     (:mod:`graspil_ros.ros.registry`): ``graspil launch`` refuses to start a second one and
     knows its own nodes are up. A node with a ``thread_priority`` parameter (the two 1 kHz
@@ -145,6 +160,7 @@ def run_node(factory, args=None):
             stop.set_result(signum)
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    faulthandler.register(STACKS_SIGNAL, all_threads=True)
     node = None
     executor = None
     claim = None
@@ -167,6 +183,7 @@ def run_node(factory, args=None):
     finally:
         for s in previous:                  # a second signal must not cut the clean-up
             signal.signal(s, signal.SIG_IGN)
+        faulthandler.dump_traceback_later(CLEANUP_DUMP)
         if node is not None:
             close = getattr(node, 'close', None)
             if close:
@@ -179,6 +196,7 @@ def run_node(factory, args=None):
         rclpy.try_shutdown()
         if claim is not None:
             claim.release()
+        faulthandler.cancel_dump_traceback_later()
         for s, handler in previous.items():
             signal.signal(s, handler)
     return code
