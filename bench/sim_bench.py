@@ -17,7 +17,11 @@ The ceiling: the full grasp's own PyBullet calls (every step's torque writes, st
 palm target, sleep changes and ``stepSimulation``, recorded once) are replayed with nothing
 around them, from the same reset: ``engine_us_per_step`` (``engine_cpu_us_per_step``) is
 what the grasp costs in the engine, and ``ratio_ceiling`` (``ratio_ceiling_cpu``) the floor
-over it, the most any Python that keeps these calls could reach.
+over it, the most any Python that keeps these calls could reach. Replayed again with the
+least Python a step with its state in arrays needs around them (each joint read unpacked
+into an array, two compiled calls a step, each torque write's list made from an array):
+``glue_us_per_step`` and ``ratio_glue``, the most such a step could reach with no
+bookkeeping and no controller at all.
 
 ``--profile``: after the timed runs, the same grasp once more with every stage of the step
 timed (``bench/step_profile.py``: the engine calls, the state reads, the compiled contact
@@ -41,6 +45,8 @@ import time
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))      # step_profile
 
+from numba import njit  # noqa: E402
+import numpy as np  # noqa: E402
 import pybullet as pb  # noqa: E402
 
 from graspil_ros.sim import ObjectParams, World  # noqa: E402
@@ -127,17 +133,51 @@ def record_engine_calls(world, plan):
     return calls
 
 
-def replay_engine_calls(world, plan, calls):
+@njit(cache=False)
+def _entry(values, flags):
+    """Do nearly nothing with two arrays: the cost of entering one compiled call."""
+    total = 0.0
+    for k in range(4):
+        total += values[k] * flags[k]
+    return total
+
+
+def replay_engine_calls(world, plan, calls, glue=False):
     """Make the recorded engine calls again with nothing else; return (wall s, cpu s).
 
     The same calls with the same arguments from the same reset give the same physics (the
     engine is deterministic): their time is what the full grasp costs in the engine, the
     ceiling of any Python around it that keeps these calls (``ratio_ceiling``).
+
+    ``glue``: and the least Python a step with its state in arrays needs around them: each
+    joint-state read unpacked into a (2, n) array, two compiled calls per step (before and
+    after the engine step: :func:`_entry`, entered and left) and each torque write's values
+    made a list from an array (``ratio_glue``: the most such a step could reach).
     """
+    rows = np.zeros((2, 8))
+    values, flags = np.ones(4), np.ones(4, np.int64)
+    torques = np.zeros(4)
+    _entry(values, flags)                       # compiled before the clock starts
+    step, read, write = pb.stepSimulation, pb.getJointStates, pb.setJointMotorControlArray
     world.reset(palm_position=plan.palm_position, q_act=plan.q_open)
     t0, c0 = time.perf_counter(), time.process_time()
-    for fn, args, kwargs in calls:
-        fn(*args, **kwargs)
+    if glue:
+        for fn, args, kwargs in calls:
+            if fn is step:
+                _entry(values, flags)
+                fn(*args, **kwargs)
+                _entry(values, flags)
+            elif fn is read:
+                pos, vel, _, _ = zip(*fn(*args, **kwargs))
+                rows[:, :len(pos)] = (pos, vel)
+            elif fn is write:
+                torques.tolist()
+                fn(*args, **kwargs)
+            else:
+                fn(*args, **kwargs)
+    else:
+        for fn, args, kwargs in calls:
+            fn(*args, **kwargs)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     # the engine's palm target is the replay's last one, not the one the world set at the
     # reset: tell the world (else its next reset, to the same start, would not move it back
@@ -240,7 +280,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     world = World(ObjectParams(radius=0.04, mass=0.40, friction=1.0))
     plan = plan_grasp(world.kin, 0.04)
-    full, floor, awake, replay = [], [], [], []
+    full, floor, awake, replay, glued = [], [], [], [], []
     calls = None
     for rep in range(args.repeats):
         steps, wall, cpu, held = full_grasp(world, plan)
@@ -258,10 +298,12 @@ def main(argv=None):
         if calls is None:
             calls = record_engine_calls(world, plan)
         replay.append(replay_engine_calls(world, plan, calls))
+        glued.append(replay_engine_calls(world, plan, calls, glue=True))
         print(f'[{rep + 1}/{args.repeats}] bare stepSimulation: {steps} steps in {bw:.2f} s '
               f'(rtf {steps * world.dt / bw:.1f}; every finger awake: rtf '
               f'{steps * world.dt / aw:.1f}); its {len(calls)} engine calls replayed '
-              f'alone: rtf {steps * world.dt / replay[-1][0]:.1f}', flush=True)
+              f'alone: rtf {steps * world.dt / replay[-1][0]:.1f}, with the least glue: rtf '
+              f'{steps * world.dt / glued[-1][0]:.1f}', flush=True)
     sim_time = steps * world.dt
     rtf = sim_time / min(w for w, _ in full)
     floor_rtf = sim_time / min(w for w, _ in floor)
@@ -288,6 +330,11 @@ def main(argv=None):
     result['ratio_ceiling'] = round(min(w for w, _ in floor) / min(w for w, _ in replay), 3)
     result['ratio_ceiling_cpu'] = round(min(c for _, c in floor) / min(c for _, c in replay),
                                         3)
+    # and with the least Python a step needs around them (replay_engine_calls, glue)
+    result['glue_us_per_step'] = round(1e6 * min(w for w, _ in glued) / steps, 1)
+    result['glue_cpu_us_per_step'] = round(1e6 * min(c for _, c in glued) / steps, 1)
+    result['ratio_glue'] = round(min(w for w, _ in floor) / min(w for w, _ in glued), 3)
+    result['ratio_glue_cpu'] = round(min(c for _, c in floor) / min(c for _, c in glued), 3)
     result['ratio_awake'] = round(rtf / result['floor_awake_rtf'], 3)
     result['ratio_awake_cpu'] = round(result['rtf_cpu'] / result['floor_awake_rtf_cpu'], 3)
     if args.profile:
