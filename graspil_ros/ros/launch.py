@@ -201,8 +201,8 @@ class NodeProcess:
                           (signal.SIGKILL, 5.0)):
             if not self.alive():
                 break
-            if sig == signal.SIGTERM and self.dump_stacks():
-                time.sleep(0.2)             # the dump is written before the SIGTERM lands
+            if sig == signal.SIGTERM:
+                self.dump_stacks()          # a graspil node handles (or ignores) the SIGTERM
             try:
                 os.killpg(self.popen.pid, sig)
             except ProcessLookupError:
