@@ -40,15 +40,29 @@ def _request(model='tension', radius=0.04, mass=0.40, force_control=True):
 @pytest.mark.parametrize('delay', [0, 1])
 def test_reproduction_over_dds_lifts_and_holds_at_the_learned_tension(ros_graph, models,
                                                                       tmp_path, delay):
-    """Strict lock-step (delay 0) and pipelined (hand_sim ``lockstep_delay: 1``)."""
+    """Strict lock-step (delay 0) and pipelined (hand_sim ``lockstep_delay: 1``).
+
+    With a diagnostics period longer than the reproduction, the controller's status still
+    comes as each phase starts (what ``graspil reproduce`` prints as progress).
+    """
+    from diagnostic_msgs.msg import DiagnosticArray
+
     from graspil_ros.learning.model import SkillModel
 
-    _start(ros_graph, models, tmp_path, sim=dict(SIM, lockstep_delay=delay))
+    statuses = []
+    diag = ros_graph.node.create_subscription(
+        DiagnosticArray, '/diagnostics',
+        lambda msg: statuses.extend(s for s in msg.status if s.name == 'controller'), 10)
+    _start(ros_graph, models, tmp_path, sim=dict(SIM, lockstep_delay=delay),
+           diagnostics_period=60.0)
+    assert ros_graph.spin_until(lambda: diag.get_publisher_count() >= 2, 10)  # both nodes
     learned = SkillModel.load(models / 'tension.npz')
     sigma_learned = float(learned.predict([learned.duration_])[0][
         learned.dimension_names_.index('sigma')])
     res = ros_graph.call(Reproduce, '/controller/reproduce', _request(), timeout=120)
     assert res.success, res.message
+    phases = [{kv.key: kv.value for kv in s.values}.get('phase') for s in statuses]
+    assert phases == ['approach', 'skill'], phases
     assert res.mean_sigma == pytest.approx(sigma_learned, rel=0.15), res.message
     assert res.max_sigma >= res.mean_sigma
     assert 0.0 <= res.contact_dt < 0.15

@@ -127,6 +127,7 @@ class Controller(Node):
         self.periods = []
         self.ticks = self.cycles = 0
         self._palm_cycle = -10
+        self._phase_shown = None          # the phase last published on /diagnostics
         self._last_msg = None
         self.get_logger().info(f'ready: {"lock-step" if p.lockstep else f"{p.rate:g} Hz"} on '
                                f'{ns}/commands; call ~/reproduce')
@@ -239,6 +240,9 @@ class Controller(Node):
         if cmd is not None:
             self._publish(cmd.u, cmd)
         s.flush_log()                     # after the command: off the loop's critical path
+        if s.phase != self._phase_shown:  # a phase shorter than diagnostics_period is shown
+            self._phase_shown = s.phase
+            self._publish_diagnostics()
         if s.done:
             self._finish()
 
@@ -340,6 +344,7 @@ class Controller(Node):
         # same periods in every reproduction (a count left over from the one before moved
         # them, and the palm with them)
         self._palm_cycle = self.cycles - 10
+        self._phase_shown = None
         self.pacer.reset(self._full_every)
         self._held.clear()
         if session is not None:

@@ -367,7 +367,8 @@ CONTROLLER = [
           high=60.0),
     Param('steady_window', 1.0, 'mean sigma: s at the end averaged over', low=0.01, high=60.0),
     Param('service_timeout', 5.0, 's to wait for a simulator service', low=0.1, high=120.0),
-    Param('diagnostics_period', 1.0, 's between /diagnostics reports', low=0.05, high=60.0),
+    Param('diagnostics_period', 1.0, 's between /diagnostics reports (and one as each phase '
+          'of a reproduction starts)', low=0.05, high=60.0),
     _thread_priority('the 1 kHz control loop and its DDS threads'),
     CPU_AFFINITY,
 ]
