@@ -453,9 +453,9 @@ class Launcher:
     Every process's output is printed line by line behind ``[label]``; a process that exits
     is reported with its exit code and its log; at the end (a signal, or nothing left
     running) every process is stopped (SIGINT to all at once, then SIGTERM, then SIGKILL)
-    and waited for. A process still running 5 s after the SIGINT is named, with the log that
-    its threads' stacks went to (``NodeProcess.dump_stacks``); one that had to be killed is
-    an error (exit code 1: its clean-up did not run).
+    and waited for. A process still running 5 s after the SIGINT is named, a graspil node
+    with the log that its threads' stacks went to (``NodeProcess.dump_stacks``); one that
+    had to be killed is an error (exit code 1: its clean-up did not run).
     """
 
     def __init__(self, name, entries, log_dir, out=None, timeout=60.0):
@@ -517,10 +517,11 @@ class Launcher:
                 if code == 0 and self.failed:
                     code = 1
                 running = [p for p in self.graph.processes if p.alive()]
-                for p in self.graph.interrupt_all():
+                for p, asked in self.graph.interrupt_all():
+                    where = (f"its threads' stacks are in {p.log_path}" if asked else
+                             'it prints no stacks (not a graspil node)')
                     self.say('launch', f'WARNING: {p.name} (pid {p.pid}) did not stop within '
-                             f"{INTERRUPT_WAIT:g} s of SIGINT; its threads' stacks are in "
-                             f'{p.log_path}')
+                             f'{INTERRUPT_WAIT:g} s of SIGINT; {where}')
                 self.graph.shutdown()
                 for p in running:           # one line per process this stop ended
                     if p.alive():

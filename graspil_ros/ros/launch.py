@@ -392,8 +392,9 @@ class Graph:
         once, then the providers (the device emulators whose ports the drivers read), so
         that a driver closes its own port before its device goes away instead of reporting
         a lost device. At most ``timeout`` s per wave; :meth:`shutdown` then escalates on
-        any still running. Returns the processes that outlived their wave; each was asked
-        for its threads' stacks (:meth:`NodeProcess.dump_stacks`).
+        any still running. Returns ``(process, asked)`` for each process that outlived its
+        wave: ``asked`` is True if it was asked for its threads' stacks
+        (:meth:`NodeProcess.dump_stacks`: a graspil node).
         """
         late = []
         for wave in ([p for p in self.processes if not p.provider],
@@ -409,8 +410,7 @@ class Graph:
                 try:
                     proc.popen.wait(max(0.0, deadline - time.monotonic()))
                 except subprocess.TimeoutExpired:
-                    proc.dump_stacks()
-                    late.append(proc)
+                    late.append((proc, proc.dump_stacks()))
         return late
 
     def shutdown(self):
